@@ -13,6 +13,7 @@ int RunQuery(int argc, char** argv);
 int RunPlanes(int argc, char** argv);
 int RunMeasure(int argc, char** argv);
 int RunEval(int argc, char** argv);
+int RunInspect(int argc, char** argv);
 
 // Prints "plumbline <command>: error: <message>" on stderr and returns 2.
 int Fail(const char* command, const std::string& message);

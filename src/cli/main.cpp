@@ -27,6 +27,8 @@ commands:
                           the real distance between two clicks on a keyframe
   eval paper SITE_DIR [--click-noise PX] [--json]
                           the paper's experiment (Tables 1-3, Figure 6) on a site with ground truth
+  inspect PROJECT [--out DIR] [--tolerance M] [--truth SITE_DIR]
+                          every window measured in its best views against the design
   query PROJECT (--ray ox,oy,oz,dx,dy,dz | --point X,Y,Z | --element NAME) [--top K]
                           the images that show an element, best first
 
@@ -51,6 +53,7 @@ int main(int argc, char** argv) {
     if (command == "planes") return plumbline::cli::RunPlanes(argc, argv);
     if (command == "measure") return plumbline::cli::RunMeasure(argc, argv);
     if (command == "eval") return plumbline::cli::RunEval(argc, argv);
+    if (command == "inspect") return plumbline::cli::RunInspect(argc, argv);
   } catch (const std::exception& e) {
     // A programmer error (failed check) still gets a message and a non-zero exit, not an abort.
     return plumbline::cli::Fail(command.c_str(), std::string("internal error: ") + e.what());

@@ -340,6 +340,45 @@ TEST(CliMeasure, PlaneAndPaperMethodsAndErrors) {
   EXPECT_NE(r.err.find("outside"), std::string::npos) << r.err;
   EXPECT_EQ(Plumbline("measure " + project + " --keyframe 999 --from " + from + " --to " + to).exit_code, 2);
   EXPECT_EQ(Plumbline("measure " + project + " --keyframe 0 --from 1,2,3 --to " + to).exit_code, 2);
+  // --snap: clicks 1.5 px off the true corners come back to them (detected corners first).
+  const std::string off_from = std::to_string(px[0][0].get<double>() + 1.5) + "," + std::to_string(px[0][1].get<double>() - 1.5);
+  r = Plumbline("measure " + project + " --keyframe 0 --from " + off_from + " --to " + to + " --snap");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["from_px"][0].get<double>(), px[0][0].get<double>(), 1.0);
+  EXPECT_NEAR(j["from_px"][1].get<double>(), px[0][1].get<double>(), 1.0);
+  EXPECT_NEAR(j["distance_m"].get<double>(), width, 0.02);
+  r = Plumbline("measure " + project + " --keyframe 0 --from 3,3 --to " + to + " --snap");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cannot snap"), std::string::npos) << r.err;
+}
+
+TEST(CliInspect, FlagsTheWiderWindowsAndWritesJsonAndCsv) {
+  const std::string project = RegisteredTinyProject();
+  const std::string out = std::string(SCRATCH_DIR) + "/inspect-cli";
+  fs::remove_all(out);
+  CliRun r = Plumbline("inspect " + project + " --out " + out + " --truth " + TINY_SITE + " --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["measured"].get<int>(), 0);
+  EXPECT_EQ(j["flagged"], j["measured"]);
+  EXPECT_EQ(j["truth"]["seen_whole_measured"], j["truth"]["seen_whole"]);
+  EXPECT_EQ(j["truth"]["false_flags"], 0);
+  EXPECT_LT(j["truth"]["max_abs_width_error_m"].get<double>(), 0.02);
+  EXPECT_TRUE(fs::exists(out + "/inspection.json"));
+  EXPECT_TRUE(fs::exists(out + "/inspection.csv"));
+  const auto file = nlohmann::json::parse(ReadAll(out + "/inspection.json"));
+  EXPECT_EQ(file["windows"].size(), j["windows"].get<size_t>());
+  // A looser tolerance than the 18 cm widening flags nothing.
+  r = Plumbline("inspect " + project + " --out " + out + " --tolerance 0.5 --quiet");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["flagged"], 0);
+  // Errors: no project, a bad tolerance, a site that is not one.
+  r = Plumbline("inspect " + std::string(SCRATCH_DIR) + "/no-such.plumbline --out " + out);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no-such.plumbline"), std::string::npos) << r.err;
+  EXPECT_EQ(Plumbline("inspect " + project + " --tolerance -1").exit_code, 2);
+  EXPECT_EQ(Plumbline("inspect " + project + " --truth " + std::string(SCRATCH_DIR) + "/no-site").exit_code, 2);
 }
 
 }  // namespace

@@ -8,6 +8,11 @@ add_test(NAME synth_generate_tiny_again
 # Both generations set up the same fixture (a list-valued FIXTURES_REQUIRED does not survive
 # gtest_discover_tests' PROPERTIES), so every test that needs the tiny site waits for both.
 set_tests_properties(synth_generate_tiny_again PROPERTIES FIXTURES_SETUP tiny_site TIMEOUT 600)
+# The control for `inspect`: the tiny site with every window built exactly to design.
+add_test(NAME synth_generate_tiny_asdesigned
+  COMMAND plumbline synth --preset tiny --out ${TINY_SITE}-asdesigned --force --quiet
+          --set window_asbuilt_width_m=1.8288 --set window_deviation_m=0)
+set_tests_properties(synth_generate_tiny_asdesigned PROPERTIES FIXTURES_SETUP tiny_site TIMEOUT 600)
 
 add_executable(synth_test site_config_test.cpp site_test.cpp building_test.cpp)
 target_link_libraries(synth_test PRIVATE plumbline_synth GTest::gtest_main opencv_core opencv_imgcodecs)

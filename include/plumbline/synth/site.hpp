@@ -72,6 +72,10 @@ struct Site {
 // Reads site.json (and ground_truth.json when present); errors name the file and the key.
 Result<Site> LoadSite(const std::filesystem::path& dir);
 
+// Per site.windows entry: whether some keyframe's true pose shows the as-built window whole — its
+// four corners and centre project inside the image, each unoccluded in the as-built scene.
+Result<std::vector<bool>> WindowsSeenWhole(const Site& site);
+
 // True map point positions (CAD frame) by point id, from the site's truth file.
 Result<std::vector<Eigen::Vector3d>> LoadTrueMapPoints(const Site& site);
 

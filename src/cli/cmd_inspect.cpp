@@ -1,0 +1,105 @@
+// plumbline inspect: every window of the model measured in its best views and compared with the
+// design; inspection.json and inspection.csv. With --truth SITE_DIR (a synthetic site) the result
+// is also checked against the as-built ground truth.
+#include <cstdio>
+#include <iostream>
+
+#include <nlohmann/json.hpp>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "plumbline/metric/inspect.hpp"
+#include "plumbline/synth/site.hpp"
+
+namespace plumbline::cli {
+namespace {
+
+using nlohmann::json;
+
+std::vector<InspectionTruth> SiteTruth(const Site& site, const std::vector<bool>& seen_whole) {
+  std::vector<InspectionTruth> out;
+  for (std::size_t i = 0; i < site.windows.size(); ++i)
+    out.push_back({site.windows[i].element, site.windows[i].asbuilt_width_m, site.windows[i].asbuilt_height_m,
+                   seen_whole[i]});
+  return out;
+}
+
+}  // namespace
+
+int RunInspect(int argc, char** argv) {
+  Args args;
+  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--tolerance", "--views", "--truth"}, {"--help", "--quiet"}, &args);
+      !e.empty())
+    return Fail("inspect", e);
+  if (args.Has("--help") || args.positional.size() != 1) {
+    std::cout << "usage: plumbline inspect PROJECT [--out DIR] [--tolerance M] [--views N] [--truth SITE_DIR]\n"
+                 "  measures every window of the model in its best views (detected corners on the plane)\n"
+                 "  and flags those whose width or height differs from the design by more than the\n"
+                 "  tolerance (default 0.02 m); writes DIR/inspection.json and DIR/inspection.csv\n"
+                 "  (default DIR: PROJECT's name + '-inspection', beside it). --views: views averaged per\n"
+                 "  window (default 3). --truth: check against a synthetic site's ground truth.\n";
+    return args.Has("--help") ? 0 : 1;
+  }
+  InspectOptions options;
+  if (auto t = args.Get("--tolerance"))
+    if (!ParseDouble(*t, &options.tolerance_m) || options.tolerance_m < 0)
+      return Fail("inspect", "--tolerance needs a length in metres >= 0");
+  if (auto v = args.Get("--views")) {
+    long n = 0;
+    if (!ParseInt(*v, &n) || n < 1 || n > 100) return Fail("inspect", "--views needs a number from 1 to 100");
+    options.views = static_cast<int>(n);
+    options.max_views_tried = std::max(options.max_views_tried, options.views + 5);
+  }
+  const std::filesystem::path project = args.positional[0];
+  std::optional<Site> site;
+  if (auto t = args.Get("--truth")) {
+    auto s = LoadSite(*t);
+    if (!s) return Fail("inspect", s.error().message);
+    if (!s->has_ground_truth) return Fail("inspect", s->dir.string() + ": the site has no ground_truth.json");
+    site = std::move(*s);
+  }
+  const bool quiet = args.Has("--quiet");
+  if (!quiet) std::fprintf(stderr, "opening %s\n", project.c_str());
+  auto db = SpatialDatabase::Open(project);
+  if (!db) return Fail("inspect", db.error().message);
+  if (!quiet)
+    options.progress = [](int done, int total) {
+      std::fprintf(stderr, "\rinspecting windows %d/%d", done, total);
+      if (done == total) std::fprintf(stderr, "\n");
+    };
+  const InspectionReport r = InspectWindows(**db, options);
+  if (!r.ok) return Fail("inspect", r.error);
+  const std::filesystem::path out =
+      args.Get("--out").value_or((project.parent_path() / (project.stem().string() + "-inspection")).string());
+  if (auto s = WriteInspection(r, out); !s) return Fail("inspect", s.error().message);
+
+  json summary = {{"windows", r.windows.size()},
+                  {"measured", r.measured},
+                  {"not_measured", r.windows.size() - r.measured},
+                  {"flagged", r.flagged},
+                  {"tolerance_m", r.tolerance_m},
+                  {"mean_deviation_width_m", r.mean_deviation_width_m},
+                  {"mean_deviation_height_m", r.mean_deviation_height_m},
+                  {"inspection_json", (out / "inspection.json").string()},
+                  {"inspection_csv", (out / "inspection.csv").string()}};
+  if (site) {
+    auto seen = WindowsSeenWhole(*site);
+    if (!seen) return Fail("inspect", seen.error().message);
+    const InspectionCheck c = CheckInspection(r, SiteTruth(*site, *seen));
+    summary["truth"] = {{"seen_whole", c.seen_whole},
+                        {"seen_whole_measured", c.seen_whole_measured},
+                        {"missed", c.missed},
+                        {"truly_deviating", c.truly_deviating},
+                        {"correct_flags", c.correct_flags},
+                        {"false_flags", c.false_flags},
+                        {"missed_flags", c.missed_flags},
+                        {"max_abs_width_error_m", c.max_abs_width_error_m},
+                        {"max_abs_height_error_m", c.max_abs_height_error_m},
+                        {"rms_width_error_m", c.rms_width_error_m},
+                        {"rms_height_error_m", c.rms_height_error_m}};
+  }
+  std::cout << summary.dump(2) << "\n";
+  return 0;
+}
+
+}  // namespace plumbline::cli

@@ -1,0 +1,264 @@
+#include "plumbline/metric/inspect.hpp"
+
+#include <cmath>
+#include <iomanip>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "plumbline/image/gray_image.hpp"
+#include "plumbline/spatial/query.hpp"
+#include "plumbline/util/files.hpp"
+
+namespace plumbline {
+namespace {
+
+using Quad = std::array<Eigen::Vector2d, 4>;
+
+Eigen::Vector2d Centre(const Quad& q) { return 0.25 * (q[0] + q[1] + q[2] + q[3]); }
+
+double Area(const Quad& q) {
+  double a = 0;
+  for (int i = 0; i < 4; ++i) a += q[i].x() * q[(i + 1) % 4].y() - q[(i + 1) % 4].x() * q[i].y();
+  return 0.5 * std::abs(a);
+}
+
+// The detection that is this element: near the reprojected design outline's centre and of a
+// similar area. The as-built window may differ from the design by ~10 % in width, which the
+// tolerances leave room for; a neighbouring window is a full bay away.
+const DetectedWindow* Match(const std::vector<DetectedWindow>& detections, const Quad& outline,
+                            const InspectOptions& o) {
+  const Eigen::Vector2d c = Centre(outline);
+  const double diag = std::max((outline[0] - outline[2]).norm(), (outline[1] - outline[3]).norm());
+  const double area = Area(outline);
+  const DetectedWindow* best = nullptr;
+  double best_d = o.match_centre_fraction * diag;
+  for (const DetectedWindow& d : detections) {
+    const double dist = (Centre(d.corners) - c).norm();
+    const double ratio = Area(d.corners) / std::max(area, 1e-9);
+    if (dist < best_d && ratio < o.match_area_ratio && ratio > 1 / o.match_area_ratio) best_d = dist, best = &d;
+  }
+  return best;
+}
+
+struct ViewMeasure {
+  double width = 0, height = 0, sigma_width = 0, sigma_height = 0;
+};
+
+// Top and bottom widths, left and right heights on the plane, as the paper's experiment measures.
+std::optional<ViewMeasure> MeasureQuad(const SpatialDatabase& db, std::size_t k, const Quad& c,
+                                       const MeasureOptions& mo, std::string* error) {
+  const std::array<std::pair<int, int>, 4> edges = {{{0, 1}, {3, 2}, {0, 3}, {1, 2}}};
+  std::array<Measurement, 4> m;
+  for (int e = 0; e < 4; ++e) {
+    m[e] = MeasureOnPlane(db, k, c[edges[e].first], c[edges[e].second], mo);
+    if (!m[e].ok) {
+      *error = m[e].error;
+      return std::nullopt;
+    }
+  }
+  ViewMeasure v;
+  v.width = 0.5 * (m[0].distance_m + m[1].distance_m);
+  v.height = 0.5 * (m[2].distance_m + m[3].distance_m);
+  v.sigma_width = 0.5 * std::hypot(m[0].sigma_m, m[1].sigma_m);
+  v.sigma_height = 0.5 * std::hypot(m[2].sigma_m, m[3].sigma_m);
+  return v;
+}
+
+}  // namespace
+
+InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions& o) {
+  InspectionReport r;
+  r.tolerance_m = o.tolerance_m;
+  const CadModel& cad = db.cad();
+  const auto& keyframes = db.project().map.keyframes;
+  std::map<std::int64_t, std::size_t> index_of;
+  for (std::size_t i = 0; i < keyframes.size(); ++i) index_of[keyframes[i].id] = i;
+  std::vector<int> window_elements;
+  for (std::size_t e = 0; e < cad.elements.size(); ++e)
+    if (cad.elements[e].type == "IfcWindow") window_elements.push_back(static_cast<int>(e));
+  if (window_elements.empty()) {
+    r.error = "the model has no IfcWindow element to inspect";
+    return r;
+  }
+  QueryOptions qo;
+  qo.top_k = o.max_views_tried;
+  MeasureOptions mo;
+  mo.click_sigma_px = o.corner_sigma_px;
+  // Detections per keyframe: neighbouring windows share their best views.
+  std::map<std::size_t, std::vector<DetectedWindow>> detections;
+  int done = 0;
+  for (int e : window_elements) {
+    WindowInspection w;
+    w.element = cad.elements[e].name;
+    w.guid = cad.elements[e].guid;
+    const ElementFace face = OutwardFace(db, e);
+    w.design_width_m = (face.corners[1] - face.corners[0]).norm();
+    w.design_height_m = (face.corners[3] - face.corners[0]).norm();
+    const std::vector<RankedView> views = RankViews(db, face, qo);
+    int whole = 0;
+    std::vector<ViewMeasure> got;
+    std::string last_error;
+    for (const RankedView& view : views) {
+      if (static_cast<int>(got.size()) >= o.views) break;
+      if (!view.whole) continue;
+      ++whole;
+      const std::size_t k = index_of.at(view.keyframe);
+      auto it = detections.find(k);
+      if (it == detections.end()) {
+        auto image = LoadGrayImage(db.ImagePath(k));
+        if (!image) {
+          r.error = image.error().message;
+          return r;
+        }
+        it = detections.emplace(k, DetectWindows(*image, o.detector)).first;
+      }
+      const Camera& cam = db.CameraOf(k);
+      const Rigid3d& cam_from_cad = db.project().keyframe_cam_from_cad[k];
+      Quad outline;
+      bool projects = true;
+      for (int i = 0; i < 4; ++i) {
+        const auto p = cam.Project(cam_from_cad * face.corners[i]);
+        projects = projects && p.has_value();
+        if (p) outline[i] = *p;
+      }
+      if (!projects) continue;
+      const DetectedWindow* d = Match(it->second, outline, o);
+      if (!d) {
+        last_error = "no detected window matches it in keyframe " + std::to_string(view.keyframe);
+        continue;
+      }
+      const auto v = MeasureQuad(db, k, d->corners, mo, &last_error);
+      if (!v) continue;
+      if (got.empty()) {
+        w.keyframe = view.keyframe;
+        w.image = view.image;
+        w.corners_px = d->corners;
+      }
+      w.keyframes.push_back(view.keyframe);
+      got.push_back(*v);
+    }
+    if (got.empty()) {
+      w.reason = whole == 0 ? "no keyframe sees it whole" : last_error;
+    } else {
+      w.measured = true;
+      // The views' errors share the registration's, so the mean's sigma is the mean of theirs
+      // (conservative), not divided by sqrt(n).
+      for (const ViewMeasure& v : got) {
+        w.measured_width_m += v.width / got.size();
+        w.measured_height_m += v.height / got.size();
+        w.sigma_width_m += v.sigma_width / got.size();
+        w.sigma_height_m += v.sigma_height / got.size();
+      }
+      w.deviation_width_m = w.measured_width_m - w.design_width_m;
+      w.deviation_height_m = w.measured_height_m - w.design_height_m;
+      w.flagged = std::abs(w.deviation_width_m) > o.tolerance_m || std::abs(w.deviation_height_m) > o.tolerance_m;
+      ++r.measured;
+      r.flagged += w.flagged;
+      r.mean_deviation_width_m += w.deviation_width_m;
+      r.mean_deviation_height_m += w.deviation_height_m;
+    }
+    r.windows.push_back(std::move(w));
+    if (o.progress) o.progress(++done, static_cast<int>(window_elements.size()));
+  }
+  if (r.measured) {
+    r.mean_deviation_width_m /= r.measured;
+    r.mean_deviation_height_m /= r.measured;
+  }
+  r.ok = true;
+  return r;
+}
+
+InspectionCheck CheckInspection(const InspectionReport& r, const std::vector<InspectionTruth>& truth) {
+  InspectionCheck c;
+  std::map<std::string, const InspectionTruth*> by_element;
+  for (const InspectionTruth& t : truth) by_element[t.element] = &t;
+  double sum_w = 0, sum_h = 0;
+  for (const WindowInspection& w : r.windows) {
+    const auto it = by_element.find(w.element);
+    if (it == by_element.end()) continue;
+    const InspectionTruth& t = *it->second;
+    if (t.seen_whole) {
+      ++c.seen_whole;
+      if (w.measured) ++c.seen_whole_measured;
+      else c.missed.push_back(w.element);
+    }
+    if (!w.measured) continue;
+    ++c.measured;
+    const double ew = w.measured_width_m - t.asbuilt_width_m, eh = w.measured_height_m - t.asbuilt_height_m;
+    c.max_abs_width_error_m = std::max(c.max_abs_width_error_m, std::abs(ew));
+    c.max_abs_height_error_m = std::max(c.max_abs_height_error_m, std::abs(eh));
+    sum_w += ew * ew, sum_h += eh * eh;
+    const bool deviates = std::abs(t.asbuilt_width_m - w.design_width_m) > r.tolerance_m ||
+                          std::abs(t.asbuilt_height_m - w.design_height_m) > r.tolerance_m;
+    c.truly_deviating += deviates;
+    if (deviates == w.flagged) ++c.correct_flags;
+    else if (w.flagged) ++c.false_flags;
+    else ++c.missed_flags;
+  }
+  if (c.measured) {
+    c.rms_width_error_m = std::sqrt(sum_w / c.measured);
+    c.rms_height_error_m = std::sqrt(sum_h / c.measured);
+  }
+  return c;
+}
+
+Status WriteInspection(const InspectionReport& r, const std::filesystem::path& dir) {
+  nlohmann::json windows = nlohmann::json::array();
+  std::ostringstream csv;
+  csv << "element,guid,measured,keyframe,design_width_m,design_height_m,measured_width_m,measured_height_m,"
+         "sigma_width_m,sigma_height_m,deviation_width_m,deviation_height_m,flagged,reason\n";
+  csv << std::fixed << std::setprecision(4);
+  for (const WindowInspection& w : r.windows) {
+    nlohmann::json j = {{"element", w.element}, {"guid", w.guid}, {"measured", w.measured},
+                        {"design_width_m", w.design_width_m}, {"design_height_m", w.design_height_m},
+                        {"flagged", w.flagged}};
+    if (w.measured) {
+      j["keyframe"] = w.keyframe;
+      j["image"] = w.image;
+      j["keyframes"] = w.keyframes;
+      j["measured_width_m"] = w.measured_width_m;
+      j["measured_height_m"] = w.measured_height_m;
+      j["sigma_width_m"] = w.sigma_width_m;
+      j["sigma_height_m"] = w.sigma_height_m;
+      j["deviation_width_m"] = w.deviation_width_m;
+      j["deviation_height_m"] = w.deviation_height_m;
+      nlohmann::json corners = nlohmann::json::array();
+      for (const auto& c : w.corners_px) corners.push_back({c.x(), c.y()});
+      j["corners_px"] = corners;
+    } else {
+      // Not measured is not zero: the values are null and the reason says why.
+      for (const char* key : {"keyframe", "measured_width_m", "measured_height_m", "deviation_width_m",
+                              "deviation_height_m"})
+        j[key] = nullptr;
+      j["reason"] = w.reason;
+    }
+    windows.push_back(j);
+    // The reason is free text: quoted, with quotes doubled (RFC 4180).
+    std::string reason;
+    for (char ch : w.reason) reason += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+    csv << w.element << ',' << w.guid << ',' << (w.measured ? "yes" : "no") << ',';
+    if (w.measured)
+      csv << w.keyframe << ',' << w.design_width_m << ',' << w.design_height_m << ',' << w.measured_width_m << ','
+          << w.measured_height_m << ',' << w.sigma_width_m << ',' << w.sigma_height_m << ','
+          << w.deviation_width_m << ',' << w.deviation_height_m << ',';
+    else
+      csv << ',' << w.design_width_m << ',' << w.design_height_m << ",,,,,,,";
+    csv << (w.flagged ? "yes" : "no") << ",\"" << reason << "\"\n";
+  }
+  const nlohmann::json doc = {
+      {"windows", windows},
+      {"tolerance_m", r.tolerance_m},
+      {"summary",
+       {{"windows", r.windows.size()}, {"measured", r.measured}, {"not_measured", r.windows.size() - r.measured},
+        {"flagged", r.flagged}, {"mean_deviation_width_m", r.mean_deviation_width_m},
+        {"mean_deviation_height_m", r.mean_deviation_height_m}}}};
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return Error{dir.string() + ": cannot create the folder: " + ec.message()};
+  if (auto s = WriteFileAtomic(dir / "inspection.json", doc.dump(2) + "\n"); !s.ok()) return s;
+  return WriteFileAtomic(dir / "inspection.csv", csv.str());
+}
+
+}  // namespace plumbline
