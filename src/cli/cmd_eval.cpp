@@ -33,12 +33,13 @@ json TJson(const WelchTest& t) {
 
 int RunEval(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--click-noise", "--out", "--windows", "--seed"}, {"--json", "--help"}, &args);
+  if (auto e = ParseArgs(argc, argv, 2, {"--click-noise", "--out", "--windows", "--seed"}, {"--json", "--help", "--snap"}, &args);
       !e.empty())
     return Fail("eval", e);
   if (args.Has("--help") || args.positional.size() != 2 || args.positional[0] != "paper") {
-    std::cout << "usage: plumbline eval paper SITE_DIR [--click-noise PX] [--windows N] [--seed S] [--json] [--out DIR]\n"
-                 "  reproduces the paper's section 6 on a site with ground truth; writes figure6.png to DIR\n";
+    std::cout << "usage: plumbline eval paper SITE_DIR [--click-noise PX] [--windows N] [--seed S] [--snap] [--json] [--out DIR]\n"
+                 "  reproduces the paper's section 6 on a site with ground truth; writes figure6.png to DIR;\n"
+                 "  --snap: the plane method's clicks are snapped to corners first (the magnifier's snap)\n";
     return args.Has("--help") ? 0 : 1;
   }
   ExperimentOptions options;
@@ -54,6 +55,7 @@ int RunEval(int argc, char** argv) {
     if (!ParseInt(*s, &n) || n < 0) return Fail("eval", "--seed needs a number >= 0");
     options.seed = static_cast<std::uint64_t>(n);
   }
+  options.snap_plane_clicks = args.Has("--snap");
   auto site = LoadSite(args.positional[1]);
   if (!site) return Fail("eval", site.error().message);
   if (!site->has_ground_truth) return Fail("eval", site->dir.string() + ": the site has no ground_truth.json");
@@ -100,6 +102,7 @@ int RunEval(int argc, char** argv) {
   const json j = {{"windows", r.windows},
                   {"distances", r.samples.size() / 2},
                   {"click_noise_px", options.click_noise_px},
+                  {"snap_plane_clicks", options.snap_plane_clicks},
                   {"alpha", r.alpha},
                   {"methods", {{"paper", MethodJson(r.paper)}, {"plane", MethodJson(r.plane)}}},
                   {"t_test", {{"width", TJson(r.t_width)}, {"height", TJson(r.t_height)}}},

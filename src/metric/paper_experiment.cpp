@@ -4,6 +4,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "plumbline/image/gray_image.hpp"
+#include "plumbline/metric/corner_snap.hpp"
 #include "plumbline/metric/measure.hpp"
 #include "plumbline/metric/paper_experiment.hpp"
 #include "plumbline/metric/paper_measure.hpp"
@@ -44,6 +45,12 @@ ExperimentReport RunPaperExperiment(const SpatialDatabase& db, const std::vector
       r.error = image.error().message;
       return r;
     }
+    std::array<Eigen::Vector2d, 4> plane_px = px;
+    if (o.snap_plane_clicks) {
+      const std::vector<DetectedWindow> detected = DetectWindows(*image);
+      for (auto& p : plane_px)
+        if (const CornerSnap s = SnapCorner(*image, p, {}, &detected); s.ok) p = s.pixel;
+    }
     // Top and bottom widths, left and right heights, by both methods on the same clicks.
     const std::array<std::pair<int, int>, 4> edges = {{{0, 1}, {3, 2}, {0, 3}, {1, 2}}};
     std::vector<ExperimentSample> got;
@@ -51,7 +58,7 @@ ExperimentReport RunPaperExperiment(const SpatialDatabase& db, const std::vector
     for (int e = 0; e < 4 && all_ok; ++e) {
       const bool width = e < 2;
       const double actual = width ? w.asbuilt_width_m : w.asbuilt_height_m;
-      const Measurement plane = MeasureOnPlane(db, k, px[edges[e].first], px[edges[e].second], mo);
+      const Measurement plane = MeasureOnPlane(db, k, plane_px[edges[e].first], plane_px[edges[e].second], mo);
       const Measurement paper = MeasurePaper(db, k, *image, px[edges[e].first], px[edges[e].second], mo);
       all_ok = plane.ok && paper.ok;
       if (!all_ok) last_failure = (plane.ok ? "paper method: " + paper.error : "plane method: " + plane.error);

@@ -402,6 +402,13 @@ TEST(CliEval, PaperExperimentOnTheTinySiteFollowsTheContract) {
   EXPECT_LT(j["methods"]["plane"]["mse_cm2"].get<double>(), j["methods"]["paper"]["mse_cm2"].get<double>());
   EXPECT_NEAR(j["methods"]["plane"]["mean_width_m"].get<double>(), 2.01168, 0.03);
   EXPECT_TRUE(fs::exists(out + "/figure6.png"));
+  // With the magnifier's snap on the plane method's clicks, the same clicks measure better.
+  const CliRun snapped = Plumbline(std::string("eval paper ") + TINY_SITE + " --json --snap --out " + out);
+  ASSERT_EQ(snapped.exit_code, 0) << snapped.err;
+  const auto js = nlohmann::json::parse(snapped.out);
+  EXPECT_EQ(js["snap_plane_clicks"], true);
+  EXPECT_EQ(js["methods"]["paper"]["mse_cm2"], j["methods"]["paper"]["mse_cm2"]);
+  EXPECT_LT(js["methods"]["plane"]["mse_cm2"].get<double>(), j["methods"]["plane"]["mse_cm2"].get<double>());
   // Bad input.
   EXPECT_EQ(Plumbline("eval paper " + std::string(SCRATCH_DIR) + "/no-site").exit_code, 2);
   EXPECT_EQ(Plumbline(std::string("eval paper ") + TINY_SITE + " --click-noise -1").exit_code, 2);

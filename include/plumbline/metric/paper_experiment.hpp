@@ -28,6 +28,9 @@ struct ExperimentOptions {
   std::uint64_t seed = 42;
   int max_windows = 15;          // the paper measured 15 windows
   std::string element_prefix;    // e.g. "IfcWindow_S" for the south facade; empty = all
+  // The plane method's clicks go through the magnifier's corner snap (metric/corner_snap.hpp)
+  // first, as the workstation does; the paper's method keeps the raw clicks.
+  bool snap_plane_clicks = false;
 };
 
 struct ExperimentSample {
