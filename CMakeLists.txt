@@ -21,6 +21,13 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(SQLite3 REQUIRED)
 find_package(Ceres REQUIRED)
 find_package(Boost REQUIRED)
+# The workstation window (src/app): GLFW, glm, Dear ImGui 1.86 (Debian: core library via pkg-config,
+# backends as sources), libepoxy as the GL loader.
+find_package(glfw3 REQUIRED)
+find_package(glm REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui stb)  # libimgui.a needs -lstb
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 if(PLUMBLINE_BUILD_TESTS)
   find_package(GTest REQUIRED)
   find_package(benchmark REQUIRED)
@@ -44,6 +51,7 @@ add_subdirectory(src/planes)
 add_subdirectory(src/spatial)
 add_subdirectory(src/metric)
 add_subdirectory(src/cli)
+add_subdirectory(src/app)
 
 if(PLUMBLINE_BUILD_TESTS)
   enable_testing()

@@ -37,3 +37,19 @@ done
 echo "demo: sample site at $SAMPLE"
 echo "demo: results and pictures in $OUT:"
 ls -1 "$OUT" | sed 's/^/  /'
+
+# The workstation window on the registered sample (docs/workstation.md): click a window on the
+# model, measure it on the image. Planes first, so that measurements use the as-built facade.
+APP="$BUILD/src/app/plumbline-app"
+"$BIN" planes "$OUT/sample.plumbline" > "$OUT/planes.json"
+if [ ! -x "$APP" ]; then
+  echo "demo: $APP is not built; run make build"
+elif [ -n "${DISPLAY:-}" ]; then
+  echo "demo: opening the workstation on $OUT/sample.plumbline (close the window to finish)"
+  "$APP" "$OUT/sample.plumbline"
+else
+  echo "demo: no display (\$DISPLAY unset). Open the workstation on a desktop with"
+  echo "  $APP $OUT/sample.plumbline"
+  echo "or headless, as a picture:"
+  echo "  xvfb-run -a -s '-screen 0 1600x1000x24' $APP $OUT/sample.plumbline --screenshot $OUT/workstation.png"
+fi

@@ -1,5 +1,5 @@
 // LoadProject: opens read-only, checks the format and schema version, reads every table of that
-// version (1: no planes; 2: planes and map_points.plane) with typed, NULL-checked columns, then
+// version (1: no planes; 2: planes and map_points.plane; 3: measurements) with typed, NULL-checked columns, then
 // runs the same consistency rules as the save.
 #include <cmath>
 #include <string>
@@ -215,6 +215,27 @@ std::string ReadTables(Database& db, ProjectData& p) {
                        plane.rms_m = r.Real(11, "rms_m");
                        plane.inlier_count = r.SmallInt(12, "inlier_count", 0, INT32_MAX);
                        p.planes.push_back(plane);
+                     });
+    if (!why.empty()) return why;
+  }
+
+  // Version 3 added the measurements; older files have none.
+  if (p.schema_version >= 3) {
+    why = ForEachRow(db, "measurements",
+                     "SELECT id, keyframe_id, from_u, from_v, to_u, to_v, distance_m, sigma_m, "
+                     "method, element, created FROM measurements ORDER BY ordinal",
+                     [&](Row& r) {
+                       ProjectMeasurement m;
+                       m.id = r.Int(0, "id");
+                       m.keyframe_id = r.Int(1, "keyframe_id");
+                       m.from_px = {r.Real(2, "from_u"), r.Real(3, "from_v")};
+                       m.to_px = {r.Real(4, "to_u"), r.Real(5, "to_v")};
+                       m.distance_m = r.Real(6, "distance_m");
+                       m.sigma_m = r.Real(7, "sigma_m");
+                       m.method = r.Text(8, "method");
+                       m.element = r.Text(9, "element");
+                       m.created = r.Text(10, "created");
+                       p.measurements.push_back(std::move(m));
                      });
     if (!why.empty()) return why;
   }

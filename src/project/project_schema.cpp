@@ -71,6 +71,22 @@ CREATE TABLE planes (
 );
 )sql";
 
+// Version 3. Pixels as distorted image pixels, metres; created as ISO 8601 UTC text.
+const char* const kMeasurementsTable = R"sql(
+CREATE TABLE measurements (
+  id          INTEGER PRIMARY KEY,
+  ordinal     INTEGER NOT NULL UNIQUE,
+  keyframe_id INTEGER NOT NULL REFERENCES keyframes(id),
+  from_u REAL NOT NULL, from_v REAL NOT NULL,
+  to_u   REAL NOT NULL, to_v   REAL NOT NULL,
+  distance_m REAL NOT NULL,
+  sigma_m    REAL NOT NULL,
+  method     TEXT NOT NULL,
+  element    TEXT NOT NULL,
+  created    TEXT NOT NULL
+);
+)sql";
+
 const char* const kIndexes = "CREATE INDEX observations_by_keyframe ON observations (keyframe_id);";
 
 std::string DescribeFailure(const sqlite::Database& db) {

@@ -89,11 +89,31 @@ std::string FindPlaneProblem(const ProjectData& project) {
   return {};
 }
 
+// Measurements refer to keyframes by id; their numbers are what the list shows, so they must be
+// finite and a distance or sigma never negative.
+std::string FindMeasurementProblem(const ProjectData& project) {
+  std::unordered_set<std::int64_t> keyframe_ids, ids;
+  for (const Keyframe& k : project.map.keyframes) keyframe_ids.insert(k.id);
+  for (const ProjectMeasurement& m : project.measurements) {
+    const std::string name = "measurement " + std::to_string(m.id);
+    if (!ids.insert(m.id).second) return name + ": id is used twice";
+    if (!keyframe_ids.count(m.keyframe_id))
+      return name + ": refers to keyframe " + std::to_string(m.keyframe_id) +
+             ", which is not there";
+    if (!m.from_px.allFinite() || !m.to_px.allFinite() || !std::isfinite(m.distance_m) ||
+        !std::isfinite(m.sigma_m))
+      return name + ": a value is not finite";
+    if (m.distance_m < 0 || m.sigma_m < 0) return name + ": distance or sigma is negative";
+  }
+  return {};
+}
+
 }  // namespace
 
 std::string FindProblem(const ProjectData& project) {
   if (std::string why = FindMapProblem(project.map); !why.empty()) return why;
   if (std::string why = FindPlaneProblem(project); !why.empty()) return why;
+  if (std::string why = FindMeasurementProblem(project); !why.empty()) return why;
   if (!project.registered) return {};
   const RegistrationRecord& r = project.registration;
   const Sim3d& sim = r.cad_from_map;

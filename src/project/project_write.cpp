@@ -163,6 +163,26 @@ bool WritePlanes(sqlite::Database& db, const ProjectData& project) {
   return true;
 }
 
+bool WriteMeasurements(sqlite::Database& db, const ProjectData& project) {
+  std::optional<Statement> s =
+      db.Prepare("INSERT INTO measurements VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  if (!s) return false;
+  for (std::size_t i = 0; i < project.measurements.size(); ++i) {
+    const ProjectMeasurement& m = project.measurements[i];
+    s->Bind(1, m.id);
+    s->Bind(2, static_cast<std::int64_t>(i));
+    s->Bind(3, m.keyframe_id);
+    const double v[] = {m.from_px.x(), m.from_px.y(), m.to_px.x(), m.to_px.y(), m.distance_m,
+                        m.sigma_m};
+    for (int k = 0; k < 6; ++k) s->Bind(4 + k, v[k]);
+    s->Bind(10, m.method);
+    s->Bind(11, m.element);
+    s->Bind(12, m.created);
+    if (!s->Run()) return false;
+  }
+  return true;
+}
+
 bool WriteMeta(sqlite::Database& db, const ProjectData& project) {
   std::optional<Statement> s = db.Prepare("INSERT INTO meta VALUES (?, ?)");
   if (!s) return false;

@@ -1,4 +1,4 @@
-// One writer per table of schema version 2, in the order SaveProject writes them. Private to
+// One writer per table of schema version 3, in the order SaveProject writes them. Private to
 // src/project/.
 #pragma once
 
@@ -22,6 +22,7 @@ bool WriteMapPoints(sqlite::Database& db, const ProjectData& project);
 bool WriteObservations(sqlite::Database& db, const ProjectData& project);
 bool WriteRegistration(sqlite::Database& db, const ProjectData& project);
 bool WritePlanes(sqlite::Database& db, const ProjectData& project);
+bool WriteMeasurements(sqlite::Database& db, const ProjectData& project);
 bool WriteMeta(sqlite::Database& db, const ProjectData& project);
 
 // meta goes last: should the pages of an unfinished transaction ever reach a file without their
@@ -33,6 +34,7 @@ inline constexpr Table kTables[] = {
     {"observations", WriteObservations},
     {"registration", WriteRegistration},
     {"planes", WritePlanes},
+    {"measurements", WriteMeasurements},
     {"meta", WriteMeta},
 };
 

@@ -27,7 +27,7 @@ TEST(ProjectPlanes, PlanesAndAssignmentComeBackBitForBit) {
   ASSERT_TRUE(SaveProject(project, file).ok());
   const Result<ProjectData> back = LoadProject(file);
   ASSERT_TRUE(back.ok()) << back.error().message;
-  EXPECT_EQ(back->schema_version, 2);
+  EXPECT_EQ(back->schema_version, kProjectSchemaVersion);
   ExpectProjectsEqual(project, *back);
   EXPECT_EQ(back->point_plane[3], -1);
   EXPECT_EQ(back->planes[1].inlier_count, 50);
@@ -100,7 +100,7 @@ INSERT INTO meta VALUES ('format', 'plumbline-project'), ('schema_version', '1')
   ('written_by', 'plumbline 0.1.0');
 )sql";
 
-TEST(ProjectPlanes, AVersion1FileLoadsWithNoPlanesAndSavesAsVersion2) {
+TEST(ProjectPlanes, AVersion1FileLoadsWithNoPlanesAndSavesAsTheCurrentVersion) {
   ScratchDir dir;
   const auto file = dir / "v1.plumbline";
   ExecSql(file, kVersion1File);
@@ -121,7 +121,7 @@ TEST(ProjectPlanes, AVersion1FileLoadsWithNoPlanesAndSavesAsVersion2) {
   EXPECT_EQ(v1->keyframe_cam_from_cad[1].translation, Eigen::Vector3d(1, 2.25, 3));
   EXPECT_EQ(v1->map.cameras[0].k1, -0.125);
 
-  // Saving upgrades: the file is version 2, with the same content and now room for planes.
+  // Saving upgrades: the file is the current version, with the same content and now room for planes.
   ProjectData upgraded = *v1;
   upgraded.planes.assign(1, ProjectPlane{});
   upgraded.planes[0].inlier_count = 1;
@@ -130,7 +130,7 @@ TEST(ProjectPlanes, AVersion1FileLoadsWithNoPlanesAndSavesAsVersion2) {
   ASSERT_TRUE(SaveProject(upgraded, file).ok());
   const Result<ProjectData> v2 = LoadProject(file);
   ASSERT_TRUE(v2.ok()) << v2.error().message;
-  upgraded.schema_version = 2;
+  upgraded.schema_version = kProjectSchemaVersion;
   ExpectProjectsEqual(upgraded, *v2);
 }
 

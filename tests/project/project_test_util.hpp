@@ -46,6 +46,25 @@ inline void AddSyntheticPlanes(ProjectData& p, std::mt19937& rng) {
   }
 }
 
+// Two measurements (schema version 3) on keyframes 3 and 1000000000000, full-precision values, one
+// without an element and with non-ASCII text in the other.
+inline void AddSyntheticMeasurements(ProjectData& p, std::mt19937& rng) {
+  const std::int64_t keyframes[] = {3, 1000000000000};
+  for (int i = 0; i < 2; ++i) {
+    ProjectMeasurement m;
+    m.id = 40 - 31 * i;  // 40, 9: order must come from the file, not from the ids
+    m.keyframe_id = keyframes[i];
+    m.from_px = {Uniform(rng, 0, 1920), Uniform(rng, 0, 1080)};
+    m.to_px = {Uniform(rng, 0, 1920), Uniform(rng, 0, 1080)};
+    m.distance_m = Uniform(rng, 0.5, 3);
+    m.sigma_m = Uniform(rng, 0, 0.01);
+    m.method = i ? "paper" : "plane";
+    m.element = i ? "" : "IfcWindow_Fenêtre_1hOSvn6df7F8_7GcBWlR72";
+    m.created = "2024-09-17T10:0" + std::to_string(i) + ":00Z";
+    p.measurements.push_back(m);
+  }
+}
+
 // Two distorted cameras (ids 4 and 2, in that order), five keyframes whose ids are not in capture
 // order, `num_points` points with 2-4 observations each (full-precision pixels), one point without
 // a source keyframe, and a registration applied to everything, with planes (AddSyntheticPlanes).
@@ -96,6 +115,7 @@ inline ProjectData MakeSyntheticProject(int num_points = 40, bool registered = t
     ApplyRegistration(p);
     AddSyntheticPlanes(p, rng);
   }
+  AddSyntheticMeasurements(p, rng);
   return p;
 }
 
@@ -179,6 +199,22 @@ inline void ExpectProjectsEqual(const ProjectData& want, const ProjectData& got)
     EXPECT_EQ(w.inlier_count, g.inlier_count) << name;
   }
   EXPECT_EQ(want.point_plane, got.point_plane);
+  ASSERT_EQ(want.measurements.size(), got.measurements.size());
+  for (std::size_t i = 0; i < want.measurements.size(); ++i) {
+    const ProjectMeasurement &w = want.measurements[i], &g = got.measurements[i];
+    const std::string name = "measurement " + std::to_string(i);
+    EXPECT_EQ(w.id, g.id) << name;
+    EXPECT_EQ(w.keyframe_id, g.keyframe_id) << name;
+    for (int k = 0; k < 2; ++k) {
+      ExpectSameBits(w.from_px[k], g.from_px[k], name + " from_px");
+      ExpectSameBits(w.to_px[k], g.to_px[k], name + " to_px");
+    }
+    ExpectSameBits(w.distance_m, g.distance_m, name + " distance_m");
+    ExpectSameBits(w.sigma_m, g.sigma_m, name + " sigma_m");
+    EXPECT_EQ(w.method, g.method) << name;
+    EXPECT_EQ(w.element, g.element) << name;
+    EXPECT_EQ(w.created, g.created) << name;
+  }
 }
 
 // A fresh folder under the build tree for the running test, removed when the test ends.

@@ -19,10 +19,11 @@
 namespace plumbline {
 
 // The schema this build writes, and the oldest it still reads. Version 2 added the planes and the
-// point-plane assignment; a version 1 file loads with both empty, and saving it writes version 2.
+// point-plane assignment; version 3 the engineer's measurements (the workstation's list, paper
+// section 5.5). Older files load with what they lack empty, and saving one writes version 3.
 // Files outside [kOldestReadableProjectSchema, kProjectSchemaVersion] are refused with a message
 // saying which.
-inline constexpr int kProjectSchemaVersion = 2;
+inline constexpr int kProjectSchemaVersion = 3;
 inline constexpr int kOldestReadableProjectSchema = 1;
 
 // A plane fitted to the aligned map (paper section 5.3), CAD frame: normal . x + offset = 0, with
@@ -33,6 +34,18 @@ struct ProjectPlane {
   Eigen::AlignedBox3d bounds;  // of its inliers
   double rms_m = 0;
   int inlier_count = 0;
+};
+
+// A distance the engineer measured on a keyframe from two clicks (paper section 5.5), as the
+// workstation keeps it. Pixels are distorted image pixels (OpenCV convention); metres.
+struct ProjectMeasurement {
+  std::int64_t id = 0;           // unique in the project
+  std::int64_t keyframe_id = 0;  // a Keyframe::id of the map
+  Eigen::Vector2d from_px = Eigen::Vector2d::Zero(), to_px = Eigen::Vector2d::Zero();
+  double distance_m = 0, sigma_m = 0;  // one sigma
+  std::string method;   // "plane" or "paper" (metric/measure.hpp)
+  std::string element;  // the CAD element whose plane was used; may be empty
+  std::string created;  // when it was measured, ISO 8601 UTC ("2024-05-01T12:00:00Z")
 };
 
 // The registration result kept in the project.
@@ -64,6 +77,8 @@ struct ProjectData {
   // assigned to it. SaveProject and LoadProject refuse anything else.
   std::vector<ProjectPlane> planes;
   std::vector<int> point_plane;
+  // The engineer's measurements, in the order they were taken (empty before version 3).
+  std::vector<ProjectMeasurement> measurements;
 };
 
 // A registered project from a map and its registration: the inputs' paths as given, the

@@ -1,0 +1,35 @@
+# The inspection workstation window (issue 6): GLFW + OpenGL 3.3 core + Dear ImGui panels around the
+# CAD model view. GL, GLFW, ImGui and glm stay in this folder; OpenCV only in image_loader.cpp and
+# gl_readback.cpp.
+#
+# plumbline_app_core: the parts that need no GL context (script parsing, the view camera, the
+# layout, the model mesh, the state dump), so that tests/app can check them on the CPU.
+add_library(plumbline_app_core STATIC
+  app_options.cpp script.cpp view_camera.cpp layout.cpp model_mesh.cpp state_dump.cpp
+  frame_timer.cpp image_view.cpp outline.cpp)
+target_include_directories(plumbline_app_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(plumbline_app_core PUBLIC plumbline_spatial plumbline_metric glm::glm
+  PRIVATE nlohmann_json::nlohmann_json)
+
+# Debian ships the ImGui backends as sources only (shared/BUILD-NOTES.md). The OpenGL backend
+# uses libepoxy instead of its bundled loader: IMGUI_IMPL_OPENGL_LOADER_CUSTOM plus a forced
+# <epoxy/gl.h>, which must come before any other GL header.
+set(IMGUI_BACKENDS_DIR /usr/share/doc/libimgui-dev/examples/backends)
+add_library(plumbline_imgui_backends STATIC
+  ${IMGUI_BACKENDS_DIR}/imgui_impl_glfw.cpp ${IMGUI_BACKENDS_DIR}/imgui_impl_opengl3.cpp)
+target_include_directories(plumbline_imgui_backends PUBLIC /usr/include/imgui/backends)
+target_compile_definitions(plumbline_imgui_backends PUBLIC IMGUI_IMPL_OPENGL_LOADER_CUSTOM)
+target_compile_options(plumbline_imgui_backends PRIVATE -include epoxy/gl.h -w)
+target_link_libraries(plumbline_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig::EPOXY glfw)
+
+add_executable(plumbline-app
+  main.cpp app.cpp controller.cpp controller_jobs.cpp image_loader.cpp corner_snap_hook.cpp
+  shader_dir.cpp gl_program.cpp gl_mesh.cpp gl_texture.cpp gl_readback.cpp model_painter.cpp
+  view_input.cpp script_player.cpp panel_left.cpp panel_image.cpp panel_views.cpp
+  panel_status.cpp image_overlays.cpp)
+target_link_libraries(plumbline-app PRIVATE plumbline_app_core plumbline_imgui_backends
+  opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json Threads::Threads)
+# Shaders are read at run time: $PLUMBLINE_SHADER_DIR, then shaders/ next to the executable, then
+# the source tree's shaders/ (compiled in).
+target_compile_definitions(plumbline-app PRIVATE
+  PLUMBLINE_SOURCE_SHADER_DIR="${CMAKE_SOURCE_DIR}/shaders")

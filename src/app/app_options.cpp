@@ -1,0 +1,60 @@
+#include "app_options.hpp"
+
+#include <cstdio>
+
+namespace plumbline::app {
+
+const char* AppUsage() {
+  return "usage: plumbline-app [PROJECT] [--script FILE] [--screenshot PATH] [--dump-state PATH]\n"
+         "                     [--size WxH] [--no-vsync]\n"
+         "  PROJECT          a registered project (plumbline register SITE --out PROJECT)\n"
+         "  --script FILE    play input events from FILE (docs/workstation.md)\n"
+         "  --screenshot P   save the last frame as a PNG at the end\n"
+         "  --dump-state P   write the app state as JSON at the end\n"
+         "  --size WxH       window size in screen pixels (default 1600x1000)\n"
+         "  --no-vsync       do not wait for the display between frames (frame-time runs)\n"
+         "Without --script, --screenshot or --dump-state make the app wait until the project is\n"
+         "open and everything is drawn, write them and exit.\n";
+}
+
+Result<AppOptions> ParseAppOptions(const std::vector<std::string>& args) {
+  AppOptions o;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    const std::string& a = args[i];
+    auto value = [&](std::string* out) -> bool {
+      if (i + 1 >= args.size()) return false;
+      *out = args[++i];
+      return true;
+    };
+    if (a == "-h" || a == "--help") {
+      o.help = true;
+    } else if (a == "--script") {
+      if (!value(&o.script)) return Error{"--script needs a file"};
+    } else if (a == "--screenshot") {
+      if (!value(&o.screenshot)) return Error{"--screenshot needs a path"};
+    } else if (a == "--dump-state") {
+      if (!value(&o.dump_state)) return Error{"--dump-state needs a path"};
+    } else if (a == "--no-vsync") {
+      o.vsync = false;
+    } else if (a == "--size") {
+      std::string size;
+      if (!value(&size)) return Error{"--size needs WxH, e.g. 1600x1000"};
+      int w = 0, h = 0;
+      char x = 0, extra = 0;
+      if (std::sscanf(size.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w < 320 ||
+          h < 240 || w > 16384 || h > 16384)
+        return Error{"--size '" + size + "': expected WxH with W >= 320 and H >= 240"};
+      o.width = w;
+      o.height = h;
+    } else if (!a.empty() && a[0] == '-') {
+      return Error{"unknown option '" + a + "'"};
+    } else if (o.project.empty()) {
+      o.project = a;
+    } else {
+      return Error{"more than one project given ('" + o.project + "' and '" + a + "')"};
+    }
+  }
+  return o;
+}
+
+}  // namespace plumbline::app

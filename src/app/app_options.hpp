@@ -1,0 +1,27 @@
+// Command line of plumbline-app:
+//   plumbline-app [PROJECT] [--script FILE] [--screenshot PATH] [--dump-state PATH] [--size WxH]
+//                 [--no-vsync]
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "plumbline/util/result.hpp"
+
+namespace plumbline::app {
+
+struct AppOptions {
+  std::string project;     // opened at start when not empty
+  std::string script;      // input events to play (docs/workstation.md, "Scripts")
+  std::string screenshot;  // PNG of the last frame, written at the end
+  std::string dump_state;  // JSON of the app state, written at the end
+  int width = 1600, height = 1000;  // window size, screen pixels
+  bool vsync = true;
+  bool help = false;
+};
+
+// Errors name the argument that is wrong.
+Result<AppOptions> ParseAppOptions(const std::vector<std::string>& args);
+const char* AppUsage();
+
+}  // namespace plumbline::app

@@ -1,0 +1,92 @@
+// What the engineer can do, as actions on the AppState: open a project, query the model, show a
+// keyframe, measure, save. Panels, the 3D-view input handler and the script player call these;
+// none of them changes the state directly (no logic in UI callbacks, shared/STYLE.md). Anything
+// slow runs as a Job and lands in the state in PollJobs, once per frame.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "app_state.hpp"
+#include "image_loader.hpp"
+#include "jobs.hpp"
+#include "model_mesh.hpp"
+
+namespace plumbline::app {
+
+struct OpenedProject {
+  std::shared_ptr<const SpatialDatabase> db;
+  ModelMesh mesh;
+  double seconds = 0;
+};
+
+struct ThumbnailImages {
+  std::vector<std::optional<RgbaImage>> images;  // per ranked view; nullopt: see errors
+  std::vector<std::string> errors;
+};
+
+class Controller {
+ public:
+  explicit Controller(AppState& state) : s_(state) {}
+
+  // File > Open. The current project stays open until the new one has loaded; on failure it
+  // stays, and the error goes to the banner.
+  void OpenProject(const std::string& path);
+  void PollJobs();
+  // No background work running and nothing waiting for the painters.
+  bool Idle() const;
+  // "opening project 2.1 s", ... for the status bar.
+  std::vector<std::string> BusyLabels() const;
+
+  // Click-to-query (paper section 5.4): the pick ray through a screen point of the 3D view.
+  void QueryAtScreen(double screen_x, double screen_y);
+  // Element search: exact name or IFC GlobalId.
+  void QueryByName(const std::string& name_or_guid);
+  void ClearSelection();
+  // Points the 3D view at an element's outward face; false when there is no such element.
+  bool FocusOnElement(const std::string& name_or_guid);
+  void FitView();
+
+  void ShowKeyframe(int keyframe_index);
+  // A click on the image panel at an image pixel (distorted pixels): in Mode::kMeasure the first
+  // or second point of a measurement (paper section 5.5).
+  void ClickImage(const Eigen::Vector2d& pixel);
+  void CancelPendingMeasurement();
+  void DeleteMeasurement(std::size_t index);
+  void SetWindowsOverlay(bool on);
+  // Ctrl+S: the project with the measurements, all or nothing (SaveProject).
+  void Save();
+
+  void ReportError(std::string message);
+  void SetStatus(std::string message) { s_.status = std::move(message); }
+
+  // For the painters, once each after the job finished.
+  std::optional<ModelMesh> TakeModelMesh();
+  std::optional<RgbaImage> TakeShownImage();
+  std::vector<std::pair<int, RgbaImage>> TakeThumbnails();  // (slot in state.thumbnails, image)
+
+ private:
+  void Select(QueryResult result);
+  void StartWindowDetection();
+  void Adopt(OpenedProject opened);
+
+  AppState& s_;
+  std::string opening_path_;
+  Job<OpenedProject> open_job_;
+  Job<KeyframeImage> image_job_;
+  Job<ThumbnailImages> thumbnail_job_;
+  Job<std::vector<DetectedWindow>> windows_job_;
+  Job<Ok> save_job_;
+  // Bumps on every change to the measurements; a save that finishes with the revision it started
+  // from leaves nothing unsaved.
+  std::uint64_t revision_ = 0, saving_revision_ = 0;
+
+  GrayImage shown_gray_;  // the shown keyframe, for window detection and corner snap
+  std::optional<ModelMesh> mesh_to_upload_;
+  std::optional<RgbaImage> image_to_upload_;
+  std::vector<std::pair<int, RgbaImage>> thumbnails_to_upload_;
+};
+
+}  // namespace plumbline::app

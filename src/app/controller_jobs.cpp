@@ -1,0 +1,152 @@
+// The Controller's background work: opening a project, loading images, detecting windows,
+// saving; and how each result lands in the AppState (PollJobs, on the UI thread).
+#include <chrono>
+#include <cstdio>
+
+#include "controller.hpp"
+
+namespace plumbline::app {
+
+void Controller::OpenProject(const std::string& path) {
+  if (path.empty()) return ReportError("open: no project path given");
+  opening_path_ = path;
+  s_.opening = true;
+  s_.status = "opening " + path + " ...";
+  open_job_.Start("opening " + path, [path]() -> Result<OpenedProject> {
+    const auto start = std::chrono::steady_clock::now();
+    Result<std::unique_ptr<SpatialDatabase>> db = SpatialDatabase::Open(path);
+    if (!db.ok()) return Error{db.error().message};
+    OpenedProject opened;
+    opened.mesh = BuildModelMesh((*db)->cad());
+    if (opened.mesh.triangle_count() == 0)
+      return Error{path + ": the CAD model " + (*db)->cad().source + " has no triangles to show"};
+    opened.db = std::shared_ptr<const SpatialDatabase>(std::move(*db));
+    opened.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return opened;
+  });
+}
+
+void Controller::Adopt(OpenedProject opened) {
+  s_.db = std::move(opened.db);
+  ++s_.db_generation;
+  s_.project_path = opening_path_;
+  s_.open_path_input = opening_path_;
+  s_.keyframe_index_by_id.clear();
+  const std::vector<Keyframe>& keyframes = s_.db->project().map.keyframes;
+  for (std::size_t i = 0; i < keyframes.size(); ++i)
+    s_.keyframe_index_by_id[keyframes[i].id] = static_cast<int>(i);
+  ClearSelection();
+  s_.shown = ShownKeyframe{};
+  s_.pending = PendingMeasurement{};
+  s_.measurements = s_.db->project().measurements;
+  s_.measurements_unsaved = false;
+  ++revision_;
+  mesh_to_upload_ = std::move(opened.mesh);
+  FitView();
+  char text[160];
+  std::snprintf(text, sizeof(text), "opened in %.2f s: %zu elements, %zu keyframes, %zu points",
+                opened.seconds, s_.db->cad().elements.size(), keyframes.size(),
+                s_.db->project().point_in_cad.size());
+  s_.status = text;
+}
+
+void Controller::PollJobs() {
+  if (std::optional<Result<OpenedProject>> r = open_job_.Poll()) {
+    s_.opening = false;
+    if (r->ok()) {
+      Adopt(std::move(r->value()));
+    } else {
+      ReportError("open: " + r->error().message);
+    }
+  }
+  if (std::optional<Result<KeyframeImage>> r = image_job_.Poll()) {
+    s_.shown.loading = false;
+    if (r->ok()) {
+      KeyframeImage& image = r->value();
+      s_.shown.loaded = true;  // the App uploads the texture before this frame draws
+      s_.shown.width = image.rgba.width;
+      s_.shown.height = image.rgba.height;
+      shown_gray_ = std::move(image.gray);
+      image_to_upload_ = std::move(image.rgba);
+      if (s_.layers.windows) StartWindowDetection();
+    } else {
+      s_.shown.error = r->error().message;
+      ReportError("image: " + r->error().message);
+    }
+  }
+  if (std::optional<Result<ThumbnailImages>> r = thumbnail_job_.Poll()) {
+    if (r->ok()) {
+      ThumbnailImages& t = r->value();
+      for (std::size_t i = 0; i < t.images.size() && i < s_.thumbnails.size(); ++i) {
+        if (t.images[i]) {
+          s_.thumbnails[i].ready = true;
+          s_.thumbnails[i].width = t.images[i]->width;
+          s_.thumbnails[i].height = t.images[i]->height;
+          thumbnails_to_upload_.emplace_back(static_cast<int>(i), std::move(*t.images[i]));
+        } else {
+          s_.thumbnails[i].error = t.errors[i];
+        }
+      }
+    }
+  }
+  if (std::optional<Result<std::vector<DetectedWindow>>> r = windows_job_.Poll()) {
+    s_.shown.windows_running = false;
+    s_.shown.windows_done = true;
+    if (r->ok()) {
+      s_.shown.windows = std::move(r->value());
+      s_.status = "detected " + std::to_string(s_.shown.windows.size()) + " windows";
+    } else {
+      ReportError("window detection: " + r->error().message);
+    }
+  }
+  if (std::optional<Result<Ok>> r = save_job_.Poll()) {
+    s_.saving = false;
+    if (r->ok()) {
+      if (revision_ == saving_revision_) s_.measurements_unsaved = false;
+      s_.status = "saved " + s_.project_path;
+    } else {
+      ReportError("save: " + r->error().message);
+    }
+  }
+}
+
+bool Controller::Idle() const {
+  return !open_job_.busy() && !image_job_.busy() && !thumbnail_job_.busy() &&
+         !windows_job_.busy() && !save_job_.busy() && !mesh_to_upload_ && !image_to_upload_ &&
+         thumbnails_to_upload_.empty();
+}
+
+std::vector<std::string> Controller::BusyLabels() const {
+  std::vector<std::string> out;
+  auto add = [&out](const auto& job) {
+    if (!job.busy()) return;
+    char text[48];
+    std::snprintf(text, sizeof(text), " %.1f s", job.seconds());
+    out.push_back(job.label() + text);
+  };
+  add(open_job_);
+  add(image_job_);
+  add(thumbnail_job_);
+  add(windows_job_);
+  add(save_job_);
+  return out;
+}
+
+std::optional<ModelMesh> Controller::TakeModelMesh() {
+  std::optional<ModelMesh> out = std::move(mesh_to_upload_);
+  mesh_to_upload_.reset();
+  return out;
+}
+
+std::optional<RgbaImage> Controller::TakeShownImage() {
+  std::optional<RgbaImage> out = std::move(image_to_upload_);
+  image_to_upload_.reset();
+  return out;
+}
+
+std::vector<std::pair<int, RgbaImage>> Controller::TakeThumbnails() {
+  return std::exchange(thumbnails_to_upload_, {});
+}
+
+}  // namespace plumbline::app

@@ -1,0 +1,36 @@
+// Draws the 3D view: the CAD model (shaded, element edges, the selected element highlighted), the
+// aligned map points, the keyframe frustums and the snapped-vertex marker, into the view's
+// rectangle of the window.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+
+#include "app_state.hpp"
+#include "gl_mesh.hpp"
+#include "gl_program.hpp"
+#include "model_mesh.hpp"
+
+namespace plumbline::app {
+
+class ModelPainter {
+ public:
+  // Compiles shaders/mesh.* and shaders/color.*; errors name the file.
+  Status Setup(const std::filesystem::path& shader_dir);
+  // A new project: its model, points and frustums.
+  void Upload(const ModelMesh& mesh, const SpatialDatabase& db);
+  // framebuffer_scale: framebuffer pixels per screen pixel (HiDPI).
+  void Render(const AppState& state, int framebuffer_height, float framebuffer_scale);
+
+ private:
+  void UploadFrustums(const SpatialDatabase& db, int shown_index);
+  void UploadMarker(const AppState& state);
+
+  std::unique_ptr<GlProgram> mesh_program_, color_program_;
+  std::unique_ptr<GlMesh> triangles_, edges_, points_, frustums_, marker_;
+  int frustums_shown_ = -2;  // the shown keyframe the frustums were coloured for
+  double frustum_depth_m_ = 1;
+  bool uploaded_ = false;
+};
+
+}  // namespace plumbline::app

@@ -1,0 +1,32 @@
+// The ImGui panels around the 3D view, one file each (shared/STYLE.md: UI code balloons first).
+// Each reads the AppState and calls the Controller; positions come from the Layout every frame.
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "app_state.hpp"
+#include "controller.hpp"
+#include "gl_texture.hpp"
+#include "layout.hpp"
+
+namespace plumbline::app {
+
+// Fixed panels: no moving, resizing, collapsing or saved settings.
+int FixedPanelFlags();
+
+// Left: project (open, save), mode, layers, element search, selection, measurement list.
+void DrawLeftPanel(AppState& state, Controller& controller, const Layout& layout);
+// Right: the shown keyframe with zoom/pan, overlays (outline, measurements, detected windows),
+// the magnifier.
+void DrawImagePanel(AppState& state, Controller& controller, const Layout& layout,
+                    const GlTexture* shown_image);
+// Under the 3D view: thumbnails of the ranked views; a click shows that view.
+void DrawViewStrip(AppState& state, Controller& controller, const Layout& layout,
+                   const std::vector<std::unique_ptr<GlTexture>>& thumbnails);
+// Bottom: what happened last, what runs in the background, frame time, unsaved changes.
+void DrawStatusBar(const AppState& state, const Controller& controller, const Layout& layout);
+// Over the 3D view while there are errors the engineer has not dismissed.
+void DrawErrorBanner(AppState& state, const Layout& layout);
+
+}  // namespace plumbline::app

@@ -1,0 +1,145 @@
+#include "state_dump.hpp"
+
+#include <nlohmann/json.hpp>
+
+namespace plumbline::app {
+namespace {
+
+using nlohmann::json;
+
+json Vec(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+json Vec(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
+json Vec(const glm::dvec3& v) { return {v.x, v.y, v.z}; }
+json Rect(const ScreenRect& r) { return {r.x, r.y, r.width, r.height}; }
+
+// Column-major, as OpenGL takes it: element (row r, column c) is at [4 c + r].
+json Matrix(const glm::dmat4& m) {
+  json out = json::array();
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) out.push_back(m[c][r]);
+  return out;
+}
+
+json Selection(const AppState& s) {
+  if (!s.has_selection) return nullptr;
+  const QueryResult& q = s.selection;
+  json views = json::array();
+  for (const RankedView& v : q.views)
+    views.push_back({{"keyframe", v.keyframe},
+                     {"keyframe_index", s.KeyframeIndex(v.keyframe)},
+                     {"image", v.image},
+                     {"score", v.score},
+                     {"visible_fraction", v.visible_fraction},
+                     {"whole", v.whole},
+                     {"pixels_per_metre", v.pixels_per_metre},
+                     {"viewing_angle_deg", v.viewing_angle_deg}});
+  json face = json::array();
+  for (const Eigen::Vector3d& c : q.face.corners) face.push_back(Vec(c));
+  return {{"element", q.element},
+          {"name", q.element_name},
+          {"type", q.element_type},
+          {"guid", q.element_guid},
+          {"has_hit", q.has_hit},
+          {"hit_point", q.has_hit ? Vec(q.hit.point) : json(nullptr)},
+          {"snapped_vertex", Vec(q.snapped_vertex)},
+          {"source_keyframe", q.source_keyframe},
+          {"face_corners", face},
+          {"face_centre", Vec(q.face.centre)},
+          {"ranked_views", views},
+          {"views_exhaustive", q.views_exhaustive}};
+}
+
+json Shown(const AppState& s) {
+  if (s.shown.index < 0) return nullptr;
+  json windows = json::array();
+  for (const DetectedWindow& w : s.shown.windows) {
+    json corners = json::array();
+    for (const Eigen::Vector2d& c : w.corners) corners.push_back(Vec(c));
+    windows.push_back({{"corners", corners}, {"width_px", w.width_px}, {"height_px", w.height_px}});
+  }
+  const std::int64_t id = s.db ? s.db->project().map.keyframes[s.shown.index].id : -1;
+  return {{"index", s.shown.index},
+          {"id", id},
+          {"image", s.shown.image_path},
+          {"loaded", s.shown.loaded},
+          {"error", s.shown.error},
+          {"width", s.shown.width},
+          {"height", s.shown.height},
+          {"windows_done", s.shown.windows_done},
+          {"windows", windows}};
+}
+
+json Measurements(const AppState& s) {
+  json out = json::array();
+  for (const ProjectMeasurement& m : s.measurements)
+    out.push_back({{"id", m.id},
+                   {"keyframe", m.keyframe_id},
+                   {"from_px", Vec(m.from_px)},
+                   {"to_px", Vec(m.to_px)},
+                   {"distance_m", m.distance_m},
+                   {"sigma_m", m.sigma_m},
+                   {"method", m.method},
+                   {"element", m.element},
+                   {"created", m.created}});
+  return out;
+}
+
+json Camera(const AppState& s) {
+  const ViewCamera& c = s.camera;
+  return {{"eye", Vec(c.Eye())},
+          {"target", Vec(c.target())},
+          {"distance_m", c.distance()},
+          {"yaw_rad", c.yaw_rad()},
+          {"pitch_rad", c.pitch_rad()},
+          {"fov_y_rad", c.fov_y_rad()},
+          {"viewport", Rect(s.view3d)},
+          {"view_from_cad", Matrix(c.ViewFromCad())},
+          {"clip_from_cad", Matrix(c.ClipFromCad(s.view3d))}};
+}
+
+}  // namespace
+
+std::string DumpStateJson(const AppState& s) {
+  const FrameStats f = s.frames.Stats();
+  const ImageView& iv = s.image_view;
+  json j = {
+      {"mode", ModeName(s.mode)},
+      {"project", s.project_path},
+      {"project_open", s.db != nullptr},
+      {"opening", s.opening},
+      {"window", {s.window_width, s.window_height}},
+      {"selection", Selection(s)},
+      {"shown_keyframe", Shown(s)},
+      {"measurements", Measurements(s)},
+      {"measurements_unsaved", s.measurements_unsaved},
+      {"pending_measurement",
+       s.pending.active ? json{{"keyframe_index", s.pending.keyframe_index},
+                               {"from_px", Vec(s.pending.from_px)}}
+                        : json(nullptr)},
+      {"view_camera", Camera(s)},
+      {"image_view",
+       {{"area", Rect(iv.area)},
+        {"zoom", iv.zoom},
+        {"origin", Vec(iv.origin)},
+        {"magnifier", Rect(iv.magnifier)},
+        {"magnification", iv.magnification}}},
+      {"layers",
+       {{"points", s.layers.points},
+        {"frustums", s.layers.frustums},
+        {"edges", s.layers.edges},
+        {"outline", s.layers.outline},
+        {"windows", s.layers.windows},
+        {"corner_snap", s.layers.corner_snap}}},
+      {"errors", s.errors},
+      {"status", s.status},
+      {"frame_times",
+       {{"count", f.count},
+        {"mean_ms", f.mean_ms},
+        {"median_ms", f.median_ms},
+        {"p95_ms", f.p95_ms},
+        {"max_ms", f.max_ms}}},
+  };
+  return j.dump(2);
+}
+
+}  // namespace plumbline::app

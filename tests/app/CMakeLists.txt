@@ -1,0 +1,28 @@
+# The workstation (src/app). app_test: the window-free parts on the CPU. app_gui_test: the real
+# plumbline-app under Xvfb (xvfb-run -a, Mesa llvmpipe) on a registered tiny site, driven by
+# --script and checked through --dump-state and --screenshot.
+plumbline_test(app_test
+  SOURCES script_test.cpp view_camera_test.cpp model_mesh_test.cpp app_core_test.cpp
+  LIBS plumbline_app_core)
+
+# The registered project the GUI tests open: the tiny site (fixture tiny_site), registered and with
+# planes, by the real CLI.
+set(APP_TINY_SITE ${CMAKE_BINARY_DIR}/test-sites/tiny)
+set(APP_TINY_PROJECT ${CMAKE_BINARY_DIR}/test-sites/tiny-app.plumbline)
+add_test(NAME app_register_tiny
+  COMMAND sh -c "\"$<TARGET_FILE:plumbline>\" register '${APP_TINY_SITE}' --out '${APP_TINY_PROJECT}' > /dev/null && \"$<TARGET_FILE:plumbline>\" planes '${APP_TINY_PROJECT}' > /dev/null")
+set_tests_properties(app_register_tiny PROPERTIES
+  FIXTURES_REQUIRED tiny_site FIXTURES_SETUP tiny_project TIMEOUT 600)
+
+add_executable(app_gui_test app_gui_test.cpp)
+target_link_libraries(app_gui_test PRIVATE plumbline_synth plumbline_project
+  nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs GTest::gtest_main)
+target_compile_definitions(app_gui_test PRIVATE
+  PLUMBLINE_APP="$<TARGET_FILE:plumbline-app>"
+  TINY_SITE="${APP_TINY_SITE}"
+  TINY_PROJECT="${APP_TINY_PROJECT}"
+  SCRATCH_DIR="${CMAKE_BINARY_DIR}/test_tmp/app")
+add_dependencies(app_gui_test plumbline-app)
+# One Xvfb at a time: parallel `xvfb-run -a` can race for the same display number.
+gtest_discover_tests(app_gui_test DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)

@@ -1,0 +1,268 @@
+// The real plumbline-app under Xvfb (Mesa llvmpipe), driven by --script, checked through
+// --dump-state and the framebuffer: click-to-query selects the clicked window and shows a view of
+// it, a two-click measurement at the projected ground-truth corners gives the as-built width
+// within 2 cm and comes back after save and reopen, the highlight is drawn where the window
+// projects, and broken inputs are errors in the window, never a crash.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "plumbline/project/project.hpp"
+#include "plumbline/synth/site.hpp"
+
+namespace plumbline {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// As src/app/model_mesh.hpp kHighlightRgb: the selected element is drawn unlit in this colour.
+constexpr int kHighlight[3] = {255, 128, 0};
+
+class AppGui : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const ::testing::TestInfo* t = ::testing::UnitTest::GetInstance()->current_test_info();
+    std::string name = std::string(t->test_suite_name()) + "." + t->name();
+    std::replace(name.begin(), name.end(), '/', '_');
+    dir_ = fs::path(SCRATCH_DIR) / name;
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    Result<Site> site = LoadSite(TINY_SITE);
+    ASSERT_TRUE(site.ok()) << site.error().message;
+    site_ = std::move(*site);
+    ASSERT_TRUE(site_.has_ground_truth);
+    // A copy, so that saving in one test cannot change what another opens.
+    project_ = dir_ / "tiny.plumbline";
+    fs::copy_file(TINY_PROJECT, project_);
+  }
+  void TearDown() override {
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+
+  // Runs the app on `args` with `script`; returns its exit status (-1 when it did not exit).
+  int RunApp(const std::string& args, const std::string& script, const std::string& tag) {
+    const fs::path script_file = dir_ / (tag + ".script");
+    std::ofstream(script_file) << script;
+    const std::string cmd = "xvfb-run -a -s '-screen 0 1600x1000x24' " + std::string(PLUMBLINE_APP) +
+                            " " + args + " --script '" + script_file.string() + "' > '" +
+                            (dir_ / (tag + ".log")).string() + "' 2>&1";
+    const int status = std::system(cmd.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  }
+  json ReadJson(const fs::path& file) {
+    std::ifstream in(file);
+    EXPECT_TRUE(in) << file << " was not written; app log in " << dir_;
+    json j;
+    if (in) in >> j;
+    return j;
+  }
+  std::string Q(const fs::path& p) const { return std::string(1, '\'').append(p.string()).append(1, '\''); }
+
+  // The window to inspect: the first one that some ground-truth keyframe sees whole.
+  int SeenWindow() const {
+    for (std::size_t w = 0; w < site_.windows.size(); ++w)
+      for (std::size_t k = 0; k < site_.keyframes.size(); ++k)
+        if (SeesWhole(static_cast<int>(k), static_cast<int>(w), 20)) return static_cast<int>(w);
+    return -1;
+  }
+  // All four as-built corners of window w project at least margin_px inside keyframe k's image.
+  bool SeesWhole(int k, int w, double margin_px) const {
+    for (const Eigen::Vector3d& c : site_.windows[w].asbuilt_corners) {
+      const std::optional<Eigen::Vector2d> px = Pixel(k, c);
+      if (!px || px->x() < margin_px || px->y() < margin_px ||
+          px->x() > site_.camera.width - 1 - margin_px || px->y() > site_.camera.height - 1 - margin_px)
+        return false;
+    }
+    return true;
+  }
+  std::optional<Eigen::Vector2d> Pixel(int k, const Eigen::Vector3d& p_in_cad) const {
+    return site_.camera.Project(site_.keyframes[k].cam_from_cad * p_in_cad);
+  }
+  std::string SelectScript(const std::string& element) const {
+    return "wait_idle\nlook_at_element " + element + "\nwait_frames 2\n";
+  }
+
+  fs::path dir_, project_;
+  Site site_;
+};
+
+// The screen point of a CAD point through the dumped 3D-view camera (column-major clip_from_cad).
+Eigen::Vector2d ScreenOf(const json& camera, const Eigen::Vector3d& p) {
+  Eigen::Matrix4d clip_from_cad;
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) clip_from_cad(r, c) = camera["clip_from_cad"][4 * c + r].get<double>();
+  const Eigen::Vector4d clip = clip_from_cad * p.homogeneous();
+  const json& vp = camera["viewport"];
+  const double x = vp[0].get<double>() + 0.5 * (clip.x() / clip.w() + 1) * vp[2].get<double>();
+  const double y = vp[1].get<double>() + 0.5 * (1 - clip.y() / clip.w()) * vp[3].get<double>();
+  return {x, y};
+}
+
+// Share of the 5x5 pixels around `at` within 10 of the highlight colour.
+double HighlightShare(const cv::Mat& bgr, const Eigen::Vector2d& at) {
+  int hits = 0, total = 0;
+  for (int dy = -2; dy <= 2; ++dy)
+    for (int dx = -2; dx <= 2; ++dx) {
+      const int x = static_cast<int>(std::floor(at.x())) + dx, y = static_cast<int>(std::floor(at.y())) + dy;
+      if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows) continue;
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+      ++total;
+      hits += std::abs(p[2] - kHighlight[0]) <= 10 && std::abs(p[1] - kHighlight[1]) <= 10 &&
+              std::abs(p[0] - kHighlight[2]) <= 10;
+    }
+  return total ? static_cast<double>(hits) / total : 0;
+}
+
+TEST_F(AppGui, ClickingAWindowSelectsItShowsAViewOfItAndHighlightsIt) {
+  const int w = SeenWindow();
+  ASSERT_GE(w, 0) << "no window of the tiny site is seen whole";
+  const std::string element = site_.windows[w].element;
+  const std::string script = SelectScript(element) + "screenshot " + (dir_ / "before.png").string() +
+                             "\nclick_model_element " + element + "\nwait_idle\nscreenshot " +
+                             (dir_ / "after.png").string() + "\ndump_state " +
+                             (dir_ / "state.json").string() + "\nquit\n";
+  ASSERT_EQ(RunApp(Q(project_), script, "click"), 0);
+  const json s = ReadJson(dir_ / "state.json");
+  ASSERT_TRUE(s["errors"].empty()) << s["errors"].dump();
+  ASSERT_FALSE(s["selection"].is_null());
+  EXPECT_EQ(s["selection"]["name"], element);
+  ASSERT_FALSE(s["selection"]["ranked_views"].empty());
+  EXPECT_TRUE(s["selection"]["ranked_views"][0]["whole"].get<bool>());
+  // The shown keyframe is the best view and sees the whole as-built window (ground truth).
+  const json& shown = s["shown_keyframe"];
+  ASSERT_FALSE(shown.is_null());
+  EXPECT_TRUE(shown["loaded"].get<bool>()) << shown.dump();
+  EXPECT_EQ(shown["id"], s["selection"]["ranked_views"][0]["keyframe"]);
+  EXPECT_TRUE(SeesWhole(shown["index"].get<int>(), w, 0)) << "keyframe " << shown["id"];
+
+  // The highlight is drawn where the window's face centre (ground truth, as designed) projects,
+  // and was not there before the click.
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& c : site_.windows[w].design_corners) centre += c / 4;
+  const Eigen::Vector2d at = ScreenOf(s["view_camera"], centre);
+  const cv::Mat before = cv::imread((dir_ / "before.png").string()), after = cv::imread((dir_ / "after.png").string());
+  ASSERT_FALSE(before.empty());
+  ASSERT_FALSE(after.empty());
+  EXPECT_EQ(after.cols, s["window"][0].get<int>());
+  EXPECT_GE(HighlightShare(after, at), 0.8) << "at " << at.transpose();
+  EXPECT_EQ(HighlightShare(before, at), 0.0) << "at " << at.transpose();
+}
+
+TEST_F(AppGui, TwoClicksAtTheTrueCornersMeasureTheAsBuiltWidthAndSurviveSaveAndReopen) {
+  const int w = SeenWindow();
+  ASSERT_GE(w, 0);
+  const SiteWindowTruth& window = site_.windows[w];
+  // Which keyframe the app shows for the window.
+  ASSERT_EQ(RunApp(Q(project_), "wait_idle\nsearch " + window.element + "\nwait_idle\ndump_state " +
+                                    (dir_ / "shown.json").string() + "\nquit\n",
+                   "shown"),
+            0);
+  const json shown = ReadJson(dir_ / "shown.json");
+  ASSERT_FALSE(shown["shown_keyframe"].is_null()) << shown["errors"].dump();
+  const int k = shown["shown_keyframe"]["index"].get<int>();
+  const std::optional<Eigen::Vector2d> tl = Pixel(k, window.asbuilt_corners[0]);
+  const std::optional<Eigen::Vector2d> tr = Pixel(k, window.asbuilt_corners[1]);
+  ASSERT_TRUE(tl && tr);
+
+  char clicks[256];
+  std::snprintf(clicks, sizeof(clicks), "click_image %.6f %.6f\nclick_image %.6f %.6f\n", tl->x(),
+                tl->y(), tr->x(), tr->y());
+  const std::string script = "wait_idle\nsearch " + window.element + "\nwait_idle\nmode measure\n" +
+                             clicks + "key ctrl+s\nwait_idle\ndump_state " +
+                             (dir_ / "measured.json").string() + "\nquit\n";
+  ASSERT_EQ(RunApp(Q(project_), script, "measure"), 0);
+  const json m = ReadJson(dir_ / "measured.json");
+  ASSERT_TRUE(m["errors"].empty()) << m["errors"].dump();
+  EXPECT_EQ(m["shown_keyframe"]["index"].get<int>(), k);
+  ASSERT_EQ(m["measurements"].size(), 1u);
+  const json& got = m["measurements"][0];
+  EXPECT_NEAR(got["distance_m"].get<double>(), window.asbuilt_width_m, 0.02);
+  EXPECT_GT(got["sigma_m"].get<double>(), 0.0);
+  // The clicks land where aimed, to the magnifier's resolution (1/8 px: click_image clicks in it).
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(got["from_px"][i].get<double>(), (*tl)[i], 0.126);
+    EXPECT_NEAR(got["to_px"][i].get<double>(), (*tr)[i], 0.126);
+  }
+  EXPECT_FALSE(m["measurements_unsaved"].get<bool>());
+
+  // Saved in the project (schema 3): it loads back, and a new window shows it again.
+  const Result<ProjectData> saved = LoadProject(project_);
+  ASSERT_TRUE(saved.ok()) << saved.error().message;
+  ASSERT_EQ(saved->measurements.size(), 1u);
+  EXPECT_EQ(saved->measurements[0].distance_m, got["distance_m"].get<double>());
+  ASSERT_EQ(RunApp(Q(project_), "wait_idle\ndump_state " + (dir_ / "reopened.json").string() + "\nquit\n",
+                   "reopen"),
+            0);
+  const json r = ReadJson(dir_ / "reopened.json");
+  ASSERT_EQ(r["measurements"].size(), 1u);
+  EXPECT_EQ(r["measurements"][0]["distance_m"], got["distance_m"]);
+}
+
+// Each broken input: the app shows an error naming the problem, keeps running (it then opens
+// the good project when asked) and exits 0 on quit.
+struct Broken {
+  const char* name;
+  const char* expect;  // in the error
+};
+
+// Test names and failure messages show the case's name, not its bytes.
+void PrintTo(const Broken& b, std::ostream* os) { *os << b.name; }
+
+class AppGuiBroken : public AppGui, public ::testing::WithParamInterface<Broken> {};
+
+TEST_P(AppGuiBroken, ShowsTheErrorAndKeepsRunning) {
+  const std::string kind = GetParam().name;
+  fs::path bad = dir_ / "bad.plumbline";
+  std::string extra;  // script lines after opening the broken input
+  if (kind == "MissingProject") {
+    bad = dir_ / "no-such.plumbline";
+  } else if (kind == "BrokenMap") {
+    std::ofstream(bad) << "this is not a SQLite database, it only has the name of a project\n";
+  } else {
+    Result<ProjectData> project = LoadProject(project_);
+    ASSERT_TRUE(project.ok()) << project.error().message;
+    if (kind == "BrokenModel") {
+      const fs::path model = dir_ / "model.glb";
+      std::ofstream(model) << "glTF? no: a few bytes that no importer accepts";
+      project->cad_model = model.string();
+    } else {  // MissingImage: the project opens, its images are gone
+      fs::create_directories(dir_ / "no-images");
+      project->images_dir = (dir_ / "no-images").string();
+      project->cad_model = fs::absolute(site_.cad_model).string();
+      extra = "search " + site_.windows[0].element + "\nwait_idle\n";
+    }
+    ASSERT_TRUE(SaveProject(*project, bad).ok());
+  }
+  const std::string script = "wait_idle\n" + extra + "dump_state " + (dir_ / "broken.json").string() +
+                             "\nopen " + project_.string() + "\nwait_idle\ndump_state " +
+                             (dir_ / "recovered.json").string() + "\nquit\n";
+  ASSERT_EQ(RunApp(Q(bad), script, "broken"), 0);
+  const json s = ReadJson(dir_ / "broken.json");
+  ASSERT_FALSE(s["errors"].empty());
+  const std::string error = s["errors"][0];
+  EXPECT_NE(error.find(GetParam().expect), std::string::npos) << error;
+  EXPECT_EQ(s["project_open"].get<bool>(), kind == "MissingImage");
+  const json r = ReadJson(dir_ / "recovered.json");
+  EXPECT_TRUE(r["project_open"].get<bool>()) << r["errors"].dump();
+  EXPECT_EQ(r["project"], project_.string());
+}
+
+INSTANTIATE_TEST_SUITE_P(Cases, AppGuiBroken,
+                         ::testing::Values(Broken{"MissingProject", "file not found"},
+                                           Broken{"BrokenMap", "not a SQLite database"},
+                                           Broken{"BrokenModel", "model.glb"},
+                                           Broken{"MissingImage", "image not found"}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+}  // namespace
+}  // namespace plumbline

@@ -1,0 +1,66 @@
+// Script parsing (src/app/script.hpp): every command of the documented set parses with its
+// numbers and words; typos fail with the source and line.
+#include <gtest/gtest.h>
+
+#include "script.hpp"
+
+namespace plumbline::app {
+namespace {
+
+TEST(Script, ParsesCommandsNumbersAndWords) {
+  const Result<std::vector<ScriptCommand>> r = ParseScript(
+      "# a comment\n"
+      "wait_idle\n"
+      "  click 10.5 20 right   # trailing comment\n"
+      "drag 1 2 3 4 middle 30\n"
+      "search IfcWindow_S1-01 with spaces\n"
+      "toggle points off\n"
+      "\n"
+      "click_image 100.25 50.125\n"
+      "quit\n",
+      "s.txt");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->size(), 7u);
+  const ScriptCommand& click = (*r)[1];
+  EXPECT_EQ(click.name, "click");
+  EXPECT_EQ(click.line, 3);
+  EXPECT_EQ(click.numbers, (std::vector<double>{10.5, 20}));
+  EXPECT_EQ(click.args, std::vector<std::string>{"right"});
+  const ScriptCommand& drag = (*r)[2];
+  EXPECT_EQ(drag.numbers, (std::vector<double>{1, 2, 3, 4, 30}));
+  EXPECT_EQ(drag.args, std::vector<std::string>{"middle"});
+  EXPECT_EQ((*r)[3].args, std::vector<std::string>{"IfcWindow_S1-01 with spaces"});
+  EXPECT_EQ((*r)[4].args, (std::vector<std::string>{"points", "off"}));
+  EXPECT_EQ((*r)[5].numbers, (std::vector<double>{100.25, 50.125}));
+}
+
+TEST(Script, ErrorsNameTheSourceAndLine) {
+  struct Case {
+    const char* text;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"wait_idle\nclik 1 2\n", "s.txt:2: unknown command 'clik'"},
+      {"click 1\n", "s.txt:1: 'click 1': wrong arguments"},
+      {"click 1 2 sideways\n", "button 'sideways'"},
+      {"move 1 2 3\n", "wrong arguments"},
+      {"mode draw\n", "mode 'draw'"},
+      {"toggle points maybe\n", "expected on or off"},
+      {"search\n", "search needs an argument"},
+      {"wait_frames -3\n", "count >= 0"},
+  };
+  for (const Case& c : cases) {
+    const Result<std::vector<ScriptCommand>> r = ParseScript(c.text, "s.txt");
+    ASSERT_FALSE(r.ok()) << c.text;
+    EXPECT_NE(r.error().message.find(c.expect), std::string::npos) << r.error().message;
+  }
+}
+
+TEST(Script, AMissingFileIsAnErrorNamingIt) {
+  const Result<std::vector<ScriptCommand>> r = LoadScript("/no/such/script.txt");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("/no/such/script.txt"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace plumbline::app
