@@ -13,6 +13,8 @@ int RunQuery(int argc, char** argv);
 int RunPlanes(int argc, char** argv);
 int RunMeasure(int argc, char** argv);
 int RunEval(int argc, char** argv);
+int RunTexture(int argc, char** argv);
+int RunEvalTexture(int argc, char** argv);  // plumbline eval texture ...
 int RunInspect(int argc, char** argv);
 
 // Prints "plumbline <command>: error: <message>" on stderr and returns 2.

@@ -29,6 +29,10 @@ commands:
                           the paper's experiment (Tables 1-3, Figure 6) on a site with ground truth
   inspect PROJECT [--out DIR] [--tolerance M] [--truth SITE_DIR]
                           every window measured in its best views against the design
+  texture PROJECT --out FILE.glb|FILE.obj [--method ortho|paper] [--region ...] [--texel-size M]
+                          the photo-textured as-built model of the region's facade planes
+  eval texture SITE_DIR PROJECT [--views N]
+                          both texturing methods against the site's ground truth (PSNR, SSIM, holes)
   query PROJECT (--ray ox,oy,oz,dx,dy,dz | --point X,Y,Z | --element NAME) [--top K]
                           the images that show an element, best first
 
@@ -52,6 +56,9 @@ int main(int argc, char** argv) {
     if (command == "query") return plumbline::cli::RunQuery(argc, argv);
     if (command == "planes") return plumbline::cli::RunPlanes(argc, argv);
     if (command == "measure") return plumbline::cli::RunMeasure(argc, argv);
+    if (command == "texture") return plumbline::cli::RunTexture(argc, argv);
+    if (command == "eval" && argc > 2 && !std::strcmp(argv[2], "texture"))
+      return plumbline::cli::RunEvalTexture(argc, argv);
     if (command == "eval") return plumbline::cli::RunEval(argc, argv);
     if (command == "inspect") return plumbline::cli::RunInspect(argc, argv);
   } catch (const std::exception& e) {

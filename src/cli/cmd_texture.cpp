@@ -1,0 +1,215 @@
+// plumbline texture: the photo-textured as-built model of a registered project (paper section 5.6)
+// as .glb or .obj; plumbline eval texture: both methods against a site's ground truth.
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "args.hpp"
+#include "commands.hpp"
+#include "plumbline/cad/cad_io.hpp"
+#include "plumbline/synth/building.hpp"
+#include "plumbline/synth/site.hpp"
+#include "plumbline/texture/texture.hpp"
+#include "plumbline/texture/texture_eval.hpp"
+#include "plumbline/texture/texture_io.hpp"
+
+namespace plumbline::cli {
+namespace {
+
+using nlohmann::json;
+
+// A one-line progress bar on stderr, redrawn in place.
+TextureProgressFn StderrProgress(const std::string& label) {
+  return [label](const std::string& stage, int done, int total) {
+    const int width = 30, filled = total > 0 ? width * done / total : width;
+    std::fprintf(stderr, "\r%s %-7s [%s%s] %d/%d", label.c_str(), stage.c_str(), std::string(filled, '#').c_str(),
+                 std::string(width - filled, '.').c_str(), done, total);
+    if (done == total) std::fprintf(stderr, "\n");
+    std::fflush(stderr);
+  };
+}
+
+// Fills options from --method, --region, --texel-size, --threads, --bands; empty or an error message.
+std::string ParseTextureOptions(const Args& args, TextureOptions* options) {
+  if (auto m = args.Get("--method"))
+    if (!ParseTextureMethod(*m, &options->method)) return "--method must be ortho or paper";
+  for (const std::string& list : args.GetAll("--region")) {
+    std::stringstream in(list);
+    for (std::string entry; std::getline(in, entry, ',');)
+      if (!entry.empty()) options->region.elements.push_back(entry);
+  }
+  if (auto t = args.Get("--texel-size"))
+    if (!ParseDouble(*t, &options->texel_size_m) || !(options->texel_size_m >= 0.001) || options->texel_size_m > 1)
+      return "--texel-size must be metres per texel, 0.001 .. 1";
+  long n = 0;
+  if (auto t = args.Get("--threads")) {
+    if (!ParseInt(*t, &n) || n < 0 || n > 256) return "--threads must be 0 (all) .. 256";
+    options->threads = static_cast<int>(n);
+  }
+  if (auto b = args.Get("--bands")) {
+    if (!ParseInt(*b, &n) || n < 0 || n > 10) return "--bands must be 0 (hard seams) .. 10";
+    options->blend_bands = static_cast<int>(n);
+  }
+  return "";
+}
+
+json ReportJson(const TextureReport& r, const TexturedModel* model = nullptr) {
+  json planes = json::array();
+  for (size_t i = 0; i < r.planes.size(); ++i) {
+    const auto& p = r.planes[i];
+    json corners = json::array();
+    if (model && i < model->planes.size())
+      for (const auto& c : model->planes[i].plane.CornersInCad()) corners.push_back({c.x(), c.y(), c.z()});
+    planes.push_back({{"plane", p.plane},
+                      {"corners_in_cad", corners},
+                      {"texels", {p.width_px, p.height_px}},
+                      {"candidate_views", p.candidate_views},
+                      {"views_used", p.views_used},
+                      {"seen_texels", p.seen_texels},
+                      {"textured_texels", p.textured_texels},
+                      {"ok", p.ok},
+                      {"message", p.message},
+                      {"seconds", p.seconds}});
+  }
+  return {{"method", TextureMethodName(r.method)}, {"success", r.success},     {"message", r.message},
+          {"atlas", {r.atlas_width, r.atlas_height}}, {"coverage", r.Coverage()}, {"seconds", r.seconds},
+          {"planes", planes}};
+}
+
+const std::vector<std::string> kTextureValueKeys = {"--out", "--method", "--region", "--texel-size", "--threads",
+                                                    "--bands"};
+
+}  // namespace
+
+int RunTexture(int argc, char** argv) {
+  Args args;
+  if (auto e = ParseArgs(argc, argv, 2, kTextureValueKeys, {"--help", "--quiet"}, &args); !e.empty())
+    return Fail("texture", e);
+  if (args.Has("--help") || args.positional.size() != 1 || !args.Get("--out")) {
+    std::cout << "usage: plumbline texture PROJECT --out FILE.glb|FILE.obj [--method ortho|paper]\n"
+                 "                         [--region NAME,GUID,PREFIX...] [--texel-size M] [--bands N] [--threads N]\n"
+                 "  textures the facade planes of the region (default: every plane a keyframe sees) from the\n"
+                 "  registered keyframes; .obj also writes FILE.mtl and FILE.png; report as JSON on stdout\n";
+    return args.Has("--help") ? 0 : 1;
+  }
+  TextureOptions options;
+  if (auto e = ParseTextureOptions(args, &options); !e.empty()) return Fail("texture", e);
+  const std::string project = args.positional[0];
+  const std::string out = *args.Get("--out");
+  {
+    const std::string ext = std::filesystem::path(out).extension().string();
+    if (ext != ".glb" && ext != ".obj") return Fail("texture", out + ": --out must end in .glb or .obj");
+  }
+  if (!args.Has("--quiet")) options.progress = StderrProgress("texture");
+  auto db = SpatialDatabase::Open(project);
+  if (!db) return Fail("texture", db.error().message);
+  TextureReport report;
+  auto model = TextureRegion(**db, options, &report);
+  if (!model) {
+    if (options.progress) std::fputc('\n', stderr);  // end the progress line
+    return Fail("texture", project + ": " + model.error().message);
+  }
+  if (auto s = WriteTexturedModel(*model, out); !s) return Fail("texture", s.error().message);
+  json j = ReportJson(report, &*model);
+  j["project"] = project;
+  j["out"] = out;
+  std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
+int RunEvalTexture(int argc, char** argv) {
+  Args args;
+  std::vector<std::string> keys = kTextureValueKeys;
+  keys.push_back("--views");
+  if (auto e = ParseArgs(argc, argv, 3, keys, {"--help", "--quiet", "--json"}, &args); !e.empty())
+    return Fail("eval", e);
+  if (args.Has("--help") || args.positional.size() != 2) {
+    std::cout << "usage: plumbline eval texture SITE_DIR PROJECT [--views N] [--texel-size M] [--region ...]\n"
+                 "                              [--out DIR] [--json]\n"
+                 "  textures PROJECT by both methods (ortho, paper) and compares renders of each from N novel\n"
+                 "  viewpoints with as-built renders of the site: PSNR, SSIM, holes, texel coverage, edge\n"
+                 "  straightness; --out DIR keeps the models (ortho.glb, paper.glb) and the renders\n";
+    return args.Has("--help") ? 0 : 1;
+  }
+  TextureOptions options;
+  if (auto e = ParseTextureOptions(args, &options); !e.empty()) return Fail("eval", e);
+  TextureEvalOptions eval;
+  long n = 0;
+  if (auto v = args.Get("--views")) {
+    if (!ParseInt(*v, &n) || n < 1 || n > 1000) return Fail("eval", "--views must be 1 .. 1000");
+    eval.views = static_cast<int>(n);
+  }
+  eval.threads = options.threads;
+  if (auto dir = args.Get("--out")) eval.views_dir = *dir;
+  auto site = LoadSite(args.positional[0]);
+  if (!site) return Fail("eval", site.error().message);
+  if (!site->has_ground_truth) return Fail("eval", site->dir.string() + ": the site has no ground_truth.json");
+  auto asbuilt = LoadCadModel(site->asbuilt_model);
+  if (!asbuilt) return Fail("eval", asbuilt.error().message);
+  RemapToSynthMaterials(*asbuilt);  // the file's material order -> the renderer's materials
+  auto db = SpatialDatabase::Open(args.positional[1]);
+  if (!db) return Fail("eval", db.error().message);
+  const RayCaster asbuilt_scene(*asbuilt);
+  const bool quiet = args.Has("--quiet");
+  if (!quiet) std::fprintf(stderr, "eval texture: rendering %d as-built views\n", eval.views);
+  const TruthViews truth = RenderTruthViews(*site, *asbuilt, asbuilt_scene, eval);
+
+  json results = json::array();
+  std::ostringstream table;
+  table << "| method | texturing s | planes | PSNR dB | SSIM | facade holes | texel coverage | edges | edge max px | "
+           "edge p95 px | edge median px | as-built edge max / p95 px |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (TextureMethod method : {TextureMethod::kOrtho, TextureMethod::kPaper}) {
+    options.method = method;
+    if (!quiet) options.progress = StderrProgress(TextureMethodName(method));
+    TextureReport report;
+    auto model = TextureRegion(**db, options, &report);
+    if (!model) return Fail("eval", args.positional[1] + ": " + model.error().message);
+    if (auto dir = args.Get("--out")) {
+      const auto file = std::filesystem::path(*dir) / (std::string(TextureMethodName(method)) + ".glb");
+      if (auto s = WriteGlb(*model, file); !s) return Fail("eval", s.error().message);
+    }
+    eval.views_prefix = TextureMethodName(method);
+    const TextureEvalReport q = EvaluateTexture(*site, *asbuilt, asbuilt_scene, truth, *model, eval);
+    json views = json::array();
+    for (const auto& v : q.views)
+      views.push_back({{"psnr_db", v.psnr_db},
+                       {"ssim", v.ssim},
+                       {"facade_pixels", v.facade_pixels},
+                       {"hole_pixels", v.hole_pixels},
+                       {"edges", v.edges},
+                       {"edge_max_dev_px", v.edge_max_dev_px},
+                       {"truth_edge_max_dev_px", v.truth_edge_max_dev_px}});
+    results.push_back({{"texture", ReportJson(report)},
+                       {"mean_psnr_db", q.mean_psnr_db},
+                       {"mean_ssim", q.mean_ssim},
+                       {"facade_hole_fraction", q.facade_hole_fraction},
+                       {"texel_coverage", q.texel_coverage},
+                       {"truth_seen_texels", q.truth_seen_texels},
+                       {"edges", q.edges},
+                       {"edge_max_dev_px", q.edge_max_dev_px},
+                       {"edge_p95_dev_px", q.edge_p95_dev_px},
+                       {"edge_median_dev_px", q.edge_median_dev_px},
+                       {"truth_edge_max_dev_px", q.truth_edge_max_dev_px},
+                       {"truth_edge_p95_dev_px", q.truth_edge_p95_dev_px},
+                       {"views", views}});
+    int failed = 0;
+    for (const auto& p : report.planes) failed += p.ok ? 0 : 1;
+    char row[512];
+    std::snprintf(row, sizeof row,
+                  "| %s | %.1f | %zu (%d failed) | %.2f | %.3f | %.2f%% | %.2f%% | %d | %.2f | %.2f | %.2f | %.2f / %.2f |\n",
+                  TextureMethodName(method), report.seconds, report.planes.size(), failed, q.mean_psnr_db, q.mean_ssim,
+                  100 * q.facade_hole_fraction, 100 * q.texel_coverage, q.edges, q.edge_max_dev_px, q.edge_p95_dev_px,
+                  q.edge_median_dev_px, q.truth_edge_max_dev_px, q.truth_edge_p95_dev_px);
+    table << row;
+  }
+  if (args.Has("--json"))
+    std::cout << json{{"site", site->dir.string()}, {"project", args.positional[1]}, {"methods", results}}.dump(2)
+              << "\n";
+  else
+    std::cout << table.str();
+  return 0;
+}
+
+}  // namespace plumbline::cli

@@ -1,0 +1,180 @@
+// The paper's texturing (section 5.6), as a comparison mode: the keyframes that see the plane, in
+// capture order, every n-th of them stitched with cv::Stitcher, and the mosaic "texture mapped to
+// its corresponding plane" boundary.
+//
+// The paper does not say how the mosaic is placed on the plane. Here: the stitched keyframes are
+// undistorted first (the stitcher assumes pinhole images); ORB features of each stitched keyframe
+// are matched to the mosaic's; a keyframe pixel whose ray from the registered pose hits the CAD
+// model on the plane (within 5 cm) gives the plane point of its matched mosaic pixel; a RANSAC
+// homography through all such pairs maps the mosaic onto the plane's texel grid (warpPerspective).
+// SCANS mode is the stitcher's affine model, meant for flat scenes such as a facade.
+#include <cmath>
+#include <sstream>
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/imgproc.hpp>
+#include <opencv2/stitching.hpp>
+
+#include "image_projector.hpp"
+#include "plane_texture.hpp"
+
+namespace plumbline::texture_detail {
+namespace {
+
+const char* StitcherStatusName(cv::Stitcher::Status s) {
+  switch (s) {
+    case cv::Stitcher::OK: return "OK";
+    case cv::Stitcher::ERR_NEED_MORE_IMGS: return "ERR_NEED_MORE_IMGS (the keyframes did not match each other)";
+    case cv::Stitcher::ERR_HOMOGRAPHY_EST_FAIL: return "ERR_HOMOGRAPHY_EST_FAIL";
+    case cv::Stitcher::ERR_CAMERA_PARAMS_ADJUST_FAIL: return "ERR_CAMERA_PARAMS_ADJUST_FAIL";
+  }
+  return "unknown status";
+}
+
+// Fraction of a grid over the plane rectangle that keyframe k sees, unoccluded.
+double VisibleFraction(const SpatialDatabase& db, const TexturePlane& plane, int k) {
+  const ImageProjector projector(db.CameraOf(k));
+  const auto& g = db.Geometry(k);
+  constexpr int kSide = 8;
+  int seen = 0;
+  for (int a = 0; a < kSide; ++a)
+    for (int b = 0; b < kSide; ++b) {
+      const Eigen::Vector3d p = plane.cad_from_plane * Eigen::Vector3d(plane.width_m * (a + 0.5) / kSide,
+                                                                        plane.height_m * (b + 0.5) / kSide, 0);
+      if (!projector.Project(g.R * p + g.t, 0)) continue;
+      const Eigen::Vector3d d = p - g.centre;
+      if (!db.scene().Occluded(g.centre, d, 0, d.norm() - 0.03)) ++seen;
+    }
+  return seen / double(kSide * kSide);
+}
+
+cv::Mat CameraMatrix(const Camera& c) {
+  return (cv::Mat_<double>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
+}
+
+}  // namespace
+
+Result<PlaneTexture> PaperTexture(const SpatialDatabase& db, const TexturePlane& plane, const TextureOptions& options,
+                                  KeyframeImageCache& images) {
+  PlaneTexture out;
+  const double texel = options.texel_size_m;
+  const int width = TexelsAlong(plane.width_m, texel), height = TexelsAlong(plane.height_m, texel);
+  out.report.plane = plane.plane;
+  out.report.width_px = width;
+  out.report.height_px = height;
+  out.report.texels = static_cast<std::int64_t>(width) * height;
+  out.report.candidate_views = static_cast<int>(plane.keyframes.size());
+  out.bgr = cv::Mat(height, width, CV_8UC3, cv::Scalar::all(128));
+  out.mask = cv::Mat(height, width, CV_8U, cv::Scalar(0));
+  auto fail = [&](const std::string& why) {
+    out.report.ok = false;
+    out.report.message = why;
+    return out;
+  };
+
+  std::vector<int> seeing;
+  for (int k : plane.keyframes)
+    if (VisibleFraction(db, plane, k) >= options.paper_min_visible) seeing.push_back(k);
+  std::vector<int> chosen;
+  for (size_t i = 0; i < seeing.size(); i += std::max(1, options.paper_stride)) chosen.push_back(seeing[i]);
+  if (chosen.empty()) return fail("no keyframe sees enough of the plane to stitch");
+  out.report.views_used = static_cast<int>(chosen.size());
+
+  std::vector<cv::Mat> undistorted;
+  for (int k : chosen) {
+    auto image = images.Get(k);
+    if (!image) return image.error();
+    const Camera& c = db.CameraOf(k);
+    cv::Mat u;
+    const cv::Mat distortion = (cv::Mat_<double>(1, 5) << c.k1, c.k2, c.p1, c.p2, c.k3);
+    cv::undistort(**image, u, CameraMatrix(c), distortion);
+    undistorted.push_back(u);
+  }
+  cv::Mat pano;
+  if (undistorted.size() == 1) {
+    pano = undistorted[0];
+  } else {
+    try {
+      cv::Ptr<cv::Stitcher> stitcher = cv::Stitcher::create(cv::Stitcher::SCANS);
+      // The default 1.0 keeps only pairs the matcher is sure of; keyframes ten apart overlap little.
+      stitcher->setPanoConfidenceThresh(options.paper_confidence);
+      if (options.paper_compose_megapix > 0) stitcher->setCompositingResol(options.paper_compose_megapix);
+      const cv::Stitcher::Status status = stitcher->stitch(undistorted, pano);
+      if (status != cv::Stitcher::OK)
+        return fail(std::string("cv::Stitcher failed on ") + std::to_string(chosen.size()) + " keyframes: " +
+                    StitcherStatusName(status));
+    } catch (const cv::Exception& e) {
+      return fail(std::string("cv::Stitcher threw: ") + e.what());
+    }
+  }
+
+  // Mosaic pixels <-> texel coordinates, through the stitched keyframes' poses.
+  cv::Ptr<cv::ORB> orb = cv::ORB::create(4000);
+  cv::Mat pano_grey;
+  cv::cvtColor(pano, pano_grey, cv::COLOR_BGR2GRAY);
+  std::vector<cv::KeyPoint> pano_keys;
+  cv::Mat pano_desc;
+  cv::Ptr<cv::ORB> pano_orb = cv::ORB::create(static_cast<int>(4000 * chosen.size()));
+  pano_orb->detectAndCompute(pano_grey, cv::noArray(), pano_keys, pano_desc);
+  std::vector<cv::Point2f> from_pano, to_texel;
+  const Rigid3d plane_from_cad = plane.cad_from_plane.inverse();
+  const Eigen::Vector3d n = plane.outward_normal, plane_point = plane.cad_from_plane.translation;
+  cv::BFMatcher matcher(cv::NORM_HAMMING);
+  for (size_t c = 0; c < chosen.size() && !pano_desc.empty(); ++c) {
+    cv::Mat grey;
+    cv::cvtColor(undistorted[c], grey, cv::COLOR_BGR2GRAY);
+    std::vector<cv::KeyPoint> keys;
+    cv::Mat desc;
+    orb->detectAndCompute(grey, cv::noArray(), keys, desc);
+    if (desc.empty()) continue;
+    std::vector<std::vector<cv::DMatch>> knn;
+    matcher.knnMatch(desc, pano_desc, knn, 2);
+    const Camera& cam = db.CameraOf(chosen[c]);
+    const auto& g = db.Geometry(chosen[c]);
+    for (const auto& m : knn) {
+      if (m.size() < 2 || m[0].distance > 0.75f * m[1].distance) continue;
+      const cv::Point2f px = keys[m[0].queryIdx].pt;
+      const Eigen::Vector3d ray_in_cad =
+          g.R.transpose() * Eigen::Vector3d((px.x - cam.cx) / cam.fx, (px.y - cam.cy) / cam.fy, 1);
+      const double denom = n.dot(ray_in_cad);
+      if (std::abs(denom) < 1e-9) continue;
+      const double t = n.dot(plane_point - g.centre) / denom;
+      if (!(t > 0)) continue;
+      const auto hit = db.scene().FirstHit(g.centre, ray_in_cad);
+      const double ray_norm = ray_in_cad.norm();
+      if (!hit || std::abs(hit->distance - t * ray_norm) > 0.05) continue;  // not the plane's surface
+      const Eigen::Vector3d p_in_plane = plane_from_cad * (g.centre + t * ray_in_cad);
+      if (p_in_plane.x() < 0 || p_in_plane.y() < 0 || p_in_plane.x() > plane.width_m || p_in_plane.y() > plane.height_m)
+        continue;
+      from_pano.push_back(pano_keys[m[0].trainIdx].pt);
+      to_texel.emplace_back(static_cast<float>(p_in_plane.x() / texel - 0.5),
+                            static_cast<float>(p_in_plane.y() / texel - 0.5));
+    }
+  }
+  if (from_pano.size() < 8)
+    return fail("too few feature matches between the mosaic and the plane (" + std::to_string(from_pano.size()) + ")");
+  cv::Mat inliers;
+  const cv::Mat texel_from_pano = cv::findHomography(from_pano, to_texel, cv::RANSAC, 4.0, inliers);
+  if (texel_from_pano.empty() || cv::countNonZero(inliers) < 8)
+    return fail("no homography from the mosaic to the plane (" + std::to_string(from_pano.size()) + " matches)");
+
+  cv::Mat pano_valid;
+  cv::Mat any_channel;
+  cv::cvtColor(pano, any_channel, cv::COLOR_BGR2GRAY);
+  pano_valid = any_channel > 0;
+  cv::erode(pano_valid, pano_valid, cv::Mat(), cv::Point(-1, -1), 2);
+  cv::warpPerspective(pano, out.bgr, texel_from_pano, out.bgr.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
+                      cv::Scalar::all(128));
+  cv::warpPerspective(pano_valid, out.mask, texel_from_pano, out.mask.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT,
+                      cv::Scalar(0));
+  out.bgr.setTo(cv::Scalar::all(128), ~out.mask);
+  out.report.textured_texels = cv::countNonZero(out.mask);
+  std::ostringstream msg;
+  msg << chosen.size() << " of " << seeing.size() << " keyframes stitched, mosaic " << pano.cols << "x" << pano.rows
+      << ", homography from " << cv::countNonZero(inliers) << "/" << from_pano.size() << " matches";
+  out.report.message = msg.str();
+  return out;
+}
+
+}  // namespace plumbline::texture_detail

@@ -1,0 +1,96 @@
+// TextureRegion: the region's planes, one texture each by the chosen method, one atlas.
+#include "plumbline/texture/texture.hpp"
+
+#include <chrono>
+#include <cmath>
+
+#include <opencv2/imgproc.hpp>
+
+#include "atlas.hpp"
+#include "plane_texture.hpp"
+
+namespace plumbline {
+
+using texture_detail::KeyframeImageCache;
+using texture_detail::PlaneTexture;
+
+const char* TextureMethodName(TextureMethod method) { return method == TextureMethod::kPaper ? "paper" : "ortho"; }
+
+bool ParseTextureMethod(const std::string& name, TextureMethod* method) {
+  if (name == "ortho") *method = TextureMethod::kOrtho;
+  else if (name == "paper") *method = TextureMethod::kPaper;
+  else return false;
+  return true;
+}
+
+double TextureReport::Coverage() const {
+  std::int64_t seen = 0, textured = 0;
+  for (const auto& p : planes) {
+    seen += p.seen_texels;
+    textured += std::min(p.textured_texels, p.seen_texels);
+  }
+  return seen > 0 ? static_cast<double>(textured) / seen : 1.0;
+}
+
+Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOptions& options, TextureReport* report) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  TextureReport local;
+  TextureReport& r = report ? *report : local;
+  r = TextureReport{};
+  r.method = options.method;
+  PLUMBLINE_CHECK(options.texel_size_m > 0 && std::isfinite(options.texel_size_m), "texel size must be positive");
+  auto progress = [&](const char* stage, int done, int total) {
+    if (options.progress) options.progress(stage, done, total);
+  };
+
+  progress("planes", 0, 1);
+  auto planes = FindTexturePlanes(db, options.region);
+  if (!planes) {
+    r.message = planes.error().message;
+    return planes.error();
+  }
+  progress("planes", 1, 1);
+
+  KeyframeImageCache images(db, options.image_cache_bytes);
+  std::vector<PlaneTexture> textures;
+  const char* stage = options.method == TextureMethod::kOrtho ? "ortho" : "stitch";
+  for (size_t p = 0; p < planes->size(); ++p) {
+    progress(stage, static_cast<int>(p), static_cast<int>(planes->size()));
+    const auto plane_start = Clock::now();
+    const TexturePlane& plane = (*planes)[p];
+    auto texture = options.method == TextureMethod::kOrtho
+                       ? texture_detail::OrthoTexture(db, plane, options, images)
+                       : texture_detail::PaperTexture(db, plane, options, images);
+    if (!texture) {
+      r.message = texture.error().message;
+      return texture.error();
+    }
+    if (options.method == TextureMethod::kPaper)
+      texture_detail::CountSeenTexels(db, plane, options, texture->mask, 4, &texture->report.seen_texels,
+                                      &texture->report.textured_texels);
+    texture->report.seconds = std::chrono::duration<double>(Clock::now() - plane_start).count();
+    r.planes.push_back(texture->report);
+    textures.push_back(std::move(*texture));
+  }
+  progress(stage, static_cast<int>(planes->size()), static_cast<int>(planes->size()));
+
+  progress("atlas", 0, 1);
+  auto model = texture_detail::PackAtlas(*planes, textures, options);
+  if (!model) {
+    r.message = model.error().message;
+    return model.error();
+  }
+  progress("atlas", 1, 1);
+  r.atlas_width = model->atlas_width;
+  r.atlas_height = model->atlas_height;
+  r.success = true;
+  int failed = 0;
+  for (const auto& p : r.planes) failed += p.ok ? 0 : 1;
+  r.message = std::to_string(r.planes.size()) + " planes textured (" + TextureMethodName(options.method) + ")" +
+              (failed ? ", " + std::to_string(failed) + " without texture" : "");
+  r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  return model;
+}
+
+}  // namespace plumbline

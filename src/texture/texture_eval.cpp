@@ -1,0 +1,238 @@
+#include "plumbline/texture/texture_eval.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "edge_straightness.hpp"
+#include "image_projector.hpp"
+#include "parallel.hpp"
+#include "plumbline/synth/renderer.hpp"
+
+namespace plumbline {
+namespace {
+
+using texture_detail::ImageProjector;
+using texture_detail::ParallelFor;
+
+// cam_from_cad of a camera at `centre` looking at `target`, image x horizontal (y down).
+Rigid3d LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& target, const Eigen::Vector3d& up) {
+  const Eigen::Vector3d z = (target - centre).normalized();
+  Eigen::Vector3d x = z.cross(up);
+  if (x.norm() < 1e-6) x = z.unitOrthogonal();
+  x.normalize();
+  const Eigen::Vector3d y = z.cross(x);
+  Eigen::Matrix3d cad_from_cam;
+  cad_from_cam << x, y, z;
+  const Eigen::Matrix3d cam_from_cad = cad_from_cam.transpose();
+  return Rigid3d(Eigen::Quaterniond(cam_from_cad), -(cam_from_cad * centre));
+}
+
+std::vector<float> Grey(const std::vector<std::uint8_t>& rgb) {
+  std::vector<float> g(rgb.size() / 3);
+  for (size_t i = 0; i < g.size(); ++i)
+    g[i] = 0.299f * rgb[3 * i] + 0.587f * rgb[3 * i + 1] + 0.114f * rgb[3 * i + 2];
+  return g;
+}
+
+// Mean SSIM (grey, Gaussian 11x11, sigma 1.5, Wang et al. 2004 constants) over the mask.
+double MeanSsim(const std::vector<float>& a, const std::vector<float>& b, const std::vector<std::uint8_t>& mask,
+                int w, int h) {
+  cv::Mat x(h, w, CV_32F, const_cast<float*>(a.data())), y(h, w, CV_32F, const_cast<float*>(b.data()));
+  const double c1 = std::pow(0.01 * 255, 2), c2 = std::pow(0.03 * 255, 2);
+  auto blur = [](const cv::Mat& m) {
+    cv::Mat o;
+    cv::GaussianBlur(m, o, cv::Size(11, 11), 1.5);
+    return o;
+  };
+  const cv::Mat mx = blur(x), my = blur(y);
+  const cv::Mat sxx = blur(x.mul(x)) - mx.mul(mx), syy = blur(y.mul(y)) - my.mul(my), sxy = blur(x.mul(y)) - mx.mul(my);
+  const cv::Mat num = (2 * mx.mul(my) + c1).mul(2 * sxy + c2);
+  const cv::Mat den = (mx.mul(mx) + my.mul(my) + c1).mul(sxx + syy + c2);
+  cv::Mat ssim;
+  cv::divide(num, den, ssim);
+  double sum = 0;
+  std::int64_t n = 0;
+  for (int i = 0; i < w * h; ++i)
+    if (mask[i]) {
+      sum += ssim.at<float>(i / w, i % w);
+      ++n;
+    }
+  return n ? sum / n : 0;
+}
+
+double Percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<size_t>(std::floor(q * (v.size() - 1) + 0.5)))];
+}
+
+void WriteRgb(const std::string& dir, const std::string& name, const std::vector<std::uint8_t>& rgb, int w, int h) {
+  if (dir.empty()) return;
+  cv::Mat image(h, w, CV_8UC3, const_cast<std::uint8_t*>(rgb.data())), bgr;
+  cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
+  std::filesystem::create_directories(dir);
+  cv::imwrite((std::filesystem::path(dir) / (name + ".png")).string(), bgr);
+}
+
+}  // namespace
+
+std::vector<Rigid3d> NovelViewPoses(const Site& site, const RayCaster& asbuilt_scene, int count) {
+  std::vector<Rigid3d> poses;
+  const int k = static_cast<int>(site.keyframes.size());
+  if (k == 0 || count <= 0) return poses;
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  // (out from the facade, up, along it) in metres: between keyframes, then off the flight path.
+  const std::array<Eigen::Vector3d, 5> offsets = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(3, 1, 0),
+                                                  Eigen::Vector3d(-2, -0.5, 1.5), Eigen::Vector3d(1, 2.5, -2),
+                                                  Eigen::Vector3d(0, -1, 2.5)};
+  for (int i = 0; i < count; ++i) {
+    const int a = std::min(k - 1, static_cast<int>((i + 0.5) * k / count));
+    const int b = std::min(k - 1, a + 1);
+    const Rigid3d& pa = site.keyframes[a].cam_from_cad;
+    const Eigen::Vector3d ca = pa.Center(), cb = site.keyframes[b].cam_from_cad.Center();
+    const Eigen::Vector3d forward = pa.rotation.conjugate() * Eigen::Vector3d::UnitZ();
+    const auto hit = asbuilt_scene.FirstHit(ca, forward);
+    const Eigen::Vector3d target = hit ? hit->point : Eigen::Vector3d(ca + 10 * forward);
+    Eigen::Vector3d out = hit ? hit->normal : Eigen::Vector3d(-forward);
+    out.y() = 0;
+    out = out.norm() > 1e-6 ? out.normalized() : Eigen::Vector3d(-forward);
+    const Eigen::Vector3d along = out.cross(up).normalized();
+    const Eigen::Vector3d& o = offsets[i % offsets.size()];
+    Eigen::Vector3d centre = 0.5 * (ca + cb) + o.x() * out + o.y() * up + o.z() * along;
+    centre.y() = std::max(centre.y(), 0.8);
+    poses.push_back(LookAt(centre, target, up));
+  }
+  return poses;
+}
+
+TruthViews RenderTruthViews(const Site& site, const CadModel& asbuilt, const RayCaster& asbuilt_scene,
+                            const TextureEvalOptions& options) {
+  TruthViews truth;
+  truth.camera = site.camera;
+  truth.camera.k1 = truth.camera.k2 = truth.camera.p1 = truth.camera.p2 = truth.camera.k3 = 0;
+  truth.poses = NovelViewPoses(site, asbuilt_scene, options.views);
+  RenderOptions render;
+  render.supersample = std::max(1, site.config.supersample);
+  render.threads = options.threads;
+  for (const Rigid3d& pose : truth.poses) {
+    RenderedView view = RenderView(asbuilt_scene, truth.camera, pose, render);
+    std::vector<std::uint8_t> rgb(view.bgr.size());
+    for (size_t i = 0; i < rgb.size(); i += 3) {
+      rgb[i] = view.bgr[i + 2];
+      rgb[i + 1] = view.bgr[i + 1];
+      rgb[i + 2] = view.bgr[i];
+    }
+    WriteRgb(options.views_dir, "truth_" + std::to_string(truth.rgb.size()), rgb, view.width, view.height);
+    truth.rgb.push_back(std::move(rgb));
+    truth.labels.push_back(std::move(view.labels));
+  }
+  (void)asbuilt;
+  return truth;
+}
+
+TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, const RayCaster& asbuilt_scene,
+                                  const TruthViews& truth, const TexturedModel& model,
+                                  const TextureEvalOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  TextureEvalReport report;
+  const TexturedModelRenderer renderer(model);
+  const Camera& camera = truth.camera;
+  const int w = camera.width, h = camera.height;
+  std::int64_t facade_total = 0, hole_total = 0;
+  std::vector<double> edge_devs, truth_devs;
+  for (size_t v = 0; v < truth.poses.size(); ++v) {
+    const TexturedView view = renderer.Render(camera, truth.poses[v], options.threads);
+    ViewQuality q;
+    q.cam_from_cad = truth.poses[v];
+    // Facade pixels: a quad is hit and the as-built ray hits the building (not sky, not ground).
+    std::vector<std::uint8_t> facade(static_cast<size_t>(w) * h, 0), scored(facade.size(), 0);
+    std::vector<std::uint8_t> composite = truth.rgb[v];
+    double squared = 0;
+    for (size_t i = 0; i < facade.size(); ++i) {
+      const int label = truth.labels[v][i];
+      if (!view.hit[i] || label < 0 || asbuilt.elements[label].type.empty()) continue;
+      facade[i] = 1;
+      ++q.facade_pixels;
+      if (!view.filled[i]) {
+        ++q.hole_pixels;
+        continue;
+      }
+      scored[i] = 1;
+      for (int c = 0; c < 3; ++c) {
+        const double d = double(view.rgb[3 * i + c]) - truth.rgb[v][3 * i + c];
+        squared += d * d;
+        composite[3 * i + c] = view.rgb[3 * i + c];
+      }
+    }
+    const std::int64_t n = q.facade_pixels - q.hole_pixels;
+    const double mse = n > 0 ? squared / (3.0 * n) : 0;
+    q.psnr_db = n > 0 ? (mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : 99) : 0;
+    WriteRgb(options.views_dir, options.views_prefix + "_" + std::to_string(v), view.rgb, w, h);
+    const std::vector<float> grey_truth = Grey(truth.rgb[v]), grey_model = Grey(composite);
+    q.ssim = MeanSsim(grey_model, grey_truth, scored, w, h);
+    const auto devs = texture_detail::EdgeDeviations(grey_model, scored, camera, truth.poses[v], site, asbuilt_scene,
+                                                     options);
+    const auto tdevs = texture_detail::EdgeDeviations(grey_truth, scored, camera, truth.poses[v], site,
+                                                      asbuilt_scene, options);
+    q.edges = static_cast<int>(devs.size());
+    for (double d : devs) q.edge_max_dev_px = std::max(q.edge_max_dev_px, d);
+    for (double d : tdevs) q.truth_edge_max_dev_px = std::max(q.truth_edge_max_dev_px, d);
+    edge_devs.insert(edge_devs.end(), devs.begin(), devs.end());
+    truth_devs.insert(truth_devs.end(), tdevs.begin(), tdevs.end());
+    facade_total += q.facade_pixels;
+    hole_total += q.hole_pixels;
+    report.mean_psnr_db += q.psnr_db / truth.poses.size();
+    report.mean_ssim += q.ssim / truth.poses.size();
+    report.views.push_back(q);
+  }
+  report.facade_hole_fraction = facade_total ? double(hole_total) / facade_total : 0;
+  report.edges = static_cast<int>(edge_devs.size());
+  report.edge_max_dev_px = Percentile(edge_devs, 1.0);
+  report.edge_p95_dev_px = Percentile(edge_devs, 0.95);
+  report.edge_median_dev_px = Percentile(edge_devs, 0.5);
+  report.truth_edge_max_dev_px = Percentile(truth_devs, 1.0);
+  report.truth_edge_p95_dev_px = Percentile(truth_devs, 0.95);
+
+  // Texel coverage against the truth: true poses, the as-built scene, every other texel.
+  const double cos_min = std::cos(80 * std::numbers::pi / 180);
+  const ImageProjector projector(site.camera);
+  std::int64_t seen = 0, textured = 0;
+  for (const TexturedPlane& p : model.planes) {
+    const Eigen::Matrix3d R = p.plane.cad_from_plane.R();
+    const int rows = (p.height_px + 1) / 2;
+    std::vector<std::int64_t> seen_rows(rows, 0), textured_rows(rows, 0);
+    ParallelFor(rows, options.threads, [&](int r) {
+      const int j = 2 * r;
+      for (int i = 0; i < p.width_px; i += 2) {
+        const Eigen::Vector3d x = p.plane.cad_from_plane.translation + ((i + 0.5) * model.texel_size_m) * R.col(0) +
+                                  ((j + 0.5) * model.texel_size_m) * R.col(1);
+        for (const SiteKeyframeTruth& kf : site.keyframes) {
+          const Eigen::Vector3d c = kf.cam_from_cad.Center();
+          const Eigen::Vector3d d = x - c;
+          if (-d.dot(p.plane.outward_normal) < cos_min * d.norm()) continue;
+          if (!projector.Project(kf.cam_from_cad * x, 0)) continue;
+          if (asbuilt_scene.Occluded(c, d, 0, d.norm() - 0.03)) continue;
+          seen_rows[r]++;
+          if (model.atlas_mask[static_cast<size_t>(p.atlas_y + j) * model.atlas_width + p.atlas_x + i])
+            textured_rows[r]++;
+          break;
+        }
+      }
+    });
+    for (int r = 0; r < rows; ++r) {
+      seen += seen_rows[r];
+      textured += textured_rows[r];
+    }
+  }
+  report.truth_seen_texels = seen * 4;
+  report.texel_coverage = seen ? double(textured) / seen : 1.0;
+  report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return report;
+}
+
+}  // namespace plumbline

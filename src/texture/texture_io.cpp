@@ -1,0 +1,202 @@
+// glTF 2.0 binary written directly (spec: registry.khronos.org/glTF/specs/2.0): one JSON chunk, one
+// BIN chunk holding, per plane, positions / normals / texture coordinates / indices, then the PNG.
+#include "plumbline/texture/texture_io.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <system_error>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+namespace plumbline {
+namespace {
+
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+// Writes bytes to file via a temporary beside it and a rename.
+Status WriteFileAtomically(const fs::path& file, const std::vector<std::uint8_t>& bytes) {
+  std::error_code ec;
+  if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
+  const fs::path tmp = file.string() + ".partial";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return Error{file.string() + ": cannot write (folder missing or not writable)"};
+    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    if (!out) {
+      fs::remove(tmp, ec);
+      return Error{file.string() + ": write failed (disk full?)"};
+    }
+  }
+  fs::rename(tmp, file, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    return Error{file.string() + ": cannot rename the written file into place: " + ec.message()};
+  }
+  return Ok{};
+}
+
+void Append(std::vector<std::uint8_t>* buffer, const void* data, size_t bytes) {
+  const auto* p = static_cast<const std::uint8_t*>(data);
+  buffer->insert(buffer->end(), p, p + bytes);
+}
+
+void PadTo4(std::vector<std::uint8_t>* buffer, std::uint8_t fill) {
+  while (buffer->size() % 4) buffer->push_back(fill);
+}
+
+std::string PlaneName(const TexturedPlane& p) { return "plane_" + std::to_string(p.plane.plane); }
+
+}  // namespace
+
+Result<std::vector<std::uint8_t>> EncodeAtlasPng(const TexturedModel& model) {
+  PLUMBLINE_CHECK(static_cast<int>(model.atlas_rgb.size()) == model.atlas_width * model.atlas_height * 3);
+  cv::Mat rgb(model.atlas_height, model.atlas_width, CV_8UC3, const_cast<std::uint8_t*>(model.atlas_rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  std::vector<std::uint8_t> png;
+  // Level 1: these atlases are photographs; higher levels cost seconds for a few per cent.
+  if (!cv::imencode(".png", bgr, png, {cv::IMWRITE_PNG_COMPRESSION, 1}))
+    return Error{"PNG encoding of the " + std::to_string(model.atlas_width) + "x" +
+                 std::to_string(model.atlas_height) + " atlas failed"};
+  return png;
+}
+
+Status WriteGlb(const TexturedModel& model, const fs::path& file) {
+  auto png = EncodeAtlasPng(model);
+  if (!png) return Error{file.string() + ": " + png.error().message};
+  std::vector<std::uint8_t> bin;
+  json buffer_views = json::array(), accessors = json::array(), meshes = json::array(), nodes = json::array();
+  auto add_view = [&](size_t offset, size_t length, int target) {
+    json v = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}};
+    if (target) v["target"] = target;
+    buffer_views.push_back(v);
+    return static_cast<int>(buffer_views.size()) - 1;
+  };
+  constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963, kFloat = 5126, kUnsignedShort = 5123;
+  for (const TexturedPlane& plane : model.planes) {
+    const auto corners = plane.plane.CornersInCad();
+    const Eigen::Vector3f normal = plane.plane.outward_normal.cast<float>();
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = Eigen::Vector3f::Constant(-1e30f);
+    const size_t positions = bin.size();
+    for (const auto& c : corners) {
+      const Eigen::Vector3f f = c.cast<float>();
+      lo = lo.cwiseMin(f);
+      hi = hi.cwiseMax(f);
+      Append(&bin, f.data(), 12);
+    }
+    const size_t normals = bin.size();
+    for (int i = 0; i < 4; ++i) Append(&bin, normal.data(), 12);
+    const size_t uvs = bin.size();
+    for (const auto& uv : plane.uv) {
+      const Eigen::Vector2f f = uv.cast<float>();
+      Append(&bin, f.data(), 8);
+    }
+    const size_t indices = bin.size();
+    // Counter-clockwise seen from outside (TL, BL, BR and TL, BR, TR): glTF's front face.
+    const std::uint16_t idx[6] = {0, 3, 2, 0, 2, 1};
+    Append(&bin, idx, sizeof idx);
+    PadTo4(&bin, 0);
+    const int pv = add_view(positions, 48, kArrayBuffer), nv = add_view(normals, 48, kArrayBuffer);
+    const int tv = add_view(uvs, 32, kArrayBuffer), iv = add_view(indices, 12, kElementArrayBuffer);
+    const int a0 = static_cast<int>(accessors.size());
+    accessors.push_back({{"bufferView", pv}, {"componentType", kFloat}, {"count", 4}, {"type", "VEC3"},
+                         {"min", {lo.x(), lo.y(), lo.z()}}, {"max", {hi.x(), hi.y(), hi.z()}}});
+    accessors.push_back({{"bufferView", nv}, {"componentType", kFloat}, {"count", 4}, {"type", "VEC3"}});
+    accessors.push_back({{"bufferView", tv}, {"componentType", kFloat}, {"count", 4}, {"type", "VEC2"}});
+    accessors.push_back({{"bufferView", iv}, {"componentType", kUnsignedShort}, {"count", 6}, {"type", "SCALAR"}});
+    meshes.push_back({{"name", PlaneName(plane)},
+                      {"primitives", {{{"attributes", {{"POSITION", a0}, {"NORMAL", a0 + 1}, {"TEXCOORD_0", a0 + 2}}},
+                                       {"indices", a0 + 3},
+                                       {"material", 0}}}}});
+    nodes.push_back({{"name", PlaneName(plane)}, {"mesh", static_cast<int>(meshes.size()) - 1}});
+  }
+  const size_t image_offset = bin.size();
+  Append(&bin, png->data(), png->size());
+  const int image_view = add_view(image_offset, png->size(), 0);
+  PadTo4(&bin, 0);
+
+  json scene_nodes = json::array();
+  for (size_t i = 0; i < nodes.size(); ++i) scene_nodes.push_back(i);
+  const json gltf = {
+      {"asset", {{"version", "2.0"}, {"generator", "plumbline texture"}}},
+      {"scene", 0},
+      {"scenes", {{{"name", "textured as-built model"}, {"nodes", scene_nodes}}}},
+      {"nodes", nodes},
+      {"meshes", meshes},
+      {"materials", {{{"name", "atlas"},
+                      {"pbrMetallicRoughness",
+                       {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},
+                      {"doubleSided", true}}}},
+      {"samplers", {{{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}}}},
+      {"textures", {{{"sampler", 0}, {"source", 0}}}},
+      {"images", {{{"name", "atlas"}, {"bufferView", image_view}, {"mimeType", "image/png"}}}},
+      {"buffers", {{{"byteLength", bin.size()}}}},
+      {"bufferViews", buffer_views},
+      {"accessors", accessors},
+  };
+  std::string text = gltf.dump();
+  while (text.size() % 4) text.push_back(' ');
+
+  std::vector<std::uint8_t> glb;
+  auto u32 = [&](std::uint32_t v) { Append(&glb, &v, 4); };
+  u32(0x46546C67);  // "glTF"
+  u32(2);
+  u32(static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
+  u32(static_cast<std::uint32_t>(text.size()));
+  u32(0x4E4F534A);  // "JSON"
+  Append(&glb, text.data(), text.size());
+  u32(static_cast<std::uint32_t>(bin.size()));
+  u32(0x004E4942);  // "BIN\0"
+  Append(&glb, bin.data(), bin.size());
+  return WriteFileAtomically(file, glb);
+}
+
+Status WriteObj(const TexturedModel& model, const fs::path& file) {
+  auto png = EncodeAtlasPng(model);
+  if (!png) return Error{file.string() + ": " + png.error().message};
+  const std::string stem = file.stem().string();
+  const fs::path mtl = fs::path(file).replace_extension(".mtl");
+  const fs::path png_file = fs::path(file).replace_extension(".png");
+  std::string obj = "# plumbline texture: textured as-built model, CAD frame, metres\nmtllib " + stem + ".mtl\n";
+  char line[160];
+  int base = 1;
+  for (const TexturedPlane& plane : model.planes) {
+    obj += "o " + PlaneName(plane) + "\n";
+    for (const auto& c : plane.plane.CornersInCad()) {
+      std::snprintf(line, sizeof line, "v %.6f %.6f %.6f\n", c.x(), c.y(), c.z());
+      obj += line;
+    }
+    // OBJ texture coordinates start at the image's bottom-left.
+    for (const auto& uv : plane.uv) {
+      std::snprintf(line, sizeof line, "vt %.8f %.8f\n", uv.x(), 1.0 - uv.y());
+      obj += line;
+    }
+    const Eigen::Vector3d& n = plane.plane.outward_normal;
+    std::snprintf(line, sizeof line, "vn %.6f %.6f %.6f\nusemtl atlas\n", n.x(), n.y(), n.z());
+    obj += line;
+    const int nv = base / 4 + 1;  // one normal per plane
+    for (const auto& tri : {std::array<int, 3>{0, 3, 2}, std::array<int, 3>{0, 2, 1}}) {
+      std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d\n", base + tri[0], base + tri[0], nv,
+                    base + tri[1], base + tri[1], nv, base + tri[2], base + tri[2], nv);
+      obj += line;
+    }
+    base += 4;
+  }
+  const std::string mtl_text = "newmtl atlas\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " + stem + ".png\n";
+  if (auto s = WriteFileAtomically(png_file, *png); !s) return s;
+  if (auto s = WriteFileAtomically(mtl, std::vector<std::uint8_t>(mtl_text.begin(), mtl_text.end())); !s) return s;
+  return WriteFileAtomically(file, std::vector<std::uint8_t>(obj.begin(), obj.end()));
+}
+
+Status WriteTexturedModel(const TexturedModel& model, const fs::path& file) {
+  std::string ext = file.extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".glb") return WriteGlb(model, file);
+  if (ext == ".obj") return WriteObj(model, file);
+  return Error{file.string() + ": unknown model format '" + ext + "' (use .glb or .obj)"};
+}
+
+}  // namespace plumbline

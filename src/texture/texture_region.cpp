@@ -1,0 +1,185 @@
+#include "plumbline/texture/texture_region.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <set>
+
+#include "image_projector.hpp"
+
+namespace plumbline {
+namespace {
+
+using texture_detail::ImageProjector;
+
+// Which elements the region names; all when it names none.
+Result<std::vector<int>> ResolveRegion(const CadModel& cad, const std::vector<std::string>& entries) {
+  std::vector<int> all;
+  if (entries.empty()) {
+    for (int e = 0; e < static_cast<int>(cad.elements.size()); ++e) all.push_back(e);
+    return all;
+  }
+  std::set<int> chosen;
+  for (const std::string& entry : entries) {
+    if (auto e = cad.FindElement(entry)) {
+      chosen.insert(static_cast<int>(*e));
+      continue;
+    }
+    bool any = false;
+    for (int e = 0; e < static_cast<int>(cad.elements.size()); ++e)
+      if (!entry.empty() && cad.elements[e].name.rfind(entry, 0) == 0) {
+        chosen.insert(e);
+        any = true;
+      }
+    if (!any)
+      return Error{"region entry '" + entry + "' names no element of " + cad.source +
+                   " (by name, IFC GlobalId or name prefix)"};
+  }
+  return std::vector<int>(chosen.begin(), chosen.end());
+}
+
+// The plane's normal turned outwards: away from the model's centre, as a facade faces (most
+// keyframes can lie on the inner side of a facade's plane, e.g. those filming the next facade).
+// A plane through the centre is turned towards the majority of keyframe centres.
+Eigen::Vector3d OutwardNormal(const SpatialDatabase& db, const ProjectPlane& plane) {
+  const double centre_side = plane.normal.dot(db.model_centre()) + plane.offset;
+  if (std::abs(centre_side) > 0.5) return centre_side < 0 ? plane.normal : Eigen::Vector3d(-plane.normal);
+  int front = 0, back = 0;
+  for (size_t k = 0; k < db.project().keyframe_cam_from_cad.size(); ++k)
+    (plane.normal.dot(db.Geometry(k).centre) + plane.offset > 0 ? front : back)++;
+  return front >= back ? plane.normal : Eigen::Vector3d(-plane.normal);
+}
+
+// A CAD triangle that may lie on a plane.
+struct FaceTriangle {
+  int element = -1;
+  std::array<Eigen::Vector3d, 3> v;
+  double area = 0;
+};
+
+}  // namespace
+
+std::array<Eigen::Vector3d, 4> TexturePlane::CornersInCad() const {
+  return {cad_from_plane * Eigen::Vector3d(0, 0, 0), cad_from_plane * Eigen::Vector3d(width_m, 0, 0),
+          cad_from_plane * Eigen::Vector3d(width_m, height_m, 0), cad_from_plane * Eigen::Vector3d(0, height_m, 0)};
+}
+
+Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, const RegionOptions& options) {
+  const ProjectData& project = db.project();
+  const CadModel& cad = db.cad();
+  if (!project.registered) return Error{"the project is not registered (run plumbline register first)"};
+  if (project.planes.empty())
+    return Error{"the project has no fitted planes (run plumbline planes PROJECT first)"};
+  auto region = ResolveRegion(cad, options.elements);
+  if (!region) return region.error();
+
+  const double cos_max = std::cos(options.max_angle_deg * std::numbers::pi / 180);
+  const int plane_count = static_cast<int>(project.planes.size());
+  std::vector<Eigen::Vector3d> outward(plane_count);
+  std::vector<Eigen::AlignedBox3d> reach(plane_count);
+  for (int p = 0; p < plane_count; ++p) {
+    outward[p] = OutwardNormal(db, project.planes[p]);
+    // Coplanar patches (the fronts of a row of columns) are separate planes with one equation: only
+    // faces near a plane's own inliers belong to it.
+    reach[p] = project.planes[p].bounds;
+    if (!reach[p].isEmpty()) reach[p].extend(reach[p].min() - Eigen::Vector3d::Constant(0.5)).extend(
+        reach[p].max() + Eigen::Vector3d::Constant(0.5));
+  }
+
+  // Each triangle of the region goes to the closest plane it lies on (a ghost plane a few
+  // centimetres off a wall gets nothing).
+  std::vector<std::vector<FaceTriangle>> on_plane(plane_count);
+  for (int e : *region) {
+    const CadElement& element = cad.elements[e];
+    for (const Eigen::Vector3i& t : element.triangles) {
+      FaceTriangle tri{e, {element.vertices[t[0]], element.vertices[t[1]], element.vertices[t[2]]}, 0};
+      const Eigen::Vector3d cross = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]);
+      tri.area = 0.5 * cross.norm();
+      if (!(tri.area > 1e-9)) continue;
+      const Eigen::Vector3d n = cross.normalized();
+      Eigen::AlignedBox3d box;
+      for (const auto& v : tri.v) box.extend(v);
+      int best = -1;
+      double best_distance = 1e300;
+      for (int p = 0; p < plane_count; ++p) {
+        const ProjectPlane& plane = project.planes[p];
+        if (std::abs(n.dot(plane.normal)) < cos_max || reach[p].isEmpty() || !reach[p].intersects(box)) continue;
+        double worst = 0;
+        for (const auto& v : tri.v) worst = std::max(worst, std::abs(plane.normal.dot(v) + plane.offset));
+        if (worst <= options.max_distance_m && worst < best_distance) {
+          best = p;
+          best_distance = worst;
+        }
+      }
+      if (best >= 0) on_plane[best].push_back(tri);
+    }
+  }
+
+  std::vector<TexturePlane> planes;
+  const Eigen::Vector3d up = cad.up_axis.normalized();
+  const int n_side = std::max(2, options.frustum_samples_per_side);
+  for (int p = 0; p < plane_count; ++p) {
+    TexturePlane tp;
+    tp.plane = p;
+    tp.outward_normal = outward[p];
+    std::set<int> elements;
+    for (const auto& tri : on_plane[p]) {
+      tp.face_area_m2 += tri.area;
+      elements.insert(tri.element);
+    }
+    if (tp.face_area_m2 < options.min_face_area_m2) continue;
+    tp.elements.assign(elements.begin(), elements.end());
+
+    const Eigen::Vector3d n = outward[p];
+    Eigen::Vector3d down = -(up - up.dot(n) * n);
+    if (down.norm() < 0.1) down = n.unitOrthogonal();  // a horizontal plane: any in-plane axis
+    down.normalize();
+    const Eigen::Vector3d right = n.cross(down);
+    const ProjectPlane& plane = project.planes[p];
+    const Eigen::Vector3d on_plane_origin = -plane.offset * plane.normal;
+    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    for (const auto& tri : on_plane[p])
+      for (const auto& v : tri.v) {
+        const Eigen::Vector3d d = v - on_plane_origin;
+        x0 = std::min(x0, d.dot(right));
+        x1 = std::max(x1, d.dot(right));
+        y0 = std::min(y0, d.dot(down));
+        y1 = std::max(y1, d.dot(down));
+      }
+    Eigen::Matrix3d cad_from_plane_R;
+    cad_from_plane_R << right, down, -n;
+    tp.cad_from_plane = Rigid3d(Eigen::Quaterniond(cad_from_plane_R), on_plane_origin + x0 * right + y0 * down);
+    tp.width_m = x1 - x0;
+    tp.height_m = y1 - y0;
+
+    // Frustum test on a grid of the rectangle.
+    std::vector<Eigen::Vector3d> samples;
+    for (int i = 0; i < n_side; ++i)
+      for (int j = 0; j < n_side; ++j)
+        samples.push_back(tp.cad_from_plane *
+                          Eigen::Vector3d(tp.width_m * i / (n_side - 1), tp.height_m * j / (n_side - 1), 0));
+    for (size_t k = 0; k < project.keyframe_cam_from_cad.size(); ++k) {
+      const auto& g = db.Geometry(k);
+      if (n.dot(g.centre - on_plane_origin) <= 0) continue;  // behind the facade
+      const ImageProjector projector(db.CameraOf(k));
+      for (const auto& s : samples) {
+        if (projector.Project(g.R * s + g.t, 0)) {
+          tp.keyframes.push_back(static_cast<int>(k));
+          break;
+        }
+      }
+    }
+    if (tp.keyframes.empty()) continue;
+    planes.push_back(std::move(tp));
+  }
+  if (planes.empty())
+    return Error{options.elements.empty()
+                     ? "no fitted plane lies on a CAD face that a keyframe sees"
+                     : "no fitted plane lies on a face of the region's elements that a keyframe sees"};
+  std::stable_sort(planes.begin(), planes.end(),
+                   [](const TexturePlane& a, const TexturePlane& b) { return a.face_area_m2 > b.face_area_m2; });
+  return planes;
+}
+
+}  // namespace plumbline

@@ -1,0 +1,75 @@
+// Ray tracing of the textured quads for the evaluation: the quads become a CadModel (one element
+// per plane) so that the cad module's Embree BVH does the intersection.
+#include <algorithm>
+#include <cmath>
+
+#include "parallel.hpp"
+#include "plumbline/texture/texture_eval.hpp"
+
+namespace plumbline {
+
+TexturedModelRenderer::TexturedModelRenderer(const TexturedModel& model) : model_(model) {
+  quads_.source = "textured model";
+  for (const TexturedPlane& p : model.planes) {
+    CadElement e;
+    e.name = "plane_" + std::to_string(p.plane.plane);
+    for (const auto& c : p.plane.CornersInCad()) {
+      e.vertices.push_back(c);
+      e.bbox.extend(c);
+    }
+    e.triangles = {Eigen::Vector3i(0, 3, 2), Eigen::Vector3i(0, 2, 1)};
+    quads_.elements.push_back(std::move(e));
+  }
+  scene_ = std::make_unique<RayCaster>(quads_);
+}
+
+TexturedModelRenderer::~TexturedModelRenderer() = default;
+
+TexturedView TexturedModelRenderer::Render(const Camera& camera, const Rigid3d& cam_from_cad, int threads) const {
+  TexturedView out;
+  out.width = camera.width;
+  out.height = camera.height;
+  const size_t n = static_cast<size_t>(camera.width) * camera.height;
+  out.rgb.assign(n * 3, 0);
+  out.hit.assign(n, 0);
+  out.filled.assign(n, 0);
+  const Eigen::Vector3d centre = cam_from_cad.Center();
+  const Eigen::Quaterniond cad_from_cam = cam_from_cad.rotation.conjugate();
+  const int aw = model_.atlas_width, ah = model_.atlas_height;
+  const double texel = model_.texel_size_m;
+  std::vector<Rigid3d> plane_from_cad;
+  for (const auto& p : model_.planes) plane_from_cad.push_back(p.plane.cad_from_plane.inverse());
+
+  texture_detail::ParallelFor(camera.height, threads, [&](int v) {
+    for (int u = 0; u < camera.width; ++u) {
+      const Eigen::Vector3d dir = cad_from_cam * camera.RayFromPixel(Eigen::Vector2d(u, v));
+      const auto hit = scene_->FirstHit(centre, dir);
+      if (!hit) continue;
+      const size_t idx = static_cast<size_t>(v) * camera.width + u;
+      const TexturedPlane& p = model_.planes[hit->element];
+      const Eigen::Vector3d q = plane_from_cad[hit->element] * hit->point;
+      // Chart texel coordinates (centres at integers), clamped inside the chart.
+      const double x = std::clamp(q.x() / texel - 0.5, 0.0, p.width_px - 1.0);
+      const double y = std::clamp(q.y() / texel - 0.5, 0.0, p.height_px - 1.0);
+      const int x0 = std::min(static_cast<int>(x), std::max(p.width_px - 2, 0));
+      const int y0 = std::min(static_cast<int>(y), std::max(p.height_px - 2, 0));
+      const int x1 = std::min(x0 + 1, p.width_px - 1), y1 = std::min(y0 + 1, p.height_px - 1);
+      const double a = x - x0, b = y - y0;
+      auto at = [&](int cx, int cy, int c) {
+        return static_cast<double>(model_.atlas_rgb[(static_cast<size_t>(p.atlas_y + cy) * aw + p.atlas_x + cx) * 3 + c]);
+      };
+      for (int c = 0; c < 3; ++c) {
+        const double value = (1 - b) * ((1 - a) * at(x0, y0, c) + a * at(x1, y0, c)) +
+                             b * ((1 - a) * at(x0, y1, c) + a * at(x1, y1, c));
+        out.rgb[idx * 3 + c] = static_cast<std::uint8_t>(std::clamp(value + 0.5, 0.0, 255.0));
+      }
+      out.hit[idx] = 1;
+      const int nx = static_cast<int>(std::lround(x)), ny = static_cast<int>(std::lround(y));
+      out.filled[idx] = model_.atlas_mask[static_cast<size_t>(p.atlas_y + ny) * aw + p.atlas_x + nx] ? 1 : 0;
+      (void)ah;
+    }
+  });
+  return out;
+}
+
+}  // namespace plumbline

@@ -1,0 +1,155 @@
+// The textured model written as .glb and .obj and read back with assimp: meshes, texture
+// coordinates, the material's texture and the atlas it decodes to.
+#include "plumbline/texture/texture_io.hpp"
+
+#include <gtest/gtest.h>
+
+#include <assimp/cimport.h>
+#include <assimp/material.h>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <filesystem>
+#include <random>
+
+namespace plumbline {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Two planes, a 40x20 and a 10x30 chart, with a random atlas: the writers' input in miniature.
+TexturedModel SmallModel() {
+  TextureOptions o;
+  TexturedModel m;
+  m.texel_size_m = 0.05;
+  m.atlas_width = 64;
+  m.atlas_height = 32;
+  std::mt19937 rng(3);
+  m.atlas_rgb.resize(64 * 32 * 3);
+  for (auto& b : m.atlas_rgb) b = static_cast<std::uint8_t>(rng());
+  m.atlas_mask.assign(64 * 32, 255);
+  TexturedPlane a;
+  a.plane.plane = 0;
+  a.plane.width_m = 2.0;
+  a.plane.height_m = 1.0;
+  a.plane.outward_normal = Eigen::Vector3d::UnitZ();
+  Eigen::Matrix3d R;
+  R << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // x right, y down, z into the facade (-z)
+  a.plane.cad_from_plane = Rigid3d(Eigen::Quaterniond(R), Eigen::Vector3d(0, 3, 0));
+  a.atlas_x = 2, a.atlas_y = 2, a.width_px = 40, a.height_px = 20;
+  a.uv = {Eigen::Vector2d(2 / 64.0, 2 / 32.0), Eigen::Vector2d(42 / 64.0, 2 / 32.0), Eigen::Vector2d(42 / 64.0, 22 / 32.0),
+          Eigen::Vector2d(2 / 64.0, 22 / 32.0)};
+  TexturedPlane b = a;
+  b.plane.plane = 5;
+  b.plane.width_m = 0.5;
+  b.plane.height_m = 1.5;
+  b.plane.cad_from_plane.translation = Eigen::Vector3d(3, 3, 0.25);
+  b.atlas_x = 46, b.atlas_y = 1, b.width_px = 10, b.height_px = 30;
+  b.uv = {Eigen::Vector2d(46 / 64.0, 1 / 32.0), Eigen::Vector2d(56 / 64.0, 1 / 32.0), Eigen::Vector2d(56 / 64.0, 31 / 32.0),
+          Eigen::Vector2d(46 / 64.0, 31 / 32.0)};
+  m.planes = {a, b};
+  return m;
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("plumbline-texture-" + name + "-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+// Checks what assimp read against the model; returns the imported UV of the first mesh's vertices.
+void ExpectScene(const aiScene* scene, const TexturedModel& model) {
+  ASSERT_NE(scene, nullptr) << aiGetErrorString();
+  ASSERT_EQ(scene->mNumMeshes, model.planes.size());
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m) {
+    const aiMesh* mesh = scene->mMeshes[m];
+    EXPECT_EQ(mesh->mNumFaces, 2u);
+    ASSERT_TRUE(mesh->HasTextureCoords(0));
+    // Each vertex's position is a corner of one of the planes, with that corner's uv (assimp
+    // delivers v from the bottom, OpenGL's convention, for both formats).
+    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+      const Eigen::Vector3d p(mesh->mVertices[v].x, mesh->mVertices[v].y, mesh->mVertices[v].z);
+      const Eigen::Vector2d uv(mesh->mTextureCoords[0][v].x, 1.0 - mesh->mTextureCoords[0][v].y);
+      bool matched = false;
+      for (const auto& plane : model.planes) {
+        const auto corners = plane.plane.CornersInCad();
+        for (int c = 0; c < 4; ++c)
+          if ((corners[c] - p).norm() < 1e-5 && (plane.uv[c] - uv).norm() < 1e-6) matched = true;
+      }
+      EXPECT_TRUE(matched) << "vertex " << p.transpose() << " uv " << uv.transpose();
+    }
+    const aiMaterial* material = scene->mMaterials[mesh->mMaterialIndex];
+    const unsigned textures = material->GetTextureCount(aiTextureType_DIFFUSE) +
+                              material->GetTextureCount(aiTextureType_BASE_COLOR);
+    EXPECT_GE(textures, 1u);
+  }
+}
+
+cv::Mat DiffuseTexture(const aiScene* scene, const fs::path& folder) {
+  const aiMaterial* material = scene->mMaterials[scene->mMeshes[0]->mMaterialIndex];
+  aiString path;
+  if (material->GetTexture(aiTextureType_DIFFUSE, 0, &path) != AI_SUCCESS &&
+      material->GetTexture(aiTextureType_BASE_COLOR, 0, &path) != AI_SUCCESS)
+    return {};
+  if (const aiTexture* embedded = scene->GetEmbeddedTexture(path.C_Str())) {
+    if (embedded->mHeight != 0) return {};  // not a compressed image
+    const cv::Mat bytes(1, static_cast<int>(embedded->mWidth), CV_8U, embedded->pcData);
+    return cv::imdecode(bytes, cv::IMREAD_COLOR);
+  }
+  return cv::imread((folder / path.C_Str()).string(), cv::IMREAD_COLOR);
+}
+
+TEST(TextureIo, GlbReimportsWithItsEmbeddedAtlas) {
+  const TexturedModel model = SmallModel();
+  const fs::path dir = TempDir("glb");
+  ASSERT_TRUE(WriteGlb(model, dir / "model.glb").ok());
+  const aiScene* scene = aiImportFile((dir / "model.glb").c_str(), aiProcess_Triangulate);
+  ExpectScene(scene, model);
+  ASSERT_NE(scene, nullptr);
+  EXPECT_EQ(scene->mNumTextures, 1u);
+  const cv::Mat atlas = DiffuseTexture(scene, dir);
+  ASSERT_FALSE(atlas.empty());
+  EXPECT_EQ(atlas.cols, model.atlas_width);
+  EXPECT_EQ(atlas.rows, model.atlas_height);
+  // PNG is lossless: the atlas comes back byte for byte (BGR from OpenCV).
+  const cv::Vec3b px = atlas.at<cv::Vec3b>(5, 7);
+  const size_t i = (5 * 64 + 7) * 3;
+  EXPECT_EQ(px[2], model.atlas_rgb[i]);
+  EXPECT_EQ(px[1], model.atlas_rgb[i + 1]);
+  EXPECT_EQ(px[0], model.atlas_rgb[i + 2]);
+  aiReleaseImport(scene);
+  EXPECT_FALSE(fs::exists(dir / "model.glb.partial"));
+  fs::remove_all(dir);
+}
+
+TEST(TextureIo, ObjReimportsWithMtlAndPng) {
+  const TexturedModel model = SmallModel();
+  const fs::path dir = TempDir("obj");
+  ASSERT_TRUE(WriteTexturedModel(model, dir / "facade.obj").ok());
+  EXPECT_TRUE(fs::exists(dir / "facade.mtl"));
+  EXPECT_TRUE(fs::exists(dir / "facade.png"));
+  const aiScene* scene = aiImportFile((dir / "facade.obj").c_str(), aiProcess_Triangulate);
+  ExpectScene(scene, model);
+  ASSERT_NE(scene, nullptr);
+  const cv::Mat atlas = DiffuseTexture(scene, dir);
+  ASSERT_FALSE(atlas.empty());
+  EXPECT_EQ(atlas.cols, model.atlas_width);
+  EXPECT_EQ(atlas.rows, model.atlas_height);
+  aiReleaseImport(scene);
+  fs::remove_all(dir);
+}
+
+TEST(TextureIo, UnknownExtensionAndUnwritableFolderAreErrors) {
+  const TexturedModel model = SmallModel();
+  const auto ply = WriteTexturedModel(model, fs::temp_directory_path() / "x.ply");
+  ASSERT_FALSE(ply.ok());
+  EXPECT_NE(ply.error().message.find(".glb or .obj"), std::string::npos);
+  const auto denied = WriteGlb(model, "/proc/plumbline-no-such/model.glb");
+  ASSERT_FALSE(denied.ok());
+  EXPECT_NE(denied.error().message.find("model.glb"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace plumbline

@@ -1,0 +1,101 @@
+// Ortho texturing of the tiny site against the as-built truth: renders of the textured facade from
+// novel viewpoints against the generator's renders of the as-built scene, holes, texel coverage.
+#include "plumbline/texture/texture.hpp"
+
+#include <gtest/gtest.h>
+
+#include "../common/registered_site.hpp"
+#include "plumbline/synth/building.hpp"
+#include "plumbline/texture/texture_eval.hpp"
+
+namespace plumbline {
+namespace {
+
+// Measured on the tiny site with 4 novel views (docs/texture.md: 23.0 dB, SSIM 0.657), less a
+// margin. The hard-seam mosaic or a pose off by a few pixels falls below these.
+constexpr double kTinyPsnrFloorDb = 21.5;
+constexpr double kTinySsimFloor = 0.60;
+
+// The tiny site registered and planes fitted once for every test here.
+testing::RegisteredSite& Tiny() {
+  static std::unique_ptr<testing::RegisteredSite> site = [] {
+    auto s = testing::RegisterSite(TINY_SITE, /*fit_planes=*/true);
+    RemapToSynthMaterials(s->asbuilt);  // the renderer shades by SynthMaterial index
+    return s;
+  }();
+  return *site;
+}
+
+TextureOptions TinyOptions(TextureMethod method) {
+  TextureOptions o;
+  o.method = method;
+  o.texel_size_m = 0.02;  // the tiny site's keyframes give 55-85 px per metre
+  return o;
+}
+
+TEST(OrthoTexture, FindsTheFilmedFacadePlanes) {
+  auto planes = FindTexturePlanes(*Tiny().db);
+  ASSERT_TRUE(planes.ok()) << planes.error().message;
+  // The drone films the south facade (z = 0, normal +z): its wall plane is the largest, about
+  // the building's width by its height, bounded by the CAD faces on it.
+  const TexturePlane& wall = planes->front();
+  EXPECT_GT(wall.outward_normal.z(), 0.999);
+  EXPECT_NEAR(wall.cad_from_plane.translation.z(), 0.0, 0.01);
+  const auto& config = Tiny().site.config;
+  EXPECT_NEAR(wall.width_m, config.bays * config.bay_width_m, 1.0);
+  EXPECT_NEAR(wall.height_m, config.storeys * config.storey_height_m, 0.6);
+  EXPECT_FALSE(wall.keyframes.empty());
+  for (const auto& p : *planes) EXPECT_GT(p.outward_normal.z(), 0.99) << "only the south side is filmed";
+}
+
+TEST(OrthoTexture, MatchesTheAsBuiltFromNovelViews) {
+  TextureReport report;
+  auto model = TextureRegion(*Tiny().db, TinyOptions(TextureMethod::kOrtho), &report);
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  ASSERT_TRUE(report.success) << report.message;
+  // Every texel some keyframe sees gets colour (the method's own count).
+  EXPECT_DOUBLE_EQ(report.Coverage(), 1.0);
+  TextureEvalOptions eval;
+  eval.views = 4;
+  const TruthViews truth = RenderTruthViews(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, eval);
+  const TextureEvalReport q = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *model, eval);
+  // Coverage against the truth (true poses, as-built scene): no holes where a keyframe looks.
+  EXPECT_GT(q.truth_seen_texels, 10000);
+  EXPECT_GT(q.texel_coverage, 0.995);
+  EXPECT_LT(q.facade_hole_fraction, 0.01);
+  // Measured on this site: see docs/texture.md; thresholds are those minus a margin.
+  EXPECT_GT(q.mean_psnr_db, kTinyPsnrFloorDb);
+  EXPECT_GT(q.mean_ssim, kTinySsimFloor);
+  for (const auto& v : q.views) EXPECT_GT(v.facade_pixels, 1000);
+}
+
+TEST(OrthoTexture, BlendingDoesNotLoseToHardSeams) {
+  // Multi-band blending must not make the texture worse than the raw best-view mosaic.
+  TextureOptions hard = TinyOptions(TextureMethod::kOrtho);
+  hard.blend_bands = 0;
+  auto blended = TextureRegion(*Tiny().db, TinyOptions(TextureMethod::kOrtho));
+  auto raw = TextureRegion(*Tiny().db, hard);
+  ASSERT_TRUE(blended.ok() && raw.ok());
+  TextureEvalOptions eval;
+  eval.views = 3;
+  const TruthViews truth = RenderTruthViews(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, eval);
+  const auto qb = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *blended, eval);
+  const auto qr = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *raw, eval);
+  EXPECT_GT(qb.mean_psnr_db, qr.mean_psnr_db - 0.3);
+}
+
+TEST(PaperTexture, StitchesOrSaysWhyNot) {
+  TextureReport report;
+  auto model = TextureRegion(*Tiny().db, TinyOptions(TextureMethod::kPaper), &report);
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  ASSERT_FALSE(report.planes.empty());
+  for (const auto& p : report.planes) {
+    EXPECT_FALSE(p.message.empty()) << "plane " << p.plane;
+    if (p.ok) EXPECT_GT(p.textured_texels, 0) << p.message;
+    else EXPECT_EQ(p.textured_texels, 0) << p.message;
+  }
+  EXPECT_LE(report.Coverage(), 1.0);
+}
+
+}  // namespace
+}  // namespace plumbline
