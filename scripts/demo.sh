@@ -42,6 +42,16 @@ ls -1 "$OUT" | sed 's/^/  /'
 # model, measure it on the image. Planes first, so that measurements use the as-built facade.
 APP="$BUILD/src/app/plumbline-app"
 "$BIN" planes "$OUT/sample.plumbline" > "$OUT/planes.json"
+# Every window inspected against the design (docs/metric.md), checked against the site's truth.
+"$BIN" inspect "$OUT/sample.plumbline" --out "$OUT/inspection" --truth "$SAMPLE" --quiet > "$OUT/inspection_summary.json"
+python3 - "$OUT/inspection_summary.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+t = j["truth"]
+print(f"demo: inspect: {j['measured']} of {j['windows']} windows measured ({j['not_measured']} not seen whole), "
+      f"{j['flagged']} flagged; built {100*j['mean_deviation_width_m']:+.1f} cm wider on average; "
+      f"width error vs truth at most {100*t['max_abs_width_error_m']:.2f} cm")
+PY
 if [ ! -x "$APP" ]; then
   echo "demo: $APP is not built; run make build"
 elif [ -n "${DISPLAY:-}" ]; then

@@ -9,6 +9,11 @@ flat in int v_element;
 uniform vec3 u_light_dir_in_cad;  // towards the light, unit
 uniform int u_highlight_element;  // -1: none
 uniform vec3 u_highlight_color;
+// The inspection region (src/app/region_mask.hpp): element e is in it when texel
+// (e % 1024, e / 1024) is set; its elements are tinted.
+uniform sampler2D u_region_mask;
+uniform int u_region_elements;  // elements the mask covers
+uniform vec3 u_region_tint;
 
 out vec4 frag_color;
 
@@ -18,5 +23,9 @@ void main() {
     return;
   }
   float diffuse = abs(dot(normalize(v_normal), u_light_dir_in_cad));
-  frag_color = vec4(v_color * (0.45 + 0.55 * diffuse), 1.0);
+  vec3 color = v_color;
+  if (v_element >= 0 && v_element < u_region_elements &&
+      texelFetch(u_region_mask, ivec2(v_element % 1024, v_element / 1024), 0).r > 0.5)
+    color = mix(color, u_region_tint, 0.65);
+  frag_color = vec4(color * (0.45 + 0.55 * diffuse), 1.0);
 }

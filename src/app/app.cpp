@@ -22,6 +22,7 @@
 #include "script_player.hpp"
 #include "shader_dir.hpp"
 #include "state_dump.hpp"
+#include "textured_painter.hpp"
 #include "view_input.hpp"
 
 namespace plumbline::app {
@@ -34,12 +35,18 @@ void GlfwError(int code, const char* what) { std::fprintf(stderr, "plumbline-app
 struct Gpu {
   ModelPainter model;
   bool model_ok = false;
+  TexturedPainter textured;  // the fly-through's textured model
+  bool textured_ok = false;
   std::unique_ptr<GlTexture> shown;
   std::vector<std::unique_ptr<GlTexture>> thumbnails;
 
   void Sync(AppState& s, Controller& c) {
-    if (std::optional<ModelMesh> mesh = c.TakeModelMesh(); mesh && model_ok && s.db)
-      model.Upload(*mesh, *s.db);
+    if (std::optional<ModelMesh> mesh = c.TakeModelMesh(); mesh && model_ok && (s.db || s.wizard.session))
+      model.Upload(*mesh, s.db.get());
+    if (std::shared_ptr<const TexturedModel> m = c.TakeTexturedModel(); m && textured_ok) {
+      if (const std::string note = textured.Upload(*m); !note.empty()) c.SetStatus(note);
+    }
+    if (!s.texturing.has_model) textured.Drop();  // another project opened
     if (std::optional<RgbaImage> image = c.TakeShownImage()) {
       if (!shown) shown = std::make_unique<GlTexture>();
       shown->Upload(image->width, image->height, image->pixels);
@@ -114,9 +121,20 @@ int RunApp(const AppOptions& options) {
     } else {
       gpu->model_ok = true;
     }
+    if (!shader_dir.empty()) {
+      if (Status ok = gpu->textured.Setup(shader_dir); !ok.ok()) {
+        controller.ReportError(ok.error().message);
+      } else {
+        gpu->textured_ok = true;
+      }
+    }
     if (!options.project.empty()) {
       state.open_path_input = options.project;
       controller.OpenProject(options.project);
+    }
+    if (!options.register_site.empty()) {
+      state.wizard.site_input = options.register_site;
+      controller.OpenSite(options.register_site);
     }
     ViewInput view_input;
     // Without a script, --screenshot/--dump-state mean "when everything is shown, save and exit".
@@ -126,7 +144,7 @@ int RunApp(const AppOptions& options) {
 
     while (!glfwWindowShouldClose(window) && !state.quit) {
       state.frames.Tick();
-      const bool busy = !controller.Idle() || (player && !player->finished());
+      const bool busy = !controller.Idle() || (player && !player->finished()) || state.fly.moving;
       if (busy || save_when_idle) {
         glfwPollEvents();
       } else {
@@ -153,6 +171,7 @@ int RunApp(const AppOptions& options) {
       DrawImagePanel(state, controller, layout, gpu->shown.get());
       DrawViewStrip(state, controller, layout, gpu->thumbnails);
       DrawStatusBar(state, controller, layout);
+      DrawWizardModelMarkers(state);
       DrawErrorBanner(state, layout);
       ImGui::Render();
 
@@ -160,7 +179,11 @@ int RunApp(const AppOptions& options) {
       glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
       const float scale = win_w > 0 ? static_cast<float>(fb_w) / win_w : 1.0f;
-      if (gpu->model_ok) gpu->model.Render(state, fb_h, scale);
+      if (state.fly.active && gpu->textured_ok) {
+        gpu->textured.Render(state, fb_h, scale);
+      } else if (gpu->model_ok) {
+        gpu->model.Render(state, fb_h, scale);
+      }
       glViewport(0, 0, fb_w, fb_h);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());
 

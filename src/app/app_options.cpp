@@ -6,8 +6,9 @@ namespace plumbline::app {
 
 const char* AppUsage() {
   return "usage: plumbline-app [PROJECT] [--script FILE] [--screenshot PATH] [--dump-state PATH]\n"
-         "                     [--size WxH] [--no-vsync]\n"
+         "                     [--size WxH] [--no-vsync] [--register SITE_DIR]\n"
          "  PROJECT          a registered project (plumbline register SITE --out PROJECT)\n"
+         "  --register SITE  open a site folder in the registration wizard instead\n"
          "  --script FILE    play input events from FILE (docs/workstation.md)\n"
          "  --screenshot P   save the last frame as a PNG at the end\n"
          "  --dump-state P   write the app state as JSON at the end\n"
@@ -34,6 +35,8 @@ Result<AppOptions> ParseAppOptions(const std::vector<std::string>& args) {
       if (!value(&o.screenshot)) return Error{"--screenshot needs a path"};
     } else if (a == "--dump-state") {
       if (!value(&o.dump_state)) return Error{"--dump-state needs a path"};
+    } else if (a == "--register") {
+      if (!value(&o.register_site)) return Error{"--register needs a site folder"};
     } else if (a == "--no-vsync") {
       o.vsync = false;
     } else if (a == "--size") {
@@ -54,6 +57,8 @@ Result<AppOptions> ParseAppOptions(const std::vector<std::string>& args) {
       return Error{"more than one project given ('" + o.project + "' and '" + a + "')"};
     }
   }
+  if (!o.project.empty() && !o.register_site.empty())
+    return Error{"give a PROJECT or --register SITE, not both"};
   return o;
 }
 

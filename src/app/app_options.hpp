@@ -1,6 +1,6 @@
 // Command line of plumbline-app:
 //   plumbline-app [PROJECT] [--script FILE] [--screenshot PATH] [--dump-state PATH] [--size WxH]
-//                 [--no-vsync]
+//                 [--no-vsync] [--register SITE_DIR]
 #pragma once
 
 #include <string>
@@ -12,6 +12,7 @@ namespace plumbline::app {
 
 struct AppOptions {
   std::string project;     // opened at start when not empty
+  std::string register_site;  // a site folder opened in the registration wizard at start
   std::string script;      // input events to play (docs/workstation.md, "Scripts")
   std::string screenshot;  // PNG of the last frame, written at the end
   std::string dump_state;  // JSON of the app state, written at the end

@@ -12,12 +12,16 @@
 
 #include <Eigen/Core>
 
+#include "fly_camera.hpp"
 #include "frame_timer.hpp"
 #include "plumbline/metric/window_detector.hpp"
 #include "plumbline/project/project.hpp"
 #include "plumbline/spatial/query.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
+#include "region_select.hpp"
+#include "texturing_state.hpp"
 #include "view_camera.hpp"
+#include "wizard_state.hpp"
 
 namespace plumbline::app {
 
@@ -25,7 +29,8 @@ namespace plumbline::app {
 // the image only pans. kMeasure: clicks on the image place measurement points (section 5.5). The
 // registration wizard (issue 6 item 2, section 5.1) adds kRegister here and its own panel; panels
 // and the input handlers switch on the mode.
-enum class Mode { kInspect, kMeasure };
+// kRegister: clicks on the model and on the image place the registration wizard's corners.
+enum class Mode { kInspect, kMeasure, kRegister };
 const char* ModeName(Mode mode);
 
 struct Layers {
@@ -118,6 +123,15 @@ struct AppState {
   bool saving = false;
   PendingMeasurement pending;
 
+  // The registration wizard (section 5.1): a site being registered, or the open project again.
+  WizardState wizard;
+
+  // The inspection region (paper Figure 2a), saved with the project; texturing it; the
+  // fly-through of the textured model (issue 7; region_select.hpp, fly_camera.hpp).
+  InspectionRegion region;
+  Texturing texturing;
+  FlyThrough fly;
+
   Layers layers;
   ViewCamera camera;
   ScreenRect view3d;  // this frame's 3D view
@@ -136,5 +150,11 @@ struct AppState {
   int window_width = 0, window_height = 0;
   bool quit = false;
 };
+
+// The map whose keyframes the image panel shows: the open project's, else the wizard's.
+inline const SlamMap* ShownMap(const AppState& s) {
+  if (s.db) return &s.db->project().map;
+  return s.wizard.session ? &s.wizard.session->map : nullptr;
+}
 
 }  // namespace plumbline::app

@@ -75,17 +75,19 @@ void Controller::QueryByName(const std::string& name_or_guid) {
 }
 
 bool Controller::FocusOnElement(const std::string& name_or_guid) {
-  if (!s_.db) return false;
-  const std::optional<std::size_t> element = s_.db->cad().FindElement(name_or_guid);
+  // The open project's model, or the one the registration wizard shows.
+  const CadModel* cad = s_.db ? &s_.db->cad() : s_.wizard.session ? &s_.wizard.session->cad : nullptr;
+  if (!cad) return false;
+  const std::optional<std::size_t> element = cad->FindElement(name_or_guid);
   if (!element) return false;
-  const ElementFace face = OutwardFace(*s_.db, static_cast<int>(*element));
-  const Eigen::AlignedBox3d& box = s_.db->cad().elements[*element].bbox;
+  const ElementFace face = s_.db ? OutwardFace(*s_.db, static_cast<int>(*element))
+                                 : OutwardFace(*cad, static_cast<int>(*element));
+  const Eigen::AlignedBox3d& box = cad->elements[*element].bbox;
   const double radius = box.isEmpty() ? 1.0 : std::max(0.5 * box.diagonal().norm(), 0.5);
   Eigen::Vector3d outward = face.normal;
-  if (outward.squaredNorm() < 1e-12) outward = s_.db->cad().up_axis;
+  if (outward.squaredNorm() < 1e-12) outward = cad->up_axis;
   // A little above the face's normal, so that a facade is seen in context.
-  s_.camera.LookAt(Glm(face.centre), Glm(outward.normalized() + 0.25 * s_.db->cad().up_axis),
-                   3.0 * radius);
+  s_.camera.LookAt(Glm(face.centre), Glm(outward.normalized() + 0.25 * cad->up_axis), 3.0 * radius);
   return true;
 }
 
@@ -124,11 +126,11 @@ void Controller::Select(QueryResult result) {
 }
 
 void Controller::ShowKeyframe(int k) {
-  if (!s_.db || k < 0 || k >= static_cast<int>(s_.db->project().map.keyframes.size())) return;
+  if (k < 0 || k >= KeyframeCount()) return;
   if (s_.shown.index == k && (s_.shown.loaded || s_.shown.loading)) return;
   s_.shown = ShownKeyframe{};
   s_.shown.index = k;
-  s_.shown.image_path = s_.db->ImagePath(k).string();
+  s_.shown.image_path = ImagePathOf(k).string();
   s_.shown.loading = true;
   s_.image_view.zoom = 0;  // fit the new image
   s_.image_view.magnifier_valid = false;
@@ -153,6 +155,7 @@ void Controller::StartWindowDetection() {
 }
 
 void Controller::ClickImage(const Eigen::Vector2d& clicked_px) {
+  if (s_.mode == Mode::kRegister) return WizardClickImage(clicked_px);
   if (s_.mode != Mode::kMeasure || !s_.db || !s_.shown.loaded) return;
   if (clicked_px.x() < -0.5 || clicked_px.y() < -0.5 || clicked_px.x() > s_.shown.width - 0.5 ||
       clicked_px.y() > s_.shown.height - 0.5) {
@@ -213,10 +216,13 @@ void Controller::Save() {
   saving_revision_ = revision_;
   auto db = s_.db;
   auto measurements = s_.measurements;
+  saving_region_revision_ = s_.region.revision();
+  auto region = RegionNames(s_.db->cad(), s_.region);
   const std::string path = s_.project_path;
-  save_job_.Start("saving " + path, [db, measurements, path]() -> Result<Ok> {
+  save_job_.Start("saving " + path, [db, measurements, region, path]() -> Result<Ok> {
     ProjectData project = db->project();  // the database is immutable: copy, then add
     project.measurements = measurements;
+    project.region = region;
     return SaveProject(project, path);
   });
 }

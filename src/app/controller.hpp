@@ -13,6 +13,7 @@
 #include "image_loader.hpp"
 #include "jobs.hpp"
 #include "model_mesh.hpp"
+#include "texture_job.hpp"
 
 namespace plumbline::app {
 
@@ -59,6 +60,35 @@ class Controller {
   // Ctrl+S: the project with the measurements, all or nothing (SaveProject).
   void Save();
 
+  // The registration wizard (paper section 5.1; controller_register.cpp). OpenSite loads a site
+  // folder to register (the open project is closed; refused while it has unsaved measurements);
+  // RegisterOpenProject registers the open project's map again.
+  void OpenSite(const std::string& site_dir);
+  void RegisterOpenProject();
+  void WizardClickModel(double screen_x, double screen_y);  // a corner on the model, snapped
+  void WizardClickImage(const Eigen::Vector2d& pixel);        // the same corner in the keyframe
+  void WizardUndo();   // the last click
+  void WizardReset();  // every click and the result
+  void WizardRun();
+  // Saves the registered project to `project_path` (all or nothing) and opens it.
+  void WizardAccept(const std::string& project_path);
+
+  // The inspection region (paper Figure 2a; controller_region.cpp). Element indices into
+  // CadModel::elements; the view's Shift+click and Shift+drag and the Region panel call these.
+  void ToggleRegionElement(int element);
+  // Adds (or with `remove` takes out) every element whose outward face centre projects inside
+  // the screen box (region_select.hpp).
+  void SelectRegionBox(const ScreenRect& box, bool remove);
+  void ClearRegion();
+  // "Texture region": TextureRegion on a Job over the region's elements (empty: every facade
+  // plane), progress in state.texturing; the model goes to the fly-through when it is done.
+  void StartTexturing();
+  // T: the 3D view flies through the textured model; again (or Esc) back to the orbit camera,
+  // which flying leaves untouched (controller_fly.cpp).
+  void ToggleFlyThrough();
+  void EnterFlyThrough();
+  void LeaveFlyThrough();
+
   void ReportError(std::string message);
   void SetStatus(std::string message) { s_.status = std::move(message); }
 
@@ -66,11 +96,18 @@ class Controller {
   std::optional<ModelMesh> TakeModelMesh();
   std::optional<RgbaImage> TakeShownImage();
   std::vector<std::pair<int, RgbaImage>> TakeThumbnails();  // (slot in state.thumbnails, image)
+  std::shared_ptr<const TexturedModel> TakeTexturedModel();
 
  private:
   void Select(QueryResult result);
   void StartWindowDetection();
   void Adopt(OpenedProject opened);
+  // The opened project's saved region, and no textured model yet (controller_region.cpp).
+  void AdoptRegion();
+  void PollTexturing();
+  void PollWizardJobs();
+  std::filesystem::path ImagePathOf(int keyframe_index) const;  // the open project's or the wizard's
+  int KeyframeCount() const;
 
   AppState& s_;
   std::string opening_path_;
@@ -79,6 +116,18 @@ class Controller {
   Job<ThumbnailImages> thumbnail_job_;
   Job<std::vector<DetectedWindow>> windows_job_;
   Job<Ok> save_job_;
+  Job<TexturingResult> texture_job_;
+  std::shared_ptr<TextureProgress> texture_progress_;  // written by the job, read per frame
+  std::shared_ptr<const TexturedModel> textured_to_upload_;
+  std::uint64_t saving_region_revision_ = 0;
+  struct OpenedSite {
+    std::shared_ptr<const WizardSession> session;
+    ModelMesh mesh;
+  };
+  Job<OpenedSite> site_job_;
+  Job<WizardResult> wizard_job_;
+  Job<OpenedProject> accept_job_;
+  std::vector<float> wizard_edges_;  // the model's edges, CAD frame, for the reprojection check
   // Bumps on every change to the measurements; a save that finishes with the revision it started
   // from leaves nothing unsaved.
   std::uint64_t revision_ = 0, saving_revision_ = 0;

@@ -39,10 +39,14 @@ void Controller::Adopt(OpenedProject opened) {
   ClearSelection();
   s_.shown = ShownKeyframe{};
   s_.pending = PendingMeasurement{};
+  // A project opened while the wizard had a site: the site is no longer what is shown.
+  s_.wizard.session.reset();
+  if (s_.mode == Mode::kRegister) s_.mode = Mode::kInspect;
   s_.measurements = s_.db->project().measurements;
   s_.measurements_unsaved = false;
   ++revision_;
   mesh_to_upload_ = std::move(opened.mesh);
+  AdoptRegion();
   FitView();
   char text[160];
   std::snprintf(text, sizeof(text), "opened in %.2f s: %zu elements, %zu keyframes, %zu points",
@@ -52,6 +56,7 @@ void Controller::Adopt(OpenedProject opened) {
 }
 
 void Controller::PollJobs() {
+  PollWizardJobs();
   if (std::optional<Result<OpenedProject>> r = open_job_.Poll()) {
     s_.opening = false;
     if (r->ok()) {
@@ -104,17 +109,20 @@ void Controller::PollJobs() {
     s_.saving = false;
     if (r->ok()) {
       if (revision_ == saving_revision_) s_.measurements_unsaved = false;
+      s_.region.MarkSaved(saving_region_revision_);
       s_.status = "saved " + s_.project_path;
     } else {
       ReportError("save: " + r->error().message);
     }
   }
+  PollTexturing();
 }
 
 bool Controller::Idle() const {
   return !open_job_.busy() && !image_job_.busy() && !thumbnail_job_.busy() &&
-         !windows_job_.busy() && !save_job_.busy() && !mesh_to_upload_ && !image_to_upload_ &&
-         thumbnails_to_upload_.empty();
+         !windows_job_.busy() && !save_job_.busy() && !site_job_.busy() && !wizard_job_.busy() &&
+         !accept_job_.busy() && !mesh_to_upload_ && !image_to_upload_ &&
+         thumbnails_to_upload_.empty() && !texture_job_.busy() && !textured_to_upload_;
 }
 
 std::vector<std::string> Controller::BusyLabels() const {
@@ -130,6 +138,9 @@ std::vector<std::string> Controller::BusyLabels() const {
   add(thumbnail_job_);
   add(windows_job_);
   add(save_job_);
+  add(site_job_);
+  add(wizard_job_);
+  add(accept_job_);
   return out;
 }
 

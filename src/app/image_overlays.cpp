@@ -68,7 +68,9 @@ void Measurements(ImDrawList* draw, const AppState& s, const ScreenFromPixelFn& 
 
 void DrawImageOverlays(ImDrawList* draw, const AppState& s, const ScreenFromPixelFn& to_screen,
                        bool with_labels) {
-  if (!s.db || s.shown.index < 0) return;
+  if (s.shown.index < 0) return;
+  if (s.mode == Mode::kRegister) DrawWizardImageOverlay(draw, s, to_screen, with_labels);
+  if (!s.db) return;
   Windows(draw, s, to_screen);
   Outline(draw, s, to_screen);
   Measurements(draw, s, to_screen, with_labels);

@@ -6,6 +6,7 @@ const char* ModeName(Mode mode) {
   switch (mode) {
     case Mode::kInspect: return "inspect";
     case Mode::kMeasure: return "measure";
+    case Mode::kRegister: return "register";
   }
   return "unknown";
 }

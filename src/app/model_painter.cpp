@@ -36,7 +36,7 @@ Status ModelPainter::Setup(const std::filesystem::path& dir) {
   return Ok{};
 }
 
-void ModelPainter::Upload(const ModelMesh& mesh, const SpatialDatabase& db) {
+void ModelPainter::Upload(const ModelMesh& mesh, const SpatialDatabase* db) {
   triangles_->SetFloats(kPosition, 3, mesh.positions);
   triangles_->SetFloats(kNormal, 3, mesh.normals);
   triangles_->SetFloats(kColor, 3, mesh.colors);
@@ -47,12 +47,16 @@ void ModelPainter::Upload(const ModelMesh& mesh, const SpatialDatabase& db) {
   edges_->SetFloats(kColor, 3, edge_colors);
 
   std::vector<float> positions, colors;
-  for (const Eigen::Vector3d& p : db.project().point_in_cad) Push(positions, p);
-  PushColor(colors, 0.10f, 0.62f, 0.32f, db.project().point_in_cad.size());
+  if (db) {
+    for (const Eigen::Vector3d& p : db->project().point_in_cad) Push(positions, p);
+    PushColor(colors, 0.10f, 0.62f, 0.32f, db->project().point_in_cad.size());
+    // Frustums a few percent of the model's size: visible, not cluttering.
+    frustum_depth_m_ = std::max(0.04 * db->cad().Bounds().diagonal().norm(), 0.2);
+  }
   points_->SetFloats(kPosition, 3, positions);
   points_->SetFloats(kColor, 3, colors);
-  // Frustums a few percent of the model's size: visible, not cluttering.
-  frustum_depth_m_ = std::max(0.04 * db.cad().Bounds().diagonal().norm(), 0.2);
+  frustums_->SetFloats(kPosition, 3, {});
+  frustums_->SetFloats(kColor, 3, {});
   frustums_shown_ = -2;
   uploaded_ = true;
 }
@@ -115,11 +119,13 @@ void ModelPainter::Render(const AppState& s, int framebuffer_height, float scale
   glScissor(x, y, w, h);
   glClearColor(0.30f, 0.33f, 0.37f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  if (!uploaded_ || !s.db) {
+  const CadModel* cad = s.db ? &s.db->cad() : s.wizard.session ? &s.wizard.session->cad : nullptr;
+  if (!uploaded_ || !cad) {
     glDisable(GL_SCISSOR_TEST);
     return;
   }
-  if (frustums_shown_ != s.shown.index) UploadFrustums(*s.db, s.shown.index);
+  // An unregistered site has no aligned map: no points, no frustums.
+  if (s.db && frustums_shown_ != s.shown.index) UploadFrustums(*s.db, s.shown.index);
   UploadMarker(s);
 
   const glm::mat4 clip_from_cad = glm::mat4(s.camera.ClipFromCad(v));
@@ -134,12 +140,18 @@ void ModelPainter::Render(const AppState& s, int framebuffer_height, float scale
   mesh_program_->Set("u_clip_from_cad", clip_from_cad);
   // The light comes from over the viewer's shoulder, so that the facade facing the view is lit.
   const glm::dvec3 eye_dir = glm::normalize(s.camera.Eye() - s.camera.target());
-  const glm::dvec3 up(s.db->cad().up_axis.x(), s.db->cad().up_axis.y(), s.db->cad().up_axis.z());
+  const glm::dvec3 up(cad->up_axis.x(), cad->up_axis.y(), cad->up_axis.z());
   mesh_program_->Set("u_light_dir_in_cad", glm::vec3(glm::normalize(eye_dir + 0.6 * up)));
   mesh_program_->Set("u_highlight_element", s.has_selection ? s.selection.element : -1);
   mesh_program_->Set("u_highlight_color",
                      glm::vec3(kHighlightRgb[0] / 255.0f, kHighlightRgb[1] / 255.0f,
                                kHighlightRgb[2] / 255.0f));
+  // The inspection region, tinted (region_mask.hpp; texture unit 1, ImGui keeps unit 0).
+  region_mask_.Sync(s);
+  region_mask_.Bind(1);
+  mesh_program_->Set("u_region_mask", 1);
+  mesh_program_->Set("u_region_elements", region_mask_.element_count());
+  mesh_program_->Set("u_region_tint", glm::vec3(kRegionTintRgb[0], kRegionTintRgb[1], kRegionTintRgb[2]));
   triangles_->Draw(GL_TRIANGLES);
   glDisable(GL_POLYGON_OFFSET_FILL);
 

@@ -10,6 +10,7 @@
 #include "gl_mesh.hpp"
 #include "gl_program.hpp"
 #include "model_mesh.hpp"
+#include "region_mask.hpp"
 
 namespace plumbline::app {
 
@@ -17,8 +18,9 @@ class ModelPainter {
  public:
   // Compiles shaders/mesh.* and shaders/color.*; errors name the file.
   Status Setup(const std::filesystem::path& shader_dir);
-  // A new project: its model, points and frustums.
-  void Upload(const ModelMesh& mesh, const SpatialDatabase& db);
+  // A new project: its model, points and frustums; without a database (a site being registered)
+  // the model alone.
+  void Upload(const ModelMesh& mesh, const SpatialDatabase* db);
   // framebuffer_scale: framebuffer pixels per screen pixel (HiDPI).
   void Render(const AppState& state, int framebuffer_height, float framebuffer_scale);
 
@@ -31,6 +33,7 @@ class ModelPainter {
   int frustums_shown_ = -2;  // the shown keyframe the frustums were coloured for
   double frustum_depth_m_ = 1;
   bool uploaded_ = false;
+  RegionMask region_mask_;  // the inspection region's tint
 };
 
 }  // namespace plumbline::app

@@ -21,15 +21,21 @@ bool ClickedWithLeft(bool button_pressed) {
 }
 
 void Header(const AppState& s) {
-  if (s.shown.index < 0) {
+  if (s.shown.index < 0 || !ShownMap(s)) {
     ImGui::TextDisabled("No keyframe: click an element on the model.");
   } else {
-    const Keyframe& k = s.db->project().map.keyframes[s.shown.index];
+    const Keyframe& k = ShownMap(s)->keyframes[s.shown.index];
     ImGui::Text("keyframe %lld  %s  %dx%d", static_cast<long long>(k.id),
                 std::filesystem::path(s.shown.image_path).filename().c_str(), s.shown.width,
                 s.shown.height);
   }
-  if (s.mode == Mode::kMeasure) {
+  if (s.mode == Mode::kRegister) {
+    if (s.wizard.pixels.size() < 4)
+      ImGui::TextColored(ImVec4(0.4f, 0.9f, 1, 1), "Register: click corner %zu of 4 in this keyframe",
+                         s.wizard.pixels.size() + 1);
+    else
+      ImGui::TextColored(ImVec4(0.4f, 0.9f, 1, 1), "Register: 4 corners clicked (Undo changes the last)");
+  } else if (s.mode == Mode::kMeasure) {
     ImGui::TextColored(ImVec4(1, 0.9f, 0.2f, 1),
                        s.pending.active ? "Measure: click the second point (Esc cancels)"
                                         : "Measure: click the first point");

@@ -23,7 +23,7 @@ void ProjectSection(AppState& s, Controller& c) {
   ImGui::SameLine();
   if (ImGui::Button("Open") || enter) c.OpenProject(s.open_path_input);
   ImGui::BeginDisabled(!s.db || s.saving);
-  const std::string save = s.measurements_unsaved ? "Save *  (Ctrl+S)" : "Save  (Ctrl+S)";
+  const std::string save = s.measurements_unsaved || s.region.unsaved() ? "Save *  (Ctrl+S)" : "Save  (Ctrl+S)";
   if (ImGui::Button(save.c_str())) c.Save();
   ImGui::EndDisabled();
 }
@@ -33,6 +33,8 @@ void ModeAndLayers(AppState& s, Controller& c) {
   ImGui::RadioButton("Inspect", &mode, static_cast<int>(Mode::kInspect));
   ImGui::SameLine();
   ImGui::RadioButton("Measure (M)", &mode, static_cast<int>(Mode::kMeasure));
+  ImGui::SameLine();
+  ImGui::RadioButton("Register", &mode, static_cast<int>(Mode::kRegister));
   if (mode != static_cast<int>(s.mode)) {
     s.mode = static_cast<Mode>(mode);
     c.CancelPendingMeasurement();
@@ -129,7 +131,12 @@ void DrawLeftPanel(AppState& s, Controller& c, const Layout& layout) {
   if (ImGui::CollapsingHeader("Project", ImGuiTreeNodeFlags_DefaultOpen)) ProjectSection(s, c);
   if (ImGui::CollapsingHeader("Mode and layers", ImGuiTreeNodeFlags_DefaultOpen))
     ModeAndLayers(s, c);
+  // Open while registering: the steps are the mode's instructions.
+  if (s.mode == Mode::kRegister) ImGui::SetNextItemOpen(true);
+  if (ImGui::CollapsingHeader("Registration")) DrawRegistrationSection(s, c);
   if (ImGui::CollapsingHeader("Element", ImGuiTreeNodeFlags_DefaultOpen)) SearchAndSelection(s, c);
+  if (ImGui::CollapsingHeader("Region and fly-through", ImGuiTreeNodeFlags_DefaultOpen))
+    DrawRegionSection(s, c);
   char title[64];
   std::snprintf(title, sizeof(title), "Measurements (%zu)###measurements", s.measurements.size());
   if (ImGui::CollapsingHeader(title, ImGuiTreeNodeFlags_DefaultOpen)) MeasurementList(s, c);

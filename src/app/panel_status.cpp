@@ -27,9 +27,10 @@ void DrawStatusBar(const AppState& s, const Controller& c, const Layout& layout)
     ImGui::TextDisabled("|");
     ImGui::SameLine();
   }
+  DrawRegionStatus(s);
   ImGui::TextUnformatted(s.status.c_str());
   char right[128];
-  std::snprintf(right, sizeof(right), "%s%s  %.1f ms/frame", s.measurements_unsaved ? "unsaved  " : "",
+  std::snprintf(right, sizeof(right), "%s%s  %.1f ms/frame", s.measurements_unsaved || s.region.unsaved() ? "unsaved  " : "",
                 ModeName(s.mode), 1000.0f / std::max(ImGui::GetIO().Framerate, 1e-3f));
   const float w = ImGui::CalcTextSize(right).x;
   ImGui::SameLine(std::max(layout.status.width - w - 12, ImGui::GetCursorPosX() + 20));

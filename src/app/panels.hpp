@@ -28,5 +28,13 @@ void DrawViewStrip(AppState& state, Controller& controller, const Layout& layout
 void DrawStatusBar(const AppState& state, const Controller& controller, const Layout& layout);
 // Over the 3D view while there are errors the engineer has not dismissed.
 void DrawErrorBanner(AppState& state, const Layout& layout);
+// The registration wizard (panel_register.cpp): its section of the left panel, and the clicked
+// model corners drawn over the 3D view.
+void DrawRegistrationSection(AppState& state, Controller& controller);
+void DrawWizardModelMarkers(const AppState& state);
+// The inspection region and its texturing (panel_region.cpp): the left panel's Region section,
+// and the texturing progress and fly-through speed at the start of the status bar.
+void DrawRegionSection(AppState& state, Controller& controller);
+void DrawRegionStatus(const AppState& state);
 
 }  // namespace plumbline::app

@@ -4,6 +4,8 @@
 #include <map>
 #include <sstream>
 
+#include "script_region_fly.hpp"
+
 namespace plumbline::app {
 namespace {
 
@@ -25,6 +27,13 @@ const std::map<std::string, Syntax>& Commands() {
       {"mode", {0, 0, 1, 1}},          {"toggle", {0, 0, 2, 2}},
       {"show_view", {1, 1, 0, 0}},     {"screenshot", {0, 0, -1, -1}},
       {"dump_state", {0, 0, -1, -1}},  {"reset_frame_times", {0, 0, 0, 0}},
+      {"open_site", {0, 0, -1, -1}},   {"click_model_point", {3, 3, 0, 0}},
+      {"wizard", {0, 0, 1, 2}},
+      // The inspection region, texturing, the fly-through (script_region_fly.hpp).
+      {"region_click", {0, 0, -1, -1}}, {"region_box", {4, 4, 0, 1}},
+      {"region_clear", {0, 0, 0, 0}},  {"texture", {0, 1, 0, 1}},
+      {"fly_dt", {1, 1, 0, 0}},        {"fly_speed", {1, 1, 0, 0}},
+      {"fly_to", {5, 5, 0, 0}},        {"hold", {1, 1, 1, 1}},
   };
   return kCommands;
 }
@@ -87,12 +96,13 @@ Result<std::vector<ScriptCommand>> ParseScript(const std::string& text, const st
                    " (see docs/workstation.md, \"Scripts\")"};
     if ((c.name == "click" || c.name == "drag") && w == 1 && !IsButton(c.args[0]))
       return Error{where + "button '" + c.args[0] + "' is not left, right or middle"};
-    if (c.name == "mode" && c.args[0] != "inspect" && c.args[0] != "measure")
-      return Error{where + "mode '" + c.args[0] + "' is not inspect or measure"};
+    if (c.name == "mode" && c.args[0] != "inspect" && c.args[0] != "measure" && c.args[0] != "register")
+      return Error{where + "mode '" + c.args[0] + "' is not inspect, measure or register"};
     if (c.name == "toggle" && c.args[1] != "on" && c.args[1] != "off")
       return Error{where + "toggle " + c.args[0] + " '" + c.args[1] + "': expected on or off"};
     if (c.name == "wait_frames" && c.numbers[0] < 0)
       return Error{where + "wait_frames needs a count >= 0"};
+    if (const std::string why = CheckRegionFlyCommand(c); !why.empty()) return Error{where + why};
     commands.push_back(std::move(c));
   }
   return commands;

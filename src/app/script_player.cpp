@@ -73,6 +73,7 @@ void ScriptPlayer::Click(float x, float y, int button) {
 }
 
 void ScriptPlayer::Execute(const ScriptCommand& cmd, AppState& s, Controller& c) {
+  if (ExecuteRegionFly(cmd, s, c)) return;
   const std::vector<double>& n = cmd.numbers;
   const std::string& name = cmd.name;
   if (name == "wait_frames") {
@@ -148,6 +149,30 @@ void ScriptPlayer::Execute(const ScriptCommand& cmd, AppState& s, Controller& c)
         !s.image_view.magnifier.Contains(static_cast<float>(at.x()), static_cast<float>(at.y())))
       return Fail(cmd, "the magnifier does not show the pixel", c);
     Click(static_cast<float>(at.x()), static_cast<float>(at.y()), 0);
+  } else if (name == "click_model_point") {
+    // A CAD point (e.g. a corner the registration wizard needs), clicked where the view shows it.
+    const std::optional<glm::dvec2> at = s.camera.ToScreen(glm::dvec3(n[0], n[1], n[2]), s.view3d);
+    if (!at || !s.view3d.Contains(static_cast<float>(at->x), static_cast<float>(at->y)))
+      return Fail(cmd, "the point is outside the 3D view", c);
+    Click(static_cast<float>(at->x), static_cast<float>(at->y), 0);
+  } else if (name == "open_site") {
+    s.wizard.site_input = cmd.args[0];
+    c.OpenSite(cmd.args[0]);
+  } else if (name == "wizard") {
+    const std::string& what = cmd.args[0];
+    if (what == "run") {
+      c.WizardRun();
+    } else if (what == "accept") {
+      c.WizardAccept(cmd.args.size() > 1 ? cmd.args[1] : s.wizard.out_path);
+    } else if (what == "undo") {
+      c.WizardUndo();
+    } else if (what == "reset") {
+      c.WizardReset();
+    } else if (what == "again") {
+      c.RegisterOpenProject();
+    } else {
+      return Fail(cmd, "wizard takes run, accept [PATH], undo, reset or again", c);
+    }
   } else if (name == "look_at_element") {
     if (!c.FocusOnElement(cmd.args[0])) return Fail(cmd, "no element '" + cmd.args[0] + "'", c);
   } else if (name == "search") {
@@ -157,7 +182,7 @@ void ScriptPlayer::Execute(const ScriptCommand& cmd, AppState& s, Controller& c)
     s.open_path_input = cmd.args[0];
     c.OpenProject(cmd.args[0]);
   } else if (name == "mode") {
-    s.mode = cmd.args[0] == "measure" ? Mode::kMeasure : Mode::kInspect;
+    s.mode = cmd.args[0] == "measure" ? Mode::kMeasure : cmd.args[0] == "register" ? Mode::kRegister : Mode::kInspect;
     c.CancelPendingMeasurement();
   } else if (name == "toggle") {
     bool* layer = LayerByName(s.layers, cmd.args[0]);
@@ -187,9 +212,12 @@ void ScriptPlayer::BeforeNewFrame(AppState& s, Controller& c) {
     io.KeysDown[held_key_] = false;
     held_key_ = -1;
   }
+  for (int key : held_down_) io.KeysDown[key] = false;
+  held_down_.clear();
   current_.wheel = 0;
   current_.key = -1;
   current_.ctrl = current_.shift = current_.alt = false;
+  current_.held.clear();
   if (frames_.empty()) {
     if (wait_frames_ > 0) {
       --wait_frames_;
@@ -218,6 +246,10 @@ void ScriptPlayer::BeforeNewFrame(AppState& s, Controller& c) {
   if (current_.key >= 0) {
     io.KeysDown[current_.key] = true;
     held_key_ = current_.key;
+  }
+  for (int key : current_.held) {
+    io.KeysDown[key] = true;
+    held_down_.push_back(key);
   }
 }
 

@@ -38,8 +38,11 @@ class ScriptPlayer {
     float wheel = 0;
     int key = -1;  // GLFW key code pressed this frame
     bool ctrl = false, shift = false, alt = false;
+    std::vector<int> held;  // GLFW keys down during this frame (hold)
   };
   void Execute(const ScriptCommand& command, AppState& state, Controller& controller);
+  // The region, texturing and fly-through commands (script_region_fly.hpp); false for others.
+  bool ExecuteRegionFly(const ScriptCommand& command, AppState& state, Controller& controller);
   void Click(float x, float y, int button);
   void Fail(const ScriptCommand& command, const std::string& why, Controller& controller);
 
@@ -52,6 +55,7 @@ class ScriptPlayer {
   int idle_frames_ = 0;
   std::chrono::steady_clock::time_point idle_deadline_;
   int held_key_ = -1;
+  std::vector<int> held_down_;  // the keys of the last frame's `held`, released before the next
   Requests requests_;
 };
 

@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "region_fly_dump.hpp"
+
 namespace plumbline::app {
 namespace {
 
@@ -57,7 +59,8 @@ json Shown(const AppState& s) {
     for (const Eigen::Vector2d& c : w.corners) corners.push_back(Vec(c));
     windows.push_back({{"corners", corners}, {"width_px", w.width_px}, {"height_px", w.height_px}});
   }
-  const std::int64_t id = s.db ? s.db->project().map.keyframes[s.shown.index].id : -1;
+  const SlamMap* map = ShownMap(s);
+  const std::int64_t id = map ? map->keyframes[s.shown.index].id : -1;
   return {{"index", s.shown.index},
           {"id", id},
           {"image", s.shown.image_path},
@@ -97,6 +100,40 @@ json Camera(const AppState& s) {
           {"clip_from_cad", Matrix(c.ClipFromCad(s.view3d))}};
 }
 
+json Wizard(const AppState& s) {
+  const WizardState& w = s.wizard;
+  json cad = json::array(), px = json::array();
+  for (const Eigen::Vector3d& p : w.cad_points) cad.push_back(Vec(p));
+  for (const Eigen::Vector2d& p : w.pixels) px.push_back(Vec(p));
+  json j = {{"session", w.session ? json(w.session->source) : json(nullptr)},
+            {"opening", w.opening},
+            {"keyframe_index", w.keyframe_index},
+            {"cad_points", cad},
+            {"pixels", px},
+            {"running", w.running},
+            {"saving", w.saving},
+            {"out_path", w.out_path},
+            {"result", nullptr}};
+  if (w.has_result && w.result) {
+    const WizardResult& r = *w.result;
+    json predicted = json::array(), residuals = json::array();
+    for (int i = 0; i < 4; ++i) predicted.push_back(Vec(r.predicted_px[i])), residuals.push_back(r.residuals_px[i]);
+    const Sim3d& t = r.report.cad_from_map;
+    j["result"] = {{"success", r.report.success},
+                   {"message", r.report.message},
+                   {"method", r.report.method},
+                   {"cad_from_map", {{"scale", t.scale},
+                                     {"rotation_wxyz", {t.rotation.w(), t.rotation.x(), t.rotation.y(), t.rotation.z()}},
+                                     {"translation", Vec(t.translation)}}},
+                   {"predicted_px", predicted},
+                   {"residuals_px", residuals},
+                   {"rms_px", r.rms_px},
+                   {"edge_polylines", r.edges_px.size()},
+                   {"planes", r.project.planes.size()}};
+  }
+  return j;
+}
+
 }  // namespace
 
 std::string DumpStateJson(const AppState& s) {
@@ -117,6 +154,7 @@ std::string DumpStateJson(const AppState& s) {
                                {"from_px", Vec(s.pending.from_px)}}
                         : json(nullptr)},
       {"view_camera", Camera(s)},
+      {"wizard", Wizard(s)},
       {"image_view",
        {{"area", Rect(iv.area)},
         {"zoom", iv.zoom},
@@ -130,6 +168,9 @@ std::string DumpStateJson(const AppState& s) {
         {"outline", s.layers.outline},
         {"windows", s.layers.windows},
         {"corner_snap", s.layers.corner_snap}}},
+      {"region", RegionJson(s)},
+      {"texturing", TexturingJson(s)},
+      {"fly", FlyJson(s)},
       {"errors", s.errors},
       {"status", s.status},
       {"frame_times",

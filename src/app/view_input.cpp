@@ -30,14 +30,27 @@ void Shortcuts(AppState& s, Controller& c) {
 
 void ViewInput::Handle(AppState& s, Controller& c) {
   const ImGuiIO& io = ImGui::GetIO();
+  // The fly-through owns the view and its keys while on (fly_input.hpp).
+  if (fly_input.Handle(s, c)) {
+    for (bool& p : pressed_in_view) p = false;
+    return;
+  }
   Shortcuts(s, c);
   const bool over = !io.WantCaptureMouse && s.view3d.Contains(io.MousePos.x, io.MousePos.y);
+  // Shift+click and Shift+drag mark the inspection region (region_input.hpp).
+  if (region_input.Handle(s, c, over)) return;
   for (int b = 0; b < 3; ++b) {
     if (ImGui::IsMouseClicked(b)) pressed_in_view[b] = over;
   }
   if (pressed_in_view[0] && ImGui::IsMouseReleased(0)) {
     pressed_in_view[0] = false;
-    if (io.MouseDragMaxDistanceSqr[0] < kClickSlopPxSqr) c.QueryAtScreen(io.MousePos.x, io.MousePos.y);
+    if (io.MouseDragMaxDistanceSqr[0] < kClickSlopPxSqr) {
+      if (s.mode == Mode::kRegister) {
+        c.WizardClickModel(io.MousePos.x, io.MousePos.y);
+      } else {
+        c.QueryAtScreen(io.MousePos.x, io.MousePos.y);
+      }
+    }
   }
   for (int b = 1; b < 3; ++b)
     if (!io.MouseDown[b]) pressed_in_view[b] = false;

@@ -1,6 +1,8 @@
 // plumbline texture: the photo-textured as-built model of a registered project (paper section 5.6)
 // as .glb or .obj; plumbline eval texture: both methods against a site's ground truth.
+#include <chrono>
 #include <cstdio>
+#include <optional>
 #include <iostream>
 #include <sstream>
 
@@ -31,7 +33,8 @@ TextureProgressFn StderrProgress(const std::string& label) {
   };
 }
 
-// Fills options from --method, --region, --texel-size, --threads, --bands; empty or an error message.
+// Fills options from --method, --region, --texel-size, --texel-samples, --threads, --bands; empty or
+// an error message.
 std::string ParseTextureOptions(const Args& args, TextureOptions* options) {
   if (auto m = args.Get("--method"))
     if (!ParseTextureMethod(*m, &options->method)) return "--method must be ortho or paper";
@@ -47,6 +50,10 @@ std::string ParseTextureOptions(const Args& args, TextureOptions* options) {
   if (auto t = args.Get("--threads")) {
     if (!ParseInt(*t, &n) || n < 0 || n > 256) return "--threads must be 0 (all) .. 256";
     options->threads = static_cast<int>(n);
+  }
+  if (auto t = args.Get("--texel-samples")) {
+    if (!ParseInt(*t, &n) || n < 1 || n > 8) return "--texel-samples must be 1 .. 8";
+    options->texel_samples = static_cast<int>(n);
   }
   if (auto b = args.Get("--bands")) {
     if (!ParseInt(*b, &n) || n < 0 || n > 10) return "--bands must be 0 (hard seams) .. 10";
@@ -78,8 +85,8 @@ json ReportJson(const TextureReport& r, const TexturedModel* model = nullptr) {
           {"planes", planes}};
 }
 
-const std::vector<std::string> kTextureValueKeys = {"--out", "--method", "--region", "--texel-size", "--threads",
-                                                    "--bands"};
+const std::vector<std::string> kTextureValueKeys = {"--out",     "--method", "--region",       "--texel-size",
+                                                    "--threads", "--bands",  "--texel-samples"};
 
 }  // namespace
 
@@ -90,8 +97,9 @@ int RunTexture(int argc, char** argv) {
   if (args.Has("--help") || args.positional.size() != 1 || !args.Get("--out")) {
     std::cout << "usage: plumbline texture PROJECT --out FILE.glb|FILE.obj [--method ortho|paper]\n"
                  "                         [--region NAME,GUID,PREFIX...] [--texel-size M] [--bands N] [--threads N]\n"
-                 "  textures the facade planes of the region (default: every plane a keyframe sees) from the\n"
-                 "  registered keyframes; .obj also writes FILE.mtl and FILE.png; report as JSON on stdout\n";
+                 "  textures the facade planes of the region (default: the project's saved region, else every\n"
+                 "  plane a keyframe sees) from the registered keyframes; .obj also writes FILE.mtl and\n"
+                 "  FILE.png; report as JSON on stdout\n";
     return args.Has("--help") ? 0 : 1;
   }
   TextureOptions options;
@@ -105,6 +113,13 @@ int RunTexture(int argc, char** argv) {
   if (!args.Has("--quiet")) options.progress = StderrProgress("texture");
   auto db = SpatialDatabase::Open(project);
   if (!db) return Fail("texture", db.error().message);
+  // Without --region, the region the engineer marked in the workstation (saved in the project).
+  if (options.region.elements.empty() && !(*db)->project().region.empty()) {
+    options.region.elements = (*db)->project().region;
+    if (!args.Has("--quiet"))
+      std::fprintf(stderr, "texture: the project's region, %zu element%s\n", options.region.elements.size(),
+                   options.region.elements.size() == 1 ? "" : "s");
+  }
   TextureReport report;
   auto model = TextureRegion(**db, options, &report);
   if (!model) {
@@ -122,15 +137,19 @@ int RunTexture(int argc, char** argv) {
 int RunEvalTexture(int argc, char** argv) {
   Args args;
   std::vector<std::string> keys = kTextureValueKeys;
-  keys.push_back("--views");
+  keys.insert(keys.end(), {"--views", "--methods", "--supersample"});
   if (auto e = ParseArgs(argc, argv, 3, keys, {"--help", "--quiet", "--json"}, &args); !e.empty())
     return Fail("eval", e);
   if (args.Has("--help") || args.positional.size() != 2) {
     std::cout << "usage: plumbline eval texture SITE_DIR PROJECT [--views N] [--texel-size M] [--region ...]\n"
-                 "                              [--out DIR] [--json]\n"
+                 "                              [--methods LIST] [--supersample N] [--out DIR] [--json]\n"
                  "  textures PROJECT by both methods (ortho, paper) and compares renders of each from N novel\n"
-                 "  viewpoints with as-built renders of the site: PSNR, SSIM, holes, texel coverage, edge\n"
-                 "  straightness; --out DIR keeps the models (ortho.glb, paper.glb) and the renders\n";
+                 "  viewpoints with as-built renders of the site: PSNR (per material class too), SSIM, holes,\n"
+                 "  texel coverage, window edge straightness; --methods picks from ortho, paper,\n"
+                 "  reference-ortho, reference-keyframe (the truth's own texture seen along the normal / from\n"
+                 "  the best keyframe: upper bounds for a planar texture; default ortho,paper);\n"
+                 "  --supersample N renders the model with N x N rays per pixel (default: as the truth);\n"
+                 "  --out DIR keeps the models (<method>.glb) and the renders\n";
     return args.Has("--help") ? 0 : 1;
   }
   TextureOptions options;
@@ -140,6 +159,22 @@ int RunEvalTexture(int argc, char** argv) {
   if (auto v = args.Get("--views")) {
     if (!ParseInt(*v, &n) || n < 1 || n > 1000) return Fail("eval", "--views must be 1 .. 1000");
     eval.views = static_cast<int>(n);
+  }
+  if (auto v = args.Get("--supersample")) {
+    if (!ParseInt(*v, &n) || n < 1 || n > 8) return Fail("eval", "--supersample must be 1 .. 8");
+    eval.supersample = static_cast<int>(n);
+  }
+  std::vector<std::string> methods = {"ortho", "paper"};
+  if (auto m = args.Get("--methods")) {
+    methods.clear();
+    std::stringstream in(*m);
+    for (std::string entry; std::getline(in, entry, ',');) {
+      if (entry != "ortho" && entry != "paper" && entry != "reference-ortho" && entry != "reference-keyframe")
+        return Fail("eval", "--methods: unknown method '" + entry +
+                                "' (ortho, paper, reference-ortho, reference-keyframe)");
+      methods.push_back(entry);
+    }
+    if (methods.empty()) return Fail("eval", "--methods names no method");
   }
   eval.threads = options.threads;
   if (auto dir = args.Get("--out")) eval.views_dir = *dir;
@@ -157,20 +192,40 @@ int RunEvalTexture(int argc, char** argv) {
   const TruthViews truth = RenderTruthViews(*site, *asbuilt, asbuilt_scene, eval);
 
   json results = json::array();
-  std::ostringstream table;
-  table << "| method | texturing s | planes | PSNR dB | SSIM | facade holes | texel coverage | edges | edge max px | "
-           "edge p95 px | edge median px | as-built edge max / p95 px |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (TextureMethod method : {TextureMethod::kOrtho, TextureMethod::kPaper}) {
-    options.method = method;
-    if (!quiet) options.progress = StderrProgress(TextureMethodName(method));
+  std::ostringstream table, classes;
+  table << "| method | texturing s | planes | PSNR dB (mean of views / pooled) | SSIM | facade holes | "
+           "texel coverage | edges (located / in truth) | edge max / p95 / median px | edge median RMS px | "
+           "edges < 1 px | edge offset median / p95 px | as-built (floor) max / p95 / median px |\n"
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::optional<TexturedModel> ortho_model;  // the layout of the reference textures
+  for (const std::string& name : methods) {
     TextureReport report;
-    auto model = TextureRegion(**db, options, &report);
-    if (!model) return Fail("eval", args.positional[1] + ": " + model.error().message);
+    std::optional<TexturedModel> model;
+    if (name == "ortho" || name == "paper" || !ortho_model) {
+      ParseTextureMethod(name == "paper" ? "paper" : "ortho", &options.method);
+      if (!quiet) options.progress = StderrProgress(TextureMethodName(options.method));
+      auto m = TextureRegion(**db, options, &report);
+      if (!m) return Fail("eval", args.positional[1] + ": " + m.error().message);
+      if (options.method == TextureMethod::kOrtho) ortho_model = *m;
+      model = std::move(*m);
+    }
+    if (name == "reference-ortho" || name == "reference-keyframe") {
+      if (!quiet) std::fprintf(stderr, "eval texture: %s texture from the as-built scene\n", name.c_str());
+      const auto start = std::chrono::steady_clock::now();
+      model = RenderReferenceTexture(*ortho_model, *site, asbuilt_scene,
+                                     name == "reference-ortho" ? ReferenceTexture::kOrthographic
+                                                               : ReferenceTexture::kBestKeyframe,
+                                     2, options.threads);
+      report = TextureReport{};
+      report.success = true;
+      report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      report.planes.resize(model->planes.size());
+    }
     if (auto dir = args.Get("--out")) {
-      const auto file = std::filesystem::path(*dir) / (std::string(TextureMethodName(method)) + ".glb");
+      const auto file = std::filesystem::path(*dir) / (name + ".glb");
       if (auto s = WriteGlb(*model, file); !s) return Fail("eval", s.error().message);
     }
-    eval.views_prefix = TextureMethodName(method);
+    eval.views_prefix = name;
     const TextureEvalReport q = EvaluateTexture(*site, *asbuilt, asbuilt_scene, truth, *model, eval);
     json views = json::array();
     for (const auto& v : q.views)
@@ -181,34 +236,58 @@ int RunEvalTexture(int argc, char** argv) {
                        {"edges", v.edges},
                        {"edge_max_dev_px", v.edge_max_dev_px},
                        {"truth_edge_max_dev_px", v.truth_edge_max_dev_px}});
-    results.push_back({{"texture", ReportJson(report)},
+    json class_json = json::array();
+    for (const auto& c : q.classes) class_json.push_back({{"class", c.name}, {"pixels", c.pixels}, {"psnr_db", c.psnr_db}});
+    results.push_back({{"method", name},
+                       {"texture", ReportJson(report)},
                        {"mean_psnr_db", q.mean_psnr_db},
+                       {"pooled_psnr_db", q.pooled_psnr_db},
+                       {"classes", class_json},
                        {"mean_ssim", q.mean_ssim},
                        {"facade_hole_fraction", q.facade_hole_fraction},
                        {"texel_coverage", q.texel_coverage},
                        {"truth_seen_texels", q.truth_seen_texels},
+                       {"truth_edges", q.truth_edges},
                        {"edges", q.edges},
                        {"edge_max_dev_px", q.edge_max_dev_px},
                        {"edge_p95_dev_px", q.edge_p95_dev_px},
                        {"edge_median_dev_px", q.edge_median_dev_px},
+                       {"edge_median_rms_px", q.edge_median_rms_px},
+                       {"edges_within_1px", q.edges_within_1px},
+                       {"edge_offset_median_px", q.edge_offset_median_px},
+                       {"edge_offset_p95_px", q.edge_offset_p95_px},
                        {"truth_edge_max_dev_px", q.truth_edge_max_dev_px},
                        {"truth_edge_p95_dev_px", q.truth_edge_p95_dev_px},
+                       {"truth_edge_median_dev_px", q.truth_edge_median_dev_px},
+                       {"truth_edge_median_rms_px", q.truth_edge_median_rms_px},
                        {"views", views}});
     int failed = 0;
     for (const auto& p : report.planes) failed += p.ok ? 0 : 1;
-    char row[512];
+    char row[768];
     std::snprintf(row, sizeof row,
-                  "| %s | %.1f | %zu (%d failed) | %.2f | %.3f | %.2f%% | %.2f%% | %d | %.2f | %.2f | %.2f | %.2f / %.2f |\n",
-                  TextureMethodName(method), report.seconds, report.planes.size(), failed, q.mean_psnr_db, q.mean_ssim,
-                  100 * q.facade_hole_fraction, 100 * q.texel_coverage, q.edges, q.edge_max_dev_px, q.edge_p95_dev_px,
-                  q.edge_median_dev_px, q.truth_edge_max_dev_px, q.truth_edge_p95_dev_px);
+                  "| %s | %.1f | %zu (%d failed) | %.2f / %.2f | %.3f | %.2f%% | %.2f%% | %d / %d | %.2f / %.2f / %.2f | "
+                  "%.2f | %.1f%% | %.2f / %.2f | %.2f / %.2f / %.2f |\n",
+                  name.c_str(), report.seconds, report.planes.size(), failed, q.mean_psnr_db, q.pooled_psnr_db,
+                  q.mean_ssim, 100 * q.facade_hole_fraction, 100 * q.texel_coverage, q.edges, q.truth_edges,
+                  q.edge_max_dev_px, q.edge_p95_dev_px, q.edge_median_dev_px, q.edge_median_rms_px,
+                  100 * q.edges_within_1px, q.edge_offset_median_px, q.edge_offset_p95_px, q.truth_edge_max_dev_px,
+                  q.truth_edge_p95_dev_px, q.truth_edge_median_dev_px);
     table << row;
+    classes << name << ":";
+    std::int64_t class_total = 0;
+    for (const auto& c : q.classes) class_total += c.pixels;
+    for (const auto& c : q.classes) {
+      std::snprintf(row, sizeof row, "  %s %.2f dB (%.1f%%)", c.name.c_str(), c.psnr_db,
+                    100.0 * c.pixels / std::max<std::int64_t>(1, class_total));
+      classes << row;
+    }
+    classes << "\n";
   }
   if (args.Has("--json"))
     std::cout << json{{"site", site->dir.string()}, {"project", args.positional[1]}, {"methods", results}}.dump(2)
               << "\n";
   else
-    std::cout << table.str();
+    std::cout << table.str() << "\nPSNR by as-built surface (share of scored pixels):\n" << classes.str();
   return 0;
 }
 

@@ -1,5 +1,5 @@
 // LoadProject: opens read-only, checks the format and schema version, reads every table of that
-// version (1: no planes; 2: planes and map_points.plane; 3: measurements) with typed, NULL-checked columns, then
+// version (1: no planes; 2: planes and map_points.plane; 3: measurements; 4: the region) with typed, NULL-checked columns, then
 // runs the same consistency rules as the save.
 #include <cmath>
 #include <string>
@@ -237,6 +237,12 @@ std::string ReadTables(Database& db, ProjectData& p) {
                        m.created = r.Text(10, "created");
                        p.measurements.push_back(std::move(m));
                      });
+    if (!why.empty()) return why;
+  }
+  // Version 4 added the region.
+  if (p.schema_version >= 4) {
+    why = ForEachRow(db, "region", "SELECT element FROM region ORDER BY ordinal",
+                     [&](Row& r) { p.region.push_back(r.Text(0, "element")); });
     if (!why.empty()) return why;
   }
 

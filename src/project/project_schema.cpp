@@ -87,6 +87,15 @@ CREATE TABLE measurements (
 );
 )sql";
 
+// Version 4. One row per element of the inspection region, in the order ProjectData::region
+// lists them; element is a CadElement::name.
+const char* const kRegionTable = R"sql(
+CREATE TABLE region (
+  ordinal INTEGER PRIMARY KEY,
+  element TEXT NOT NULL UNIQUE
+);
+)sql";
+
 const char* const kIndexes = "CREATE INDEX observations_by_keyframe ON observations (keyframe_id);";
 
 std::string DescribeFailure(const sqlite::Database& db) {

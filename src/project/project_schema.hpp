@@ -15,14 +15,15 @@ namespace plumbline::project_schema {
 // meta.format of every plumbline project.
 inline constexpr const char* kFormat = "plumbline-project";
 
-// Schema version 3 (the one every save writes): every table and index, created inside the save's
+// Schema version 4 (the one every save writes): every table and index, created inside the save's
 // transaction. The index on observations(keyframe_id) is created after the rows are in
 // (kIndexes): building it once from sorted keys is several times faster than maintaining it
 // through 500k inserts. Version 1 lacked map_points.plane and the planes table; LoadProject reads
-// both layouts. Version 3 is version 2 plus the measurements table (kMeasurementsTable), which
-// older files lack.
+// both layouts. Version 3 is version 2 plus the measurements table (kMeasurementsTable); version 4
+// adds the region table (kRegionTable). Older files lack them.
 extern const char* const kTablesV2;
 extern const char* const kMeasurementsTable;
+extern const char* const kRegionTable;
 extern const char* const kIndexes;
 
 // A file opened read-only whose meta table says it is a plumbline project. schema_version is
@@ -52,7 +53,7 @@ std::string DescribeFailure(const sqlite::Database& db);
 // planes in an unregistered project, a plane with a non-finite value or a normal that is not
 // unit, a point-plane assignment that is not one per point, names a missing plane, or disagrees
 // with a plane's inlier_count; a measurement with a duplicate id, a missing keyframe, a
-// non-finite value or a negative distance or sigma.
+// non-finite value or a negative distance or sigma; a region entry that is empty or listed twice.
 // SaveProject refuses what LoadProject would refuse, so that every saved file loads.
 std::string FindProblem(const ProjectData& project);
 

@@ -108,12 +108,25 @@ std::string FindMeasurementProblem(const ProjectData& project) {
   return {};
 }
 
+// The region is a set of element names kept in order: each once, none empty (an empty name would
+// be a prefix of every element's name to the texturing's region resolver).
+std::string FindRegionProblem(const ProjectData& project) {
+  std::unordered_set<std::string> names;
+  for (std::size_t i = 0; i < project.region.size(); ++i) {
+    const std::string& name = project.region[i];
+    if (name.empty()) return "region entry " + std::to_string(i) + " is an empty element name";
+    if (!names.insert(name).second) return "region element '" + name + "' is listed twice";
+  }
+  return {};
+}
+
 }  // namespace
 
 std::string FindProblem(const ProjectData& project) {
   if (std::string why = FindMapProblem(project.map); !why.empty()) return why;
   if (std::string why = FindPlaneProblem(project); !why.empty()) return why;
   if (std::string why = FindMeasurementProblem(project); !why.empty()) return why;
+  if (std::string why = FindRegionProblem(project); !why.empty()) return why;
   if (!project.registered) return {};
   const RegistrationRecord& r = project.registration;
   const Sim3d& sim = r.cad_from_map;

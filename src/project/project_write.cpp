@@ -183,6 +183,17 @@ bool WriteMeasurements(sqlite::Database& db, const ProjectData& project) {
   return true;
 }
 
+bool WriteRegion(sqlite::Database& db, const ProjectData& project) {
+  std::optional<Statement> s = db.Prepare("INSERT INTO region VALUES (?, ?)");
+  if (!s) return false;
+  for (std::size_t i = 0; i < project.region.size(); ++i) {
+    s->Bind(1, static_cast<std::int64_t>(i));
+    s->Bind(2, project.region[i]);
+    if (!s->Run()) return false;
+  }
+  return true;
+}
+
 bool WriteMeta(sqlite::Database& db, const ProjectData& project) {
   std::optional<Statement> s = db.Prepare("INSERT INTO meta VALUES (?, ?)");
   if (!s) return false;

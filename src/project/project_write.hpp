@@ -1,4 +1,4 @@
-// One writer per table of schema version 3, in the order SaveProject writes them. Private to
+// One writer per table of schema version 4, in the order SaveProject writes them. Private to
 // src/project/.
 #pragma once
 
@@ -23,6 +23,7 @@ bool WriteObservations(sqlite::Database& db, const ProjectData& project);
 bool WriteRegistration(sqlite::Database& db, const ProjectData& project);
 bool WritePlanes(sqlite::Database& db, const ProjectData& project);
 bool WriteMeasurements(sqlite::Database& db, const ProjectData& project);
+bool WriteRegion(sqlite::Database& db, const ProjectData& project);
 bool WriteMeta(sqlite::Database& db, const ProjectData& project);
 
 // meta goes last: should the pages of an unfinished transaction ever reach a file without their
@@ -35,6 +36,7 @@ inline constexpr Table kTables[] = {
     {"registration", WriteRegistration},
     {"planes", WritePlanes},
     {"measurements", WriteMeasurements},
+    {"region", WriteRegion},
     {"meta", WriteMeta},
 };
 

@@ -1,19 +1,28 @@
-// Straightness of window edges in a rendered view (issue 7, item 3): along each as-built window
-// edge, the edge is located across its projected line (strongest intensity step within a few
-// pixels), a line is fitted to those positions, and the largest deviation is the edge's figure.
-// Private to src/texture/.
+// Straightness of window edges in a rendered view (issue 7, item 3), with the edge locator of
+// edge_locator.hpp: each as-built window edge (ground_truth.json corners, the frame's outer edge,
+// flush with the wall face) is projected through the undistorted evaluation camera and located in
+// the as-built render first; the scan lines accepted there (the frame brighter than the wall, one
+// clean step, every pixel of the scan on the window or its wall in the as-built labels and
+// textured in the model) are then measured in the model's render. Private to src/texture/.
 #pragma once
 
 #include <vector>
 
+#include "plumbline/texture/edge_locator.hpp"
 #include "plumbline/texture/texture_eval.hpp"
 
 namespace plumbline::texture_detail {
 
-// Per measured edge, the largest deviation (px) from its fitted line. `grey` is the image
-// (width x height floats); `valid`, when not empty, marks pixels whose values may be used.
-std::vector<double> EdgeDeviations(const std::vector<float>& grey, const std::vector<std::uint8_t>& valid,
-                                   const Camera& camera, const Rigid3d& cam_from_cad, const Site& site,
-                                   const RayCaster& asbuilt_scene, const TextureEvalOptions& options);
+struct EdgePair {
+  EdgeFit truth, model;  // model.ok may be false where its edge could not be located
+};
+
+// `grey_truth` / `grey_model` are width x height; `scored` marks pixels both may use; `labels` is
+// the as-built element per pixel (-1 sky).
+std::vector<EdgePair> MeasureWindowEdges(const std::vector<float>& grey_truth, const std::vector<float>& grey_model,
+                                         const std::vector<std::uint8_t>& scored,
+                                         const std::vector<std::int32_t>& labels, const Camera& camera,
+                                         const Rigid3d& cam_from_cad, const Site& site, const CadModel& asbuilt,
+                                         const TextureEvalOptions& options);
 
 }  // namespace plumbline::texture_detail

@@ -5,7 +5,8 @@
 //     f cos / d, weighted once more by cos); the best-scoring view whose ray from the camera centre
 //     is not blocked by the CAD model wins the texel. Occlusion rays are cast best view first, so
 //     a texel usually costs one ray.
-//  2. hard mosaic: each texel sampled bilinearly from its view's (distorted) image.
+//  2. hard mosaic: each texel the mean of texel_samples^2 bilinear samples over its square in its
+//     view's (distorted) image.
 //  3. seams: each view is fed to a multi-band blender with its label region as mask and, around it,
 //     its own samples where it sees the facade (the mosaic elsewhere), so that the blended bands
 //     never mix in a column that hides the wall from that view.
@@ -56,6 +57,26 @@ double ViewScore(const View& v, const TexelGrid& grid, const Eigen::Vector3d& p,
 bool Unoccluded(const RayCaster& scene, const View& v, const Eigen::Vector3d& p, double margin_m) {
   const Eigen::Vector3d d = p - v.centre;
   return !scene.Occluded(v.centre, d, 0, d.norm() - margin_m);
+}
+
+// The texel's colour in a view: the mean of samples_per_axis^2 bilinear samples spread over the
+// texel's square (a box prefilter: the source pixels are finer than a texel at the sites'
+// distances, and a single bilinear sample would alias brick grain and mortar into the texture).
+cv::Vec3f SampleTexel(const cv::Mat& img, const View& v, const TexelGrid& grid, const Eigen::Vector3d& p,
+                      const Eigen::Vector2d& centre_px, int samples_per_axis) {
+  if (samples_per_axis <= 1) return SampleBilinear(img, centre_px.x(), centre_px.y());
+  cv::Vec3f sum(0, 0, 0);
+  int n = 0;
+  for (int sy = 0; sy < samples_per_axis; ++sy)
+    for (int sx = 0; sx < samples_per_axis; ++sx) {
+      const Eigen::Vector3d q = p + (((sx + 0.5) / samples_per_axis - 0.5) * grid.texel) * grid.right +
+                                (((sy + 0.5) / samples_per_axis - 0.5) * grid.texel) * grid.down;
+      const auto px = v.projector->Project(v.R * q + v.t, 0);
+      const Eigen::Vector2d at = px ? *px : centre_px;
+      sum += SampleBilinear(img, at.x(), at.y());
+      ++n;
+    }
+  return sum / static_cast<float>(n);
 }
 
 TexelGrid GridOf(const TexturePlane& plane, double texel) {
@@ -221,7 +242,7 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
         if (row[i] != v) continue;
         const Eigen::Vector3d p = sample_point(i, j);
         Eigen::Vector2d px = *views[v].projector->Project(views[v].R * p + views[v].t, margin_px);
-        const cv::Vec3f c = SampleBilinear(img, px.x(), px.y());
+        const cv::Vec3f c = SampleTexel(img, views[v], grid, p, px, options.texel_samples);
         dst[i] = cv::Vec3b(cv::saturate_cast<uchar>(c[0]), cv::saturate_cast<uchar>(c[1]),
                            cv::saturate_cast<uchar>(c[2]));
       }
@@ -264,7 +285,7 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
         const Eigen::Vector3d p = sample_point(i, j);
         const double margin_m = offset.at<float>(j, i) > 0 ? 0.004 : options.occlusion_margin_m;
         if (ViewScore(views[v], grid, p, cos_min, margin_px, &px) > 0 && Unoccluded(scene, views[v], p, margin_m)) {
-          const cv::Vec3f c = SampleBilinear(img, px.x(), px.y());
+          const cv::Vec3f c = SampleTexel(img, views[v], grid, p, px, options.texel_samples);
           dst[i - r.x] = cv::Vec3s(static_cast<short>(c[0] + 0.5f), static_cast<short>(c[1] + 0.5f),
                                    static_cast<short>(c[2] + 0.5f));
         } else {

@@ -11,6 +11,7 @@
 #include "edge_straightness.hpp"
 #include "image_projector.hpp"
 #include "parallel.hpp"
+#include "plumbline/synth/building.hpp"
 #include "plumbline/synth/renderer.hpp"
 
 namespace plumbline {
@@ -143,10 +144,37 @@ TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, con
   const TexturedModelRenderer renderer(model);
   const Camera& camera = truth.camera;
   const int w = camera.width, h = camera.height;
+  const int supersample = options.supersample > 0 ? options.supersample : std::max(1, site.config.supersample);
+  // Classes: material x (on the textured quad, off it).
+  constexpr double kOnPlaneM = 0.02;
+  const auto& material_names = SynthMaterialNames();
+  const int materials = static_cast<int>(material_names.size());
+  std::vector<double> class_squared(2 * materials, 0);
+  std::vector<std::int64_t> class_pixels(2 * materials, 0);
+  double all_squared = 0;
+  std::int64_t all_pixels = 0;
   std::int64_t facade_total = 0, hole_total = 0;
-  std::vector<double> edge_devs, truth_devs;
+  std::vector<double> edge_max, edge_rms, edge_offset, truth_max, truth_rms;
+  int truth_edges = 0;
   for (size_t v = 0; v < truth.poses.size(); ++v) {
-    const TexturedView view = renderer.Render(camera, truth.poses[v], options.threads);
+    const TexturedView view = renderer.Render(camera, truth.poses[v], options.threads, supersample);
+    // The as-built surface at each pixel centre: material and distance along the ray.
+    std::vector<std::int8_t> material(static_cast<size_t>(w) * h, -1);
+    std::vector<float> distance(material.size(), 0.f);
+    const Eigen::Vector3d centre = truth.poses[v].Center();
+    const Eigen::Quaterniond cad_from_cam = truth.poses[v].rotation.conjugate();
+    ParallelFor(h, options.threads, [&](int y) {
+      for (int x = 0; x < w; ++x) {
+        const size_t i = static_cast<size_t>(y) * w + x;
+        if (!view.hit[i] || truth.labels[v][i] < 0) continue;
+        const auto hit = asbuilt_scene.FirstHit(centre, cad_from_cam * camera.RayFromPixel(Eigen::Vector2d(x, y)));
+        if (!hit) continue;
+        const CadElement& e = asbuilt.elements[hit->element];
+        if (hit->triangle >= 0 && hit->triangle < static_cast<int>(e.triangle_material.size()))
+          material[i] = static_cast<std::int8_t>(std::clamp(e.triangle_material[hit->triangle], -1, materials - 1));
+        distance[i] = static_cast<float>(hit->distance);
+      }
+    });
     ViewQuality q;
     q.cam_from_cad = truth.poses[v];
     // Facade pixels: a quad is hit and the as-built ray hits the building (not sky, not ground).
@@ -163,40 +191,73 @@ TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, con
         continue;
       }
       scored[i] = 1;
+      double pixel_squared = 0;
       for (int c = 0; c < 3; ++c) {
         const double d = double(view.rgb[3 * i + c]) - truth.rgb[v][3 * i + c];
-        squared += d * d;
+        pixel_squared += d * d;
         composite[3 * i + c] = view.rgb[3 * i + c];
+      }
+      squared += pixel_squared;
+      if (material[i] >= 0) {
+        const bool on_plane = std::abs(distance[i] - view.distance[i]) <= kOnPlaneM;
+        const int k = 2 * material[i] + (on_plane ? 0 : 1);
+        class_squared[k] += pixel_squared;
+        class_pixels[k]++;
       }
     }
     const std::int64_t n = q.facade_pixels - q.hole_pixels;
+    all_squared += squared;
+    all_pixels += n;
     const double mse = n > 0 ? squared / (3.0 * n) : 0;
     q.psnr_db = n > 0 ? (mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : 99) : 0;
     WriteRgb(options.views_dir, options.views_prefix + "_" + std::to_string(v), view.rgb, w, h);
     const std::vector<float> grey_truth = Grey(truth.rgb[v]), grey_model = Grey(composite);
     q.ssim = MeanSsim(grey_model, grey_truth, scored, w, h);
-    const auto devs = texture_detail::EdgeDeviations(grey_model, scored, camera, truth.poses[v], site, asbuilt_scene,
-                                                     options);
-    const auto tdevs = texture_detail::EdgeDeviations(grey_truth, scored, camera, truth.poses[v], site,
-                                                      asbuilt_scene, options);
-    q.edges = static_cast<int>(devs.size());
-    for (double d : devs) q.edge_max_dev_px = std::max(q.edge_max_dev_px, d);
-    for (double d : tdevs) q.truth_edge_max_dev_px = std::max(q.truth_edge_max_dev_px, d);
-    edge_devs.insert(edge_devs.end(), devs.begin(), devs.end());
-    truth_devs.insert(truth_devs.end(), tdevs.begin(), tdevs.end());
+    const auto pairs = texture_detail::MeasureWindowEdges(grey_truth, grey_model, scored, truth.labels[v], camera,
+                                                          truth.poses[v], site, asbuilt, options);
+    for (const auto& pair : pairs) {
+      ++truth_edges;
+      truth_max.push_back(pair.truth.max_residual_px);
+      truth_rms.push_back(pair.truth.rms_residual_px);
+      q.truth_edge_max_dev_px = std::max(q.truth_edge_max_dev_px, pair.truth.max_residual_px);
+      if (!pair.model.ok) continue;
+      ++q.edges;
+      edge_max.push_back(pair.model.max_residual_px);
+      edge_rms.push_back(pair.model.rms_residual_px);
+      edge_offset.push_back(std::abs(pair.model.offset_px - pair.truth.offset_px));
+      q.edge_max_dev_px = std::max(q.edge_max_dev_px, pair.model.max_residual_px);
+    }
     facade_total += q.facade_pixels;
     hole_total += q.hole_pixels;
     report.mean_psnr_db += q.psnr_db / truth.poses.size();
     report.mean_ssim += q.ssim / truth.poses.size();
     report.views.push_back(q);
   }
+  auto psnr = [](double squared, std::int64_t n) {
+    const double mse = n > 0 ? squared / (3.0 * n) : 0;
+    return n > 0 ? (mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : 99) : 0;
+  };
+  report.pooled_psnr_db = psnr(all_squared, all_pixels);
+  for (int k = 0; k < 2 * materials; ++k)
+    if (class_pixels[k] > 0)
+      report.classes.push_back({material_names[k / 2] + (k % 2 ? " off plane" : " on plane"), class_pixels[k],
+                                psnr(class_squared[k], class_pixels[k])});
   report.facade_hole_fraction = facade_total ? double(hole_total) / facade_total : 0;
-  report.edges = static_cast<int>(edge_devs.size());
-  report.edge_max_dev_px = Percentile(edge_devs, 1.0);
-  report.edge_p95_dev_px = Percentile(edge_devs, 0.95);
-  report.edge_median_dev_px = Percentile(edge_devs, 0.5);
-  report.truth_edge_max_dev_px = Percentile(truth_devs, 1.0);
-  report.truth_edge_p95_dev_px = Percentile(truth_devs, 0.95);
+  report.truth_edges = truth_edges;
+  report.edges = static_cast<int>(edge_max.size());
+  report.edge_max_dev_px = Percentile(edge_max, 1.0);
+  report.edge_p95_dev_px = Percentile(edge_max, 0.95);
+  report.edge_median_dev_px = Percentile(edge_max, 0.5);
+  report.edge_median_rms_px = Percentile(edge_rms, 0.5);
+  report.edges_within_1px =
+      edge_max.empty() ? 0 : double(std::count_if(edge_max.begin(), edge_max.end(), [](double d) { return d < 1; })) /
+                                 edge_max.size();
+  report.edge_offset_median_px = Percentile(edge_offset, 0.5);
+  report.edge_offset_p95_px = Percentile(edge_offset, 0.95);
+  report.truth_edge_max_dev_px = Percentile(truth_max, 1.0);
+  report.truth_edge_p95_dev_px = Percentile(truth_max, 0.95);
+  report.truth_edge_median_dev_px = Percentile(truth_max, 0.5);
+  report.truth_edge_median_rms_px = Percentile(truth_rms, 0.5);
 
   // Texel coverage against the truth: true poses, the as-built scene, every other texel.
   const double cos_min = std::cos(80 * std::numbers::pi / 180);

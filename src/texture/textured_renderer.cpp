@@ -25,7 +25,8 @@ TexturedModelRenderer::TexturedModelRenderer(const TexturedModel& model) : model
 
 TexturedModelRenderer::~TexturedModelRenderer() = default;
 
-TexturedView TexturedModelRenderer::Render(const Camera& camera, const Rigid3d& cam_from_cad, int threads) const {
+TexturedView TexturedModelRenderer::Render(const Camera& camera, const Rigid3d& cam_from_cad, int threads,
+                                           int supersample) const {
   TexturedView out;
   out.width = camera.width;
   out.height = camera.height;
@@ -33,12 +34,34 @@ TexturedView TexturedModelRenderer::Render(const Camera& camera, const Rigid3d& 
   out.rgb.assign(n * 3, 0);
   out.hit.assign(n, 0);
   out.filled.assign(n, 0);
+  out.distance.assign(n, 0.f);
   const Eigen::Vector3d centre = cam_from_cad.Center();
   const Eigen::Quaterniond cad_from_cam = cam_from_cad.rotation.conjugate();
-  const int aw = model_.atlas_width, ah = model_.atlas_height;
+  const int aw = model_.atlas_width;
   const double texel = model_.texel_size_m;
+  const int ss = std::max(1, supersample);
   std::vector<Rigid3d> plane_from_cad;
   for (const auto& p : model_.planes) plane_from_cad.push_back(p.plane.cad_from_plane.inverse());
+
+  // The atlas colour where a ray hits a quad (bilinear, clamped inside the chart), and whether the
+  // nearest texel is textured.
+  auto shade = [&](const RayHit& hit, double rgb[3]) {
+    const TexturedPlane& p = model_.planes[hit.element];
+    const Eigen::Vector3d q = plane_from_cad[hit.element] * hit.point;
+    const double x = std::clamp(q.x() / texel - 0.5, 0.0, p.width_px - 1.0);
+    const double y = std::clamp(q.y() / texel - 0.5, 0.0, p.height_px - 1.0);
+    const int x0 = std::min(static_cast<int>(x), std::max(p.width_px - 2, 0));
+    const int y0 = std::min(static_cast<int>(y), std::max(p.height_px - 2, 0));
+    const int x1 = std::min(x0 + 1, p.width_px - 1), y1 = std::min(y0 + 1, p.height_px - 1);
+    const double a = x - x0, b = y - y0;
+    auto at = [&](int cx, int cy, int c) {
+      return static_cast<double>(model_.atlas_rgb[(static_cast<size_t>(p.atlas_y + cy) * aw + p.atlas_x + cx) * 3 + c]);
+    };
+    for (int c = 0; c < 3; ++c)
+      rgb[c] = (1 - b) * ((1 - a) * at(x0, y0, c) + a * at(x1, y0, c)) + b * ((1 - a) * at(x0, y1, c) + a * at(x1, y1, c));
+    const int nx = static_cast<int>(std::lround(x)), ny = static_cast<int>(std::lround(y));
+    return model_.atlas_mask[static_cast<size_t>(p.atlas_y + ny) * aw + p.atlas_x + nx] != 0;
+  };
 
   texture_detail::ParallelFor(camera.height, threads, [&](int v) {
     for (int u = 0; u < camera.width; ++u) {
@@ -46,27 +69,25 @@ TexturedView TexturedModelRenderer::Render(const Camera& camera, const Rigid3d& 
       const auto hit = scene_->FirstHit(centre, dir);
       if (!hit) continue;
       const size_t idx = static_cast<size_t>(v) * camera.width + u;
-      const TexturedPlane& p = model_.planes[hit->element];
-      const Eigen::Vector3d q = plane_from_cad[hit->element] * hit->point;
-      // Chart texel coordinates (centres at integers), clamped inside the chart.
-      const double x = std::clamp(q.x() / texel - 0.5, 0.0, p.width_px - 1.0);
-      const double y = std::clamp(q.y() / texel - 0.5, 0.0, p.height_px - 1.0);
-      const int x0 = std::min(static_cast<int>(x), std::max(p.width_px - 2, 0));
-      const int y0 = std::min(static_cast<int>(y), std::max(p.height_px - 2, 0));
-      const int x1 = std::min(x0 + 1, p.width_px - 1), y1 = std::min(y0 + 1, p.height_px - 1);
-      const double a = x - x0, b = y - y0;
-      auto at = [&](int cx, int cy, int c) {
-        return static_cast<double>(model_.atlas_rgb[(static_cast<size_t>(p.atlas_y + cy) * aw + p.atlas_x + cx) * 3 + c]);
-      };
-      for (int c = 0; c < 3; ++c) {
-        const double value = (1 - b) * ((1 - a) * at(x0, y0, c) + a * at(x1, y0, c)) +
-                             b * ((1 - a) * at(x0, y1, c) + a * at(x1, y1, c));
-        out.rgb[idx * 3 + c] = static_cast<std::uint8_t>(std::clamp(value + 0.5, 0.0, 255.0));
-      }
+      double rgb[3], sum[3] = {0, 0, 0};
+      out.filled[idx] = shade(*hit, rgb) ? 1 : 0;
       out.hit[idx] = 1;
-      const int nx = static_cast<int>(std::lround(x)), ny = static_cast<int>(std::lround(y));
-      out.filled[idx] = model_.atlas_mask[static_cast<size_t>(p.atlas_y + ny) * aw + p.atlas_x + nx] ? 1 : 0;
-      (void)ah;
+      out.distance[idx] = static_cast<float>(hit->distance);
+      if (ss == 1) {
+        for (int c = 0; c < 3; ++c) sum[c] = rgb[c];
+      } else {
+        // Sub-pixel grid as the site generator's renderer; a sub-ray that misses every quad takes
+        // the centre's colour (the comparison is over facade pixels only).
+        for (int sy = 0; sy < ss; ++sy)
+          for (int sx = 0; sx < ss; ++sx) {
+            const Eigen::Vector2d px(u + (sx + 0.5) / ss - 0.5, v + (sy + 0.5) / ss - 0.5);
+            const auto sub = scene_->FirstHit(centre, cad_from_cam * camera.RayFromPixel(px));
+            double s[3];
+            if (sub) shade(*sub, s);
+            for (int c = 0; c < 3; ++c) sum[c] += (sub ? s[c] : rgb[c]) / (ss * ss);
+          }
+      }
+      for (int c = 0; c < 3; ++c) out.rgb[idx * 3 + c] = static_cast<std::uint8_t>(std::clamp(sum[c] + 0.5, 0.0, 255.0));
     }
   });
   return out;

@@ -2,7 +2,8 @@
 # plumbline-app under Xvfb (xvfb-run -a, Mesa llvmpipe) on a registered tiny site, driven by
 # --script and checked through --dump-state and --screenshot.
 plumbline_test(app_test
-  SOURCES script_test.cpp view_camera_test.cpp model_mesh_test.cpp app_core_test.cpp
+  SOURCES script_test.cpp view_camera_test.cpp model_mesh_test.cpp app_core_test.cpp region_select_test.cpp
+          fly_camera_test.cpp script_region_fly_test.cpp
   LIBS plumbline_app_core)
 
 # The registered project the GUI tests open: the tiny site (fixture tiny_site), registered and with
@@ -25,4 +26,24 @@ target_compile_definitions(app_gui_test PRIVATE
 add_dependencies(app_gui_test plumbline-app)
 # One Xvfb at a time: parallel `xvfb-run -a` can race for the same display number.
 gtest_discover_tests(app_gui_test DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
+
+# The registration wizard's work, without a window, on the tiny site.
+add_executable(wizard_test wizard_test.cpp)
+target_link_libraries(wizard_test PRIVATE plumbline_app_core GTest::gtest_main)
+target_compile_definitions(wizard_test PRIVATE TINY_SITE="${APP_TINY_SITE}")
+gtest_discover_tests(wizard_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
+
+# Issue 7 in the window (app_fly_gui_test.cpp): the inspection region, texturing, the
+# fly-through checked frame by frame against the texture module's CPU ray tracer.
+add_executable(app_fly_gui_test app_fly_gui_test.cpp)
+target_link_libraries(app_fly_gui_test PRIVATE plumbline_texture plumbline_synth plumbline_project
+  nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs GTest::gtest_main)
+target_compile_definitions(app_fly_gui_test PRIVATE
+  PLUMBLINE_APP="$<TARGET_FILE:plumbline-app>"
+  TINY_SITE="${APP_TINY_SITE}"
+  TINY_PROJECT="${APP_TINY_PROJECT}"
+  SCRATCH_DIR="${CMAKE_BINARY_DIR}/test_tmp/app_fly")
+add_dependencies(app_fly_gui_test plumbline-app)
+gtest_discover_tests(app_fly_gui_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)

@@ -195,7 +195,7 @@ TEST_F(AppGui, TwoClicksAtTheTrueCornersMeasureTheAsBuiltWidthAndSurviveSaveAndR
   }
   EXPECT_FALSE(m["measurements_unsaved"].get<bool>());
 
-  // Saved in the project (schema 3): it loads back, and a new window shows it again.
+  // Saved in the project (schema 3 and later): it loads back, and a new window shows it again.
   const Result<ProjectData> saved = LoadProject(project_);
   ASSERT_TRUE(saved.ok()) << saved.error().message;
   ASSERT_EQ(saved->measurements.size(), 1u);
@@ -206,6 +206,112 @@ TEST_F(AppGui, TwoClicksAtTheTrueCornersMeasureTheAsBuiltWidthAndSurviveSaveAndR
   const json r = ReadJson(dir_ / "reopened.json");
   ASSERT_EQ(r["measurements"].size(), 1u);
   EXPECT_EQ(r["measurements"][0]["distance_m"], got["distance_m"]);
+}
+
+// The registration wizard (paper section 5.1) on the unregistered tiny site, as an engineer does
+// it: four corners of the registration window clicked on the model (snapped to its vertices), the
+// same corners clicked in keyframe 0 through the magnifier, Register, then Accept. The result is
+// the truth's (scale, residuals), the edges are reprojected, the saved project reopens registered.
+TEST_F(AppGui, RegistrationWizardRegistersASiteAndSavesTheProject) {
+  const SiteClicks& clicks = site_.clicks;
+  std::string script = "wait_idle\nlook_at_element " + clicks.element + "\nwait_frames 2\n";
+  char line[160];
+  for (const Eigen::Vector3d& p : clicks.cad_points) {
+    std::snprintf(line, sizeof(line), "click_model_point %.6f %.6f %.6f\n", p.x(), p.y(), p.z());
+    script += line;
+  }
+  for (const Eigen::Vector2d& p : clicks.pixels) {
+    std::snprintf(line, sizeof(line), "click_image %.6f %.6f\n", p.x(), p.y());
+    script += line;
+  }
+  const fs::path saved = dir_ / "registered.plumbline";
+  script += "wizard run\nwait_idle\ndump_state " + (dir_ / "result.json").string() + "\nwizard accept " +
+            saved.string() + "\nwait_idle\ndump_state " + (dir_ / "accepted.json").string() + "\nquit\n";
+  ASSERT_EQ(RunApp("--register " + Q(TINY_SITE), script, "wizard"), 0);
+
+  const json r = ReadJson(dir_ / "result.json");
+  ASSERT_TRUE(r["errors"].empty()) << r["errors"].dump();
+  const json& w = r["wizard"];
+  ASSERT_EQ(w["cad_points"].size(), 4u);
+  ASSERT_EQ(w["pixels"].size(), 4u);
+  for (int i = 0; i < 4; ++i) {
+    for (int a = 0; a < 3; ++a) EXPECT_NEAR(w["cad_points"][i][a].get<double>(), clicks.cad_points[i][a], 1e-5);
+    for (int a = 0; a < 2; ++a) EXPECT_NEAR(w["pixels"][i][a].get<double>(), clicks.pixels[i][a], 0.126);
+  }
+  ASSERT_FALSE(w["result"].is_null());
+  ASSERT_TRUE(w["result"]["success"].get<bool>()) << w["result"]["message"];
+  EXPECT_NEAR(w["result"]["cad_from_map"]["scale"].get<double>(), site_.cad_from_map.scale,
+              0.005 * site_.cad_from_map.scale);
+  // The clicked pixels are as-built corners, the CAD points the design's: the true pose leaves
+  // residuals too, and the registered pose about the same.
+  double sum_sq = 0;
+  for (int i = 0; i < 4; ++i)
+    sum_sq += (*Pixel(clicks.keyframe, clicks.cad_points[i]) - clicks.pixels[i]).squaredNorm();
+  EXPECT_NEAR(w["result"]["rms_px"].get<double>(), std::sqrt(sum_sq / 4), 1.5);
+  EXPECT_GT(w["result"]["edge_polylines"].get<int>(), 20);
+
+  const json a = ReadJson(dir_ / "accepted.json");
+  ASSERT_TRUE(a["errors"].empty()) << a["errors"].dump();
+  EXPECT_TRUE(a["project_open"].get<bool>());
+  EXPECT_EQ(a["project"], saved.string());
+  EXPECT_EQ(a["mode"], "inspect");
+  const Result<ProjectData> p = LoadProject(saved);
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  EXPECT_TRUE(p->registered);
+  EXPECT_EQ(p->registration.method, "refined");
+  EXPECT_FALSE(p->planes.empty());
+  EXPECT_NEAR(p->registration.cad_from_map.scale, w["result"]["cad_from_map"]["scale"].get<double>(), 1e-12);
+}
+
+// "Register this project again": the wizard on the open project's own map and model.
+TEST_F(AppGui, RegistrationWizardRegistersTheOpenProjectAgain) {
+  const SiteClicks& clicks = site_.clicks;
+  std::string script = "wait_idle\nwizard again\nwait_idle\nlook_at_element " + clicks.element + "\nwait_frames 2\n";
+  char line[160];
+  for (const Eigen::Vector3d& p : clicks.cad_points) {
+    std::snprintf(line, sizeof(line), "click_model_point %.6f %.6f %.6f\n", p.x(), p.y(), p.z());
+    script += line;
+  }
+  for (const Eigen::Vector2d& p : clicks.pixels) {
+    std::snprintf(line, sizeof(line), "click_image %.6f %.6f\n", p.x(), p.y());
+    script += line;
+  }
+  const fs::path saved = dir_ / "again.plumbline";
+  script += "wizard run\nwait_idle\nwizard accept " + saved.string() + "\nwait_idle\ndump_state " +
+            (dir_ / "again.json").string() + "\nquit\n";
+  ASSERT_EQ(RunApp(Q(project_), script, "again"), 0);
+  const json a = ReadJson(dir_ / "again.json");
+  ASSERT_TRUE(a["errors"].empty()) << a["errors"].dump();
+  ASSERT_TRUE(a["wizard"]["result"]["success"].get<bool>());
+  EXPECT_EQ(a["project"], saved.string());
+  const Result<ProjectData> before = LoadProject(project_), after = LoadProject(saved);
+  ASSERT_TRUE(before.ok() && after.ok());
+  // The same clicks as `plumbline register` used: the same alignment, to the solver's noise.
+  EXPECT_NEAR(after->registration.cad_from_map.scale, before->registration.cad_from_map.scale,
+              1e-4 * before->registration.cad_from_map.scale);
+  EXPECT_LT((after->registration.cad_from_map.translation - before->registration.cad_from_map.translation).norm(), 0.01);
+}
+
+// A site whose SLAM map is truncated: the wizard says which file is wrong, and the window keeps
+// running (it then opens the good project).
+TEST_F(AppGui, RegisteringASiteWithABrokenMapIsAnErrorInTheWindow) {
+  const fs::path site = dir_ / "broken-site";
+  fs::copy(TINY_SITE, site, fs::copy_options::recursive);
+  const fs::path images = site / "map" / "colmap" / "images.txt";
+  std::string text;
+  {
+    std::ifstream in(images);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::ofstream(images, std::ios::trunc) << text.substr(0, text.size() / 3) << "\n12 garbage";
+  const std::string script = "wait_idle\nopen " + project_.string() + "\nwait_idle\ndump_state " +
+                             (dir_ / "state.json").string() + "\nquit\n";
+  ASSERT_EQ(RunApp("--register " + Q(site), script, "broken-map"), 0);
+  const json j = ReadJson(dir_ / "state.json");
+  ASSERT_FALSE(j["errors"].empty());
+  EXPECT_NE(j["errors"][0].get<std::string>().find("images.txt"), std::string::npos) << j["errors"].dump();
+  EXPECT_TRUE(j["project_open"].get<bool>());
+  EXPECT_TRUE(j["wizard"]["session"].is_null());
 }
 
 // Each broken input: the app shows an error naming the problem, keeps running (it then opens

@@ -307,6 +307,49 @@ TEST(CliPlanes, FitsAndKeepsPlanesInTheProject) {
   EXPECT_EQ(Plumbline("planes " + std::string(SCRATCH_DIR) + "/none.plumbline").exit_code, 2);
 }
 
+// Without --region, `texture` takes the region the workstation saved in the project (schema 4's
+// region table); --region still overrides it.
+TEST(CliTexture, UsesTheProjectsSavedRegion) {
+  const std::string project = std::string(SCRATCH_DIR) + "/region.plumbline";
+  fs::remove(project);
+  ASSERT_EQ(Plumbline(std::string("register ") + TINY_SITE + " --out " + project).exit_code, 0);
+  ASSERT_EQ(Plumbline("planes " + project).exit_code, 0);
+  std::ifstream truth(std::string(TINY_SITE) + "/ground_truth.json");
+  const auto windows = nlohmann::json::parse(truth)["windows"];
+  const std::string window = windows[0]["element"];
+  const std::string out = std::string(SCRATCH_DIR) + "/region.glb";
+  auto width_of_first_plane = [](const nlohmann::json& report) {
+    const auto& c = report["planes"][0]["corners_in_cad"];
+    double d = 0;
+    for (int k = 0; k < 3; ++k) d += std::pow(c[1][k].get<double>() - c[0][k].get<double>(), 2);
+    return std::sqrt(d);
+  };
+  CliRun all = Plumbline("texture " + project + " --out " + out + " --texel-size 0.05");
+  ASSERT_EQ(all.exit_code, 0) << all.err;
+  EXPECT_EQ(all.err.find("project's region"), std::string::npos) << all.err;
+  const double wall_width = width_of_first_plane(nlohmann::json::parse(all.out));
+
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(project.c_str(), &db), SQLITE_OK);
+  const std::string sql = "INSERT INTO region VALUES (0, '" + window + "');";
+  ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  sqlite3_close(db);
+  CliRun saved = Plumbline("texture " + project + " --out " + out + " --texel-size 0.05");
+  ASSERT_EQ(saved.exit_code, 0) << saved.err;
+  EXPECT_NE(saved.err.find("the project's region, 1 element"), std::string::npos) << saved.err;
+  const auto report = nlohmann::json::parse(saved.out);
+  ASSERT_EQ(report["planes"].size(), 1u);
+  // Bounded by the window (about 1-2 m wide), not the wall.
+  const double window_width = width_of_first_plane(report);
+  EXPECT_LT(window_width, 0.5 * wall_width);
+  EXPECT_NEAR(window_width, windows[0]["design_width_m"].get<double>(), 0.2);
+
+  CliRun other = Plumbline("texture " + project + " --out " + out + " --texel-size 0.05 --region " +
+                           windows[1]["element"].get<std::string>());
+  ASSERT_EQ(other.exit_code, 0) << other.err;
+  EXPECT_EQ(other.err.find("project's region"), std::string::npos) << other.err;
+}
+
 }  // namespace
 
 namespace {

@@ -26,20 +26,20 @@ TEST(ProjectMeasurements, ComeBackBitForBitInOrder) {
   ASSERT_TRUE(SaveProject(project, file).ok());
   const Result<ProjectData> back = LoadProject(file);
   ASSERT_TRUE(back.ok()) << back.error().message;
-  EXPECT_EQ(back->schema_version, 3);
+  EXPECT_EQ(back->schema_version, kProjectSchemaVersion);
   ExpectProjectsEqual(project, *back);
   EXPECT_EQ(back->measurements[0].id, 40);  // file order, not id order
   EXPECT_EQ(back->measurements[1].keyframe_id, 1000000000000);
 }
 
-// A version 2 file is a version 3 file without the measurements table and with '2' in meta.
+// A version 2 file is a version 4 file without the measurements and region tables and with '2' in meta.
 TEST(ProjectMeasurements, AVersion2FileLoadsWithNoneAndSavesAsVersion3) {
   ScratchDir dir;
   const auto file = dir / "v2.plumbline";
   ProjectData project = MakeSyntheticProject(20);
   ASSERT_TRUE(SaveProject(project, file).ok());
   ExecSql(file,
-          "DROP TABLE measurements; UPDATE meta SET value = '2' WHERE key = 'schema_version';");
+          "DROP TABLE measurements; DROP TABLE region; UPDATE meta SET value = '2' WHERE key = 'schema_version';");
   const Result<ProjectData> v2 = LoadProject(file);
   ASSERT_TRUE(v2.ok()) << v2.error().message;
   EXPECT_EQ(v2->schema_version, 2);
@@ -51,7 +51,7 @@ TEST(ProjectMeasurements, AVersion2FileLoadsWithNoneAndSavesAsVersion3) {
   ASSERT_TRUE(SaveProject(upgraded, file).ok());
   const Result<ProjectData> v3 = LoadProject(file);
   ASSERT_TRUE(v3.ok()) << v3.error().message;
-  upgraded.schema_version = 3;
+  upgraded.schema_version = kProjectSchemaVersion;
   ExpectProjectsEqual(upgraded, *v3);
 }
 
@@ -108,7 +108,7 @@ TEST(ProjectMeasurements, DamagedRowsAreErrorsNamingTheFile) {
   ExpectErrorNaming(LoadProject(file), file, "measurements row 1: column distance_m");
 
   ASSERT_TRUE(SaveProject(MakeSyntheticProject(12), file).ok());
-  ExecSql(file, "DROP TABLE measurements;");  // a version 3 file must have it
+  ExecSql(file, "DROP TABLE measurements;");  // a version 3 or later file must have it
   ExpectErrorNaming(LoadProject(file), file, "no such table: measurements");
 }
 

@@ -23,9 +23,9 @@ using test::MakeSyntheticProject;
 using test::ReadBytes;
 using test::ScratchDir;
 
-// ProjectSaveOptions::fail_after_tables_for_test from 0 (before the first table) to 8 (every
+// ProjectSaveOptions::fail_after_tables_for_test from 0 (before the first table) to 9 (every
 // table written, before COMMIT).
-constexpr int kTables = 8;
+constexpr int kTables = 9;
 
 ProjectData SecondProject() {
   ProjectData p = MakeSyntheticProject(12, /*registered=*/false);

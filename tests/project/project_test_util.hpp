@@ -116,6 +116,9 @@ inline ProjectData MakeSyntheticProject(int num_points = 40, bool registered = t
     AddSyntheticPlanes(p, rng);
   }
   AddSyntheticMeasurements(p, rng);
+  // A region (schema version 3) in selection order, not name order, one name non-ASCII.
+  p.region = {"IfcWindow_S1-03_2OLpx1mLH2DuRXoC$ZfVGc", "IfcWallStandardCase_Façade_0K",
+              "IfcColumn_C1"};
   return p;
 }
 
@@ -199,6 +202,7 @@ inline void ExpectProjectsEqual(const ProjectData& want, const ProjectData& got)
     EXPECT_EQ(w.inlier_count, g.inlier_count) << name;
   }
   EXPECT_EQ(want.point_plane, got.point_plane);
+  EXPECT_EQ(want.region, got.region);
   ASSERT_EQ(want.measurements.size(), got.measurements.size());
   for (std::size_t i = 0; i < want.measurements.size(); ++i) {
     const ProjectMeasurement &w = want.measurements[i], &g = got.measurements[i];

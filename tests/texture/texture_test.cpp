@@ -84,6 +84,35 @@ TEST(OrthoTexture, BlendingDoesNotLoseToHardSeams) {
   EXPECT_GT(qb.mean_psnr_db, qr.mean_psnr_db - 0.3);
 }
 
+TEST(OrthoTexture, ReferenceTexturesBoundTheMethod) {
+  // The truth's own colours on the same planes (no registration, resampling or JPEG error) score
+  // above the method from the same novel views, and the view-dependent one (the best keyframe's
+  // view of each texel) is what the planes could show at best; both stay below a perfect score
+  // because the planes cannot show the recessed glass, reveals and proud sides.
+  auto model = TextureRegion(*Tiny().db, TinyOptions(TextureMethod::kOrtho));
+  ASSERT_TRUE(model.ok());
+  TextureEvalOptions eval;
+  eval.views = 3;
+  const auto& site = Tiny().site;
+  const TruthViews truth = RenderTruthViews(site, Tiny().asbuilt, *Tiny().asbuilt_scene, eval);
+  const auto reference =
+      RenderReferenceTexture(*model, site, *Tiny().asbuilt_scene, ReferenceTexture::kBestKeyframe, 2);
+  EXPECT_EQ(reference.atlas_mask, model->atlas_mask);
+  const auto q = EvaluateTexture(site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *model, eval);
+  const auto r = EvaluateTexture(site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, reference, eval);
+  EXPECT_GT(r.pooled_psnr_db, q.pooled_psnr_db);
+  EXPECT_LT(r.pooled_psnr_db, 40);
+  // The classes split every scored pixel; off-plane surfaces are the worst.
+  ASSERT_FALSE(r.classes.empty());
+  double worst_off = 99, best_on = 0;
+  for (const auto& c : r.classes) {
+    if (c.pixels < 1000) continue;
+    if (c.name.find("off plane") != std::string::npos) worst_off = std::min(worst_off, c.psnr_db);
+    else best_on = std::max(best_on, c.psnr_db);
+  }
+  EXPECT_LT(worst_off, best_on);
+}
+
 TEST(PaperTexture, StitchesOrSaysWhyNot) {
   TextureReport report;
   auto model = TextureRegion(*Tiny().db, TinyOptions(TextureMethod::kPaper), &report);

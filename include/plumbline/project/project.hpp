@@ -20,10 +20,11 @@ namespace plumbline {
 
 // The schema this build writes, and the oldest it still reads. Version 2 added the planes and the
 // point-plane assignment; version 3 the engineer's measurements (the workstation's list, paper
-// section 5.5). Older files load with what they lack empty, and saving one writes version 3.
+// section 5.5); version 4 the inspection region (paper Figure 2a). Older files load with what
+// they lack empty, and saving one writes version 4.
 // Files outside [kOldestReadableProjectSchema, kProjectSchemaVersion] are refused with a message
 // saying which.
-inline constexpr int kProjectSchemaVersion = 3;
+inline constexpr int kProjectSchemaVersion = 4;
 inline constexpr int kOldestReadableProjectSchema = 1;
 
 // A plane fitted to the aligned map (paper section 5.3), CAD frame: normal . x + offset = 0, with
@@ -79,6 +80,12 @@ struct ProjectData {
   std::vector<int> point_plane;
   // The engineer's measurements, in the order they were taken (empty before version 3).
   std::vector<ProjectMeasurement> measurements;
+  // The inspection region the engineer marked on the model (paper Figure 2a): CAD element names
+  // (CadElement::name), each once, in the order they were added. It drives texturing (`plumbline
+  // texture` without --region, the workstation's Texture region); empty = none marked, texturing
+  // takes every facade plane. Empty before version 4. Names are not checked against the model here
+  // (the project does not load it); an entry the model lacks is the texturing's error.
+  std::vector<std::string> region;
 };
 
 // A registered project from a map and its registration: the inputs' paths as given, the

@@ -69,6 +69,11 @@ struct RegistrationReport {
 // image) come back as success = false with a message; nothing is written anywhere.
 RegistrationReport RegisterMap(const RegistrationInput& input, const RegistrationOptions& options = {});
 
+// The report as JSON, the shape `plumbline register` prints and a project keeps
+// (RegistrationRecord::report_json): method, cad_from_map(s), keyframes, timings, residuals and,
+// after a refinement, its "uncertainty" (which the plane measurement reads). docs/registration.md.
+std::string RegistrationReportJson(const RegistrationReport& report);
+
 // Errors of an estimated cad_from_map against the truth, as the issue defines them: absolute
 // rotation error (deg), mean camera-centre error over all keyframes (m, CAD frame), relative
 // scale error |s/s_true - 1|.

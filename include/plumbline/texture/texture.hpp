@@ -51,6 +51,10 @@ struct TextureOptions {
   // (a slab edge, a column without a fitted plane) shows that element's front face; 0 = a hole.
   double proud_reach_m = 0.6;
   int blend_bands = 5;             // multi-band levels (blur of 2^bands texels); 0 = hard seams
+  // Each texel is the mean of texel_samples^2 bilinear samples over its square (a box prefilter);
+  // 1 = one bilinear sample at its centre. On the paper site 2 gains 0.04 dB for 30% more time
+  // (docs/texture.md): the keyframes' pixels are already about a texel, so the default is 1.
+  int texel_samples = 1;
   // Decoded keyframes are kept across planes up to this many bytes (one 1920x1080 image: 6 MB).
   std::int64_t image_cache_bytes = std::int64_t{2} << 30;
 

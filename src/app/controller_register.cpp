@@ -1,0 +1,212 @@
+// The registration wizard's actions (paper section 5.1) and how their background work lands.
+#include <cmath>
+#include <cstdio>
+
+#include "controller.hpp"
+#include "corner_snap_hook.hpp"
+
+namespace plumbline::app {
+namespace {
+
+std::string Fixed(const char* format, double value) {
+  char text[64];
+  std::snprintf(text, sizeof(text), format, value);
+  return text;
+}
+
+}  // namespace
+
+std::filesystem::path Controller::ImagePathOf(int k) const {
+  if (s_.db) return s_.db->ImagePath(static_cast<std::size_t>(k));
+  if (!s_.wizard.session) return {};
+  return std::filesystem::path(s_.wizard.session->images_dir) / s_.wizard.session->map.keyframes[k].image;
+}
+
+int Controller::KeyframeCount() const {
+  const SlamMap* map = ShownMap(s_);
+  return map ? static_cast<int>(map->keyframes.size()) : 0;
+}
+
+void Controller::OpenSite(const std::string& site_dir) {
+  if (site_dir.empty()) return ReportError("register: no site folder given");
+  if (s_.measurements_unsaved)
+    return ReportError("register: the open project has unsaved measurements; save them first (Ctrl+S)");
+  s_.wizard.opening = true;
+  s_.status = "opening site " + site_dir + " ...";
+  site_job_.Start("opening site " + site_dir, [site_dir]() -> Result<OpenedSite> {
+    Result<std::shared_ptr<const WizardSession>> session = OpenSiteSession(site_dir);
+    if (!session.ok()) return session.error();
+    OpenedSite opened{std::move(*session), {}};
+    opened.mesh = BuildModelMesh(opened.session->cad);
+    if (opened.mesh.triangle_count() == 0)
+      return Error{site_dir + ": the CAD model " + opened.session->cad_model + " has no triangles to show"};
+    return opened;
+  });
+}
+
+void Controller::RegisterOpenProject() {
+  if (!s_.db) return ReportError("register: no project is open");
+  s_.wizard = WizardState{};
+  s_.wizard.session = SessionFromProject(s_.db->project(), s_.db->cad(), s_.project_path);
+  s_.wizard.out_path = s_.project_path;
+  wizard_edges_ = BuildModelMesh(s_.db->cad()).edge_positions;
+  s_.mode = Mode::kRegister;
+  ShowKeyframe(0);
+  s_.status = "register the project again: click 4 corners of an entity on the model";
+}
+
+void Controller::WizardClickModel(double x, double y) {
+  WizardState& w = s_.wizard;
+  if (!w.session) return ReportError("register: open a site first (Registration panel)");
+  if (w.cad_points.size() >= 4) {
+    s_.status = "4 model corners are set: Undo to change one";
+    return;
+  }
+  const PickRay ray = s_.camera.RayThrough(x, y, s_.view3d);
+  const std::optional<SnappedVertex> v = SnapToVertex(
+      *w.session, {ray.origin_in_cad.x, ray.origin_in_cad.y, ray.origin_in_cad.z},
+      {ray.direction_in_cad.x, ray.direction_in_cad.y, ray.direction_in_cad.z});
+  if (!v) {
+    s_.status = "no model under the cursor";
+    return;
+  }
+  w.cad_points.push_back(v->vertex_in_cad);
+  w.cad_elements.push_back(v->element);
+  w.has_result = false;
+  s_.status = "model corner " + std::to_string(w.cad_points.size()) + " on " + w.session->cad.elements[v->element].name +
+              " (snapped " + Fixed("%.3f", v->snap_distance_m) + " m to its vertex)";
+}
+
+void Controller::WizardClickImage(const Eigen::Vector2d& clicked_px) {
+  WizardState& w = s_.wizard;
+  if (!w.session || !s_.shown.loaded || s_.shown.index != w.keyframe_index) return;
+  if (w.pixels.size() >= 4) {
+    s_.status = "4 image corners are set: Undo to change one";
+    return;
+  }
+  if (clicked_px.x() < -0.5 || clicked_px.y() < -0.5 || clicked_px.x() > s_.shown.width - 0.5 ||
+      clicked_px.y() > s_.shown.height - 0.5) {
+    s_.status = "the click is outside the image";
+    return;
+  }
+  Eigen::Vector2d px = clicked_px;
+  std::string note;
+  if (s_.layers.corner_snap) {
+    const SnappedClick snapped = SnapClickToCorner(shown_gray_, px, s_.shown.windows_done ? &s_.shown.windows : nullptr);
+    px = snapped.pixel;
+    note = "; " + snapped.note;
+  }
+  w.pixels.push_back(px);
+  w.has_result = false;
+  s_.status = "image corner " + std::to_string(w.pixels.size()) + " at (" + Fixed("%.2f", px.x()) + ", " +
+              Fixed("%.2f", px.y()) + ")" + note;
+}
+
+void Controller::WizardUndo() {
+  WizardState& w = s_.wizard;
+  // Image clicks follow the model clicks, so the newest is an image click when there are as many.
+  if (!w.pixels.empty() && w.pixels.size() >= w.cad_points.size()) {
+    w.pixels.pop_back();
+  } else if (!w.cad_points.empty()) {
+    w.cad_points.pop_back();
+    w.cad_elements.pop_back();
+  }
+  w.has_result = false;
+}
+
+void Controller::WizardReset() {
+  WizardState& w = s_.wizard;
+  w.cad_points.clear();
+  w.cad_elements.clear();
+  w.pixels.clear();
+  w.has_result = false;
+  w.result.reset();
+}
+
+void Controller::WizardRun() {
+  WizardState& w = s_.wizard;
+  if (!w.ready()) return ReportError("register: click 4 corners on the model and the same 4 in the keyframe first");
+  RegistrationClicks clicks;
+  clicks.keyframe = w.session->map.keyframes[w.keyframe_index].id;
+  for (int i = 0; i < 4; ++i) clicks.cad_points[i] = w.cad_points[i], clicks.pixels[i] = w.pixels[i];
+  w.running = true;
+  s_.status = "registering ...";
+  auto session = w.session;
+  auto edges = wizard_edges_;
+  wizard_job_.Start("registering", [session, clicks, edges]() { return RunWizardRegistration(*session, clicks, edges); });
+}
+
+void Controller::WizardAccept(const std::string& path) {
+  WizardState& w = s_.wizard;
+  if (!w.has_result || !w.result || !w.result->report.success)
+    return ReportError("register: run a successful registration before accepting it");
+  if (path.empty()) return ReportError("register: give the project file to save");
+  w.saving = true;
+  s_.status = "saving " + path + " ...";
+  auto result = w.result;
+  auto session = w.session;
+  accept_job_.Start("saving " + path, [result, session, path]() -> Result<OpenedProject> {
+    if (Status saved = SaveProject(result->project, path); !saved.ok()) return saved.error();
+    // What was saved is what opens: the file, read back, as File > Open would.
+    Result<std::unique_ptr<SpatialDatabase>> db = SpatialDatabase::Open(path);
+    if (!db.ok()) return db.error();
+    OpenedProject opened;
+    opened.mesh = BuildModelMesh((*db)->cad());
+    opened.db = std::shared_ptr<const SpatialDatabase>(std::move(*db));
+    return opened;
+  });
+  w.out_path = path;
+}
+
+void Controller::PollWizardJobs() {
+  WizardState& w = s_.wizard;
+  if (std::optional<Result<OpenedSite>> r = site_job_.Poll()) {
+    w.opening = false;
+    if (!r->ok()) return ReportError("register: " + r->error().message);
+    // The project that was open closes: its model and map are not the site's.
+    s_.db.reset();
+    ++s_.db_generation;
+    s_.project_path.clear();
+    ClearSelection();
+    s_.shown = ShownKeyframe{};
+    s_.measurements.clear();
+    s_.keyframe_index_by_id.clear();
+    const std::string site_input = w.site_input;
+    w = WizardState{};
+    w.site_input = site_input;
+    w.session = r->value().session;
+    w.out_path = (std::filesystem::path(w.session->site_dir) / "registered.plumbline").string();
+    wizard_edges_ = r->value().mesh.edge_positions;
+    mesh_to_upload_ = std::move(r->value().mesh);
+    const Eigen::AlignedBox3d box = w.session->cad.Bounds();
+    s_.camera.SetUp({w.session->cad.up_axis.x(), w.session->cad.up_axis.y(), w.session->cad.up_axis.z()});
+    if (!box.isEmpty())
+      s_.camera.Fit({box.min().x(), box.min().y(), box.min().z()}, {box.max().x(), box.max().y(), box.max().z()});
+    s_.mode = Mode::kRegister;
+    ShowKeyframe(w.keyframe_index);
+    s_.status = "site " + w.session->source + ": click 4 corners of an entity on the model";
+  }
+  if (std::optional<Result<WizardResult>> r = wizard_job_.Poll()) {
+    w.running = false;
+    if (!r->ok()) return ReportError("register: " + r->error().message);
+    w.result = std::make_shared<const WizardResult>(std::move(r->value()));
+    w.has_result = true;
+    const RegistrationReport& rep = w.result->report;
+    if (!rep.success) return ReportError("register: " + rep.message);
+    s_.status = "registered (" + rep.method + "): click residual RMS " + Fixed("%.2f", w.result->rms_px) +
+                " px; check the edges on the keyframe, then Accept";
+  }
+  if (std::optional<Result<OpenedProject>> r = accept_job_.Poll()) {
+    w.saving = false;
+    if (!r->ok()) return ReportError("register: saving " + w.out_path + ": " + r->error().message);
+    opening_path_ = w.out_path;
+    const WizardState done = w;
+    Adopt(std::move(r->value()));
+    s_.wizard = done;  // the result stays on show until the engineer moves on
+    s_.wizard.session.reset();
+    s_.mode = Mode::kInspect;
+    s_.status = "registered project saved to " + s_.project_path + " and opened";
+  }
+}
+
+}  // namespace plumbline::app

@@ -1,0 +1,137 @@
+// The registration wizard's panel section and overlays (paper section 5.1): the steps with what
+// has been clicked, Run, the residuals, Accept; the clicked corners on the model and on the image;
+// after a run, the model's edges reprojected onto the keyframe through the new pose.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include <imgui.h>
+#include <imgui_stdlib.h>
+
+#include "image_overlays.hpp"
+#include "panels.hpp"
+
+namespace plumbline::app {
+namespace {
+
+const ImU32 kCorner = IM_COL32(60, 230, 255, 255);
+const ImU32 kPredicted = IM_COL32(255, 60, 200, 255);
+const ImU32 kEdge = IM_COL32(255, 240, 60, 200);
+
+void Numbered(ImDrawList* draw, ImVec2 c, int number, ImU32 color) {
+  draw->AddCircle(c, 7, color, 16, 2.0f);
+  char text[4];
+  std::snprintf(text, sizeof(text), "%d", number);
+  draw->AddText(ImVec2(c.x + 8, c.y - 18), color, text);
+}
+
+void Steps(AppState& s, Controller& c) {
+  WizardState& w = s.wizard;
+  const Keyframe& k = w.session->map.keyframes[w.keyframe_index];
+  ImGui::TextWrapped("Registering %s", w.session->source.c_str());
+  ImGui::Text("1. corners on the model: %zu / 4", w.cad_points.size());
+  if (ImGui::IsItemHovered()) ImGui::SetTooltip("Click four corners of one entity (e.g. a window); each snaps to the nearest vertex");
+  for (std::size_t i = 0; i < w.cad_points.size(); ++i)
+    ImGui::TextDisabled("   %zu: %.3f %.3f %.3f", i + 1, w.cad_points[i].x(), w.cad_points[i].y(), w.cad_points[i].z());
+  ImGui::Text("2. the same corners in keyframe %lld: %zu / 4", static_cast<long long>(k.id), w.pixels.size());
+  for (std::size_t i = 0; i < w.pixels.size(); ++i)
+    ImGui::TextDisabled("   %zu: %.2f, %.2f px", i + 1, w.pixels[i].x(), w.pixels[i].y());
+  if (s.shown.index != w.keyframe_index && ImGui::SmallButton("show the keyframe")) c.ShowKeyframe(w.keyframe_index);
+  if (ImGui::Button("Undo")) c.WizardUndo();
+  ImGui::SameLine();
+  if (ImGui::Button("Reset")) c.WizardReset();
+  ImGui::SameLine();
+  ImGui::BeginDisabled(!w.ready());
+  if (ImGui::Button(w.running ? "Registering ..." : "3. Register")) c.WizardRun();
+  ImGui::EndDisabled();
+}
+
+void Result(AppState& s, Controller& c) {
+  WizardState& w = s.wizard;
+  if (!w.has_result || !w.result) return;
+  const WizardResult& r = *w.result;
+  if (!r.report.success) {
+    ImGui::TextColored(ImVec4(1, 0.4f, 0.4f, 1), "failed:");
+    ImGui::TextWrapped("%s", r.report.message.c_str());
+    return;
+  }
+  ImGui::Text("%s registration, scale %.5f", r.report.method.c_str(), r.report.cad_from_map.scale);
+  ImGui::Text("click residuals (px): %.2f %.2f %.2f %.2f", r.residuals_px[0], r.residuals_px[1], r.residuals_px[2],
+              r.residuals_px[3]);
+  ImGui::Text("RMS %.2f px; %zu map points, %zu planes", r.rms_px, r.project.point_in_cad.size(), r.project.planes.size());
+  if (r.report.refine.success)
+    ImGui::Text("map to model: median %.1f mm, %d inliers", 1000 * r.report.refine.median_surface_distance_m,
+                r.report.refine.inliers);
+  ImGui::TextDisabled("Yellow: the model's edges through the new pose.\nThey should lie on the image's edges.");
+  if (!w.session) return;
+  ImGui::SetNextItemWidth(-70);
+  ImGui::InputTextWithHint("##out", "project file to save", &w.out_path);
+  ImGui::SameLine();
+  ImGui::BeginDisabled(w.saving);
+  if (ImGui::Button("Accept")) c.WizardAccept(w.out_path);
+  ImGui::EndDisabled();
+}
+
+}  // namespace
+
+void DrawRegistrationSection(AppState& s, Controller& c) {
+  WizardState& w = s.wizard;
+  ImGui::SetNextItemWidth(-90);
+  const bool enter = ImGui::InputTextWithHint("##site", "site folder (site.json)", &w.site_input,
+                                              ImGuiInputTextFlags_EnterReturnsTrue);
+  ImGui::SameLine();
+  ImGui::BeginDisabled(w.opening);
+  if (ImGui::Button("Open site") || enter) c.OpenSite(w.site_input);
+  ImGui::EndDisabled();
+  if (s.db && !w.session && ImGui::Button("Register this project again")) c.RegisterOpenProject();
+  if (w.session) {
+    Steps(s, c);
+  } else if (!s.db) {
+    ImGui::TextDisabled("Open a site folder to register its map to its model.");
+  }
+  Result(s, c);
+}
+
+void DrawWizardModelMarkers(const AppState& s) {
+  if (s.mode != Mode::kRegister || s.wizard.cad_points.empty()) return;
+  ImDrawList* draw = ImGui::GetBackgroundDrawList();
+  const ScreenRect& v = s.view3d;
+  draw->PushClipRect(ImVec2(v.x, v.y), ImVec2(v.x + v.width, v.y + v.height), true);
+  for (std::size_t i = 0; i < s.wizard.cad_points.size(); ++i) {
+    const Eigen::Vector3d& p = s.wizard.cad_points[i];
+    if (const std::optional<glm::dvec2> at = s.camera.ToScreen({p.x(), p.y(), p.z()}, v))
+      Numbered(draw, ImVec2(static_cast<float>(at->x), static_cast<float>(at->y)), static_cast<int>(i + 1), kCorner);
+  }
+  draw->PopClipRect();
+}
+
+void DrawWizardImageOverlay(ImDrawList* draw, const AppState& s, const ScreenFromPixelFn& to_screen,
+                            bool with_labels) {
+  const WizardState& w = s.wizard;
+  const bool result_here = w.has_result && w.result && w.result->report.success &&
+                           w.result->keyframe_index == s.shown.index;
+  if (result_here) {
+    std::vector<ImVec2> line;
+    for (const auto& edge : w.result->edges_px) {
+      line.clear();
+      for (const Eigen::Vector2d& p : edge) line.push_back(to_screen(p));
+      draw->AddPolyline(line.data(), static_cast<int>(line.size()), kEdge, ImDrawFlags_None, 1.0f);
+    }
+  }
+  if (s.shown.index != w.keyframe_index) return;
+  for (std::size_t i = 0; i < w.pixels.size(); ++i) {
+    const ImVec2 at = to_screen(w.pixels[i]);
+    if (with_labels) {
+      Numbered(draw, at, static_cast<int>(i + 1), kCorner);
+    } else {
+      draw->AddCircle(at, 5, kCorner, 16, 1.5f);
+    }
+    if (result_here && w.result->predicted_px[i].allFinite()) {
+      const ImVec2 p = to_screen(w.result->predicted_px[i]);
+      draw->AddLine(ImVec2(p.x - 5, p.y - 5), ImVec2(p.x + 5, p.y + 5), kPredicted, 1.5f);
+      draw->AddLine(ImVec2(p.x - 5, p.y + 5), ImVec2(p.x + 5, p.y - 5), kPredicted, 1.5f);
+    }
+  }
+}
+
+}  // namespace plumbline::app

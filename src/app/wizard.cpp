@@ -1,0 +1,138 @@
+#include "wizard.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "plumbline/cad/cad_io.hpp"
+#include "plumbline/slam/map_io.hpp"
+#include "plumbline/spatial/project_planes.hpp"
+#include "plumbline/synth/site.hpp"
+
+namespace plumbline::app {
+
+Result<std::shared_ptr<const WizardSession>> OpenSiteSession(const std::filesystem::path& site_dir) {
+  Result<Site> site = LoadSite(site_dir);
+  if (!site.ok()) return site.error();
+  Result<SlamMap> map = ReadSlamMap(site->map_colmap);
+  if (!map.ok()) return map.error();
+  if (map->keyframes.size() < 2)
+    return Error{site->map_colmap.string() + ": the map has " + std::to_string(map->keyframes.size()) +
+                 " keyframes; registration needs two"};
+  Result<CadModel> cad = LoadCadModel(site->cad_model);
+  if (!cad.ok()) return cad.error();
+  auto session = std::make_shared<WizardSession>();
+  session->source = site->dir.string();
+  // Absolute, as `plumbline register` keeps them: the project may be saved anywhere.
+  session->site_dir = std::filesystem::absolute(site->dir).lexically_normal().string();
+  session->cad_model = std::filesystem::absolute(site->cad_model).lexically_normal().string();
+  session->images_dir = std::filesystem::absolute(site->images_dir).lexically_normal().string();
+  session->map = std::move(*map);
+  session->cad = std::move(*cad);
+  session->scene = std::make_unique<RayCaster>(session->cad);
+  return std::shared_ptr<const WizardSession>(std::move(session));
+}
+
+std::shared_ptr<const WizardSession> SessionFromProject(const ProjectData& project, const CadModel& cad,
+                                                        const std::string& source) {
+  auto session = std::make_shared<WizardSession>();
+  session->source = source;
+  // Relative inputs are relative to the project file's folder (project.hpp); the new project is
+  // saved where the engineer says, so they are made absolute here.
+  const std::filesystem::path base = std::filesystem::absolute(source).parent_path();
+  auto resolve = [&base](const std::string& p) {
+    return p.empty() || std::filesystem::path(p).is_absolute() ? p : (base / p).lexically_normal().string();
+  };
+  session->site_dir = resolve(project.site_dir);
+  session->cad_model = resolve(project.cad_model);
+  session->images_dir = resolve(project.images_dir);
+  session->map = project.map;
+  session->cad = cad;
+  session->scene = std::make_unique<RayCaster>(session->cad);
+  return session;
+}
+
+std::optional<SnappedVertex> SnapToVertex(const WizardSession& session, const Eigen::Vector3d& origin,
+                                          const Eigen::Vector3d& direction) {
+  const std::optional<RayHit> hit = session.scene->FirstHit(origin, direction);
+  if (!hit || hit->element < 0) return std::nullopt;
+  const CadElement& e = session.cad.elements[hit->element];
+  SnappedVertex s;
+  s.element = hit->element;
+  s.snap_distance_m = std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& v : e.vertices) {
+    const double d = (v - hit->point).norm();
+    if (d < s.snap_distance_m) s.snap_distance_m = d, s.vertex_in_cad = v;
+  }
+  if (!std::isfinite(s.snap_distance_m)) return std::nullopt;
+  return s;
+}
+
+std::vector<std::vector<Eigen::Vector2d>> ReprojectEdges(const Camera& camera, const Rigid3d& cam_from_cad,
+                                                         const RayCaster& scene,
+                                                         const std::vector<float>& edges, int samples) {
+  std::vector<std::vector<Eigen::Vector2d>> out;
+  const Eigen::Vector3d centre = cam_from_cad.Center();
+  const double margin = 0.05 * std::max(camera.width, camera.height);
+  for (std::size_t i = 0; i + 5 < edges.size(); i += 6) {
+    const Eigen::Vector3d a(edges[i], edges[i + 1], edges[i + 2]), b(edges[i + 3], edges[i + 4], edges[i + 5]);
+    std::vector<Eigen::Vector2d> run;
+    for (int j = 0; j <= samples; ++j) {
+      const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(j) / samples);
+      const Eigen::Vector3d p_in_cam = cam_from_cad * p;
+      std::optional<Eigen::Vector2d> px;
+      // The distortion polynomial folds back far outside the field of view: only points in front
+      // and within a generous cone are projected.
+      if (p_in_cam.z() > 0.05 && std::abs(p_in_cam.x() / p_in_cam.z()) < 2 && std::abs(p_in_cam.y() / p_in_cam.z()) < 2)
+        px = camera.Project(p_in_cam);
+      bool visible = px && px->x() > -margin && px->y() > -margin && px->x() < camera.width + margin &&
+                     px->y() < camera.height + margin;
+      if (visible) {
+        // Hidden when the model is hit before the point; 2 cm of slack for the edge's own faces.
+        const Eigen::Vector3d d = p - centre;
+        visible = !scene.Occluded(centre, d.normalized(), 0, d.norm() - 0.02);
+      }
+      if (visible) {
+        run.push_back(*px);
+      } else {
+        if (run.size() >= 2) out.push_back(std::move(run));
+        run.clear();
+      }
+    }
+    if (run.size() >= 2) out.push_back(std::move(run));
+  }
+  return out;
+}
+
+Result<WizardResult> RunWizardRegistration(const WizardSession& session, const RegistrationClicks& clicks,
+                                           const std::vector<float>& edge_positions) {
+  WizardResult w;
+  const Keyframe* keyframe = session.map.FindKeyframe(clicks.keyframe);
+  if (!keyframe) return Error{"the map has no keyframe " + std::to_string(clicks.keyframe)};
+  w.keyframe_index = static_cast<int>(keyframe - session.map.keyframes.data());
+  RegistrationInput in;
+  in.map = &session.map;
+  in.cad = session.scene.get();
+  in.images_dir = session.images_dir;
+  in.clicks = clicks;
+  w.report = RegisterMap(in);
+  if (!w.report.success) return w;
+  // The project the engineer will accept: as `plumbline register` then `plumbline planes` make it.
+  w.project = MakeRegisteredProject(session.map, {w.report.method, w.report.cad_from_map, RegistrationReportJson(w.report)},
+                                    session.site_dir, session.cad_model, session.images_dir);
+  FitProjectPlanes(&w.project);
+  const Camera* camera = session.map.FindCamera(keyframe->camera_id);
+  if (!camera) return Error{"keyframe " + std::to_string(clicks.keyframe) + " names a camera the map lacks"};
+  const Rigid3d& cam_from_cad = w.project.keyframe_cam_from_cad[w.keyframe_index];
+  double sum_sq = 0;
+  for (int i = 0; i < 4; ++i) {
+    const std::optional<Eigen::Vector2d> px = camera->Project(cam_from_cad * clicks.cad_points[i]);
+    w.predicted_px[i] = px.value_or(Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()));
+    w.residuals_px[i] = px ? (*px - clicks.pixels[i]).norm() : std::numeric_limits<double>::infinity();
+    sum_sq += w.residuals_px[i] * w.residuals_px[i];
+  }
+  w.rms_px = std::sqrt(sum_sq / 4);
+  w.edges_px = ReprojectEdges(*camera, cam_from_cad, *session.scene, edge_positions);
+  return w;
+}
+
+}  // namespace plumbline::app

@@ -1,0 +1,76 @@
+// The registration wizard's work (issue 6 item 2, paper section 5.1), without a window: what it
+// registers (a site not yet registered, or the open project again), the vertex snap of a click on
+// the model, and the run itself — RegisterMap on the four model corners and the four image clicks,
+// then the checks the engineer looks at before relying on the result: each click's reprojection
+// residual through the new pose of the clicked keyframe, and the CAD model's edges drawn onto that
+// keyframe through the same pose and lens.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "plumbline/cad/cad_model.hpp"
+#include "plumbline/cad/ray_caster.hpp"
+#include "plumbline/project/project.hpp"
+#include "plumbline/registration/register.hpp"
+#include "plumbline/slam/slam_map.hpp"
+#include "plumbline/util/result.hpp"
+
+namespace plumbline::app {
+
+struct WizardSession {
+  std::string source;  // the site folder or project file it came from, for messages
+  // The new project's inputs, as ProjectData keeps them.
+  std::string site_dir, cad_model, images_dir;
+  SlamMap map;
+  CadModel cad;
+  std::unique_ptr<RayCaster> scene;  // refers to cad: the session never moves (shared_ptr)
+};
+
+// A site folder (site.json: CAD model, SLAM map, images). Errors name the file.
+Result<std::shared_ptr<const WizardSession>> OpenSiteSession(const std::filesystem::path& site_dir);
+// The open project's map and model, to register it again.
+std::shared_ptr<const WizardSession> SessionFromProject(const ProjectData& project, const CadModel& cad,
+                                                        const std::string& source);
+
+// The vertex of the element under a pick ray nearest the hit point (the paper's clicks are corners
+// of an entity); nullopt when the ray misses the model.
+struct SnappedVertex {
+  int element = -1;
+  Eigen::Vector3d vertex_in_cad = Eigen::Vector3d::Zero();
+  double snap_distance_m = 0;
+};
+std::optional<SnappedVertex> SnapToVertex(const WizardSession& session, const Eigen::Vector3d& origin_in_cad,
+                                          const Eigen::Vector3d& direction_in_cad);
+
+struct WizardResult {
+  RegistrationReport report;  // success false: message says why
+  ProjectData project;        // registered, planes fitted; only when report.success
+  int keyframe_index = 0;
+  std::array<Eigen::Vector2d, 4> predicted_px{};  // each CAD corner through the new pose
+  std::array<double, 4> residuals_px{};           // |predicted - clicked|
+  double rms_px = 0;
+  // The model's edges on the keyframe (distorted pixels), visible stretches only.
+  std::vector<std::vector<Eigen::Vector2d>> edges_px;
+};
+
+// edge_positions: two CAD points per edge (x y z x y z), e.g. ModelMesh::edge_positions.
+// Fails (Error) only for a click set that cannot be read; a registration that does not converge is
+// a WizardResult with report.success false.
+Result<WizardResult> RunWizardRegistration(const WizardSession& session, const RegistrationClicks& clicks,
+                                           const std::vector<float>& edge_positions);
+
+// The edges through a camera: each sampled at `samples` points, the samples behind the camera,
+// outside the image (plus a margin) or hidden by the model dropped, the rest joined into polylines.
+std::vector<std::vector<Eigen::Vector2d>> ReprojectEdges(const Camera& camera, const Rigid3d& cam_from_cad,
+                                                         const RayCaster& scene,
+                                                         const std::vector<float>& edge_positions,
+                                                         int samples = 8);
+
+}  // namespace plumbline::app

@@ -1,0 +1,108 @@
+// The registration wizard's work without a window (src/app/wizard.hpp) on the tiny site: the
+// vertex snap returns the model's own vertex, a run on the site's four clicks registers the map
+// as `plumbline register` does (scale and pose against the truth), the residuals and the
+// reprojected edges are there to see, and bad clicks or a bad site are messages, not crashes.
+#include "wizard.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "model_mesh.hpp"
+#include "plumbline/synth/site.hpp"
+
+namespace plumbline::app {
+namespace {
+
+class Wizard : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto site = LoadSite(TINY_SITE);
+    ASSERT_TRUE(site.ok()) << site.error().message;
+    site_ = std::move(*site);
+    auto session = OpenSiteSession(TINY_SITE);
+    ASSERT_TRUE(session.ok()) << session.error().message;
+    session_ = *session;
+    clicks_.keyframe = site_.clicks.keyframe;
+    clicks_.cad_points = site_.clicks.cad_points;
+    clicks_.pixels = site_.clicks.pixels;
+  }
+  Site site_;
+  std::shared_ptr<const WizardSession> session_;
+  RegistrationClicks clicks_;
+};
+
+TEST_F(Wizard, SnapsAClickNearACornerToTheModelsVertex) {
+  // A ray from 5 m in front of each clicked corner, aimed 3 cm inside the corner on the face.
+  const Eigen::Vector3d centre = 0.25 * (clicks_.cad_points[0] + clicks_.cad_points[1] + clicks_.cad_points[2] +
+                                         clicks_.cad_points[3]);
+  Eigen::Vector3d outward =
+      (clicks_.cad_points[1] - clicks_.cad_points[0]).cross(clicks_.cad_points[3] - clicks_.cad_points[0]).normalized();
+  if ((centre + outward - session_->cad.Bounds().center()).norm() < (centre - session_->cad.Bounds().center()).norm())
+    outward = -outward;
+  for (const Eigen::Vector3d& corner : clicks_.cad_points) {
+    const Eigen::Vector3d aim = corner + 0.03 * (centre - corner).normalized();
+    const Eigen::Vector3d origin = aim + 5 * outward;
+    const auto v = SnapToVertex(*session_, origin, (aim - origin).normalized());
+    ASSERT_TRUE(v.has_value());
+    EXPECT_LT((v->vertex_in_cad - corner).norm(), 1e-6) << corner.transpose();
+    EXPECT_EQ(session_->cad.elements[v->element].name, site_.clicks.element);
+  }
+  EXPECT_FALSE(SnapToVertex(*session_, centre + Eigen::Vector3d(0, 0, 1000), Eigen::Vector3d::UnitZ()));
+}
+
+TEST_F(Wizard, RegistersTheSiteAndShowsResidualsAndEdges) {
+  const ModelMesh mesh = BuildModelMesh(session_->cad);
+  auto r = RunWizardRegistration(*session_, clicks_, mesh.edge_positions);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_TRUE(r->report.success) << r->report.message;
+  EXPECT_EQ(r->report.method, "refined");
+  // Scale and camera centres against the truth, as `plumbline register` is checked.
+  std::vector<Rigid3d> truth;
+  for (const auto& k : site_.keyframes) truth.push_back(k.cam_from_cad);
+  const RegistrationErrors e = CompareWithTruth(r->report.cad_from_map, site_.cad_from_map, session_->map, truth);
+  EXPECT_LT(e.rotation_error_deg, 0.2);
+  EXPECT_LT(e.center_error_m, 0.05);
+  EXPECT_LT(e.scale_error_rel, 0.005);
+  // The clicked pixels are the as-built corners (1 px noise), the CAD points the design's: the
+  // window was built ~18 cm wider, so even the true pose leaves residuals. The registered pose
+  // leaves about the same as the true one.
+  const std::size_t k = static_cast<std::size_t>(r->keyframe_index);
+  double truth_sum_sq = 0;
+  for (int i = 0; i < 4; ++i)
+    truth_sum_sq += (*site_.camera.Project(site_.keyframes[k].cam_from_cad * clicks_.cad_points[i]) - clicks_.pixels[i])
+                        .squaredNorm();
+  const double truth_rms = std::sqrt(truth_sum_sq / 4);
+  std::printf("click residual RMS: registered pose %.2f px, true pose %.2f px\n", r->rms_px, truth_rms);
+  EXPECT_NEAR(r->rms_px, truth_rms, 1.5);
+  for (double res : r->residuals_px) EXPECT_TRUE(std::isfinite(res));
+  EXPECT_TRUE(r->project.registered);
+  EXPECT_FALSE(r->project.planes.empty());
+  EXPECT_NE(r->project.registration.report_json.find("uncertainty"), std::string::npos);
+  // Edges on the keyframe: many, inside the image (plus the margin).
+  ASSERT_GT(r->edges_px.size(), 20u);
+  for (const auto& line : r->edges_px)
+    for (const Eigen::Vector2d& p : line) {
+      EXPECT_GT(p.x(), -0.06 * site_.camera.width);
+      EXPECT_LT(p.x(), 1.06 * site_.camera.width);
+    }
+}
+
+TEST_F(Wizard, BadClicksAndBadSitesAreMessages) {
+  RegistrationClicks same = clicks_;
+  for (auto& p : same.pixels) p = clicks_.pixels[0];
+  auto r = RunWizardRegistration(*session_, same, {});
+  ASSERT_TRUE(r.ok());
+  EXPECT_FALSE(r->report.success);
+  EXPECT_FALSE(r->report.message.empty());
+  RegistrationClicks missing = clicks_;
+  missing.keyframe = 123456;
+  EXPECT_FALSE(RunWizardRegistration(*session_, missing, {}).ok());
+  auto none = OpenSiteSession("/nonexistent/site");
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().message.find("/nonexistent/site"), std::string::npos) << none.error().message;
+}
+
+}  // namespace
+}  // namespace plumbline::app
