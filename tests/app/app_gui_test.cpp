@@ -91,6 +91,21 @@ class AppGui : public ::testing::Test {
   std::string SelectScript(const std::string& element) const {
     return "wait_idle\nlook_at_element " + element + "\nwait_frames 2\n";
   }
+  // The registration wizard's clicks: the site's four CAD corners on the model, then its four
+  // (noisy) pixels in the keyframe.
+  static std::string CornerClicks(const SiteClicks& clicks) {
+    std::string script;
+    char line[160];
+    for (const Eigen::Vector3d& p : clicks.cad_points) {
+      std::snprintf(line, sizeof(line), "click_model_point %.6f %.6f %.6f\n", p.x(), p.y(), p.z());
+      script += line;
+    }
+    for (const Eigen::Vector2d& p : clicks.pixels) {
+      std::snprintf(line, sizeof(line), "click_image %.6f %.6f\n", p.x(), p.y());
+      script += line;
+    }
+    return script;
+  }
 
   fs::path dir_, project_;
   Site site_;
@@ -215,15 +230,7 @@ TEST_F(AppGui, TwoClicksAtTheTrueCornersMeasureTheAsBuiltWidthAndSurviveSaveAndR
 TEST_F(AppGui, RegistrationWizardRegistersASiteAndSavesTheProject) {
   const SiteClicks& clicks = site_.clicks;
   std::string script = "wait_idle\nlook_at_element " + clicks.element + "\nwait_frames 2\n";
-  char line[160];
-  for (const Eigen::Vector3d& p : clicks.cad_points) {
-    std::snprintf(line, sizeof(line), "click_model_point %.6f %.6f %.6f\n", p.x(), p.y(), p.z());
-    script += line;
-  }
-  for (const Eigen::Vector2d& p : clicks.pixels) {
-    std::snprintf(line, sizeof(line), "click_image %.6f %.6f\n", p.x(), p.y());
-    script += line;
-  }
+  script += CornerClicks(clicks);
   const fs::path saved = dir_ / "registered.plumbline";
   script += "wizard run\nwait_idle\ndump_state " + (dir_ / "result.json").string() + "\nwizard accept " +
             saved.string() + "\nwait_idle\ndump_state " + (dir_ / "accepted.json").string() + "\nquit\n";
@@ -267,15 +274,7 @@ TEST_F(AppGui, RegistrationWizardRegistersASiteAndSavesTheProject) {
 TEST_F(AppGui, RegistrationWizardRegistersTheOpenProjectAgain) {
   const SiteClicks& clicks = site_.clicks;
   std::string script = "wait_idle\nwizard again\nwait_idle\nlook_at_element " + clicks.element + "\nwait_frames 2\n";
-  char line[160];
-  for (const Eigen::Vector3d& p : clicks.cad_points) {
-    std::snprintf(line, sizeof(line), "click_model_point %.6f %.6f %.6f\n", p.x(), p.y(), p.z());
-    script += line;
-  }
-  for (const Eigen::Vector2d& p : clicks.pixels) {
-    std::snprintf(line, sizeof(line), "click_image %.6f %.6f\n", p.x(), p.y());
-    script += line;
-  }
+  script += CornerClicks(clicks);
   const fs::path saved = dir_ / "again.plumbline";
   script += "wizard run\nwait_idle\nwizard accept " + saved.string() + "\nwait_idle\ndump_state " +
             (dir_ / "again.json").string() + "\nquit\n";
