@@ -39,6 +39,8 @@ void Controller::ClearSelection() {
   s_.has_selection = false;
   s_.selection = QueryResult{};
   s_.thumbnails.clear();
+  thumbnail_job_.Cancel();  // the cleared selection's thumbnails
+  thumbnails_to_upload_.clear();
 }
 
 void Controller::FitView() {
@@ -135,6 +137,8 @@ void Controller::ShowKeyframe(int k) {
   s_.image_view.zoom = 0;  // fit the new image
   s_.image_view.magnifier_valid = false;
   if (s_.pending.active && s_.pending.keyframe_index != k) CancelPendingMeasurement();
+  windows_job_.Cancel();  // windows of the keyframe shown before
+  image_to_upload_.reset();
   const std::filesystem::path path = s_.shown.image_path;
   image_job_.Start("loading " + path.filename().string(),
                    [path] { return LoadKeyframeImage(path); });
@@ -172,6 +176,7 @@ void Controller::ClickImage(const Eigen::Vector2d& clicked_px) {
     snap_note = "; " + snapped.note;
   }
   const int k = s_.shown.index;
+  if (k < 0 || k >= KeyframeCount()) return;
   if (!s_.pending.active || s_.pending.keyframe_index != k) {
     s_.pending = {true, k, px};
     s_.status = Format("first point at (%.2f, %.2f); click the second", px.x(), px.y()) + snap_note;
@@ -214,6 +219,7 @@ void Controller::Save() {
   if (save_job_.busy()) return;
   s_.saving = true;
   saving_revision_ = revision_;
+  saving_generation_ = s_.db_generation;
   auto db = s_.db;
   auto measurements = s_.measurements;
   saving_region_revision_ = s_.region.revision();

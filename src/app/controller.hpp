@@ -21,6 +21,7 @@ struct OpenedProject {
   std::shared_ptr<const SpatialDatabase> db;
   ModelMesh mesh;
   double seconds = 0;
+  std::string path;  // the project file it was read from
 };
 
 struct ThumbnailImages {
@@ -120,12 +121,18 @@ class Controller {
   std::shared_ptr<TextureProgress> texture_progress_;  // written by the job, read per frame
   std::shared_ptr<const TexturedModel> textured_to_upload_;
   std::uint64_t saving_region_revision_ = 0;
+  int saving_generation_ = 0;  // the db_generation the running save was started for
+  // Work that belongs to the shown project or site: dropped when another one is adopted.
+  void CancelProjectJobs();
+  // Unsaved measurements or region: the message why `what` is refused (nothing is lost); empty if none.
+  std::string UnsavedWork(const std::string& what) const;
   struct OpenedSite {
     std::shared_ptr<const WizardSession> session;
     ModelMesh mesh;
   };
   Job<OpenedSite> site_job_;
   Job<WizardResult> wizard_job_;
+  std::shared_ptr<const WizardSession> wizard_job_session_;  // what the running registration registers
   Job<OpenedProject> accept_job_;
   std::vector<float> wizard_edges_;  // the model's edges, CAD frame, for the reprojection check
   // Bumps on every change to the measurements; a save that finishes with the revision it started

@@ -19,6 +19,10 @@ void Controller::EnterFlyThrough() {
     s_.status = "fly-through: no project is open";
     return;
   }
+  if (s_.mode == Mode::kRegister) {
+    s_.status = "fly-through: not while registering (the clicks are on the CAD model)";
+    return;
+  }
   if (!s_.texturing.has_model) {
     s_.status = s_.texturing.running
                     ? "fly-through: the texturing is still running"

@@ -9,6 +9,13 @@ namespace plumbline::app {
 
 void Controller::OpenProject(const std::string& path) {
   if (path.empty()) return ReportError("open: no project path given");
+  // Opening replaces the open project: its unsaved work would be lost.
+  if (std::string why = UnsavedWork("open " + path); !why.empty()) return ReportError(why);
+  // The last thing asked for is what opens: a site still loading is dropped.
+  if (site_job_.busy()) {
+    site_job_.Cancel();
+    s_.wizard.opening = false;
+  }
   opening_path_ = path;
   s_.opening = true;
   s_.status = "opening " + path + " ...";
@@ -21,17 +28,41 @@ void Controller::OpenProject(const std::string& path) {
     if (opened.mesh.triangle_count() == 0)
       return Error{path + ": the CAD model " + (*db)->cad().source + " has no triangles to show"};
     opened.db = std::shared_ptr<const SpatialDatabase>(std::move(*db));
+    opened.path = path;
     opened.seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return opened;
   });
 }
 
+std::string Controller::UnsavedWork(const std::string& what) const {
+  if (!s_.db) return {};
+  const bool m = s_.measurements_unsaved, r = s_.region.unsaved();
+  if (!m && !r) return {};
+  return what + ": the open project has unsaved " +
+         (m && r ? "measurements and region" : m ? "measurements" : "region") +
+         "; save them first (Ctrl+S)";
+}
+
+void Controller::CancelProjectJobs() {
+  image_job_.Cancel();
+  windows_job_.Cancel();
+  thumbnail_job_.Cancel();
+  texture_job_.Cancel();
+  wizard_job_.Cancel();
+  wizard_job_session_.reset();
+  image_to_upload_.reset();
+  thumbnails_to_upload_.clear();
+  textured_to_upload_.reset();
+}
+
 void Controller::Adopt(OpenedProject opened) {
+  // Results still on their way are the previous project's (or site's): none may land on this one.
+  CancelProjectJobs();
   s_.db = std::move(opened.db);
   ++s_.db_generation;
-  s_.project_path = opening_path_;
-  s_.open_path_input = opening_path_;
+  s_.project_path = opened.path;
+  s_.open_path_input = opened.path;
   s_.keyframe_index_by_id.clear();
   const std::vector<Keyframe>& keyframes = s_.db->project().map.keyframes;
   for (std::size_t i = 0; i < keyframes.size(); ++i)
@@ -41,6 +72,7 @@ void Controller::Adopt(OpenedProject opened) {
   s_.pending = PendingMeasurement{};
   // A project opened while the wizard had a site: the site is no longer what is shown.
   s_.wizard.session.reset();
+  s_.wizard.running = false;  // its run was cancelled above
   if (s_.mode == Mode::kRegister) s_.mode = Mode::kInspect;
   s_.measurements = s_.db->project().measurements;
   s_.measurements_unsaved = false;
@@ -59,10 +91,13 @@ void Controller::PollJobs() {
   PollWizardJobs();
   if (std::optional<Result<OpenedProject>> r = open_job_.Poll()) {
     s_.opening = false;
-    if (r->ok()) {
-      Adopt(std::move(r->value()));
-    } else {
+    if (!r->ok()) {
       ReportError("open: " + r->error().message);
+    } else if (std::string why = UnsavedWork("open " + r->value().path); !why.empty()) {
+      // Measured or marked while it loaded: the open project stays, with its work.
+      ReportError(why);
+    } else {
+      Adopt(std::move(r->value()));
     }
   }
   if (std::optional<Result<KeyframeImage>> r = image_job_.Poll()) {
@@ -107,7 +142,9 @@ void Controller::PollJobs() {
   }
   if (std::optional<Result<Ok>> r = save_job_.Poll()) {
     s_.saving = false;
-    if (r->ok()) {
+    if (r->ok() && saving_generation_ != s_.db_generation) {
+      s_.status = "saved the project that was open before";  // nothing of this one is saved
+    } else if (r->ok()) {
       if (revision_ == saving_revision_) s_.measurements_unsaved = false;
       s_.region.MarkSaved(saving_region_revision_);
       s_.status = "saved " + s_.project_path;

@@ -29,8 +29,12 @@ int Controller::KeyframeCount() const {
 
 void Controller::OpenSite(const std::string& site_dir) {
   if (site_dir.empty()) return ReportError("register: no site folder given");
-  if (s_.measurements_unsaved)
-    return ReportError("register: the open project has unsaved measurements; save them first (Ctrl+S)");
+  if (std::string why = UnsavedWork("register"); !why.empty()) return ReportError(why);
+  // The last thing asked for is what opens: a project still loading is dropped.
+  if (open_job_.busy()) {
+    open_job_.Cancel();
+    s_.opening = false;
+  }
   s_.wizard.opening = true;
   s_.status = "opening site " + site_dir + " ...";
   site_job_.Start("opening site " + site_dir, [site_dir]() -> Result<OpenedSite> {
@@ -46,6 +50,15 @@ void Controller::OpenSite(const std::string& site_dir) {
 
 void Controller::RegisterOpenProject() {
   if (!s_.db) return ReportError("register: no project is open");
+  if (s_.wizard.saving) return ReportError("register: the registered project is still being saved");
+  if (s_.db->project().map.keyframes.size() < 2)
+    return ReportError("register: the project's map has " +
+                       std::to_string(s_.db->project().map.keyframes.size()) +
+                       " keyframes; registration needs two");
+  // The wizard's clicks are on the CAD model, not the textured one.
+  LeaveFlyThrough();
+  wizard_job_.Cancel();  // a run for what was registered before
+  wizard_job_session_.reset();
   s_.wizard = WizardState{};
   s_.wizard.session = SessionFromProject(s_.db->project(), s_.db->cad(), s_.project_path);
   s_.wizard.out_path = s_.project_path;
@@ -58,6 +71,10 @@ void Controller::RegisterOpenProject() {
 void Controller::WizardClickModel(double x, double y) {
   WizardState& w = s_.wizard;
   if (!w.session) return ReportError("register: open a site first (Registration panel)");
+  if (w.running) {
+    s_.status = "register: wait for the registration to finish";
+    return;
+  }
   if (w.cad_points.size() >= 4) {
     s_.status = "4 model corners are set: Undo to change one";
     return;
@@ -80,6 +97,10 @@ void Controller::WizardClickModel(double x, double y) {
 void Controller::WizardClickImage(const Eigen::Vector2d& clicked_px) {
   WizardState& w = s_.wizard;
   if (!w.session || !s_.shown.loaded || s_.shown.index != w.keyframe_index) return;
+  if (w.running) {
+    s_.status = "register: wait for the registration to finish";
+    return;
+  }
   if (w.pixels.size() >= 4) {
     s_.status = "4 image corners are set: Undo to change one";
     return;
@@ -104,6 +125,11 @@ void Controller::WizardClickImage(const Eigen::Vector2d& clicked_px) {
 
 void Controller::WizardUndo() {
   WizardState& w = s_.wizard;
+  // The running registration's result is for these clicks.
+  if (w.running) {
+    s_.status = "register: wait for the registration to finish";
+    return;
+  }
   // Image clicks follow the model clicks, so the newest is an image click when there are as many.
   if (!w.pixels.empty() && w.pixels.size() >= w.cad_points.size()) {
     w.pixels.pop_back();
@@ -116,6 +142,10 @@ void Controller::WizardUndo() {
 
 void Controller::WizardReset() {
   WizardState& w = s_.wizard;
+  if (w.running) {
+    s_.status = "register: wait for the registration to finish";
+    return;
+  }
   w.cad_points.clear();
   w.cad_elements.clear();
   w.pixels.clear();
@@ -132,6 +162,7 @@ void Controller::WizardRun() {
   w.running = true;
   s_.status = "registering ...";
   auto session = w.session;
+  wizard_job_session_ = session;
   auto edges = wizard_edges_;
   wizard_job_.Start("registering", [session, clicks, edges]() { return RunWizardRegistration(*session, clicks, edges); });
 }
@@ -141,18 +172,34 @@ void Controller::WizardAccept(const std::string& path) {
   if (!w.has_result || !w.result || !w.result->report.success)
     return ReportError("register: run a successful registration before accepting it");
   if (path.empty()) return ReportError("register: give the project file to save");
+  if (!w.session) return ReportError("register: nothing is being registered");
+  if (w.saving) return;
+  // The registered project replaces the open one when it opens.
+  if (std::string why = UnsavedWork("register: accept"); !why.empty()) return ReportError(why);
   w.saving = true;
   s_.status = "saving " + path + " ...";
   auto result = w.result;
   auto session = w.session;
-  accept_job_.Start("saving " + path, [result, session, path]() -> Result<OpenedProject> {
-    if (Status saved = SaveProject(result->project, path); !saved.ok()) return saved.error();
+  // Registering the open project again: its measurements and region stay with it (the default
+  // path is the open project's own file, which is overwritten).
+  std::optional<std::vector<ProjectMeasurement>> measurements;
+  std::optional<std::vector<std::string>> region;
+  if (s_.db) {
+    measurements = s_.measurements;
+    region = RegionNames(s_.db->cad(), s_.region);
+  }
+  accept_job_.Start("saving " + path, [result, session, path, measurements, region]() -> Result<OpenedProject> {
+    ProjectData project = result->project;
+    if (measurements) project.measurements = *measurements;
+    if (region) project.region = *region;
+    if (Status saved = SaveProject(project, path); !saved.ok()) return saved.error();
     // What was saved is what opens: the file, read back, as File > Open would.
     Result<std::unique_ptr<SpatialDatabase>> db = SpatialDatabase::Open(path);
     if (!db.ok()) return db.error();
     OpenedProject opened;
     opened.mesh = BuildModelMesh((*db)->cad());
     opened.db = std::shared_ptr<const SpatialDatabase>(std::move(*db));
+    opened.path = path;
     return opened;
   });
   w.out_path = path;
@@ -163,7 +210,22 @@ void Controller::PollWizardJobs() {
   if (std::optional<Result<OpenedSite>> r = site_job_.Poll()) {
     w.opening = false;
     if (!r->ok()) return ReportError("register: " + r->error().message);
-    // The project that was open closes: its model and map are not the site's.
+    // Measured or marked while the site loaded: the open project stays, with its work.
+    if (std::string why = UnsavedWork("register"); !why.empty()) return ReportError(why);
+    // The project that was open closes: its model and map are not the site's, and nothing that
+    // was running for it (an image, a texturing run, a registration) may land on the site.
+    CancelProjectJobs();
+    LeaveFlyThrough();
+    {
+      const Texturing options = s_.texturing;
+      s_.texturing = Texturing{};
+      s_.texturing.texel_size_m = options.texel_size_m;
+      s_.texturing.paper_method = options.paper_method;
+    }
+    s_.region = InspectionRegion{};
+    s_.pending = PendingMeasurement{};
+    s_.measurements_unsaved = false;
+    ++revision_;
     s_.db.reset();
     ++s_.db_generation;
     s_.project_path.clear();
@@ -187,6 +249,9 @@ void Controller::PollWizardJobs() {
     s_.status = "site " + w.session->source + ": click 4 corners of an entity on the model";
   }
   if (std::optional<Result<WizardResult>> r = wizard_job_.Poll()) {
+    const bool same_session = wizard_job_session_ == w.session;
+    wizard_job_session_.reset();
+    if (!same_session) return;  // registered what is no longer being registered
     w.running = false;
     if (!r->ok()) return ReportError("register: " + r->error().message);
     w.result = std::make_shared<const WizardResult>(std::move(r->value()));
@@ -199,11 +264,14 @@ void Controller::PollWizardJobs() {
   if (std::optional<Result<OpenedProject>> r = accept_job_.Poll()) {
     w.saving = false;
     if (!r->ok()) return ReportError("register: saving " + w.out_path + ": " + r->error().message);
-    opening_path_ = w.out_path;
+    // Measured or marked while it saved: the registered project is on disk, the open one stays.
+    if (std::string why = UnsavedWork("register: saved " + r->value().path + ", not opened"); !why.empty())
+      return ReportError(why);
     const WizardState done = w;
     Adopt(std::move(r->value()));
     s_.wizard = done;  // the result stays on show until the engineer moves on
     s_.wizard.session.reset();
+    s_.wizard.running = false;
     s_.mode = Mode::kInspect;
     s_.status = "registered project saved to " + s_.project_path + " and opened";
   }

@@ -54,6 +54,10 @@ class Job {
     });
   }
 
+  // Drops the current run, if any: its thread finishes in the background and its result is never
+  // polled (e.g. work for a project that is no longer open).
+  void Cancel() { Retire(); }
+
   bool busy() const { return run_ != nullptr; }
   const std::string& label() const { return label_; }
   double seconds() const {

@@ -33,7 +33,8 @@ TextureProgressFn StderrProgress(const std::string& label) {
   };
 }
 
-// Fills options from --method, --region, --texel-size, --texel-samples, --threads, --bands; empty or
+// Fills options from --method, --region, --texel-size, --texel-samples, --threads, --bands,
+// --cad-faces; empty or
 // an error message.
 std::string ParseTextureOptions(const Args& args, TextureOptions* options) {
   if (auto m = args.Get("--method"))
@@ -55,6 +56,10 @@ std::string ParseTextureOptions(const Args& args, TextureOptions* options) {
     if (!ParseInt(*t, &n) || n < 1 || n > 8) return "--texel-samples must be 1 .. 8";
     options->texel_samples = static_cast<int>(n);
   }
+  if (auto c = args.Get("--cad-faces")) {
+    if (*c != "on" && *c != "off") return "--cad-faces must be on or off";
+    options->region.cad_face_charts = *c == "on";
+  }
   if (auto b = args.Get("--bands")) {
     if (!ParseInt(*b, &n) || n < 0 || n > 10) return "--bands must be 0 (hard seams) .. 10";
     options->blend_bands = static_cast<int>(n);
@@ -69,7 +74,9 @@ json ReportJson(const TextureReport& r, const TexturedModel* model = nullptr) {
     json corners = json::array();
     if (model && i < model->planes.size())
       for (const auto& c : model->planes[i].plane.CornersInCad()) corners.push_back({c.x(), c.y(), c.z()});
+    const int cad_face = model && i < model->planes.size() ? model->planes[i].plane.cad_face : -1;
     planes.push_back({{"plane", p.plane},
+                      {"cad_face", cad_face},
                       {"corners_in_cad", corners},
                       {"texels", {p.width_px, p.height_px}},
                       {"candidate_views", p.candidate_views},
@@ -86,7 +93,8 @@ json ReportJson(const TextureReport& r, const TexturedModel* model = nullptr) {
 }
 
 const std::vector<std::string> kTextureValueKeys = {"--out",     "--method", "--region",       "--texel-size",
-                                                    "--threads", "--bands",  "--texel-samples"};
+                                                    "--threads", "--bands",  "--texel-samples",
+                                                    "--cad-faces"};
 
 }  // namespace
 
@@ -97,8 +105,10 @@ int RunTexture(int argc, char** argv) {
   if (args.Has("--help") || args.positional.size() != 1 || !args.Get("--out")) {
     std::cout << "usage: plumbline texture PROJECT --out FILE.glb|FILE.obj [--method ortho|paper]\n"
                  "                         [--region NAME,GUID,PREFIX...] [--texel-size M] [--bands N] [--threads N]\n"
+                 "                         [--cad-faces on|off]\n"
                  "  textures the facade planes of the region (default: the project's saved region, else every\n"
-                 "  plane a keyframe sees) from the registered keyframes; .obj also writes FILE.mtl and\n"
+                 "  plane a keyframe sees) from the registered keyframes, and (--cad-faces on, the default) the\n"
+                 "  CAD faces no plane covers (column and slab sides); .obj also writes FILE.mtl and\n"
                  "  FILE.png; report as JSON on stdout\n";
     return args.Has("--help") ? 0 : 1;
   }
@@ -142,7 +152,8 @@ int RunEvalTexture(int argc, char** argv) {
     return Fail("eval", e);
   if (args.Has("--help") || args.positional.size() != 2) {
     std::cout << "usage: plumbline eval texture SITE_DIR PROJECT [--views N] [--texel-size M] [--region ...]\n"
-                 "                              [--methods LIST] [--supersample N] [--out DIR] [--json]\n"
+                 "                              [--methods LIST] [--supersample N] [--cad-faces on|off] [--out DIR]\n"
+                 "                              [--json]\n"
                  "  textures PROJECT by both methods (ortho, paper) and compares renders of each from N novel\n"
                  "  viewpoints with as-built renders of the site: PSNR (per material class too), SSIM, holes,\n"
                  "  texel coverage, window edge straightness; --methods picks from ortho, paper,\n"

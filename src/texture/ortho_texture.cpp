@@ -153,6 +153,7 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
   const std::vector<View> views = ViewsOf(db, plane, &projectors);
   const int view_count = static_cast<int>(views.size());
   const double cos_min = std::cos(options.max_view_angle_deg * std::numbers::pi / 180);
+  const double cos_grazing = std::cos(options.cad_face_grazing_angle_deg * std::numbers::pi / 180);
   const double margin_px = options.image_margin_px;
   const RayCaster& scene = db.scene();
 
@@ -169,10 +170,10 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
     std::int16_t* row = labels.ptr<std::int16_t>(j);
     float* row_offset = offset.ptr<float>(j);
     Eigen::Vector2d px;
-    auto best_view = [&](const Eigen::Vector3d& p, double margin_m) {
+    auto best_view = [&](const Eigen::Vector3d& p, double margin_m, double cos_limit) {
       scored.clear();
       for (int v = 0; v < view_count; ++v)
-        if (const double s = ViewScore(views[v], grid, p, cos_min, margin_px, &px); s > 0) scored.emplace_back(s, v);
+        if (const double s = ViewScore(views[v], grid, p, cos_limit, margin_px, &px); s > 0) scored.emplace_back(s, v);
       // Best first; the first unoccluded view wins.
       while (!scored.empty()) {
         auto best = std::max_element(scored.begin(), scored.end());
@@ -184,11 +185,14 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
     };
     for (int i = 0; i < grid.width; ++i) {
       const Eigen::Vector3d p = grid.Centre(i, j);
-      int v = best_view(p, options.occlusion_margin_m);
+      int v = best_view(p, options.occlusion_margin_m, cos_min);
+      // A CAD face chart (a column's side) is often seen only edge-on by a drone flying along the
+      // facade: a texel no view sees within max_view_angle_deg takes the best grazing view.
+      if (v < 0 && plane.plane < 0 && cos_grazing < cos_min) v = best_view(p, options.occlusion_margin_m, cos_grazing);
       if (v < 0 && options.proud_reach_m > 0) {
         if (const auto hit = scene.FirstHit(p + 0.005 * grid.outward, grid.outward, 0, options.proud_reach_m)) {
           const float along = static_cast<float>(hit->distance + 0.005 + 0.002);
-          v = best_view(p + along * grid.outward, 0.004);
+          v = best_view(p + along * grid.outward, 0.004, cos_min);
           if (v >= 0) {
             row_offset[i] = along;
             proxied_rows[j]++;

@@ -45,7 +45,10 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
   };
 
   progress("planes", 0, 1);
-  auto planes = FindTexturePlanes(db, options.region);
+  // CAD face charts are the ortho method's: the paper's stitches fitted planes only.
+  RegionOptions region = options.region;
+  if (options.method != TextureMethod::kOrtho) region.cad_face_charts = false;
+  auto planes = FindTexturePlanes(db, region);
   if (!planes) {
     r.message = planes.error().message;
     return planes.error();

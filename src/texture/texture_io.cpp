@@ -47,7 +47,10 @@ void PadTo4(std::vector<std::uint8_t>* buffer, std::uint8_t fill) {
   while (buffer->size() % 4) buffer->push_back(fill);
 }
 
-std::string PlaneName(const TexturedPlane& p) { return "plane_" + std::to_string(p.plane.plane); }
+// plane_<fitted plane> or, for a CAD face chart, face_<its index>.
+std::string PlaneName(const TexturedPlane& p) {
+  return p.plane.plane >= 0 ? "plane_" + std::to_string(p.plane.plane) : "face_" + std::to_string(p.plane.cad_face);
+}
 
 }  // namespace
 

@@ -6,12 +6,10 @@
 #include <numbers>
 #include <set>
 
-#include "image_projector.hpp"
+#include "cad_face_charts.hpp"
 
 namespace plumbline {
 namespace {
-
-using texture_detail::ImageProjector;
 
 // Which elements the region names; all when it names none.
 Result<std::vector<int>> ResolveRegion(const CadModel& cad, const std::vector<std::string>& entries) {
@@ -54,6 +52,7 @@ Eigen::Vector3d OutwardNormal(const SpatialDatabase& db, const ProjectPlane& pla
 // A CAD triangle that may lie on a plane.
 struct FaceTriangle {
   int element = -1;
+  int triangle = -1;  // index into the element's triangles
   std::array<Eigen::Vector3d, 3> v;
   double area = 0;
 };
@@ -92,8 +91,9 @@ Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, c
   std::vector<std::vector<FaceTriangle>> on_plane(plane_count);
   for (int e : *region) {
     const CadElement& element = cad.elements[e];
-    for (const Eigen::Vector3i& t : element.triangles) {
-      FaceTriangle tri{e, {element.vertices[t[0]], element.vertices[t[1]], element.vertices[t[2]]}, 0};
+    for (int ti = 0; ti < static_cast<int>(element.triangles.size()); ++ti) {
+      const Eigen::Vector3i& t = element.triangles[ti];
+      FaceTriangle tri{e, ti, {element.vertices[t[0]], element.vertices[t[1]], element.vertices[t[2]]}, 0};
       const Eigen::Vector3d cross = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]);
       tri.area = 0.5 * cross.norm();
       if (!(tri.area > 1e-9)) continue;
@@ -154,22 +154,7 @@ Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, c
     tp.height_m = y1 - y0;
 
     // Frustum test on a grid of the rectangle.
-    std::vector<Eigen::Vector3d> samples;
-    for (int i = 0; i < n_side; ++i)
-      for (int j = 0; j < n_side; ++j)
-        samples.push_back(tp.cad_from_plane *
-                          Eigen::Vector3d(tp.width_m * i / (n_side - 1), tp.height_m * j / (n_side - 1), 0));
-    for (size_t k = 0; k < project.keyframe_cam_from_cad.size(); ++k) {
-      const auto& g = db.Geometry(k);
-      if (n.dot(g.centre - on_plane_origin) <= 0) continue;  // behind the facade
-      const ImageProjector projector(db.CameraOf(k));
-      for (const auto& s : samples) {
-        if (projector.Project(g.R * s + g.t, 0)) {
-          tp.keyframes.push_back(static_cast<int>(k));
-          break;
-        }
-      }
-    }
+    tp.keyframes = texture_detail::FrustumKeyframes(db, tp, n_side);
     if (tp.keyframes.empty()) continue;
     planes.push_back(std::move(tp));
   }
@@ -179,6 +164,13 @@ Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, c
                      : "no fitted plane lies on a face of the region's elements that a keyframe sees"};
   std::stable_sort(planes.begin(), planes.end(),
                    [](const TexturePlane& a, const TexturePlane& b) { return a.face_area_m2 > b.face_area_m2; });
+  if (options.cad_face_charts) {
+    std::set<std::pair<int, int>> covered;
+    for (const TexturePlane& tp : planes)
+      for (const auto& tri : on_plane[tp.plane]) covered.insert({tri.element, tri.triangle});
+    auto charts = texture_detail::FindCadFaceCharts(db, options, *region, covered, planes);
+    for (auto& c : charts) planes.push_back(std::move(c));
+  }
   return planes;
 }
 

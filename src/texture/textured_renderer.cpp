@@ -12,7 +12,7 @@ TexturedModelRenderer::TexturedModelRenderer(const TexturedModel& model) : model
   quads_.source = "textured model";
   for (const TexturedPlane& p : model.planes) {
     CadElement e;
-    e.name = "plane_" + std::to_string(p.plane.plane);
+    e.name = p.plane.plane >= 0 ? "plane_" + std::to_string(p.plane.plane) : "face_" + std::to_string(p.plane.cad_face);
     for (const auto& c : p.plane.CornersInCad()) {
       e.vertices.push_back(c);
       e.bbox.extend(c);

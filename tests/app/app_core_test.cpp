@@ -2,11 +2,16 @@
 // projection, the image panel's pixel mapping and the state dump.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <chrono>
+#include <thread>
+
 #include <nlohmann/json.hpp>
 
 #include "app_options.hpp"
 #include "app_state.hpp"
 #include "frame_timer.hpp"
+#include "jobs.hpp"
 #include "layout.hpp"
 #include "outline.hpp"
 #include "state_dump.hpp"
@@ -122,3 +127,29 @@ TEST(StateDump, HoldsWhatTheTestsRead) {
 
 }  // namespace
 }  // namespace plumbline::app
+
+// A cancelled run's result never lands (a stale image, texture or registration after another
+// project opened), and the job can start again at once.
+TEST(AppJob, CancelledRunsNeverLand) {
+  std::atomic<bool> release{false};
+  plumbline::app::Job<int> job;
+  job.Start("slow", [&release]() -> plumbline::Result<int> {
+    while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    return 1;
+  });
+  EXPECT_TRUE(job.busy());
+  job.Cancel();
+  EXPECT_FALSE(job.busy());
+  release = true;
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  EXPECT_FALSE(job.Poll().has_value());
+  job.Start("fast", []() -> plumbline::Result<int> { return 2; });
+  std::optional<plumbline::Result<int>> r;
+  for (int i = 0; i < 2000 && !r; ++i) {
+    r = job.Poll();
+    if (!r) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_TRUE(r.has_value());
+  ASSERT_TRUE(r->ok());
+  EXPECT_EQ(r->value(), 2);
+}

@@ -291,6 +291,53 @@ TEST_F(AppGui, RegistrationWizardRegistersTheOpenProjectAgain) {
   EXPECT_LT((after->registration.cad_from_map.translation - before->registration.cad_from_map.translation).norm(), 0.01);
 }
 
+// Work not yet saved is never thrown away: File > Open and Open site are refused while the
+// region is unsaved (the project stays open with it); after Ctrl+S the same Open goes through.
+TEST_F(AppGui, OpeningAProjectOrSiteOverUnsavedWorkIsRefused) {
+  const std::string e = site_.windows[0].element;
+  const std::string script = "wait_idle\nlook_at_element " + e + "\nwait_frames 2\nregion_click " + e +
+                             "\nwait_frames 2\nopen " + project_.string() + "\nwait_idle\nopen_site " +
+                             std::string(TINY_SITE) + "\nwait_idle\ndump_state " +
+                             (dir_ / "refused.json").string() + "\nkey ctrl+s\nwait_idle\nopen " +
+                             project_.string() + "\nwait_idle\ndump_state " +
+                             (dir_ / "reopened.json").string() + "\nquit\n";
+  ASSERT_EQ(RunApp(Q(project_), script, "unsaved"), 0);
+  const json r = ReadJson(dir_ / "refused.json");
+  ASSERT_EQ(r["errors"].size(), 2u) << r["errors"].dump();
+  for (const json& error : r["errors"])
+    EXPECT_NE(error.get<std::string>().find("unsaved region"), std::string::npos) << error;
+  EXPECT_TRUE(r["project_open"].get<bool>());
+  EXPECT_TRUE(r["wizard"]["session"].is_null());
+  EXPECT_EQ(r["region"]["elements"], json({e}));
+  EXPECT_TRUE(r["region"]["unsaved"].get<bool>());
+  const json o = ReadJson(dir_ / "reopened.json");
+  EXPECT_EQ(o["errors"].size(), 2u) << o["errors"].dump();
+  EXPECT_EQ(o["region"]["elements"], json({e}));
+  EXPECT_FALSE(o["region"]["unsaved"].get<bool>());
+}
+
+// Registering the open project again and accepting over its own file (the default) keeps what the
+// engineer saved in it: the region comes back with the registered project.
+TEST_F(AppGui, RegisteringTheOpenProjectAgainKeepsItsRegion) {
+  const SiteClicks& clicks = site_.clicks;
+  const std::string e = site_.windows[0].element;
+  std::string script = "wait_idle\nlook_at_element " + e + "\nwait_frames 2\nregion_click " + e +
+                       "\nkey ctrl+s\nwait_idle\nwizard again\nwait_idle\nlook_at_element " +
+                       clicks.element + "\nwait_frames 2\n";
+  script += CornerClicks(clicks);
+  script += "wizard run\nwait_idle\nwizard accept\nwait_idle\ndump_state " + (dir_ / "again.json").string() +
+            "\nquit\n";
+  ASSERT_EQ(RunApp(Q(project_), script, "again-region"), 0);
+  const json a = ReadJson(dir_ / "again.json");
+  ASSERT_TRUE(a["errors"].empty()) << a["errors"].dump();
+  EXPECT_EQ(a["project"], project_.string());
+  EXPECT_EQ(a["region"]["elements"], json({e}));
+  const Result<ProjectData> after = LoadProject(project_);
+  ASSERT_TRUE(after.ok()) << after.error().message;
+  EXPECT_TRUE(after->registered);
+  EXPECT_EQ(after->region, std::vector<std::string>({e}));
+}
+
 // A site whose SLAM map is truncated: the wizard says which file is wrong, and the window keeps
 // running (it then opens the good project).
 TEST_F(AppGui, RegisteringASiteWithABrokenMapIsAnErrorInTheWindow) {

@@ -45,7 +45,58 @@ TEST(OrthoTexture, FindsTheFilmedFacadePlanes) {
   EXPECT_NEAR(wall.width_m, config.bays * config.bay_width_m, 1.0);
   EXPECT_NEAR(wall.height_m, config.storeys * config.storey_height_m, 0.6);
   EXPECT_FALSE(wall.keyframes.empty());
-  for (const auto& p : *planes) EXPECT_GT(p.outward_normal.z(), 0.99) << "only the south side is filmed";
+  for (const auto& p : *planes)
+    if (p.plane >= 0) {
+      EXPECT_GT(p.outward_normal.z(), 0.99) << "only the south side is filmed";
+    }
+}
+
+TEST(OrthoTexture, ChartsTheSidesOfColumnsAndSlabs) {
+  // The columns' sides and the slabs' tops and bottoms lie on no fitted plane; the drone sees them
+  // obliquely, so each gets a CAD face chart cut to the part in front of the wall: a column side
+  // is column_proud_m wide (5 cm grid) and about a storey or more high.
+  const CadModel& cad = Tiny().db->cad();
+  const auto& config = Tiny().site.config;
+  auto planes = FindTexturePlanes(*Tiny().db);
+  ASSERT_TRUE(planes.ok()) << planes.error().message;
+  int column_sides = 0, slab_faces = 0, fitted = 0;
+  for (const auto& p : *planes) {
+    if (p.plane >= 0) {
+      ++fitted;
+      EXPECT_EQ(p.cad_face, -1);
+      continue;
+    }
+    EXPECT_GE(p.cad_face, 0);
+    ASSERT_EQ(p.elements.size(), 1u);
+    EXPECT_FALSE(p.keyframes.empty());
+    const std::string& name = cad.elements[p.elements[0]].name;
+    if (name.find("IfcColumn") != std::string::npos && std::abs(p.outward_normal.x()) > 0.999) {
+      ++column_sides;
+      EXPECT_NEAR(p.width_m, config.column_proud_m, 0.051) << name;
+      EXPECT_GT(p.height_m, config.storey_height_m) << name;
+      // In front of the south wall (z = 0, outward +z), not inside it.
+      for (const auto& c : p.CornersInCad()) EXPECT_GT(c.z(), -0.01) << name;
+    }
+    if (name.find("IfcSlab") != std::string::npos && std::abs(p.outward_normal.y()) > 0.999) ++slab_faces;
+  }
+  EXPECT_GE(column_sides, 2);
+  EXPECT_GE(slab_faces, 1);
+  // Off: the fitted planes alone.
+  RegionOptions off;
+  off.cad_face_charts = false;
+  auto plain = FindTexturePlanes(*Tiny().db, off);
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(static_cast<int>(plain->size()), fitted);
+  for (const auto& p : *plain) EXPECT_GE(p.plane, 0);
+  // Texturing colours them: every face chart has textured texels, seen by some keyframe.
+  TextureReport report;
+  auto model = TextureRegion(*Tiny().db, TinyOptions(TextureMethod::kOrtho), &report);
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  ASSERT_EQ(model->planes.size(), planes->size());
+  for (size_t i = 0; i < model->planes.size(); ++i)
+    if (model->planes[i].plane.plane < 0) {
+      EXPECT_GT(report.planes[i].seen_texels, 0) << i;
+    }
 }
 
 TEST(OrthoTexture, MatchesTheAsBuiltFromNovelViews) {

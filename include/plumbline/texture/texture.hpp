@@ -47,6 +47,9 @@ struct TextureOptions {
   double occlusion_margin_m = 0.03;
   double image_margin_px = 1.0;    // texels must project this far inside the image
   double max_view_angle_deg = 80;  // views more oblique than this are not used
+  // On a CAD face chart (RegionOptions::cad_face_charts), a texel no view sees within
+  // max_view_angle_deg takes the best view up to this angle (column sides are filmed edge-on).
+  double cad_face_grazing_angle_deg = 87;
   // A texel hidden from every view by a CAD element standing at most this far proud of the plane
   // (a slab edge, a column without a fitted plane) shows that element's front face; 0 = a hole.
   double proud_reach_m = 0.6;

@@ -21,8 +21,12 @@ namespace plumbline {
 // z into the facade (minus the outward normal), origin at the top-left corner of the textured
 // rectangle [0, width_m] x [0, height_m]; p_in_cad = cad_from_plane * (x, y, 0). A texture of this
 // plane is an image whose column axis is x and row axis y, like a camera looking at the facade.
+//
+// A chart of a CAD face (RegionOptions::cad_face_charts: a column's or slab's side, which no fitted
+// plane covers) has plane = -1 and cad_face >= 0; its frame is the face's, the same way round.
 struct TexturePlane {
-  int plane = -1;  // index into ProjectData::planes
+  int plane = -1;     // index into ProjectData::planes; -1 for a CAD face chart
+  int cad_face = -1;  // CAD face charts: their index among the region's CAD face charts; else -1
   Rigid3d cad_from_plane;
   Eigen::Vector3d outward_normal = Eigen::Vector3d::UnitZ();  // CAD frame, towards the cameras
   double width_m = 0, height_m = 0;
@@ -49,9 +53,25 @@ struct RegionOptions {
   // A keyframe is a candidate view when at least one sample of a grid this fine over the rectangle
   // projects into its image in front of the camera, and the camera is on the plane's outer side.
   int frustum_samples_per_side = 12;
+
+  // CAD face charts: every planar group of a region element's triangles that lies on no textured
+  // plane (column sides, slab tops, bottoms and ends) becomes a chart of its own, outward away from
+  // the element's centre and bounded by the rectangle, in face coordinates, of the part some
+  // keyframe sees: a grid of cad_face_grid_m cells, each centre inside the group's triangles, on
+  // the keyframe's outer side at less than cad_face_max_view_angle_deg, inside its image, not
+  // occluded by the CAD model and not behind a textured plane's rectangle (a window reveal or
+  // glass behind the wall is hidden by the wall's quad). Groups seen over less than
+  // min_face_area_m2, or narrower than cad_face_min_width_m, are left out.
+  bool cad_face_charts = true;
+  double cad_face_grid_m = 0.05;
+  double cad_face_max_view_angle_deg = 80;
+  double cad_face_occlusion_margin_m = 0.01;
+  double cad_face_min_width_m = 0.05;
+  int cad_face_max_grid_cells = 40000;  // coarser grid for bigger faces (a roof slab's top)
 };
 
-// The planes of the region, largest face area first. Errors (user input): a project without fitted
+// The planes of the region, largest face area first, then (cad_face_charts) the CAD face charts,
+// largest seen area first. Errors (user input): a project without fitted
 // planes, a region entry that names no element, a region whose elements lie on no fitted plane,
 // and no plane seen by any keyframe.
 Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, const RegionOptions& options = {});
