@@ -24,6 +24,9 @@ struct OpenedProject {
   std::string path;  // the project file it was read from
 };
 
+// Reads a project file and builds its model mesh, as a job does (File > Open, the wizard's Accept).
+Result<OpenedProject> OpenProjectFile(const std::string& path);
+
 struct ThumbnailImages {
   std::vector<std::optional<RgbaImage>> images;  // per ranked view; nullopt: see errors
   std::vector<std::string> errors;
@@ -111,7 +114,6 @@ class Controller {
   int KeyframeCount() const;
 
   AppState& s_;
-  std::string opening_path_;
   Job<OpenedProject> open_job_;
   Job<KeyframeImage> image_job_;
   Job<ThumbnailImages> thumbnail_job_;
@@ -134,7 +136,8 @@ class Controller {
   Job<WizardResult> wizard_job_;
   std::shared_ptr<const WizardSession> wizard_job_session_;  // what the running registration registers
   Job<OpenedProject> accept_job_;
-  std::vector<float> wizard_edges_;  // the model's edges, CAD frame, for the reprojection check
+  // The shown model's edges (CAD frame), kept from its mesh for the wizard's reprojection check.
+  std::vector<float> model_edges_;
   // Bumps on every change to the measurements; a save that finishes with the revision it started
   // from leaves nothing unsaved.
   std::uint64_t revision_ = 0, saving_revision_ = 0;

@@ -16,23 +16,23 @@ void Controller::OpenProject(const std::string& path) {
     site_job_.Cancel();
     s_.wizard.opening = false;
   }
-  opening_path_ = path;
   s_.opening = true;
   s_.status = "opening " + path + " ...";
-  open_job_.Start("opening " + path, [path]() -> Result<OpenedProject> {
-    const auto start = std::chrono::steady_clock::now();
-    Result<std::unique_ptr<SpatialDatabase>> db = SpatialDatabase::Open(path);
-    if (!db.ok()) return Error{db.error().message};
-    OpenedProject opened;
-    opened.mesh = BuildModelMesh((*db)->cad());
-    if (opened.mesh.triangle_count() == 0)
-      return Error{path + ": the CAD model " + (*db)->cad().source + " has no triangles to show"};
-    opened.db = std::shared_ptr<const SpatialDatabase>(std::move(*db));
-    opened.path = path;
-    opened.seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    return opened;
-  });
+  open_job_.Start("opening " + path, [path] { return OpenProjectFile(path); });
+}
+
+Result<OpenedProject> OpenProjectFile(const std::string& path) {
+  const auto start = std::chrono::steady_clock::now();
+  Result<std::unique_ptr<SpatialDatabase>> db = SpatialDatabase::Open(path);
+  if (!db.ok()) return Error{db.error().message};
+  OpenedProject opened;
+  opened.mesh = BuildModelMesh((*db)->cad());
+  if (opened.mesh.triangle_count() == 0)
+    return Error{path + ": the CAD model " + (*db)->cad().source + " has no triangles to show"};
+  opened.db = std::shared_ptr<const SpatialDatabase>(std::move(*db));
+  opened.path = path;
+  opened.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return opened;
 }
 
 std::string Controller::UnsavedWork(const std::string& what) const {
@@ -77,6 +77,7 @@ void Controller::Adopt(OpenedProject opened) {
   s_.measurements = s_.db->project().measurements;
   s_.measurements_unsaved = false;
   ++revision_;
+  model_edges_ = opened.mesh.edge_positions;
   mesh_to_upload_ = std::move(opened.mesh);
   AdoptRegion();
   FitView();

@@ -62,7 +62,6 @@ void Controller::RegisterOpenProject() {
   s_.wizard = WizardState{};
   s_.wizard.session = SessionFromProject(s_.db->project(), s_.db->cad(), s_.project_path);
   s_.wizard.out_path = s_.project_path;
-  wizard_edges_ = BuildModelMesh(s_.db->cad()).edge_positions;
   s_.mode = Mode::kRegister;
   ShowKeyframe(0);
   s_.status = "register the project again: click 4 corners of an entity on the model";
@@ -163,7 +162,7 @@ void Controller::WizardRun() {
   s_.status = "registering ...";
   auto session = w.session;
   wizard_job_session_ = session;
-  auto edges = wizard_edges_;
+  auto edges = model_edges_;
   wizard_job_.Start("registering", [session, clicks, edges]() { return RunWizardRegistration(*session, clicks, edges); });
 }
 
@@ -193,14 +192,8 @@ void Controller::WizardAccept(const std::string& path) {
     if (measurements) project.measurements = *measurements;
     if (region) project.region = *region;
     if (Status saved = SaveProject(project, path); !saved.ok()) return saved.error();
-    // What was saved is what opens: the file, read back, as File > Open would.
-    Result<std::unique_ptr<SpatialDatabase>> db = SpatialDatabase::Open(path);
-    if (!db.ok()) return db.error();
-    OpenedProject opened;
-    opened.mesh = BuildModelMesh((*db)->cad());
-    opened.db = std::shared_ptr<const SpatialDatabase>(std::move(*db));
-    opened.path = path;
-    return opened;
+    // What was saved is what opens: the file, read back, as File > Open reads it.
+    return OpenProjectFile(path);
   });
   w.out_path = path;
 }
@@ -238,7 +231,7 @@ void Controller::PollWizardJobs() {
     w.site_input = site_input;
     w.session = r->value().session;
     w.out_path = (std::filesystem::path(w.session->site_dir) / "registered.plumbline").string();
-    wizard_edges_ = r->value().mesh.edge_positions;
+    model_edges_ = r->value().mesh.edge_positions;
     mesh_to_upload_ = std::move(r->value().mesh);
     const Eigen::AlignedBox3d box = w.session->cad.Bounds();
     s_.camera.SetUp({w.session->cad.up_axis.x(), w.session->cad.up_axis.y(), w.session->cad.up_axis.z()});

@@ -42,6 +42,8 @@ void AddElementEdges(const CadElement& e, const std::vector<Eigen::Vector3d>& no
   std::unordered_map<std::uint64_t, EdgeUse> edges;
   edges.reserve(e.triangles.size() * 2);
   for (std::size_t t = 0; t < e.triangles.size(); ++t) {
+    // A degenerate triangle (zero normal, not drawn) has no edges to show either.
+    if (normals[t].squaredNorm() == 0) continue;
     const Eigen::Vector3i& tri = e.triangles[t];
     for (int k = 0; k < 3; ++k) {
       const int a = tri[k], b = tri[(k + 1) % 3];

@@ -200,7 +200,7 @@ int RunEvalTexture(int argc, char** argv) {
   const RayCaster asbuilt_scene(*asbuilt);
   const bool quiet = args.Has("--quiet");
   if (!quiet) std::fprintf(stderr, "eval texture: rendering %d as-built views\n", eval.views);
-  const TruthViews truth = RenderTruthViews(*site, *asbuilt, asbuilt_scene, eval);
+  const TruthViews truth = RenderTruthViews(*site, asbuilt_scene, eval);
 
   json results = json::array();
   std::ostringstream table, classes;

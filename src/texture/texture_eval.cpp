@@ -111,7 +111,7 @@ std::vector<Rigid3d> NovelViewPoses(const Site& site, const RayCaster& asbuilt_s
   return poses;
 }
 
-TruthViews RenderTruthViews(const Site& site, const CadModel& asbuilt, const RayCaster& asbuilt_scene,
+TruthViews RenderTruthViews(const Site& site, const RayCaster& asbuilt_scene,
                             const TextureEvalOptions& options) {
   TruthViews truth;
   truth.camera = site.camera;
@@ -132,7 +132,6 @@ TruthViews RenderTruthViews(const Site& site, const CadModel& asbuilt, const Ray
     truth.rgb.push_back(std::move(rgb));
     truth.labels.push_back(std::move(view.labels));
   }
-  (void)asbuilt;
   return truth;
 }
 

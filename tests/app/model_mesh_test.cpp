@@ -52,11 +52,11 @@ TEST(ModelMesh, FlatQuadShowsItsBoundaryAndDegenerateTrianglesAreDropped) {
   cad.elements = {quad};
   const ModelMesh mesh = BuildModelMesh(cad);
   EXPECT_EQ(mesh.triangle_count(), 2u);
-  EXPECT_GE(mesh.edge_count(), 4u);
+  EXPECT_EQ(mesh.edge_count(), 4u);  // the quad's outline, not its diagonal
   for (std::size_t e = 0; e < mesh.edge_count(); ++e) {
     const float* p = &mesh.edge_positions[6 * e];
-    const double len = std::hypot(p[3] - p[0], p[4] - p[1]);
-    EXPECT_NE(len, std::hypot(2.0, 1.0)) << "the diagonal inside the flat quad is drawn";
+    const double len = std::hypot(static_cast<double>(p[3] - p[0]), static_cast<double>(p[4] - p[1]));
+    EXPECT_GT(std::abs(len - std::sqrt(5.0)), 1e-4) << "the diagonal inside the flat quad is drawn";
   }
 }
 

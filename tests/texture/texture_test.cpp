@@ -108,7 +108,7 @@ TEST(OrthoTexture, MatchesTheAsBuiltFromNovelViews) {
   EXPECT_DOUBLE_EQ(report.Coverage(), 1.0);
   TextureEvalOptions eval;
   eval.views = 4;
-  const TruthViews truth = RenderTruthViews(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, eval);
+  const TruthViews truth = RenderTruthViews(Tiny().site, *Tiny().asbuilt_scene, eval);
   const TextureEvalReport q = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *model, eval);
   // Coverage against the truth (true poses, as-built scene): no holes where a keyframe looks.
   EXPECT_GT(q.truth_seen_texels, 10000);
@@ -129,7 +129,7 @@ TEST(OrthoTexture, BlendingDoesNotLoseToHardSeams) {
   ASSERT_TRUE(blended.ok() && raw.ok());
   TextureEvalOptions eval;
   eval.views = 3;
-  const TruthViews truth = RenderTruthViews(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, eval);
+  const TruthViews truth = RenderTruthViews(Tiny().site, *Tiny().asbuilt_scene, eval);
   const auto qb = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *blended, eval);
   const auto qr = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *raw, eval);
   EXPECT_GT(qb.mean_psnr_db, qr.mean_psnr_db - 0.3);
@@ -145,7 +145,7 @@ TEST(OrthoTexture, ReferenceTexturesBoundTheMethod) {
   TextureEvalOptions eval;
   eval.views = 3;
   const auto& site = Tiny().site;
-  const TruthViews truth = RenderTruthViews(site, Tiny().asbuilt, *Tiny().asbuilt_scene, eval);
+  const TruthViews truth = RenderTruthViews(site, *Tiny().asbuilt_scene, eval);
   const auto reference =
       RenderReferenceTexture(*model, site, *Tiny().asbuilt_scene, ReferenceTexture::kBestKeyframe, 2);
   EXPECT_EQ(reference.atlas_mask, model->atlas_mask);
@@ -174,7 +174,9 @@ TEST(PaperTexture, StitchesOrSaysWhyNot) {
     if (p.ok) EXPECT_GT(p.textured_texels, 0) << p.message;
     else EXPECT_EQ(p.textured_texels, 0) << p.message;
   }
-  EXPECT_LE(report.Coverage(), 1.0);
+  // Coverage() clamps each plane at 1: the paper method's holes must show as less.
+  EXPECT_GT(report.Coverage(), 0.0);
+  EXPECT_LT(report.Coverage(), 1.0);
 }
 
 }  // namespace

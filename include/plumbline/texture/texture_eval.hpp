@@ -116,7 +116,7 @@ struct TruthViews {
   std::vector<std::vector<std::uint8_t>> rgb;  // R G B
   std::vector<std::vector<std::int32_t>> labels;  // as-built element per pixel, -1 sky
 };
-TruthViews RenderTruthViews(const Site& site, const CadModel& asbuilt, const RayCaster& asbuilt_scene,
+TruthViews RenderTruthViews(const Site& site, const RayCaster& asbuilt_scene,
                             const TextureEvalOptions& options = {});
 
 // Reference textures for the evaluation: the model's planes and atlas layout, every texel
