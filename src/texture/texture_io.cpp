@@ -3,10 +3,11 @@
 #include "plumbline/texture/texture_io.hpp"
 
 #include <cstring>
-#include <fstream>
 #include <system_error>
 
 #include <nlohmann/json.hpp>
+
+#include "plumbline/util/files.hpp"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -16,26 +17,9 @@ namespace {
 using nlohmann::json;
 namespace fs = std::filesystem;
 
-// Writes bytes to file via a temporary beside it and a rename.
-Status WriteFileAtomically(const fs::path& file, const std::vector<std::uint8_t>& bytes) {
-  std::error_code ec;
-  if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
-  const fs::path tmp = file.string() + ".partial";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return Error{file.string() + ": cannot write (folder missing or not writable)"};
-    out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-    if (!out) {
-      fs::remove(tmp, ec);
-      return Error{file.string() + ": write failed (disk full?)"};
-    }
-  }
-  fs::rename(tmp, file, ec);
-  if (ec) {
-    fs::remove(tmp, ec);
-    return Error{file.string() + ": cannot rename the written file into place: " + ec.message()};
-  }
-  return Ok{};
+// The atomic write the project already has (util/files.hpp), for byte buffers.
+Status WriteBytes(const fs::path& file, const std::vector<std::uint8_t>& bytes) {
+  return WriteFileAtomic(file, std::string(bytes.begin(), bytes.end()));
 }
 
 void Append(std::vector<std::uint8_t>* buffer, const void* data, size_t bytes) {
@@ -154,7 +138,7 @@ Status WriteGlb(const TexturedModel& model, const fs::path& file) {
   u32(static_cast<std::uint32_t>(bin.size()));
   u32(0x004E4942);  // "BIN\0"
   Append(&glb, bin.data(), bin.size());
-  return WriteFileAtomically(file, glb);
+  return WriteBytes(file, glb);
 }
 
 Status WriteObj(const TexturedModel& model, const fs::path& file) {
@@ -189,9 +173,9 @@ Status WriteObj(const TexturedModel& model, const fs::path& file) {
     base += 4;
   }
   const std::string mtl_text = "newmtl atlas\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " + stem + ".png\n";
-  if (auto s = WriteFileAtomically(png_file, *png); !s) return s;
-  if (auto s = WriteFileAtomically(mtl, std::vector<std::uint8_t>(mtl_text.begin(), mtl_text.end())); !s) return s;
-  return WriteFileAtomically(file, std::vector<std::uint8_t>(obj.begin(), obj.end()));
+  if (auto s = WriteBytes(png_file, *png); !s) return s;
+  if (auto s = WriteFileAtomic(mtl, mtl_text); !s) return s;
+  return WriteFileAtomic(file, obj);
 }
 
 Status WriteTexturedModel(const TexturedModel& model, const fs::path& file) {
