@@ -209,6 +209,7 @@ int RunApp(const AppOptions& options) {
       for (const std::string& path : dumps) WriteText(path, DumpStateJson(state), controller);
       glfwSwapBuffers(window);
     }
+    controller.CancelTexturing();  // quitting need not wait for a texturing run to finish
     gpu.reset();  // GL objects go before the context
   }
 

@@ -87,6 +87,8 @@ class Controller {
   // "Texture region": TextureRegion on a Job over the region's elements (empty: every facade
   // plane), progress in state.texturing; the model goes to the fly-through when it is done.
   void StartTexturing();
+  // Stops a texturing run at its next plane (its worker then frees the cores); no model results.
+  void CancelTexturing();
   // T: the 3D view flies through the textured model; again (or Esc) back to the orbit camera,
   // which flying leaves untouched (controller_fly.cpp).
   void ToggleFlyThrough();

@@ -48,7 +48,7 @@ void Controller::CancelProjectJobs() {
   image_job_.Cancel();
   windows_job_.Cancel();
   thumbnail_job_.Cancel();
-  texture_job_.Cancel();
+  CancelTexturing();
   wizard_job_.Cancel();
   wizard_job_session_.reset();
   image_to_upload_.reset();

@@ -95,6 +95,13 @@ void Controller::StartTexturing() {
   });
 }
 
+void Controller::CancelTexturing() {
+  if (texture_progress_) texture_progress_->Cancel();
+  texture_job_.Cancel();
+  if (s_.texturing.running) s_.status = "texturing cancelled";
+  s_.texturing.running = false;
+}
+
 void Controller::PollTexturing() {
   Texturing& t = s_.texturing;
   if (texture_job_.busy() && texture_progress_) {

@@ -56,6 +56,10 @@ void TexturingControls(AppState& s, Controller& c) {
   ImGui::BeginDisabled(!s.db || t.running);
   if (ImGui::Button(t.running ? "Texturing ..." : "Texture region")) c.StartTexturing();
   ImGui::EndDisabled();
+  if (t.running) {
+    ImGui::SameLine();
+    if (ImGui::Button("Cancel")) c.CancelTexturing();
+  }
   ImGui::SameLine();
   ImGui::BeginDisabled(!t.has_model);
   if (ImGui::Button(s.fly.active ? "Back to inspection (T)" : "Fly through (T)"))

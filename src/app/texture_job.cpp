@@ -8,6 +8,7 @@ Result<TexturingResult> RunTexturing(std::shared_ptr<const SpatialDatabase> db,
   options.progress = [progress](const std::string& stage, int done, int total) {
     progress->Set(stage, done, total);
   };
+  options.cancelled = [progress] { return progress->cancelled(); };
   TexturingResult out;
   out.db_generation = db_generation;
   out.region_size = options.region.elements.size();

@@ -49,13 +49,14 @@ Status TexturedPainter::Setup(const std::filesystem::path& dir) {
 std::string TexturedPainter::Upload(const TexturedModel& model) {
   std::vector<float> positions, uvs;
   for (const TexturedPlane& p : model.planes) {
-    const std::array<Eigen::Vector3d, 4> corner_in_cad = p.plane.CornersInCad();
-    // Two triangles, as the CPU renderer builds them (textured_renderer.cpp).
-    for (int i : {0, 3, 2, 0, 2, 1}) {
-      for (int k = 0; k < 3; ++k) positions.push_back(static_cast<float>(corner_in_cad[i][k]));
-      uvs.push_back(static_cast<float>(p.uv[i].x()));
-      uvs.push_back(static_cast<float>(p.uv[i].y()));
-    }
+    // The triangles the CPU renderer and the writers use (MeshOf: the rectangle less its holes).
+    const ChartMesh mesh = MeshOf(p);
+    for (const Eigen::Vector3i& t : mesh.triangles)
+      for (int i : {t[0], t[1], t[2]}) {
+        for (int k = 0; k < 3; ++k) positions.push_back(static_cast<float>(mesh.positions[i][k]));
+        uvs.push_back(static_cast<float>(mesh.uvs[i].x()));
+        uvs.push_back(static_cast<float>(mesh.uvs[i].y()));
+      }
   }
   quads_->SetFloats(kPosition, 3, positions);
   quads_->SetFloats(kUv, 2, uvs);

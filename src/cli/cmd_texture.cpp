@@ -34,7 +34,7 @@ TextureProgressFn StderrProgress(const std::string& label) {
 }
 
 // Fills options from --method, --region, --texel-size, --texel-samples, --threads, --bands,
-// --cad-faces; empty or
+// --cad-faces, --align; empty or
 // an error message.
 std::string ParseTextureOptions(const Args& args, TextureOptions* options) {
   if (auto m = args.Get("--method"))
@@ -60,6 +60,14 @@ std::string ParseTextureOptions(const Args& args, TextureOptions* options) {
     if (*c != "on" && *c != "off") return "--cad-faces must be on or off";
     options->region.cad_face_charts = *c == "on";
   }
+  if (auto a = args.Get("--align")) {
+    if (*a != "on" && *a != "off") return "--align must be on or off";
+    options->align_views = *a == "on";
+  }
+  if (auto w = args.Get("--windows")) {
+    if (*w != "on" && *w != "off") return "--windows must be on or off";
+    options->window_openings = *w == "on";
+  }
   if (auto b = args.Get("--bands")) {
     if (!ParseInt(*b, &n) || n < 0 || n > 10) return "--bands must be 0 (hard seams) .. 10";
     options->blend_bands = static_cast<int>(n);
@@ -75,8 +83,26 @@ json ReportJson(const TextureReport& r, const TexturedModel* model = nullptr) {
     if (model && i < model->planes.size())
       for (const auto& c : model->planes[i].plane.CornersInCad()) corners.push_back({c.x(), c.y(), c.z()});
     const int cad_face = model && i < model->planes.size() ? model->planes[i].plane.cad_face : -1;
+    const std::string name = model && i < model->planes.size() ? model->planes[i].plane.ChartName() : "";
+    // Window openings cut out of the plane: each hole's corners in the CAD frame (CornersInCad order).
+    json holes = json::array();
+    if (model && i < model->planes.size()) {
+      const TexturePlane& tp = model->planes[i].plane;
+      for (const Eigen::AlignedBox2d& h : tp.holes) {
+        json hole = json::array();
+        // Plane y is downwards: (min x, min y) is the top-left corner.
+        for (const Eigen::Vector2d& c : {h.min(), Eigen::Vector2d(h.max().x(), h.min().y()), h.max(),
+                                         Eigen::Vector2d(h.min().x(), h.max().y())}) {
+          const Eigen::Vector3d q = tp.cad_from_plane * Eigen::Vector3d(c.x(), c.y(), 0);
+          hole.push_back({q.x(), q.y(), q.z()});
+        }
+        holes.push_back(hole);
+      }
+    }
     planes.push_back({{"plane", p.plane},
                       {"cad_face", cad_face},
+                      {"name", name},
+                      {"holes", holes},
                       {"corners_in_cad", corners},
                       {"texels", {p.width_px, p.height_px}},
                       {"candidate_views", p.candidate_views},
@@ -87,14 +113,30 @@ json ReportJson(const TextureReport& r, const TexturedModel* model = nullptr) {
                       {"message", p.message},
                       {"seconds", p.seconds}});
   }
-  return {{"method", TextureMethodName(r.method)}, {"success", r.success},     {"message", r.message},
-          {"atlas", {r.atlas_width, r.atlas_height}}, {"coverage", r.Coverage()}, {"seconds", r.seconds},
-          {"planes", planes}};
+  json out = {{"method", TextureMethodName(r.method)}, {"success", r.success},     {"message", r.message},
+              {"atlas", {r.atlas_width, r.atlas_height}}, {"coverage", r.Coverage()}, {"seconds", r.seconds},
+              {"planes", planes}};
+  if (r.method == TextureMethod::kOrtho)
+    out["windows"] = {{"considered", r.windows_considered}, {"opened", r.windows_opened},
+                      {"left_closed", r.window_messages}};
+  if (r.alignment.ran) {
+    const ViewAlignmentReport& a = r.alignment;
+    json views = json::array();
+    for (const auto& v : a.views)
+      views.push_back({{"keyframe", v.keyframe}, {"dx_px", v.dx_px}, {"dy_px", v.dy_px}, {"scale_px", v.scale_px},
+                       {"roll_px", v.roll_px}});
+    out["alignment"] = {{"views_aligned", a.views_aligned},     {"pairs_used", a.pairs_used},
+                        {"patches_measured", a.patches_measured}, {"patches_used", a.patches_used},
+                        {"median_shift_px", a.median_shift_px}, {"max_shift_px", a.max_shift_px},
+                        {"residual_rms_px", a.residual_rms_px}, {"seconds", a.seconds},
+                        {"views", views}};
+  }
+  return out;
 }
 
 const std::vector<std::string> kTextureValueKeys = {"--out",     "--method", "--region",       "--texel-size",
                                                     "--threads", "--bands",  "--texel-samples",
-                                                    "--cad-faces"};
+                                                    "--cad-faces", "--align", "--windows"};
 
 }  // namespace
 
@@ -105,7 +147,7 @@ int RunTexture(int argc, char** argv) {
   if (args.Has("--help") || args.positional.size() != 1 || !args.Get("--out")) {
     std::cout << "usage: plumbline texture PROJECT --out FILE.glb|FILE.obj [--method ortho|paper]\n"
                  "                         [--region NAME,GUID,PREFIX...] [--texel-size M] [--bands N] [--threads N]\n"
-                 "                         [--cad-faces on|off]\n"
+                 "                         [--cad-faces on|off] [--align on|off] [--windows on|off]\n"
                  "  textures the facade planes of the region (default: the project's saved region, else every\n"
                  "  plane a keyframe sees) from the registered keyframes, and (--cad-faces on, the default) the\n"
                  "  CAD faces no plane covers (column and slab sides); .obj also writes FILE.mtl and\n"
@@ -153,7 +195,7 @@ int RunEvalTexture(int argc, char** argv) {
   if (args.Has("--help") || args.positional.size() != 2) {
     std::cout << "usage: plumbline eval texture SITE_DIR PROJECT [--views N] [--texel-size M] [--region ...]\n"
                  "                              [--methods LIST] [--supersample N] [--cad-faces on|off] [--out DIR]\n"
-                 "                              [--json]\n"
+                 "                              [--align on|off] [--windows on|off] [--json]\n"
                  "  textures PROJECT by both methods (ortho, paper) and compares renders of each from N novel\n"
                  "  viewpoints with as-built renders of the site: PSNR (per material class too), SSIM, holes,\n"
                  "  texel coverage, window edge straightness; --methods picks from ortho, paper,\n"

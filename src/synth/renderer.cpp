@@ -8,9 +8,8 @@
 #include "plumbline/synth/shading.hpp"
 
 namespace plumbline {
-namespace {
 
-SynthMaterial MaterialOf(const CadModel& model, const RayHit& hit) {
+SynthMaterial MaterialOfHit(const CadModel& model, const RayHit& hit) {
   const CadElement& e = model.elements[hit.element];
   if (hit.triangle < 0 || hit.triangle >= static_cast<int>(e.triangle_material.size()))
     return SynthMaterial::kConcrete;
@@ -18,8 +17,6 @@ SynthMaterial MaterialOf(const CadModel& model, const RayHit& hit) {
   return m >= 0 && m < static_cast<int>(SynthMaterial::kCount) ? static_cast<SynthMaterial>(m)
                                                                : SynthMaterial::kConcrete;
 }
-
-}  // namespace
 
 std::optional<RayHit> CastPixel(const RayCaster& scene, const Camera& camera,
                                 const Rigid3d& cam_from_cad, const Eigen::Vector2d& pixel) {
@@ -54,7 +51,7 @@ RenderedView RenderView(const RayCaster& scene, const Camera& camera, const Rigi
             const Eigen::Vector2d px(u + (sx + 0.5) / ss - 0.5, v + (sy + 0.5) / ss - 0.5);
             const Eigen::Vector3d dir = cad_from_cam * camera.RayFromPixel(px);
             const auto hit = scene.FirstHit(centre, dir);
-            sum += hit ? ShadeSurface(MaterialOf(scene.model(), *hit), hit->point, hit->normal, dir)
+            sum += hit ? ShadeSurface(MaterialOfHit(scene.model(), *hit), hit->point, hit->normal, dir)
                        : ShadeSky(dir);
           }
         sum /= static_cast<float>(ss * ss);

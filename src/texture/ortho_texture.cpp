@@ -12,6 +12,7 @@
 //     never mix in a column that hides the wall from that view.
 #include <cmath>
 #include <numbers>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/stitching/detail/blenders.hpp>
@@ -19,6 +20,7 @@
 #include "image_projector.hpp"
 #include "parallel.hpp"
 #include "plane_texture.hpp"
+#include "view_alignment.hpp"
 
 namespace plumbline::texture_detail {
 namespace {
@@ -29,6 +31,10 @@ struct View {
   Eigen::Vector3d t, centre;
   double focal = 0;
   const ImageProjector* projector = nullptr;
+  const ViewCorrection* correction = nullptr;  // AlignViews' image-space correction, if any
+
+  // Where the texture samples a point that projects to px (view_alignment.hpp).
+  Eigen::Vector2d Corrected(const Eigen::Vector2d& px) const { return correction ? px + correction->At(px) : px; }
 };
 
 // The texel grid of a plane in the CAD frame.
@@ -64,7 +70,10 @@ bool Unoccluded(const RayCaster& scene, const View& v, const Eigen::Vector3d& p,
 // distances, and a single bilinear sample would alias brick grain and mortar into the texture).
 cv::Vec3f SampleTexel(const cv::Mat& img, const View& v, const TexelGrid& grid, const Eigen::Vector3d& p,
                       const Eigen::Vector2d& centre_px, int samples_per_axis) {
-  if (samples_per_axis <= 1) return SampleBilinear(img, centre_px.x(), centre_px.y());
+  if (samples_per_axis <= 1) {
+    const Eigen::Vector2d at = v.Corrected(centre_px);
+    return SampleBilinear(img, at.x(), at.y());
+  }
   cv::Vec3f sum(0, 0, 0);
   int n = 0;
   for (int sy = 0; sy < samples_per_axis; ++sy)
@@ -72,7 +81,7 @@ cv::Vec3f SampleTexel(const cv::Mat& img, const View& v, const TexelGrid& grid, 
       const Eigen::Vector3d q = p + (((sx + 0.5) / samples_per_axis - 0.5) * grid.texel) * grid.right +
                                 (((sy + 0.5) / samples_per_axis - 0.5) * grid.texel) * grid.down;
       const auto px = v.projector->Project(v.R * q + v.t, 0);
-      const Eigen::Vector2d at = px ? *px : centre_px;
+      const Eigen::Vector2d at = v.Corrected(px ? *px : centre_px);
       sum += SampleBilinear(img, at.x(), at.y());
       ++n;
     }
@@ -92,7 +101,8 @@ TexelGrid GridOf(const TexturePlane& plane, double texel) {
   return grid;
 }
 
-std::vector<View> ViewsOf(const SpatialDatabase& db, const TexturePlane& plane, std::vector<ImageProjector>* projectors) {
+std::vector<View> ViewsOf(const SpatialDatabase& db, const TexturePlane& plane, std::vector<ImageProjector>* projectors,
+                          const ViewCorrections* corrections = nullptr) {
   projectors->clear();
   projectors->reserve(plane.keyframes.size());
   std::vector<View> views;
@@ -100,6 +110,8 @@ std::vector<View> ViewsOf(const SpatialDatabase& db, const TexturePlane& plane, 
     projectors->emplace_back(db.CameraOf(k));
     const auto& g = db.Geometry(k);
     views.push_back({k, g.R, g.t, g.centre, 0.5 * (db.CameraOf(k).fx + db.CameraOf(k).fy), &projectors->back()});
+    if (corrections && k < static_cast<int>(corrections->keyframes.size()))
+      views.back().correction = &corrections->keyframes[k];
   }
   return views;
 }
@@ -140,7 +152,7 @@ void CountSeenTexels(const SpatialDatabase& db, const TexturePlane& plane, const
 }
 
 Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane& plane, const TextureOptions& options,
-                                  KeyframeImageCache& images) {
+                                  KeyframeImageCache& images, const ViewCorrections* corrections) {
   PlaneTexture out;
   const TexelGrid grid = GridOf(plane, options.texel_size_m);
   out.report.plane = plane.plane;
@@ -150,12 +162,31 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
   out.report.candidate_views = static_cast<int>(plane.keyframes.size());
 
   std::vector<ImageProjector> projectors;
-  const std::vector<View> views = ViewsOf(db, plane, &projectors);
+  const std::vector<View> views = ViewsOf(db, plane, &projectors, corrections);
   const int view_count = static_cast<int>(views.size());
   const double cos_min = std::cos(options.max_view_angle_deg * std::numbers::pi / 180);
   const double cos_grazing = std::cos(options.cad_face_grazing_angle_deg * std::numbers::pi / 180);
   const double margin_px = options.image_margin_px;
   const RayCaster& scene = db.scene();
+  // A chart inside a window opening (its glass or a reveal) is seen only along rays that enter the
+  // wall's plane through the opening, unblocked by the CAD up to there; the CAD is the design, its
+  // window narrower than the one found in the texture, and would hide the reveals inside its wall.
+  std::optional<Rigid3d> host_from_cad;
+  if (plane.through) host_from_cad = plane.through->host_cad_from_plane.inverse();
+  auto visible = [&](const View& v, const Eigen::Vector3d& p, double margin_m) {
+    if (!host_from_cad) return Unoccluded(scene, v, p, margin_m);
+    const Eigen::Vector3d c = *host_from_cad * v.centre, q = *host_from_cad * p;
+    if (c.z() >= 0 || q.z() < -1e-9) return false;
+    const double s = -c.z() / (q.z() - c.z());
+    const Eigen::Vector2d entry = (c + s * (q - c)).head<2>();
+    const Eigen::AlignedBox2d& rect = plane.through->rect;
+    constexpr double kEdge = 0.002;  // rays grazing the frame's inner edge
+    if (entry.x() < rect.min().x() + kEdge || entry.x() > rect.max().x() - kEdge ||
+        entry.y() < rect.min().y() + kEdge || entry.y() > rect.max().y() - kEdge)
+      return false;
+    return Unoccluded(scene, v, plane.through->host_cad_from_plane * Eigen::Vector3d(entry.x(), entry.y(), 0),
+                      options.occlusion_margin_m);
+  };
 
   // 1. Labels. A texel that no view sees because a CAD element stands proud of the plane in front
   // of it (a slab edge or a column with no fitted plane of its own) takes the colour of that
@@ -177,7 +208,7 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
       // Best first; the first unoccluded view wins.
       while (!scored.empty()) {
         auto best = std::max_element(scored.begin(), scored.end());
-        if (Unoccluded(scene, views[best->second], p, margin_m)) return best->second;
+        if (visible(views[best->second], p, margin_m)) return best->second;
         *best = scored.back();
         scored.pop_back();
       }
@@ -189,7 +220,7 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
       // A CAD face chart (a column's side) is often seen only edge-on by a drone flying along the
       // facade: a texel no view sees within max_view_angle_deg takes the best grazing view.
       if (v < 0 && plane.plane < 0 && cos_grazing < cos_min) v = best_view(p, options.occlusion_margin_m, cos_grazing);
-      if (v < 0 && options.proud_reach_m > 0) {
+      if (v < 0 && options.proud_reach_m > 0 && !plane.through) {
         if (const auto hit = scene.FirstHit(p + 0.005 * grid.outward, grid.outward, 0, options.proud_reach_m)) {
           const float along = static_cast<float>(hit->distance + 0.005 + 0.002);
           v = best_view(p + along * grid.outward, 0.004, cos_min);
@@ -253,14 +284,17 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
     }
   });
   if (!load_error.empty()) return Error{load_error};
-  if (options.blend_bands <= 0 || used.size() <= 1) {
+  // A reveal is a dozen texels wide: fewer bands than the walls get.
+  int bands = options.blend_bands;
+  while (plane.through && bands > 0 && (2 << bands) > std::min(grid.width, grid.height)) --bands;
+  if (bands <= 0 || used.size() <= 1) {
     out.bgr = mosaic;
     return out;
   }
 
   // 3. Multi-band seams. Each view's feed covers its region grown by the blur's reach.
   const cv::Mat context = FillHoles(mosaic, out.mask);
-  const int reach = (1 << options.blend_bands) + 2;
+  const int reach = (1 << bands) + 2;
   const cv::Rect whole(0, 0, grid.width, grid.height);
   std::vector<cv::Mat> feeds(used.size()), feed_masks(used.size());
   std::vector<cv::Rect> feed_rects(used.size());
@@ -288,7 +322,7 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
         }
         const Eigen::Vector3d p = sample_point(i, j);
         const double margin_m = offset.at<float>(j, i) > 0 ? 0.004 : options.occlusion_margin_m;
-        if (ViewScore(views[v], grid, p, cos_min, margin_px, &px) > 0 && Unoccluded(scene, views[v], p, margin_m)) {
+        if (ViewScore(views[v], grid, p, cos_min, margin_px, &px) > 0 && visible(views[v], p, margin_m)) {
           const cv::Vec3f c = SampleTexel(img, views[v], grid, p, px, options.texel_samples);
           dst[i - r.x] = cv::Vec3s(static_cast<short>(c[0] + 0.5f), static_cast<short>(c[1] + 0.5f),
                                    static_cast<short>(c[2] + 0.5f));
@@ -300,7 +334,7 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
     feeds[u] = feed;
     feed_masks[u] = mask;
   });
-  cv::detail::MultiBandBlender blender(false, options.blend_bands);
+  cv::detail::MultiBandBlender blender(false, bands);
   blender.prepare(whole);
   for (size_t u = 0; u < used.size(); ++u) {
     blender.feed(feeds[u], feed_masks[u], feed_rects[u].tl());

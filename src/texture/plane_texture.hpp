@@ -19,10 +19,13 @@ inline int TexelsAlong(double length_m, double texel_m) {
   return std::max(1, static_cast<int>(std::ceil(length_m / texel_m - 1e-9)));
 }
 
+struct ViewCorrections;  // view_alignment.hpp
+
 // The default method (texture.hpp): per-texel best view, occlusion-aware, multi-band seams.
-// Errors: an unreadable keyframe image.
+// Colours are sampled at the projected pixel plus the keyframe's correction (AlignViews) when
+// corrections are given. Errors: an unreadable keyframe image.
 Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane& plane, const TextureOptions& options,
-                                  KeyframeImageCache& images);
+                                  KeyframeImageCache& images, const ViewCorrections* corrections = nullptr);
 
 // The paper's method: every n-th keyframe stitched (cv::Stitcher, SCANS) and the mosaic mapped to
 // the plane by a homography. A stitcher failure is a report (ok = false, message), not an error.

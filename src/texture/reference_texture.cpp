@@ -14,18 +14,10 @@
 namespace plumbline {
 namespace {
 
-SynthMaterial MaterialOf(const CadModel& model, const RayHit& hit) {
-  const CadElement& e = model.elements[hit.element];
-  if (hit.triangle < 0 || hit.triangle >= static_cast<int>(e.triangle_material.size())) return SynthMaterial::kConcrete;
-  const int m = e.triangle_material[hit.triangle];
-  return m >= 0 && m < static_cast<int>(SynthMaterial::kCount) ? static_cast<SynthMaterial>(m)
-                                                               : SynthMaterial::kConcrete;
-}
-
 // What the ray from `origin` along `dir` sees in the as-built scene, linear RGB in [0, 1].
 Eigen::Vector3f Shade(const RayCaster& scene, const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) {
   const auto hit = scene.FirstHit(origin, dir);
-  return hit ? ShadeSurface(MaterialOf(scene.model(), *hit), hit->point, hit->normal, dir) : ShadeSky(dir);
+  return hit ? ShadeSurface(MaterialOfHit(scene.model(), *hit), hit->point, hit->normal, dir) : ShadeSky(dir);
 }
 
 }  // namespace

@@ -3,11 +3,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include <opencv2/imgproc.hpp>
 
 #include "atlas.hpp"
 #include "plane_texture.hpp"
+#include "view_alignment.hpp"
+#include "window_openings.hpp"
 
 namespace plumbline {
 
@@ -43,6 +46,11 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
   auto progress = [&](const char* stage, int done, int total) {
     if (options.progress) options.progress(stage, done, total);
   };
+  auto cancelled = [&] {
+    if (!options.cancelled || !options.cancelled()) return false;
+    r.message = "texturing cancelled";
+    return true;
+  };
 
   progress("planes", 0, 1);
   // CAD face charts are the ortho method's: the paper's stitches fitted planes only.
@@ -56,14 +64,26 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
   progress("planes", 1, 1);
 
   KeyframeImageCache images(db, options.image_cache_bytes);
+  // Photometric view alignment: one image-space correction per keyframe, for every ortho chart.
+  std::optional<texture_detail::ViewCorrections> corrections;
+  if (options.method == TextureMethod::kOrtho && options.align_views) {
+    auto aligned = texture_detail::AlignViews(db, *planes, options, images, &r.alignment);
+    if (!aligned) {
+      r.message = aligned.error().message;
+      return aligned.error();
+    }
+    corrections = std::move(*aligned);
+  }
+  const texture_detail::ViewCorrections* corrected = corrections ? &*corrections : nullptr;
   std::vector<PlaneTexture> textures;
   const char* stage = options.method == TextureMethod::kOrtho ? "ortho" : "stitch";
   for (size_t p = 0; p < planes->size(); ++p) {
     progress(stage, static_cast<int>(p), static_cast<int>(planes->size()));
+    if (cancelled()) return Error{r.message};
     const auto plane_start = Clock::now();
     const TexturePlane& plane = (*planes)[p];
     auto texture = options.method == TextureMethod::kOrtho
-                       ? texture_detail::OrthoTexture(db, plane, options, images)
+                       ? texture_detail::OrthoTexture(db, plane, options, images, corrected)
                        : texture_detail::PaperTexture(db, plane, options, images);
     if (!texture) {
       r.message = texture.error().message;
@@ -78,6 +98,43 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
   }
   progress(stage, static_cast<int>(planes->size()), static_cast<int>(planes->size()));
 
+  // Window openings: found in the walls' finished textures, then their glass and reveals textured.
+  if (options.method == TextureMethod::kOrtho && options.window_openings) {
+    std::vector<TexturePlane> inserts;
+    const size_t host_count = planes->size();
+    for (size_t p = 0; p < host_count; ++p) {
+      TexturePlane& host = (*planes)[p];
+      if (host.plane < 0) continue;
+      for (const auto& o : texture_detail::FindWindowOpenings(db.cad(), host, textures[p].bgr, textures[p].mask, options,
+                                                               &r.windows_considered, &r.window_messages)) {
+        auto charts = texture_detail::OpeningCharts(db, host, o, r.windows_opened, options.region.frustum_samples_per_side);
+        if (charts.empty()) {
+          r.window_messages.push_back(db.cad().elements[o.element].name + ": no keyframe looks into its opening");
+          continue;
+        }
+        host.holes.push_back(o.hole);
+        ++r.windows_opened;
+        for (auto& c : charts) inserts.push_back(std::move(c));
+      }
+    }
+    for (size_t i = 0; i < inserts.size(); ++i) {
+      progress("windows", static_cast<int>(i), static_cast<int>(inserts.size()));
+      if (cancelled()) return Error{r.message};
+      const auto chart_start = Clock::now();
+      auto texture = texture_detail::OrthoTexture(db, inserts[i], options, images, corrected);
+      if (!texture) {
+        r.message = texture.error().message;
+        return texture.error();
+      }
+      texture->report.seconds = std::chrono::duration<double>(Clock::now() - chart_start).count();
+      r.planes.push_back(texture->report);
+      textures.push_back(std::move(*texture));
+      planes->push_back(std::move(inserts[i]));
+    }
+    progress("windows", static_cast<int>(inserts.size()), static_cast<int>(inserts.size()));
+  }
+
+  if (cancelled()) return Error{r.message};
   progress("atlas", 0, 1);
   auto model = texture_detail::PackAtlas(*planes, textures, options);
   if (!model) {

@@ -31,10 +31,8 @@ void PadTo4(std::vector<std::uint8_t>* buffer, std::uint8_t fill) {
   while (buffer->size() % 4) buffer->push_back(fill);
 }
 
-// plane_<fitted plane> or, for a CAD face chart, face_<its index>.
-std::string PlaneName(const TexturedPlane& p) {
-  return p.plane.plane >= 0 ? "plane_" + std::to_string(p.plane.plane) : "face_" + std::to_string(p.plane.cad_face);
-}
+// plane_<fitted plane>, face_<CAD face chart>, window_<n>_<part> (TexturePlane::ChartName).
+std::string PlaneName(const TexturedPlane& p) { return p.plane.ChartName(); }
 
 }  // namespace
 
@@ -64,36 +62,44 @@ Status WriteGlb(const TexturedModel& model, const fs::path& file) {
   };
   constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963, kFloat = 5126, kUnsignedShort = 5123;
   for (const TexturedPlane& plane : model.planes) {
-    const auto corners = plane.plane.CornersInCad();
+    const ChartMesh mesh = MeshOf(plane);
+    const int count = static_cast<int>(mesh.positions.size());
     const Eigen::Vector3f normal = plane.plane.outward_normal.cast<float>();
     Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = Eigen::Vector3f::Constant(-1e30f);
     const size_t positions = bin.size();
-    for (const auto& c : corners) {
+    for (const auto& c : mesh.positions) {
       const Eigen::Vector3f f = c.cast<float>();
       lo = lo.cwiseMin(f);
       hi = hi.cwiseMax(f);
       Append(&bin, f.data(), 12);
     }
     const size_t normals = bin.size();
-    for (int i = 0; i < 4; ++i) Append(&bin, normal.data(), 12);
+    for (int i = 0; i < count; ++i) Append(&bin, normal.data(), 12);
     const size_t uvs = bin.size();
-    for (const auto& uv : plane.uv) {
+    for (const auto& uv : mesh.uvs) {
       const Eigen::Vector2f f = uv.cast<float>();
       Append(&bin, f.data(), 8);
     }
     const size_t indices = bin.size();
-    // Counter-clockwise seen from outside (TL, BL, BR and TL, BR, TR): glTF's front face.
-    const std::uint16_t idx[6] = {0, 3, 2, 0, 2, 1};
-    Append(&bin, idx, sizeof idx);
+    // Counter-clockwise seen from outside: glTF's front face (MeshOf). A wall cut by a few hundred
+    // openings stays far below 65536 vertices.
+    PLUMBLINE_CHECK(count < 65536, "chart " + PlaneName(plane) + " has too many vertices for 16-bit indices");
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      const std::uint16_t idx[3] = {static_cast<std::uint16_t>(t[0]), static_cast<std::uint16_t>(t[1]),
+                                    static_cast<std::uint16_t>(t[2])};
+      Append(&bin, idx, sizeof idx);
+    }
+    const size_t index_bytes = bin.size() - indices;
     PadTo4(&bin, 0);
-    const int pv = add_view(positions, 48, kArrayBuffer), nv = add_view(normals, 48, kArrayBuffer);
-    const int tv = add_view(uvs, 32, kArrayBuffer), iv = add_view(indices, 12, kElementArrayBuffer);
+    const int pv = add_view(positions, 12 * count, kArrayBuffer), nv = add_view(normals, 12 * count, kArrayBuffer);
+    const int tv = add_view(uvs, 8 * count, kArrayBuffer), iv = add_view(indices, index_bytes, kElementArrayBuffer);
     const int a0 = static_cast<int>(accessors.size());
-    accessors.push_back({{"bufferView", pv}, {"componentType", kFloat}, {"count", 4}, {"type", "VEC3"},
+    accessors.push_back({{"bufferView", pv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC3"},
                          {"min", {lo.x(), lo.y(), lo.z()}}, {"max", {hi.x(), hi.y(), hi.z()}}});
-    accessors.push_back({{"bufferView", nv}, {"componentType", kFloat}, {"count", 4}, {"type", "VEC3"}});
-    accessors.push_back({{"bufferView", tv}, {"componentType", kFloat}, {"count", 4}, {"type", "VEC2"}});
-    accessors.push_back({{"bufferView", iv}, {"componentType", kUnsignedShort}, {"count", 6}, {"type", "SCALAR"}});
+    accessors.push_back({{"bufferView", nv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC3"}});
+    accessors.push_back({{"bufferView", tv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC2"}});
+    accessors.push_back({{"bufferView", iv}, {"componentType", kUnsignedShort},
+                         {"count", 3 * mesh.triangles.size()}, {"type", "SCALAR"}});
     meshes.push_back({{"name", PlaneName(plane)},
                       {"primitives", {{{"attributes", {{"POSITION", a0}, {"NORMAL", a0 + 1}, {"TEXCOORD_0", a0 + 2}}},
                                        {"indices", a0 + 3},
@@ -149,28 +155,29 @@ Status WriteObj(const TexturedModel& model, const fs::path& file) {
   const fs::path png_file = fs::path(file).replace_extension(".png");
   std::string obj = "# plumbline texture: textured as-built model, CAD frame, metres\nmtllib " + stem + ".mtl\n";
   char line[160];
-  int base = 1;
+  int base = 1, normal_index = 0;
   for (const TexturedPlane& plane : model.planes) {
     obj += "o " + PlaneName(plane) + "\n";
-    for (const auto& c : plane.plane.CornersInCad()) {
+    const ChartMesh mesh = MeshOf(plane);
+    for (const auto& c : mesh.positions) {
       std::snprintf(line, sizeof line, "v %.6f %.6f %.6f\n", c.x(), c.y(), c.z());
       obj += line;
     }
     // OBJ texture coordinates start at the image's bottom-left.
-    for (const auto& uv : plane.uv) {
+    for (const auto& uv : mesh.uvs) {
       std::snprintf(line, sizeof line, "vt %.8f %.8f\n", uv.x(), 1.0 - uv.y());
       obj += line;
     }
     const Eigen::Vector3d& n = plane.plane.outward_normal;
     std::snprintf(line, sizeof line, "vn %.6f %.6f %.6f\nusemtl atlas\n", n.x(), n.y(), n.z());
     obj += line;
-    const int nv = base / 4 + 1;  // one normal per plane
-    for (const auto& tri : {std::array<int, 3>{0, 3, 2}, std::array<int, 3>{0, 2, 1}}) {
-      std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d\n", base + tri[0], base + tri[0], nv,
-                    base + tri[1], base + tri[1], nv, base + tri[2], base + tri[2], nv);
+    ++normal_index;  // one normal per chart
+    for (const Eigen::Vector3i& t : mesh.triangles) {
+      std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d\n", base + t[0], base + t[0], normal_index,
+                    base + t[1], base + t[1], normal_index, base + t[2], base + t[2], normal_index);
       obj += line;
     }
-    base += 4;
+    base += static_cast<int>(mesh.positions.size());
   }
   const std::string mtl_text = "newmtl atlas\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " + stem + ".png\n";
   if (auto s = WriteBytes(png_file, *png); !s) return s;

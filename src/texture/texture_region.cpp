@@ -64,6 +64,11 @@ std::array<Eigen::Vector3d, 4> TexturePlane::CornersInCad() const {
           cad_from_plane * Eigen::Vector3d(width_m, height_m, 0), cad_from_plane * Eigen::Vector3d(0, height_m, 0)};
 }
 
+std::string TexturePlane::ChartName() const {
+  if (!name.empty()) return name;
+  return plane >= 0 ? "plane_" + std::to_string(plane) : "face_" + std::to_string(cad_face);
+}
+
 Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, const RegionOptions& options) {
   const ProjectData& project = db.project();
   const CadModel& cad = db.cad();

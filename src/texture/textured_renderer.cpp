@@ -12,12 +12,11 @@ TexturedModelRenderer::TexturedModelRenderer(const TexturedModel& model) : model
   quads_.source = "textured model";
   for (const TexturedPlane& p : model.planes) {
     CadElement e;
-    e.name = p.plane.plane >= 0 ? "plane_" + std::to_string(p.plane.plane) : "face_" + std::to_string(p.plane.cad_face);
-    for (const auto& c : p.plane.CornersInCad()) {
-      e.vertices.push_back(c);
-      e.bbox.extend(c);
-    }
-    e.triangles = {Eigen::Vector3i(0, 3, 2), Eigen::Vector3i(0, 2, 1)};
+    e.name = p.plane.ChartName();
+    ChartMesh mesh = MeshOf(p);
+    for (const auto& c : mesh.positions) e.bbox.extend(c);
+    e.vertices = std::move(mesh.positions);
+    e.triangles = std::move(mesh.triangles);
     quads_.elements.push_back(std::move(e));
   }
   scene_ = std::make_unique<RayCaster>(quads_);

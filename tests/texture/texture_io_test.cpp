@@ -141,6 +141,63 @@ TEST(TextureIo, ObjReimportsWithMtlAndPng) {
   fs::remove_all(dir);
 }
 
+// Area of a mesh's triangles, and whether each faces `outward` (counter-clockwise from outside).
+double AreaFacing(const std::vector<Eigen::Vector3d>& v, const std::vector<Eigen::Vector3i>& t,
+                  const Eigen::Vector3d& outward, bool* all_facing) {
+  double area = 0;
+  *all_facing = true;
+  for (const auto& f : t) {
+    const Eigen::Vector3d cross = (v[f[1]] - v[f[0]]).cross(v[f[2]] - v[f[0]]);
+    area += 0.5 * cross.norm();
+    if (cross.dot(outward) <= 0) *all_facing = false;
+  }
+  return area;
+}
+
+TEST(TextureIo, HolesAreCutOutOfTheWrittenQuads) {
+  // A window opening in the 2 x 1 m plane: the mesh is the rectangle less the hole, every vertex
+  // keeps the texture coordinate its plane position has, and the .glb carries exactly that.
+  TexturedModel model = SmallModel();
+  TexturedPlane& wall = model.planes[0];
+  wall.plane.holes = {Eigen::AlignedBox2d(Eigen::Vector2d(0.5, 0.25), Eigen::Vector2d(1.0, 0.75))};
+  const ChartMesh mesh = MeshOf(wall);
+  bool facing = false;
+  EXPECT_NEAR(AreaFacing(mesh.positions, mesh.triangles, wall.plane.outward_normal, &facing), 2.0 - 0.25, 1e-9);
+  EXPECT_TRUE(facing);
+  const Rigid3d plane_from_cad = wall.plane.cad_from_plane.inverse();
+  auto uv_of = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d q = plane_from_cad * p;
+    return Eigen::Vector2d(wall.uv[0] + q.x() / 2.0 * (wall.uv[1] - wall.uv[0]) + q.y() / 1.0 * (wall.uv[3] - wall.uv[0]));
+  };
+  for (size_t i = 0; i < mesh.positions.size(); ++i) EXPECT_LT((mesh.uvs[i] - uv_of(mesh.positions[i])).norm(), 1e-12);
+  for (const auto& f : mesh.triangles) {
+    const Eigen::Vector3d c = plane_from_cad * ((mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]) / 3);
+    EXPECT_FALSE(wall.plane.holes[0].contains(c.head<2>())) << "a triangle covers the hole";
+  }
+  // Without holes: the two triangles of the quad.
+  EXPECT_EQ(MeshOf(model.planes[1]).triangles.size(), 2u);
+
+  const fs::path dir = TempDir("holes");
+  ASSERT_TRUE(WriteGlb(model, dir / "model.glb").ok());
+  const aiScene* scene = aiImportFile((dir / "model.glb").c_str(), aiProcess_Triangulate);
+  ASSERT_NE(scene, nullptr) << aiGetErrorString();
+  ASSERT_EQ(scene->mNumMeshes, 2u);
+  const aiMesh* m = scene->mMeshes[0];
+  std::vector<Eigen::Vector3d> v;
+  std::vector<Eigen::Vector3i> t;
+  for (unsigned i = 0; i < m->mNumVertices; ++i) {
+    v.emplace_back(m->mVertices[i].x, m->mVertices[i].y, m->mVertices[i].z);
+    const Eigen::Vector2d uv(m->mTextureCoords[0][i].x, 1.0 - m->mTextureCoords[0][i].y);
+    EXPECT_LT((uv - uv_of(v.back())).norm(), 1e-6);
+  }
+  for (unsigned f = 0; f < m->mNumFaces; ++f)
+    t.emplace_back(m->mFaces[f].mIndices[0], m->mFaces[f].mIndices[1], m->mFaces[f].mIndices[2]);
+  EXPECT_NEAR(AreaFacing(v, t, wall.plane.outward_normal, &facing), 1.75, 1e-5);
+  EXPECT_TRUE(facing);
+  aiReleaseImport(scene);
+  fs::remove_all(dir);
+}
+
 TEST(TextureIo, UnknownExtensionAndUnwritableFolderAreErrors) {
   const TexturedModel model = SmallModel();
   const auto ply = WriteTexturedModel(model, fs::temp_directory_path() / "x.ply");

@@ -92,8 +92,9 @@ TEST(OrthoTexture, ChartsTheSidesOfColumnsAndSlabs) {
   TextureReport report;
   auto model = TextureRegion(*Tiny().db, TinyOptions(TextureMethod::kOrtho), &report);
   ASSERT_TRUE(model.ok()) << model.error().message;
-  ASSERT_EQ(model->planes.size(), planes->size());
-  for (size_t i = 0; i < model->planes.size(); ++i)
+  // The planes and charts first, in FindTexturePlanes' order; the window openings' charts follow.
+  ASSERT_GE(model->planes.size(), planes->size());
+  for (size_t i = 0; i < planes->size(); ++i)
     if (model->planes[i].plane.plane < 0) {
       EXPECT_GT(report.planes[i].seen_texels, 0) << i;
     }
@@ -120,6 +121,113 @@ TEST(OrthoTexture, MatchesTheAsBuiltFromNovelViews) {
   for (const auto& v : q.views) EXPECT_GT(v.facade_pixels, 1000);
 }
 
+// How many scored facade pixels the as-built shows as `name` ("frame off plane").
+std::int64_t ClassPixels(const TextureEvalReport& q, const std::string& name) {
+  for (const PsnrClass& c : q.classes)
+    if (c.name == name) return c.pixels;
+  return 0;
+}
+
+TEST(OrthoTexture, OpensTheWindowsWhereTheyWereBuilt) {
+  // Every CAD window on the filmed wall is found in the wall's texture where it was built (the
+  // tiny site's are 18 cm wider than designed), cut out of the wall's quad inside its frame and
+  // modelled as glass at the CAD's recess plus four reveals, each seen through the opening.
+  TextureReport report;
+  auto model = TextureRegion(*Tiny().db, TinyOptions(TextureMethod::kOrtho), &report);
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  const auto& config = Tiny().site.config;
+  const auto& windows = Tiny().site.windows;
+  ASSERT_FALSE(windows.empty());
+  std::string closed;
+  for (const auto& m : report.window_messages) closed += m + "\n";
+  EXPECT_GT(report.windows_considered, 0);
+  EXPECT_EQ(report.windows_opened, report.windows_considered) << closed;
+  int holes = 0, glass = 0, reveals = 0;
+  for (const TexturedPlane& p : model->planes) {
+    const Rigid3d plane_from_cad = p.plane.cad_from_plane.inverse();
+    for (const Eigen::AlignedBox2d& hole : p.plane.holes) {
+      ++holes;
+      // The nearest as-built window, in this plane's frame, less its frame: the glass opening.
+      const Eigen::Vector3d centre = p.plane.cad_from_plane * Eigen::Vector3d(hole.center().x(), hole.center().y(), 0);
+      const SiteWindowTruth* truth = nullptr;
+      double nearest = 1e300;
+      for (const auto& w : windows) {
+        const Eigen::Vector3d c = 0.25 * (w.asbuilt_corners[0] + w.asbuilt_corners[1] + w.asbuilt_corners[2] +
+                                          w.asbuilt_corners[3]);
+        if ((c - centre).norm() < nearest) nearest = (c - centre).norm(), truth = &w;
+      }
+      ASSERT_NE(truth, nullptr);
+      Eigen::AlignedBox2d built, designed;
+      for (int c = 0; c < 4; ++c) {
+        built.extend((plane_from_cad * truth->asbuilt_corners[c]).head<2>());
+        designed.extend((plane_from_cad * truth->design_corners[c]).head<2>());
+      }
+      const Eigen::Vector2d inset = Eigen::Vector2d::Constant(config.frame_width_m);
+      // Measured: 3.8 mm RMS, 6.6 mm worst over the 16 edges (2 cm texels). The design's edges
+      // are 9 cm away on the sides: a hole cut at the design outline fails this.
+      for (int a = 0; a < 2; ++a) {
+        EXPECT_NEAR(hole.min()[a], built.min()[a] + inset[a], 0.01) << truth->element << " axis " << a;
+        EXPECT_NEAR(hole.max()[a], built.max()[a] - inset[a], 0.01) << truth->element << " axis " << a;
+      }
+      EXPECT_GT(std::abs(hole.min().x() - (designed.min().x() + config.frame_width_m)), 0.05);
+    }
+    const std::string name = p.plane.ChartName();
+    if (name.rfind("window_", 0) != 0) continue;
+    ASSERT_TRUE(p.plane.through.has_value()) << name;
+    const Rigid3d host_from_cad = p.plane.through->host_cad_from_plane.inverse();
+    if (name.size() > 6 && name.substr(name.size() - 6) == "_glass") {
+      ++glass;
+      // Parallel to the wall, at the recess the CAD gives (measured from the fitted plane, which
+      // lies within a few millimetres of the CAD's wall face).
+      EXPECT_NEAR((host_from_cad * p.plane.cad_from_plane.translation).z(), config.glass_recess_m, 3e-3) << name;
+    } else {
+      ++reveals;
+      EXPECT_NEAR(std::min(p.plane.width_m, p.plane.height_m), config.glass_recess_m, 3e-3) << name;
+    }
+  }
+  EXPECT_EQ(holes, report.windows_opened);
+  EXPECT_EQ(glass, holes);
+  // A reveal no keyframe looks at (a sill seen only from below) gets no chart.
+  EXPECT_LE(reveals, 4 * holes);
+  EXPECT_GE(reveals, 3 * holes);
+
+  // From novel views the opened windows beat the flat wall: the reveals the flat wall showed at
+  // the wrong place (frame off plane) are now mostly on their own quads, and the PSNR rises
+  // (measured 24.82 against 24.42 dB over 4 views).
+  TextureOptions flat = TinyOptions(TextureMethod::kOrtho);
+  flat.window_openings = false;
+  TextureReport flat_report;
+  auto closed_model = TextureRegion(*Tiny().db, flat, &flat_report);
+  ASSERT_TRUE(closed_model.ok());
+  EXPECT_EQ(flat_report.windows_opened, 0);
+  for (const TexturedPlane& p : closed_model->planes) {
+    EXPECT_TRUE(p.plane.holes.empty());
+    EXPECT_FALSE(p.plane.through.has_value());
+  }
+  TextureEvalOptions eval;
+  eval.views = 4;
+  const TruthViews truth = RenderTruthViews(Tiny().site, *Tiny().asbuilt_scene, eval);
+  const auto open_q = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *model, eval);
+  const auto flat_q = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *closed_model, eval);
+  EXPECT_GT(open_q.mean_psnr_db, flat_q.mean_psnr_db + 0.2);
+  EXPECT_LT(ClassPixels(open_q, "frame off plane"), ClassPixels(flat_q, "frame off plane") / 2);
+  EXPECT_LT(open_q.facade_hole_fraction, 0.01);
+}
+
+TEST(OrthoTexture, StopsWhenCancelled) {
+  // The window's Cancel: polled between planes, the run stops with an error and no model.
+  TextureOptions options = TinyOptions(TextureMethod::kOrtho);
+  int polls = 0;
+  options.cancelled = [&polls] { return ++polls > 1; };
+  TextureReport report;
+  auto model = TextureRegion(*Tiny().db, options, &report);
+  ASSERT_FALSE(model.ok());
+  EXPECT_EQ(model.error().message, "texturing cancelled");
+  EXPECT_FALSE(report.success);
+  EXPECT_EQ(polls, 2);
+  EXPECT_EQ(report.planes.size(), 1u);  // the first plane was done before the second poll
+}
+
 TEST(OrthoTexture, BlendingDoesNotLoseToHardSeams) {
   // Multi-band blending must not make the texture worse than the raw best-view mosaic.
   TextureOptions hard = TinyOptions(TextureMethod::kOrtho);
@@ -139,8 +247,11 @@ TEST(OrthoTexture, ReferenceTexturesBoundTheMethod) {
   // The truth's own colours on the same planes (no registration, resampling or JPEG error) score
   // above the method from the same novel views, and the view-dependent one (the best keyframe's
   // view of each texel) is what the planes could show at best; both stay below a perfect score
-  // because the planes cannot show the recessed glass, reveals and proud sides.
-  auto model = TextureRegion(*Tiny().db, TinyOptions(TextureMethod::kOrtho));
+  // because the planes cannot show the recessed glass, reveals and proud sides. The windows stay
+  // closed here (flat walls), so that the glass and the reveals are off-plane classes.
+  TextureOptions flat = TinyOptions(TextureMethod::kOrtho);
+  flat.window_openings = false;
+  auto model = TextureRegion(*Tiny().db, flat);
   ASSERT_TRUE(model.ok());
   TextureEvalOptions eval;
   eval.views = 3;

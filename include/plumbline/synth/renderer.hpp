@@ -10,6 +10,7 @@
 #include "plumbline/cad/ray_caster.hpp"
 #include "plumbline/geometry/camera.hpp"
 #include "plumbline/geometry/rigid3.hpp"
+#include "plumbline/synth/building.hpp"
 
 namespace plumbline {
 
@@ -26,6 +27,10 @@ struct RenderedView {
   // Depth (z in the camera frame, metres) at each pixel centre, 0 for sky.
   std::vector<float> depth;
 };
+
+// The synthetic material of the surface a ray hit (the triangle's material index); concrete for
+// a triangle without one. The renderer shades by it; the texture evaluation's references too.
+SynthMaterial MaterialOfHit(const CadModel& model, const RayHit& hit);
 
 // The ray through a (distorted) pixel centre, cast into the scene. CAD frame.
 std::optional<RayHit> CastPixel(const RayCaster& scene, const Camera& camera,

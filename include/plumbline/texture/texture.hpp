@@ -30,7 +30,7 @@ enum class TextureMethod { kOrtho, kPaper };
 const char* TextureMethodName(TextureMethod method);
 bool ParseTextureMethod(const std::string& name, TextureMethod* method);
 
-// Called from the calling thread as work progresses: stage ("planes", "ortho", "stitch", "atlas"),
+// Called from the calling thread as work progresses: stage ("planes", "align", "ortho", "stitch", "atlas"),
 // items done, items in the stage.
 using TextureProgressFn = std::function<void(const std::string& stage, int done, int total)>;
 
@@ -40,6 +40,9 @@ struct TextureOptions {
   double texel_size_m = 0.01;  // texture resolution on the facade
   int threads = 0;             // 0 = all hardware threads
   TextureProgressFn progress;
+  // Polled from the calling thread between planes and stages; when it returns true texturing
+  // stops and TextureRegion returns the error "texturing cancelled" (a window's Cancel button).
+  std::function<bool()> cancelled;
 
   // Ortho.
   // The occlusion ray from the camera stops this short of the texel: the model is the design,
@@ -58,6 +61,28 @@ struct TextureOptions {
   // 1 = one bilinear sample at its centre. On the paper site 2 gains 0.04 dB for 30% more time
   // (docs/texture.md): the keyframes' pixels are already about a texel, so the default is 1.
   int texel_samples = 1;
+  // Photometric view alignment (docs/texture.md "View alignment"; cf. Zhou & Koltun 2014, colour
+  // map optimisation, reduced to an image-space correction per keyframe). The registered poses
+  // carry the SLAM map's noise, a fraction of a pixel per keyframe, which steps and blurs the
+  // mosaic where views meet. Before texturing, pairs of overlapping keyframes are orthorectified
+  // into square patches of the large fitted planes (the walls), their shift on the facade is
+  // measured (masked Lucas-Kanade with gain and bias), and one correction per keyframe (a pixel
+  // shift; with align_similarity also roll and scale about the principal point) is solved for by
+  // robust least squares with a weak prior towards zero (the registration is right on average).
+  // Texels are then sampled at their projected pixel plus their keyframe's correction.
+  bool align_views = true;
+  double align_min_plane_area_m2 = 4;  // measured on the walls, not on column fronts or slab edges
+  double align_patch_m = 1.28;         // patch side on the facade, sampled at half a texel
+  // Each view is measured against its most-overlapping view in each direction on the facade
+  // (right, down, left, up) and, up to this many in all, its next most-overlapping views (farther
+  // away, larger angles: 5 and 8 measured worse than 3 on the paper site, docs/texture.md).
+  int align_partners = 3;
+  int align_patches_per_pair = 2;  // 1 measured worse, 3 no better
+  double align_max_view_angle_deg = 60;  // obliquer views are too blurred on the facade to measure
+  // Also roll and scale per keyframe (4 parameters, not 2). Fits the pair measurements better
+  // (residual 0.02 instead of 0.19 px) but scored 0.2 dB lower on the paper site: off by default.
+  bool align_similarity = false;
+  int align_iterations = 0;  // re-measurements with the corrections applied (1 measured no better)
   // Decoded keyframes are kept across planes up to this many bytes (one 1920x1080 image: 6 MB).
   std::int64_t image_cache_bytes = std::int64_t{2} << 30;
 
@@ -66,6 +91,16 @@ struct TextureOptions {
   double paper_min_visible = 0.25;      // fraction of the plane a keyframe must see to count
   double paper_confidence = 0.3;        // cv::Stitcher pano confidence threshold (its default: 1)
   double paper_compose_megapix = -1;    // cv::Stitcher compositing resolution; -1 = full size
+
+  // Window openings (ortho): each CAD window on a textured wall plane whose glass the CAD has is
+  // found as built in the wall's texture (the frame's outer edges, searched this far around the
+  // design outline, with at least this step in grey levels), and the opening inside its frame is
+  // cut out of the wall's quad and modelled with the CAD's frame widths and glass depth: glass and
+  // four reveals, each a chart seen only through the opening. A planar wall shows the reveals and
+  // the recessed glass where the keyframe saw them, not where a novel view does (docs/texture.md).
+  bool window_openings = true;
+  double window_search_m = 0.2;
+  double window_min_step = 20;
 
   // The atlas: charts are this many texels apart (edge texels repeated into the gap so that
   // bilinear filtering and mip-maps do not bleed), and neither side may exceed max_atlas_px.
@@ -87,13 +122,35 @@ struct PlaneTextureReport {
   double seconds = 0;
 };
 
+// The photometric view alignment's outcome (TextureOptions::align_views).
+struct ViewAlignmentReport {
+  bool ran = false;
+  int views_aligned = 0;     // keyframes with at least one accepted measurement
+  int pairs_used = 0;        // keyframe pairs with at least one accepted patch
+  int patches_measured = 0;  // patch measurements that converged (last pass)
+  int patches_used = 0;      // of those, kept by the robust solve
+  double median_shift_px = 0, max_shift_px = 0;  // |correction| at the principal point, aligned views
+  double residual_rms_px = 0;                    // kept measurements after the solve, image pixels
+  double seconds = 0;
+  struct View {
+    int keyframe = -1;
+    double dx_px = 0, dy_px = 0;       // correction at the principal point
+    double scale_px = 0, roll_px = 0;  // similarity part (align_similarity): px at unit normalised radius
+  };
+  std::vector<View> views;  // the aligned keyframes
+};
+
 struct TextureReport {
   bool success = false;  // a model was produced (planes may still have failed: see planes[i].ok)
   std::string message;
   TextureMethod method = TextureMethod::kOrtho;
   std::vector<PlaneTextureReport> planes;
   int atlas_width = 0, atlas_height = 0;
+  // Window openings: CAD windows on the textured walls, and those found and opened.
+  int windows_considered = 0, windows_opened = 0;
+  std::vector<std::string> window_messages;  // per window left closed: why
   double seconds = 0;
+  ViewAlignmentReport alignment;  // ortho with TextureOptions::align_views
   // Textured texels over seen texels, all planes together (1 when nothing was seen).
   double Coverage() const;
 };
@@ -116,6 +173,17 @@ struct TexturedModel {
   std::vector<std::uint8_t> atlas_mask;  // 255 where a texel received colour, 0 for holes and gaps
   std::vector<TexturedPlane> planes;
 };
+
+// A chart's surface as triangles: its rectangle less its holes (TexturePlane::holes), cut into a
+// grid at the holes' edges; each vertex has its CAD-frame position and texture coordinate, and the
+// triangles wind counter-clockwise seen from outside (glTF's front face). Without holes: the two
+// triangles (top-left, bottom-left, bottom-right) and (top-left, bottom-right, top-right).
+struct ChartMesh {
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<Eigen::Vector2d> uvs;
+  std::vector<Eigen::Vector3i> triangles;
+};
+ChartMesh MeshOf(const TexturedPlane& plane);
 
 // Textures the region. Errors are the region's (FindTexturePlanes) and unreadable keyframe images;
 // a plane the method cannot texture (the stitcher fails) is reported in report->planes and left

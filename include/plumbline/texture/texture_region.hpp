@@ -4,10 +4,12 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "plumbline/geometry/rigid3.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
@@ -36,8 +38,24 @@ struct TexturePlane {
   // in capture order: the only views texturing looks at.
   std::vector<int> keyframes;
 
+  // Rectangles (plane frame, metres) cut out of the quad: the window openings of a wall, whose
+  // reveals and glass are charts of their own (TextureOptions::window_openings).
+  std::vector<Eigen::AlignedBox2d> holes;
+  // Charts inside a window opening (its glass and four reveals): the opening they are seen through.
+  // A view sees such a texel only along a ray that enters the host plane inside `rect` (host
+  // plane frame); the CAD is the design and would put the opening elsewhere.
+  struct SeenThrough {
+    Rigid3d host_cad_from_plane;
+    Eigen::AlignedBox2d rect;
+  };
+  std::optional<SeenThrough> through;
+  // Its name in the .glb/.obj: plane_<plane>, face_<cad_face>, window_<n>_glass|left|right|top|
+  // bottom; empty = derived from plane and cad_face (ChartName).
+  std::string name;
+
   // Top-left, top-right, bottom-right, bottom-left corners in the CAD frame.
   std::array<Eigen::Vector3d, 4> CornersInCad() const;
+  std::string ChartName() const;
 };
 
 struct RegionOptions {

@@ -1,0 +1,38 @@
+// Window openings in the textured walls (TextureOptions::window_openings). A planar wall shows a
+// window's frame reveals and recessed glass where the keyframe that textured them saw them; a novel
+// view sees them elsewhere (on the paper site the reveals scored 11.5 dB, docs/texture.md). The CAD
+// gives each window's section (frame widths, glass depth); where the window actually stands, as
+// built, is read off the wall's own orthophoto: the frame's outer edges. Private to src/texture/.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include "plumbline/texture/texture.hpp"
+
+namespace plumbline::texture_detail {
+
+struct WindowOpening {
+  int element = -1;             // the CAD window (index into CadModel::elements)
+  Eigen::AlignedBox2d design;   // the CAD's frame outline, host plane frame (x right, y down), metres
+  Eigen::AlignedBox2d outline;  // the frame's outer edges as built, found in the host's texture
+  Eigen::AlignedBox2d hole;     // inside the frame: the outline less the CAD's frame widths
+  double depth_m = 0;           // the glass behind the wall plane (the CAD's)
+};
+
+// The CAD windows (type IfcWindow) among host.elements, each located in the host's texture (bgr and
+// mask as PlaneTexture: texel (i, j) centred on ((i + 0.5) s, (j + 0.5) s)). A window that cannot
+// be opened (no face flush with the wall, no glass face behind it, its frame not found in the
+// texture) gets a line in `messages` and stays part of the wall. `considered` counts the windows.
+std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const TexturePlane& host, const cv::Mat& bgr,
+                                              const cv::Mat& mask, const TextureOptions& options, int* considered,
+                                              std::vector<std::string>* messages);
+
+// The opening's glass and its left, right, top and bottom reveals as charts seen through the
+// opening (TexturePlane::through), named window_<n>_<part>, each with its candidate keyframes.
+std::vector<TexturePlane> OpeningCharts(const SpatialDatabase& db, const TexturePlane& host, const WindowOpening& o,
+                                        int n, int frustum_samples_per_side);
+
+}  // namespace plumbline::texture_detail
