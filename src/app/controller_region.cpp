@@ -121,7 +121,7 @@ void Controller::PollTexturing() {
   for (const PlaneTextureReport& p : report.planes) {
     if (p.ok) continue;
     ++t.failed_planes;
-    ReportError("texture: plane " + std::to_string(p.plane) + " left untextured: " + p.message);
+    ReportError("texture: " + p.name + " left untextured: " + p.message);
   }
   t.atlas_width = report.atlas_width;
   t.atlas_height = report.atlas_height;

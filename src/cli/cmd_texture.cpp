@@ -83,7 +83,7 @@ json ReportJson(const TextureReport& r, const TexturedModel* model = nullptr) {
     if (model && i < model->planes.size())
       for (const auto& c : model->planes[i].plane.CornersInCad()) corners.push_back({c.x(), c.y(), c.z()});
     const int cad_face = model && i < model->planes.size() ? model->planes[i].plane.cad_face : -1;
-    const std::string name = model && i < model->planes.size() ? model->planes[i].plane.ChartName() : "";
+    const std::string& name = p.name;
     // Window openings cut out of the plane: each hole's corners in the CAD frame (CornersInCad order).
     json holes = json::array();
     if (model && i < model->planes.size()) {

@@ -56,6 +56,14 @@ double ViewScore(const View& v, const TexelGrid& grid, const Eigen::Vector3d& p,
   if (cos_angle < cos_min) return 0;
   const auto px = v.projector->Project(v.R * p + v.t, margin);
   if (!px) return 0;
+  if (v.correction) {
+    // Colour is sampled at the corrected pixel: that one must be inside the image too.
+    const Eigen::Vector2d at = v.Corrected(*px);
+    const Camera& camera = v.projector->camera();
+    if (at.x() < margin - 0.5 || at.y() < margin - 0.5 || at.x() > camera.width - 0.5 - margin ||
+        at.y() > camera.height - 0.5 - margin)
+      return 0;
+  }
   *pixel = *px;
   return v.focal * cos_angle * cos_angle / distance;
 }
@@ -156,6 +164,7 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
   PlaneTexture out;
   const TexelGrid grid = GridOf(plane, options.texel_size_m);
   out.report.plane = plane.plane;
+  out.report.name = plane.ChartName();
   out.report.width_px = grid.width;
   out.report.height_px = grid.height;
   out.report.texels = static_cast<std::int64_t>(grid.width) * grid.height;
@@ -175,12 +184,15 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
   if (plane.through) host_from_cad = plane.through->host_cad_from_plane.inverse();
   auto visible = [&](const View& v, const Eigen::Vector3d& p, double margin_m) {
     if (!host_from_cad) return Unoccluded(scene, v, p, margin_m);
-    const Eigen::Vector3d c = *host_from_cad * v.centre, q = *host_from_cad * p;
-    if (c.z() >= 0 || q.z() < -1e-9) return false;
-    const double s = -c.z() / (q.z() - c.z());
-    const Eigen::Vector2d entry = (c + s * (q - c)).head<2>();
+    const Eigen::Vector3d centre_in_host = *host_from_cad * v.centre, p_in_host = *host_from_cad * p;
+    if (centre_in_host.z() >= 0 || p_in_host.z() < -1e-9) return false;
+    const double s = -centre_in_host.z() / (p_in_host.z() - centre_in_host.z());
+    const Eigen::Vector2d entry = (centre_in_host + s * (p_in_host - centre_in_host)).head<2>();
     const Eigen::AlignedBox2d& rect = plane.through->rect;
-    constexpr double kEdge = 0.002;  // rays grazing the frame's inner edge
+    // Rays entering up to 5 mm outside the opening count: the opening is found to a few
+    // millimetres (3 mm RMS on the paper site), and the reveals' texels next to the wall face
+    // would otherwise go unseen (texel coverage 99.87% with a 2 mm margin inside, 99.98% so).
+    constexpr double kEdge = -0.005;
     if (entry.x() < rect.min().x() + kEdge || entry.x() > rect.max().x() - kEdge ||
         entry.y() < rect.min().y() + kEdge || entry.y() > rect.max().y() - kEdge)
       return false;
@@ -218,7 +230,8 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
       const Eigen::Vector3d p = grid.Centre(i, j);
       int v = best_view(p, options.occlusion_margin_m, cos_min);
       // A CAD face chart (a column's side) is often seen only edge-on by a drone flying along the
-      // facade: a texel no view sees within max_view_angle_deg takes the best grazing view.
+      // facade: a texel no view sees within max_view_angle_deg takes the best grazing view. So
+      // do the reveals of a window opening (plane -1 too), which every view sees obliquely.
       if (v < 0 && plane.plane < 0 && cos_grazing < cos_min) v = best_view(p, options.occlusion_margin_m, cos_grazing);
       if (v < 0 && options.proud_reach_m > 0 && !plane.through) {
         if (const auto hit = scene.FirstHit(p + 0.005 * grid.outward, grid.outward, 0, options.proud_reach_m)) {

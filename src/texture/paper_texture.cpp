@@ -61,6 +61,7 @@ Result<PlaneTexture> PaperTexture(const SpatialDatabase& db, const TexturePlane&
   const double texel = options.texel_size_m;
   const int width = TexelsAlong(plane.width_m, texel), height = TexelsAlong(plane.height_m, texel);
   out.report.plane = plane.plane;
+  out.report.name = plane.ChartName();
   out.report.width_px = width;
   out.report.height_px = height;
   out.report.texels = static_cast<std::int64_t>(width) * height;

@@ -99,39 +99,56 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
   progress(stage, static_cast<int>(planes->size()), static_cast<int>(planes->size()));
 
   // Window openings: found in the walls' finished textures, then their glass and reveals textured.
+  // A window whose glass no keyframe sees through the opening stays closed (a grey box would
+  // replace a wall texture that shows it).
   if (options.method == TextureMethod::kOrtho && options.window_openings) {
-    std::vector<TexturePlane> inserts;
-    const size_t host_count = planes->size();
-    for (size_t p = 0; p < host_count; ++p) {
-      TexturePlane& host = (*planes)[p];
-      if (host.plane < 0) continue;
-      for (const auto& o : texture_detail::FindWindowOpenings(db.cad(), host, textures[p].bgr, textures[p].mask, options,
-                                                               &r.windows_considered, &r.window_messages)) {
-        auto charts = texture_detail::OpeningCharts(db, host, o, r.windows_opened, options.region.frustum_samples_per_side);
-        if (charts.empty()) {
-          r.window_messages.push_back(db.cad().elements[o.element].name + ": no keyframe looks into its opening");
-          continue;
-        }
-        host.holes.push_back(o.hole);
-        ++r.windows_opened;
-        for (auto& c : charts) inserts.push_back(std::move(c));
-      }
-    }
-    for (size_t i = 0; i < inserts.size(); ++i) {
-      progress("windows", static_cast<int>(i), static_cast<int>(inserts.size()));
+    std::vector<std::pair<size_t, texture_detail::WindowOpening>> openings;
+    for (size_t p = 0; p < planes->size(); ++p)
+      if ((*planes)[p].plane >= 0)
+        for (auto& o : texture_detail::FindWindowOpenings(db.cad(), (*planes)[p], textures[p].bgr, textures[p].mask,
+                                                          options, &r.windows_considered, &r.window_messages))
+          openings.emplace_back(p, std::move(o));
+    std::vector<TexturePlane> insert_planes;
+    std::vector<PlaneTexture> insert_textures;
+    std::vector<PlaneTextureReport> insert_reports;
+    for (size_t i = 0; i < openings.size(); ++i) {
+      progress("windows", static_cast<int>(i), static_cast<int>(openings.size()));
       if (cancelled()) return Error{r.message};
-      const auto chart_start = Clock::now();
-      auto texture = texture_detail::OrthoTexture(db, inserts[i], options, images, corrected);
-      if (!texture) {
-        r.message = texture.error().message;
-        return texture.error();
+      const auto& [host, o] = openings[i];
+      const std::string& element = db.cad().elements[o.element].name;
+      std::vector<TexturePlane> charts = texture_detail::OpeningCharts(
+          db, (*planes)[host], o, r.windows_opened, options.region.frustum_samples_per_side);
+      std::vector<PlaneTexture> charts_textured;
+      for (const TexturePlane& chart : charts) {
+        const auto chart_start = Clock::now();
+        auto texture = texture_detail::OrthoTexture(db, chart, options, images, corrected);
+        if (!texture) {
+          r.message = texture.error().message;
+          return texture.error();
+        }
+        texture->report.seconds = std::chrono::duration<double>(Clock::now() - chart_start).count();
+        charts_textured.push_back(std::move(*texture));
+        if (charts_textured.size() == 1 && charts_textured[0].report.textured_texels == 0) break;  // the glass
       }
-      texture->report.seconds = std::chrono::duration<double>(Clock::now() - chart_start).count();
-      r.planes.push_back(texture->report);
-      textures.push_back(std::move(*texture));
-      planes->push_back(std::move(inserts[i]));
+      if (charts_textured.empty() || charts_textured[0].report.textured_texels == 0) {
+        r.window_messages.push_back((element.empty() ? "(unnamed window)" : element) +
+                                    ": no keyframe sees its glass through the opening");
+        continue;
+      }
+      (*planes)[host].holes.push_back(o.hole);
+      ++r.windows_opened;
+      for (size_t c = 0; c < charts.size(); ++c) {
+        insert_reports.push_back(charts_textured[c].report);
+        insert_textures.push_back(std::move(charts_textured[c]));
+        insert_planes.push_back(std::move(charts[c]));
+      }
     }
-    progress("windows", static_cast<int>(inserts.size()), static_cast<int>(inserts.size()));
+    progress("windows", static_cast<int>(openings.size()), static_cast<int>(openings.size()));
+    for (size_t i = 0; i < insert_planes.size(); ++i) {
+      r.planes.push_back(insert_reports[i]);
+      textures.push_back(std::move(insert_textures[i]));
+      planes->push_back(std::move(insert_planes[i]));
+    }
   }
 
   if (cancelled()) return Error{r.message};

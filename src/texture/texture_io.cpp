@@ -60,7 +60,8 @@ Status WriteGlb(const TexturedModel& model, const fs::path& file) {
     buffer_views.push_back(v);
     return static_cast<int>(buffer_views.size()) - 1;
   };
-  constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963, kFloat = 5126, kUnsignedShort = 5123;
+  constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963, kFloat = 5126, kUnsignedShort = 5123,
+                kUnsignedInt = 5125;
   for (const TexturedPlane& plane : model.planes) {
     const ChartMesh mesh = MeshOf(plane);
     const int count = static_cast<int>(mesh.positions.size());
@@ -81,14 +82,20 @@ Status WriteGlb(const TexturedModel& model, const fs::path& file) {
       Append(&bin, f.data(), 8);
     }
     const size_t indices = bin.size();
-    // Counter-clockwise seen from outside: glTF's front face (MeshOf). A wall cut by a few hundred
-    // openings stays far below 65536 vertices.
-    PLUMBLINE_CHECK(count < 65536, "chart " + PlaneName(plane) + " has too many vertices for 16-bit indices");
-    for (const Eigen::Vector3i& t : mesh.triangles) {
-      const std::uint16_t idx[3] = {static_cast<std::uint16_t>(t[0]), static_cast<std::uint16_t>(t[1]),
-                                    static_cast<std::uint16_t>(t[2])};
-      Append(&bin, idx, sizeof idx);
-    }
+    // Counter-clockwise seen from outside: glTF's front face (MeshOf). A wall's grid grows with the
+    // square of its openings' edges (a hundred windows: ~64k vertices), so 32-bit indices when
+    // 16 bits do not reach.
+    const bool wide = count > 65535;
+    for (const Eigen::Vector3i& t : mesh.triangles)
+      for (int k = 0; k < 3; ++k) {
+        if (wide) {
+          const std::uint32_t idx = static_cast<std::uint32_t>(t[k]);
+          Append(&bin, &idx, 4);
+        } else {
+          const std::uint16_t idx = static_cast<std::uint16_t>(t[k]);
+          Append(&bin, &idx, 2);
+        }
+      }
     const size_t index_bytes = bin.size() - indices;
     PadTo4(&bin, 0);
     const int pv = add_view(positions, 12 * count, kArrayBuffer), nv = add_view(normals, 12 * count, kArrayBuffer);
@@ -98,7 +105,7 @@ Status WriteGlb(const TexturedModel& model, const fs::path& file) {
                          {"min", {lo.x(), lo.y(), lo.z()}}, {"max", {hi.x(), hi.y(), hi.z()}}});
     accessors.push_back({{"bufferView", nv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC3"}});
     accessors.push_back({{"bufferView", tv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC2"}});
-    accessors.push_back({{"bufferView", iv}, {"componentType", kUnsignedShort},
+    accessors.push_back({{"bufferView", iv}, {"componentType", wide ? kUnsignedInt : kUnsignedShort},
                          {"count", 3 * mesh.triangles.size()}, {"type", "SCALAR"}});
     meshes.push_back({{"name", PlaneName(plane)},
                       {"primitives", {{{"attributes", {{"POSITION", a0}, {"NORMAL", a0 + 1}, {"TEXCOORD_0", a0 + 2}}},

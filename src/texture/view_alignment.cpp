@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <Eigen/Dense>
+#include <Eigen/SparseCholesky>
 #include <opencv2/imgproc.hpp>
 
 #include "image_projector.hpp"
@@ -348,6 +349,7 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
     std::mutex load_mutex;
     for (int chunk = 0; chunk < chunks; ++chunk) {
       progress(pass * chunks + chunk, passes * chunks);
+      if (options.cancelled && options.cancelled()) return Error{"texturing cancelled"};
       const int first = chunk * kChunk, last = std::min<int>(first + kChunk, static_cast<int>(jobs.size()));
       ParallelFor(last - first, options.threads, [&](int i) {
         const Job& job = jobs[first + i];
@@ -437,20 +439,32 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
     Eigen::VectorXd theta = Eigen::VectorXd::Zero(slots * dim);
     std::vector<double> residual(all.size(), 0);
     for (int round = 0; round < 2; ++round) {
-      Eigen::MatrixXd H = kPriorWeight * Eigen::MatrixXd::Identity(slots * dim, slots * dim);
-      Eigen::VectorXd g = Eigen::VectorXd::Zero(slots * dim);
+      // Normal equations, sparse: each measurement couples two views only (a site of thousands of
+      // keyframes would not fit a dense matrix).
+      const int n = slots * dim;
+      std::vector<Eigen::Triplet<double>> triplets;
+      triplets.reserve(n + 4 * dim * dim * all.size());
+      for (int k = 0; k < n; ++k) triplets.emplace_back(k, k, kPriorWeight);
+      Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
+      auto add_block = [&](int r0, int c0, const Eigen::MatrixXd& block) {
+        for (int r = 0; r < block.rows(); ++r)
+          for (int c = 0; c < block.cols(); ++c) triplets.emplace_back(r0 + r, c0 + c, block(r, c));
+      };
       for (size_t i = 0; i < all.size(); ++i) {
         if (!keep[i]) continue;
         const int iu = slot[all[i].u] * dim, iv = slot[all[i].v] * dim;
         const Row& row = rows[i];
-        H.block(iu, iu, dim, dim) += row.A_u.transpose() * row.A_u;
-        H.block(iv, iv, dim, dim) += row.A_v.transpose() * row.A_v;
-        H.block(iu, iv, dim, dim) += row.A_u.transpose() * row.A_v;
-        H.block(iv, iu, dim, dim) += row.A_v.transpose() * row.A_u;
+        add_block(iu, iu, row.A_u.transpose() * row.A_u);
+        add_block(iv, iv, row.A_v.transpose() * row.A_v);
+        add_block(iu, iv, row.A_u.transpose() * row.A_v);
+        add_block(iv, iu, row.A_v.transpose() * row.A_u);
         g.segment(iu, dim) += row.A_u.transpose() * row.b;
         g.segment(iv, dim) += row.A_v.transpose() * row.b;
       }
-      theta = H.ldlt().solve(g);
+      Eigen::SparseMatrix<double> H(n, n);
+      H.setFromTriplets(triplets.begin(), triplets.end());  // duplicates are summed
+      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(H);
+      theta = solver.info() == Eigen::Success ? Eigen::VectorXd(solver.solve(g)) : Eigen::VectorXd::Zero(n);
       std::vector<double> kept_residuals;
       for (size_t i = 0; i < all.size(); ++i) {
         const Row& row = rows[i];

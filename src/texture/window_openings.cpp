@@ -12,60 +12,76 @@
 namespace plumbline::texture_detail {
 namespace {
 
-// The CAD window's section in the host plane frame: its frame outline (vertices flush with the
-// wall) and its glass (the largest outward-facing face behind the plane).
+// The CAD window's section in the host plane frame: its frame outline (its outermost vertices)
+// and its glass (the largest outward-facing face group behind them).
 struct WindowSection {
   Eigen::AlignedBox2d outline, glass;
-  double depth_m = 0;
+  double depth_m = 0;  // the glass behind the host plane
 };
+
+constexpr double kFlushM = 0.05;         // the window's outer face within this of the wall plane
+constexpr double kOutlineBandM = 0.02;   // vertices this close to the outer face make the outline
+constexpr double kGlassMinM = 0.02, kGlassMaxM = 0.6;  // glass this far behind the outer face
+constexpr double kMinFrameM = 0.01;      // a "glass" face reaching the outline is a sash, not glass
 
 std::optional<WindowSection> SectionOf(const CadElement& e, const TexturePlane& host, std::string* why) {
   const Rigid3d plane_from_cad = host.cad_from_plane.inverse();
-  WindowSection s;
+  std::vector<Eigen::Vector3d> v_in_plane;
+  double front_z = 1e300;
   for (const auto& v : e.vertices) {
-    const Eigen::Vector3d q = plane_from_cad * v;
-    if (std::abs(q.z()) < 0.02) s.outline.extend(q.head<2>());
+    v_in_plane.push_back(plane_from_cad * v);
+    front_z = std::min(front_z, v_in_plane.back().z());
   }
+  if (v_in_plane.empty() || std::abs(front_z) > kFlushM) {
+    *why = "no frame face flush with the wall";
+    return std::nullopt;
+  }
+  WindowSection s;
+  for (const auto& q : v_in_plane)
+    if (q.z() < front_z + kOutlineBandM) s.outline.extend(q.head<2>());
   if (s.outline.isEmpty() || s.outline.volume() < 0.05) {
     *why = "no frame face flush with the wall";
     return std::nullopt;
   }
-  // Outward-facing triangles behind the plane, by depth (1 cm bins).
+  // Outward-facing triangles behind the front (plane z points into the wall; the frame bars' backs
+  // at the glass's depth face in), by depth in 1 cm bins.
+  struct Face {
+    std::array<Eigen::Vector3d, 3> p;
+    double area, z;
+  };
+  std::vector<Face> faces;
   std::map<long, double> area_at_depth;
   for (const Eigen::Vector3i& t : e.triangles) {
-    const Eigen::Vector3d a = plane_from_cad * e.vertices[t[0]], b = plane_from_cad * e.vertices[t[1]],
-                          c = plane_from_cad * e.vertices[t[2]];
-    const Eigen::Vector3d cross = (b - a).cross(c - a);
+    const Face f{{v_in_plane[t[0]], v_in_plane[t[1]], v_in_plane[t[2]]}, 0, 0};
+    const Eigen::Vector3d cross = (f.p[1] - f.p[0]).cross(f.p[2] - f.p[0]);
     const double area = 0.5 * cross.norm();
-    // Facing out (plane z points into the wall): the frame bars' backs at the glass's depth face in.
     if (!(area > 1e-6) || cross.normalized().z() > -0.99) continue;
-    const double z = (a.z() + b.z() + c.z()) / 3;
-    if (z < 0.02 || z > 0.6) continue;
+    const double z = (f.p[0].z() + f.p[1].z() + f.p[2].z()) / 3;
+    if (z - front_z < kGlassMinM || z - front_z > kGlassMaxM) continue;
+    faces.push_back({f.p, area, z});
     area_at_depth[std::lround(z * 100)] += area;
   }
-  if (area_at_depth.empty()) {
+  if (faces.empty()) {
     *why = "the CAD has no glass face behind the frame";
     return std::nullopt;
   }
   const long bin = std::max_element(area_at_depth.begin(), area_at_depth.end(),
                                     [](const auto& x, const auto& y) { return x.second < y.second; })->first;
   double depth_sum = 0, weight = 0;
-  for (const Eigen::Vector3i& t : e.triangles) {
-    const Eigen::Vector3d a = plane_from_cad * e.vertices[t[0]], b = plane_from_cad * e.vertices[t[1]],
-                          c = plane_from_cad * e.vertices[t[2]];
-    const Eigen::Vector3d cross = (b - a).cross(c - a);
-    const double area = 0.5 * cross.norm();
-    if (!(area > 1e-6) || cross.normalized().z() > -0.99) continue;
-    const double z = (a.z() + b.z() + c.z()) / 3;
-    if (std::abs(z * 100 - bin) > 1.0) continue;
-    for (const auto* v : {&a, &b, &c}) s.glass.extend(v->head<2>());
-    depth_sum += z * area;
-    weight += area;
+  for (const Face& f : faces) {
+    if (std::abs(f.z * 100 - bin) > 1.0) continue;
+    for (const auto& q : f.p) s.glass.extend(q.head<2>());
+    depth_sum += f.z * f.area;
+    weight += f.area;
   }
   s.depth_m = depth_sum / weight;
   const Eigen::Vector2d lo = s.glass.min() - s.outline.min(), hi = s.outline.max() - s.glass.max();
-  if (lo.minCoeff() < -1e-3 || hi.minCoeff() < -1e-3 || (lo + hi).x() > 0.8 * s.outline.sizes().x() ||
-      (lo + hi).y() > 0.8 * s.outline.sizes().y()) {
+  if (std::min(lo.minCoeff(), hi.minCoeff()) < kMinFrameM) {
+    // duplex.ifc as assimp reads it: each sash is a solid over the glass, as large as the frame.
+    *why = "its glass face covers the whole frame (a sash solid over the glass?)";
+    return std::nullopt;
+  }
+  if ((lo + hi).x() > 0.8 * s.outline.sizes().x() || (lo + hi).y() > 0.8 * s.outline.sizes().y()) {
     *why = "its glass is not inside its frame";
     return std::nullopt;
   }
@@ -182,10 +198,15 @@ std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const Texture
     const auto bottom = FindFrameEdge(grey, mask, 1, d.max().y(), -1, d.min().x() + q.x(), d.max().x() - q.x(),
                                       frame_hi.y(), options, &steps[3]);
     if (!left || !right || !top || !bottom) {
-      char line[160];
-      std::snprintf(line, sizeof line, ": frame not found in the wall's texture (steps %.0f %.0f %.0f %.0f, need %.0f)",
-                    steps[0], steps[1], steps[2], steps[3], options.window_min_step);
-      messages->push_back(Describe(element) + line);
+      std::string text = Describe(element) + ": frame not found in the wall's texture (grey step left, right, top, bottom:";
+      for (double step : steps) {
+        char value[32];
+        std::snprintf(value, sizeof value, " %.0f", step);
+        text += std::isfinite(step) && step > -1e6 ? value : " none (untextured)";
+      }
+      char need[48];
+      std::snprintf(need, sizeof need, "; need %.0f)", options.window_min_step);
+      messages->push_back(text + need);
       continue;
     }
     WindowOpening o;
@@ -232,7 +253,8 @@ std::vector<TexturePlane> OpeningCharts(const SpatialDatabase& db, const Texture
     tp.keyframes = FrustumKeyframes(db, tp, frustum_samples_per_side);
     // Only views on the wall's outer side look into the opening.
     std::erase_if(tp.keyframes, [&](int k) { return out.dot(db.Geometry(k).centre - host.cad_from_plane.translation) <= 0; });
-    if (!tp.keyframes.empty()) charts.push_back(std::move(tp));
+    // Kept without keyframes too (untextured): a missing reveal would leave the box open.
+    charts.push_back(std::move(tp));
   }
   return charts;
 }

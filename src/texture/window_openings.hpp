@@ -30,8 +30,9 @@ std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const Texture
                                               const cv::Mat& mask, const TextureOptions& options, int* considered,
                                               std::vector<std::string>* messages);
 
-// The opening's glass and its left, right, top and bottom reveals as charts seen through the
-// opening (TexturePlane::through), named window_<n>_<part>, each with its candidate keyframes.
+// The opening's glass and its left, right, top and bottom reveals (in that order) as charts seen
+// through the opening (TexturePlane::through), named window_<n>_<part>, each with its candidate
+// keyframes (possibly none: a sill no keyframe looks at is still part of the box).
 std::vector<TexturePlane> OpeningCharts(const SpatialDatabase& db, const TexturePlane& host, const WindowOpening& o,
                                         int n, int frustum_samples_per_side);
 

@@ -174,6 +174,12 @@ TEST(TextureIo, HolesAreCutOutOfTheWrittenQuads) {
     const Eigen::Vector3d c = plane_from_cad * ((mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]) / 3);
     EXPECT_FALSE(wall.plane.holes[0].contains(c.head<2>())) << "a triangle covers the hole";
   }
+  // A hole on the border (a window cut at the rectangle's edge) leaves no sliver triangles.
+  TexturedPlane edge = wall;
+  edge.plane.holes = {Eigen::AlignedBox2d(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.4, 1.0))};
+  const ChartMesh edge_mesh = MeshOf(edge);
+  EXPECT_NEAR(AreaFacing(edge_mesh.positions, edge_mesh.triangles, wall.plane.outward_normal, &facing), 2.0 - 0.4, 1e-9);
+  EXPECT_EQ(edge_mesh.triangles.size(), 2u);
   // Without holes: the two triangles of the quad.
   EXPECT_EQ(MeshOf(model.planes[1]).triangles.size(), 2u);
 
@@ -193,6 +199,39 @@ TEST(TextureIo, HolesAreCutOutOfTheWrittenQuads) {
   for (unsigned f = 0; f < m->mNumFaces; ++f)
     t.emplace_back(m->mFaces[f].mIndices[0], m->mFaces[f].mIndices[1], m->mFaces[f].mIndices[2]);
   EXPECT_NEAR(AreaFacing(v, t, wall.plane.outward_normal, &facing), 1.75, 1e-5);
+  EXPECT_TRUE(facing);
+  aiReleaseImport(scene);
+  fs::remove_all(dir);
+}
+
+TEST(TextureIo, ManyOpeningsTake32BitIndices) {
+  // 16 x 12 openings with edges a millimetre apart (found in a texture, never equal): the wall's
+  // grid has (2 * 192 + 2)^2 lines' crossings, past 16-bit indices.
+  TexturedModel model = SmallModel();
+  TexturedPlane& wall = model.planes[0];
+  wall.plane.width_m = 50;
+  wall.plane.height_m = 38;
+  double holes_area = 0;
+  for (int i = 0; i < 16; ++i)
+    for (int j = 0; j < 12; ++j) {
+      const Eigen::Vector2d lo(1 + 3 * i + 0.001 * j, 1 + 3 * j + 0.001 * i);
+      wall.plane.holes.emplace_back(lo, lo + Eigen::Vector2d(1.5, 1.2));
+      holes_area += 1.5 * 1.2;
+    }
+  const ChartMesh mesh = MeshOf(wall);
+  ASSERT_GT(mesh.positions.size(), 65535u);
+  const fs::path dir = TempDir("wide");
+  ASSERT_TRUE(WriteGlb(model, dir / "model.glb").ok());
+  const aiScene* scene = aiImportFile((dir / "model.glb").c_str(), aiProcess_Triangulate);
+  ASSERT_NE(scene, nullptr) << aiGetErrorString();
+  const aiMesh* m = scene->mMeshes[0];
+  std::vector<Eigen::Vector3d> v;
+  std::vector<Eigen::Vector3i> t;
+  for (unsigned i = 0; i < m->mNumVertices; ++i) v.emplace_back(m->mVertices[i].x, m->mVertices[i].y, m->mVertices[i].z);
+  for (unsigned f = 0; f < m->mNumFaces; ++f)
+    t.emplace_back(m->mFaces[f].mIndices[0], m->mFaces[f].mIndices[1], m->mFaces[f].mIndices[2]);
+  bool facing = false;
+  EXPECT_NEAR(AreaFacing(v, t, wall.plane.outward_normal, &facing), 50 * 38 - holes_area, 1e-2);
   EXPECT_TRUE(facing);
   aiReleaseImport(scene);
   fs::remove_all(dir);

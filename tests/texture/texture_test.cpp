@@ -184,12 +184,17 @@ TEST(OrthoTexture, OpensTheWindowsWhereTheyWereBuilt) {
       ++reveals;
       EXPECT_NEAR(std::min(p.plane.width_m, p.plane.height_m), config.glass_recess_m, 3e-3) << name;
     }
+    // Every chart of the box faces into it: towards the opening's centre at half depth.
+    const Eigen::AlignedBox2d& rect = p.plane.through->rect;
+    const Eigen::Vector3d box_centre = p.plane.through->host_cad_from_plane *
+                                       Eigen::Vector3d(rect.center().x(), rect.center().y(), 0.5 * config.glass_recess_m);
+    const Eigen::Vector3d chart_centre = p.plane.cad_from_plane * Eigen::Vector3d(0.5 * p.plane.width_m, 0.5 * p.plane.height_m, 0);
+    EXPECT_GT((box_centre - chart_centre).dot(p.plane.outward_normal), 0.02) << name;
   }
   EXPECT_EQ(holes, report.windows_opened);
   EXPECT_EQ(glass, holes);
-  // A reveal no keyframe looks at (a sill seen only from below) gets no chart.
-  EXPECT_LE(reveals, 4 * holes);
-  EXPECT_GE(reveals, 3 * holes);
+  // The box is closed: four reveals each, also those no keyframe looks at (left untextured).
+  EXPECT_EQ(reveals, 4 * holes);
 
   // From novel views the opened windows beat the flat wall: the reveals the flat wall showed at
   // the wrong place (frame off plane) are now mostly on their own quads, and the PSNR rises
@@ -215,17 +220,27 @@ TEST(OrthoTexture, OpensTheWindowsWhereTheyWereBuilt) {
 }
 
 TEST(OrthoTexture, StopsWhenCancelled) {
-  // The window's Cancel: polled between planes, the run stops with an error and no model.
+  // The window's Cancel: polled between planes and during the view alignment, the run stops
+  // with an error and no model.
   TextureOptions options = TinyOptions(TextureMethod::kOrtho);
   int polls = 0;
-  options.cancelled = [&polls] { return ++polls > 1; };
+  options.cancelled = [&polls] { return ++polls > 0; };
   TextureReport report;
   auto model = TextureRegion(*Tiny().db, options, &report);
   ASSERT_FALSE(model.ok());
   EXPECT_EQ(model.error().message, "texturing cancelled");
   EXPECT_FALSE(report.success);
+  EXPECT_EQ(polls, 1);  // in the alignment, before any plane
+  EXPECT_TRUE(report.planes.empty());
+  // Without the alignment, cancelled at the second poll: the first plane was done.
+  options.align_views = false;
+  polls = 0;
+  options.cancelled = [&polls] { return ++polls > 1; };
+  model = TextureRegion(*Tiny().db, options, &report);
+  ASSERT_FALSE(model.ok());
+  EXPECT_EQ(model.error().message, "texturing cancelled");
   EXPECT_EQ(polls, 2);
-  EXPECT_EQ(report.planes.size(), 1u);  // the first plane was done before the second poll
+  EXPECT_EQ(report.planes.size(), 1u);
 }
 
 TEST(OrthoTexture, BlendingDoesNotLoseToHardSeams) {

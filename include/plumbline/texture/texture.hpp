@@ -30,7 +30,7 @@ enum class TextureMethod { kOrtho, kPaper };
 const char* TextureMethodName(TextureMethod method);
 bool ParseTextureMethod(const std::string& name, TextureMethod* method);
 
-// Called from the calling thread as work progresses: stage ("planes", "align", "ortho", "stitch", "atlas"),
+// Called from the calling thread as work progresses: stage ("planes", "align", "ortho", "stitch", "windows", "atlas"),
 // items done, items in the stage.
 using TextureProgressFn = std::function<void(const std::string& stage, int done, int total)>;
 
@@ -110,7 +110,8 @@ struct TextureOptions {
 
 // One plane's outcome.
 struct PlaneTextureReport {
-  int plane = -1;  // index into ProjectData::planes
+  std::string name;  // TexturePlane::ChartName: plane_<n>, face_<n>, window_<n>_<part>
+  int plane = -1;    // index into ProjectData::planes; -1 for CAD face and window charts
   int width_px = 0, height_px = 0;
   int candidate_views = 0;  // keyframes past the frustum test
   int views_used = 0;       // keyframes that gave texels (ortho) or were stitched (paper)

@@ -27,7 +27,7 @@ namespace plumbline {
 // A chart of a CAD face (RegionOptions::cad_face_charts: a column's or slab's side, which no fitted
 // plane covers) has plane = -1 and cad_face >= 0; its frame is the face's, the same way round.
 struct TexturePlane {
-  int plane = -1;     // index into ProjectData::planes; -1 for a CAD face chart
+  int plane = -1;     // index into ProjectData::planes; -1 for a CAD face or window-opening chart
   int cad_face = -1;  // CAD face charts: their index among the region's CAD face charts; else -1
   Rigid3d cad_from_plane;
   Eigen::Vector3d outward_normal = Eigen::Vector3d::UnitZ();  // CAD frame, towards the cameras
