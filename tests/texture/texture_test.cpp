@@ -11,10 +11,11 @@
 namespace plumbline {
 namespace {
 
-// Measured on the tiny site with 4 novel views (docs/texture.md: 23.0 dB, SSIM 0.657), less a
-// margin. The hard-seam mosaic or a pose off by a few pixels falls below these.
-constexpr double kTinyPsnrFloorDb = 21.5;
-constexpr double kTinySsimFloor = 0.60;
+// Measured on the tiny site with 4 novel views (docs/texture.md: 24.91 dB, SSIM 0.732 with the
+// window openings and the view alignment; 24.42 / 0.716 without), less a margin. The hard-seam
+// mosaic or a pose off by a few pixels falls below these.
+constexpr double kTinyPsnrFloorDb = 23.5;
+constexpr double kTinySsimFloor = 0.68;
 
 // The tiny site registered and planes fitted once for every test here.
 testing::RegisteredSite& Tiny() {
