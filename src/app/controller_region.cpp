@@ -129,7 +129,7 @@ void Controller::PollTexturing() {
   t.run_seconds = report.seconds;
   t.region_size = result.region_size;
   char text[200];
-  std::snprintf(text, sizeof(text), "%d planes%s, atlas %dx%d, %.1f%% of seen texels, %.1f s",
+  std::snprintf(text, sizeof(text), "%d charts%s, atlas %dx%d, %.1f%% of seen texels, %.1f s",
                 t.planes, t.failed_planes ? " (some failed)" : "", t.atlas_width, t.atlas_height,
                 100 * t.coverage, t.run_seconds);
   t.summary = text;
