@@ -21,6 +21,7 @@
 #include "parallel.hpp"
 #include "plane_texture.hpp"
 #include "view_alignment.hpp"
+#include "window_openings.hpp"
 
 namespace plumbline::texture_detail {
 namespace {
@@ -182,21 +183,15 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
   // window narrower than the one found in the texture, and would hide the reveals inside its wall.
   std::optional<Rigid3d> host_from_cad;
   if (plane.through) host_from_cad = plane.through->host_cad_from_plane.inverse();
+  // Rays entering up to 5 mm outside the opening count: the opening is found to a few
+  // millimetres (3 mm RMS on the paper site), and the reveals' texels next to the wall face would
+  // otherwise go unseen (texel coverage 99.87% with a 2 mm margin inside, 99.98% so).
+  constexpr double kOpeningSlackM = 0.005;
   auto visible = [&](const View& v, const Eigen::Vector3d& p, double margin_m) {
     if (!host_from_cad) return Unoccluded(scene, v, p, margin_m);
-    const Eigen::Vector3d centre_in_host = *host_from_cad * v.centre, p_in_host = *host_from_cad * p;
-    if (centre_in_host.z() >= 0 || p_in_host.z() < -1e-9) return false;
-    const double s = -centre_in_host.z() / (p_in_host.z() - centre_in_host.z());
-    const Eigen::Vector2d entry = (centre_in_host + s * (p_in_host - centre_in_host)).head<2>();
-    const Eigen::AlignedBox2d& rect = plane.through->rect;
-    // Rays entering up to 5 mm outside the opening count: the opening is found to a few
-    // millimetres (3 mm RMS on the paper site), and the reveals' texels next to the wall face
-    // would otherwise go unseen (texel coverage 99.87% with a 2 mm margin inside, 99.98% so).
-    constexpr double kEdge = -0.005;
-    if (entry.x() < rect.min().x() + kEdge || entry.x() > rect.max().x() - kEdge ||
-        entry.y() < rect.min().y() + kEdge || entry.y() > rect.max().y() - kEdge)
-      return false;
-    return Unoccluded(scene, v, plane.through->host_cad_from_plane * Eigen::Vector3d(entry.x(), entry.y(), 0),
+    const auto entry = EntryThroughOpening(*plane.through, *host_from_cad, v.centre, p, kOpeningSlackM);
+    if (!entry) return false;
+    return Unoccluded(scene, v, plane.through->host_cad_from_plane * Eigen::Vector3d(entry->x(), entry->y(), 0),
                       options.occlusion_margin_m);
   };
 

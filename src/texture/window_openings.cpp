@@ -168,6 +168,20 @@ TexturePlane Chart(const Eigen::Vector3d& top_left, const Eigen::Vector3d& outwa
 
 }  // namespace
 
+std::optional<Eigen::Vector2d> EntryThroughOpening(const TexturePlane::SeenThrough& through,
+                                                   const Rigid3d& host_from_cad, const Eigen::Vector3d& centre_in_cad,
+                                                   const Eigen::Vector3d& p_in_cad, double slack_m) {
+  const Eigen::Vector3d centre_in_host = host_from_cad * centre_in_cad, p_in_host = host_from_cad * p_in_cad;
+  if (centre_in_host.z() >= 0 || p_in_host.z() < -1e-9) return std::nullopt;
+  const double s = -centre_in_host.z() / (p_in_host.z() - centre_in_host.z());
+  const Eigen::Vector2d entry = (centre_in_host + s * (p_in_host - centre_in_host)).head<2>();
+  const Eigen::AlignedBox2d& rect = through.rect;
+  if (entry.x() < rect.min().x() - slack_m || entry.x() > rect.max().x() + slack_m ||
+      entry.y() < rect.min().y() - slack_m || entry.y() > rect.max().y() + slack_m)
+    return std::nullopt;
+  return entry;
+}
+
 std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const TexturePlane& host, const cv::Mat& bgr,
                                               const cv::Mat& mask, const TextureOptions& options, int* considered,
                                               std::vector<std::string>* messages) {

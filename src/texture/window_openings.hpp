@@ -30,6 +30,15 @@ std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const Texture
                                               const cv::Mat& mask, const TextureOptions& options, int* considered,
                                               std::vector<std::string>* messages);
 
+// Where the ray from a camera centre to a point inside an opening enters the host plane (host
+// plane frame, metres), when it does so inside `through.rect` grown by `slack_m`; nullopt when
+// the camera is not on the wall's outer side, the point is in front of the wall, or the ray
+// enters outside the opening (it would pass through the frame or the wall). Pure geometry: the
+// caller still tests the CAD for occluders in front of the wall, up to the entry point.
+std::optional<Eigen::Vector2d> EntryThroughOpening(const TexturePlane::SeenThrough& through,
+                                                   const Rigid3d& host_from_cad, const Eigen::Vector3d& centre_in_cad,
+                                                   const Eigen::Vector3d& p_in_cad, double slack_m);
+
 // The opening's glass and its left, right, top and bottom reveals (in that order) as charts seen
 // through the opening (TexturePlane::through), named window_<n>_<part>, each with its candidate
 // keyframes (possibly none: a sill no keyframe looks at is still part of the box).

@@ -120,5 +120,29 @@ TEST(WindowOpenings, FindsTheFrameAsBuiltAndLeavesTheOthersClosedWithAReason) {
   EXPECT_LT(last.size(), 200u) << last;
 }
 
+TEST(WindowOpenings, RaysMustEnterThroughTheOpening) {
+  // The opening [1, 2] x [0.5, 2.0] of the wall (plane frame), a reveal point on its left side
+  // 6 cm deep: seen from in front and to the right (the ray enters inside the opening), not from
+  // the left (it would cross the frame and the wall), not from behind the wall, and a point in
+  // front of the wall is not inside the opening at all.
+  const TexturePlane wall = Wall();
+  const TexturePlane::SeenThrough through{wall.cad_from_plane,
+                                          Eigen::AlignedBox2d(Eigen::Vector2d(1.0, 0.5), Eigen::Vector2d(2.0, 2.0))};
+  const Rigid3d host_from_cad = wall.cad_from_plane.inverse();
+  const Eigen::Vector3d reveal = P(1.0, 1.25, 0.06);
+  const auto from_right = EntryThroughOpening(through, host_from_cad, P(3.0, 1.25, -4.0), reveal, 0);
+  ASSERT_TRUE(from_right.has_value());
+  // The ray from x = 3 at 4 m out to x = 1 at 6 cm deep crosses the face at x = 1 + 2 * 0.06 / 4.06.
+  EXPECT_NEAR(from_right->x(), 1.0 + 2.0 * 0.06 / 4.06, 1e-12);
+  EXPECT_NEAR(from_right->y(), 1.25, 1e-12);
+  EXPECT_FALSE(EntryThroughOpening(through, host_from_cad, P(-1.0, 1.25, -4.0), reveal, 0).has_value());
+  EXPECT_FALSE(EntryThroughOpening(through, host_from_cad, P(1.5, 1.25, 4.0), reveal, 0).has_value());
+  EXPECT_FALSE(EntryThroughOpening(through, host_from_cad, P(3.0, 1.25, -4.0), P(1.5, 1.25, -0.01), 0).has_value());
+  // Straight on, just outside the opening: only with slack.
+  const Eigen::Vector3d outside = P(0.997, 1.25, 0.06);
+  EXPECT_FALSE(EntryThroughOpening(through, host_from_cad, P(0.997, 1.25, -4.0), outside, 0).has_value());
+  EXPECT_TRUE(EntryThroughOpening(through, host_from_cad, P(0.997, 1.25, -4.0), outside, 0.005).has_value());
+}
+
 }  // namespace
 }  // namespace plumbline::texture_detail
