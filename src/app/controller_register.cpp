@@ -189,7 +189,11 @@ void Controller::WizardAccept(const std::string& path) {
   }
   accept_job_.Start("saving " + path, [result, session, path, measurements, region]() -> Result<OpenedProject> {
     ProjectData project = result->project;
-    if (measurements) project.measurements = *measurements;
+    if (measurements) {
+      // Measured under the old poses: measured again under the new ones before they are saved.
+      project.measurements = *measurements;
+      if (auto failed = RemeasureUnderNewRegistration(project, session->cad); !failed.ok()) return failed.error();
+    }
     if (region) project.region = *region;
     if (Status saved = SaveProject(project, path); !saved.ok()) return saved.error();
     // What was saved is what opens: the file, read back, as File > Open reads it.

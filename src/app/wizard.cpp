@@ -4,6 +4,8 @@
 #include <limits>
 
 #include "plumbline/cad/cad_io.hpp"
+#include "plumbline/metric/measure.hpp"
+#include "plumbline/spatial/spatial_database.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/spatial/project_planes.hpp"
 #include "plumbline/synth/site.hpp"
@@ -133,6 +135,28 @@ Result<WizardResult> RunWizardRegistration(const WizardSession& session, const R
   w.rms_px = std::sqrt(sum_sq / 4);
   w.edges_px = ReprojectEdges(*camera, cam_from_cad, *session.scene, edge_positions);
   return w;
+}
+
+Result<int> RemeasureUnderNewRegistration(ProjectData& project, const CadModel& cad) {
+  if (project.measurements.empty()) return 0;
+  auto db = SpatialDatabase::FromData(project, cad);
+  if (!db) return db.error();
+  int failed = 0;
+  for (ProjectMeasurement& m : project.measurements) {
+    std::optional<std::size_t> k;
+    for (std::size_t i = 0; i < project.map.keyframes.size(); ++i)
+      if (project.map.keyframes[i].id == m.keyframe_id) k = i;
+    const Measurement now = k ? MeasureOnPlane(**db, *k, m.from_px, m.to_px) : Measurement{};
+    if (!now.ok) {
+      ++failed;
+      continue;
+    }
+    m.distance_m = now.distance_m;
+    m.sigma_m = now.sigma_m;
+    m.method = now.method;
+    m.element = now.element;
+  }
+  return failed;
 }
 
 }  // namespace plumbline::app

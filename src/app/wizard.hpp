@@ -73,4 +73,11 @@ std::vector<std::vector<Eigen::Vector2d>> ReprojectEdges(const Camera& camera, c
                                                          const std::vector<float>& edge_positions,
                                                          int samples = 8);
 
+// Registering an open project again keeps its measurements (same keyframe, same pixels); their
+// distances were measured under the old poses. Measures each again on `project` (registered, with
+// planes) and `cad`: distance, sigma, method and element are replaced. A measurement that fails
+// now (its keyframe gone, its points off every plane) keeps its old figures and is counted in
+// the result, which is the number of those.
+Result<int> RemeasureUnderNewRegistration(ProjectData& project, const CadModel& cad);
+
 }  // namespace plumbline::app

@@ -10,6 +10,8 @@
 #include <cstdio>
 
 #include "model_mesh.hpp"
+#include "plumbline/metric/measure.hpp"
+#include "plumbline/spatial/spatial_database.hpp"
 #include "plumbline/synth/site.hpp"
 
 namespace plumbline::app {
@@ -87,6 +89,44 @@ TEST_F(Wizard, RegistersTheSiteAndShowsResidualsAndEdges) {
       EXPECT_GT(p.x(), -0.06 * site_.camera.width);
       EXPECT_LT(p.x(), 1.06 * site_.camera.width);
     }
+}
+
+TEST_F(Wizard, MeasurementsAreMeasuredAgainUnderTheNewRegistration) {
+  // Registering an open project again keeps its measurements; their distances came from the old
+  // poses. A stale width across the clicked window's top edge (the clicks are the as-built
+  // corners, 1 px noise) is measured again; one whose keyframe is gone keeps its figures.
+  auto r = RunWizardRegistration(*session_, clicks_, {});
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_TRUE(r->report.success) << r->report.message;
+  ProjectData project = r->project;
+  ProjectMeasurement width;
+  width.id = 1;
+  width.keyframe_id = project.map.keyframes[static_cast<std::size_t>(clicks_.keyframe)].id;
+  width.from_px = clicks_.pixels[0];  // top-left
+  width.to_px = clicks_.pixels[1];    // top-right
+  width.distance_m = 99;
+  width.sigma_m = 1;
+  width.method = "plane";
+  ProjectMeasurement gone = width;
+  gone.id = 2;
+  gone.keyframe_id = -12345;
+  project.measurements = {width, gone};
+  auto failed = RemeasureUnderNewRegistration(project, session_->cad);
+  ASSERT_TRUE(failed.ok()) << failed.error().message;
+  EXPECT_EQ(*failed, 1);
+  auto db = SpatialDatabase::FromData(project, session_->cad);
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  const Measurement fresh =
+      MeasureOnPlane(**db, static_cast<std::size_t>(clicks_.keyframe), width.from_px, width.to_px);
+  ASSERT_TRUE(fresh.ok) << fresh.error;
+  EXPECT_DOUBLE_EQ(project.measurements[0].distance_m, fresh.distance_m);
+  EXPECT_LT(project.measurements[0].sigma_m, 0.1);
+  double built_width = 0;
+  for (const auto& w : site_.windows)
+    if (w.element == site_.clicks.element) built_width = w.asbuilt_width_m;
+  ASSERT_GT(built_width, 0);
+  EXPECT_NEAR(project.measurements[0].distance_m, built_width, 0.03);
+  EXPECT_EQ(project.measurements[1].distance_m, 99);
 }
 
 TEST_F(Wizard, BadClicksAndBadSitesAreMessages) {
