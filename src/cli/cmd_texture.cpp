@@ -33,45 +33,52 @@ TextureProgressFn StderrProgress(const std::string& label) {
   };
 }
 
+// One comma-separated list option, every occurrence, empty entries skipped.
+std::vector<std::string> CommaList(const std::vector<std::string>& values) {
+  std::vector<std::string> out;
+  for (const std::string& list : values) {
+    std::stringstream in(list);
+    for (std::string entry; std::getline(in, entry, ',');)
+      if (!entry.empty()) out.push_back(entry);
+  }
+  return out;
+}
+
+// An integer option in [lo, hi] into *out; empty or the error `key must be what`.
+std::string IntOption(const Args& args, const std::string& key, long lo, long hi, const std::string& what, int* out) {
+  const auto v = args.Get(key);
+  if (!v) return "";
+  long n = 0;
+  if (!ParseInt(*v, &n) || n < lo || n > hi) return key + " must be " + what;
+  *out = static_cast<int>(n);
+  return "";
+}
+
+// An on|off option into *out; empty or the error.
+std::string OnOffOption(const Args& args, const std::string& key, bool* out) {
+  const auto v = args.Get(key);
+  if (!v) return "";
+  if (*v != "on" && *v != "off") return key + " must be on or off";
+  *out = *v == "on";
+  return "";
+}
+
 // Fills options from --method, --region, --texel-size, --texel-samples, --threads, --bands,
-// --cad-faces, --align; empty or
-// an error message.
+// --cad-faces, --align, --windows; empty or an error message.
 std::string ParseTextureOptions(const Args& args, TextureOptions* options) {
   if (auto m = args.Get("--method"))
     if (!ParseTextureMethod(*m, &options->method)) return "--method must be ortho or paper";
-  for (const std::string& list : args.GetAll("--region")) {
-    std::stringstream in(list);
-    for (std::string entry; std::getline(in, entry, ',');)
-      if (!entry.empty()) options->region.elements.push_back(entry);
-  }
+  for (const std::string& entry : CommaList(args.GetAll("--region"))) options->region.elements.push_back(entry);
   if (auto t = args.Get("--texel-size"))
     if (!ParseDouble(*t, &options->texel_size_m) || !(options->texel_size_m >= 0.001) || options->texel_size_m > 1)
       return "--texel-size must be metres per texel, 0.001 .. 1";
-  long n = 0;
-  if (auto t = args.Get("--threads")) {
-    if (!ParseInt(*t, &n) || n < 0 || n > 256) return "--threads must be 0 (all) .. 256";
-    options->threads = static_cast<int>(n);
-  }
-  if (auto t = args.Get("--texel-samples")) {
-    if (!ParseInt(*t, &n) || n < 1 || n > 8) return "--texel-samples must be 1 .. 8";
-    options->texel_samples = static_cast<int>(n);
-  }
-  if (auto c = args.Get("--cad-faces")) {
-    if (*c != "on" && *c != "off") return "--cad-faces must be on or off";
-    options->region.cad_face_charts = *c == "on";
-  }
-  if (auto a = args.Get("--align")) {
-    if (*a != "on" && *a != "off") return "--align must be on or off";
-    options->align_views = *a == "on";
-  }
-  if (auto w = args.Get("--windows")) {
-    if (*w != "on" && *w != "off") return "--windows must be on or off";
-    options->window_openings = *w == "on";
-  }
-  if (auto b = args.Get("--bands")) {
-    if (!ParseInt(*b, &n) || n < 0 || n > 10) return "--bands must be 0 (hard seams) .. 10";
-    options->blend_bands = static_cast<int>(n);
-  }
+  for (const std::string& e : {IntOption(args, "--threads", 0, 256, "0 (all) .. 256", &options->threads),
+                               IntOption(args, "--texel-samples", 1, 8, "1 .. 8", &options->texel_samples),
+                               IntOption(args, "--bands", 0, 10, "0 (hard seams) .. 10", &options->blend_bands),
+                               OnOffOption(args, "--cad-faces", &options->region.cad_face_charts),
+                               OnOffOption(args, "--align", &options->align_views),
+                               OnOffOption(args, "--windows", &options->window_openings)})
+    if (!e.empty()) return e;
   return "";
 }
 
@@ -208,25 +215,16 @@ int RunEvalTexture(int argc, char** argv) {
   TextureOptions options;
   if (auto e = ParseTextureOptions(args, &options); !e.empty()) return Fail("eval", e);
   TextureEvalOptions eval;
-  long n = 0;
-  if (auto v = args.Get("--views")) {
-    if (!ParseInt(*v, &n) || n < 1 || n > 1000) return Fail("eval", "--views must be 1 .. 1000");
-    eval.views = static_cast<int>(n);
-  }
-  if (auto v = args.Get("--supersample")) {
-    if (!ParseInt(*v, &n) || n < 1 || n > 8) return Fail("eval", "--supersample must be 1 .. 8");
-    eval.supersample = static_cast<int>(n);
-  }
+  for (const std::string& e : {IntOption(args, "--views", 1, 1000, "1 .. 1000", &eval.views),
+                               IntOption(args, "--supersample", 1, 8, "1 .. 8", &eval.supersample)})
+    if (!e.empty()) return Fail("eval", e);
   std::vector<std::string> methods = {"ortho", "paper"};
   if (auto m = args.Get("--methods")) {
-    methods.clear();
-    std::stringstream in(*m);
-    for (std::string entry; std::getline(in, entry, ',');) {
+    methods = CommaList({*m});
+    for (const std::string& entry : methods)
       if (entry != "ortho" && entry != "paper" && entry != "reference-ortho" && entry != "reference-keyframe")
         return Fail("eval", "--methods: unknown method '" + entry +
                                 "' (ortho, paper, reference-ortho, reference-keyframe)");
-      methods.push_back(entry);
-    }
     if (methods.empty()) return Fail("eval", "--methods names no method");
   }
   eval.threads = options.threads;
