@@ -53,10 +53,7 @@ void Controller::AdoptRegion() {
   }
   // A new project has no textured model yet; its fly-through starts at its own scale.
   if (s_.fly.active) LeaveFlyThrough();
-  const Texturing options = s_.texturing;
-  s_.texturing = Texturing{};
-  s_.texturing.texel_size_m = options.texel_size_m;
-  s_.texturing.paper_method = options.paper_method;
+  s_.texturing.ResetKeepingOptions();
   textured_to_upload_.reset();
   const Eigen::AlignedBox3d box = s_.db->cad().Bounds();
   const Eigen::Vector3d up = s_.db->cad().up_axis;

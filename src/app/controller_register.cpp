@@ -213,12 +213,7 @@ void Controller::PollWizardJobs() {
     // was running for it (an image, a texturing run, a registration) may land on the site.
     CancelProjectJobs();
     LeaveFlyThrough();
-    {
-      const Texturing options = s_.texturing;
-      s_.texturing = Texturing{};
-      s_.texturing.texel_size_m = options.texel_size_m;
-      s_.texturing.paper_method = options.paper_method;
-    }
+    s_.texturing.ResetKeepingOptions();
     s_.region = InspectionRegion{};
     s_.pending = PendingMeasurement{};
     s_.measurements_unsaved = false;

@@ -16,7 +16,7 @@ struct Texturing {
 
   // The run in progress, from the progress callback.
   bool running = false;
-  std::string stage;  // "planes", "ortho", "stitch", "atlas"
+  std::string stage;  // "planes", "align", "ortho", "stitch", "windows", "atlas"
   int done = 0, total = 0;
   double seconds = 0;
 
@@ -28,6 +28,14 @@ struct Texturing {
   double run_seconds = 0;
   std::size_t region_size = 0;  // elements in the region it textured; 0 = every facade plane
   std::string summary;          // one line for the panel
+
+  // Another project opened: no run and no model, the engineer's options kept.
+  void ResetKeepingOptions() {
+    Texturing fresh;
+    fresh.texel_size_m = texel_size_m;
+    fresh.paper_method = paper_method;
+    *this = fresh;
+  }
 };
 
 }  // namespace plumbline::app

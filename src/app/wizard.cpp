@@ -143,10 +143,11 @@ Result<int> RemeasureUnderNewRegistration(ProjectData& project, const CadModel& 
   if (!db) return db.error();
   int failed = 0;
   for (ProjectMeasurement& m : project.measurements) {
-    std::optional<std::size_t> k;
-    for (std::size_t i = 0; i < project.map.keyframes.size(); ++i)
-      if (project.map.keyframes[i].id == m.keyframe_id) k = i;
-    const Measurement now = k ? MeasureOnPlane(**db, *k, m.from_px, m.to_px) : Measurement{};
+    const Keyframe* keyframe = project.map.FindKeyframe(m.keyframe_id);
+    const Measurement now =
+        keyframe ? MeasureOnPlane(**db, static_cast<std::size_t>(keyframe - project.map.keyframes.data()), m.from_px,
+                                  m.to_px)
+                 : Measurement{};
     if (!now.ok) {
       ++failed;
       continue;

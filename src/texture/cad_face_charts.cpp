@@ -139,6 +139,13 @@ std::vector<CellRect> SplitSeenCells(const std::vector<std::uint8_t>& seen, int 
 
 }  // namespace
 
+Rigid3d CadFromPlane(const Eigen::Vector3d& right, const Eigen::Vector3d& down, const Eigen::Vector3d& outward,
+                     const Eigen::Vector3d& top_left) {
+  Eigen::Matrix3d cad_from_plane_R;
+  cad_from_plane_R << right, down, -outward;
+  return Rigid3d(Eigen::Quaterniond(cad_from_plane_R), top_left);
+}
+
 std::vector<int> FrustumKeyframes(const SpatialDatabase& db, const TexturePlane& tp, int n_side) {
   n_side = std::max(2, n_side);
   std::vector<Eigen::Vector3d> samples;
@@ -276,9 +283,7 @@ std::vector<TexturePlane> FindCadFaceCharts(const SpatialDatabase& db, const Reg
         tp.outward_normal = n;
         tp.elements = {e};
         tp.face_area_m2 = seen_area;
-        Eigen::Matrix3d cad_from_plane_R;
-        cad_from_plane_R << right, down, -n;
-        tp.cad_from_plane = Rigid3d(Eigen::Quaterniond(cad_from_plane_R), origin + cx0 * right + cy0 * down);
+        tp.cad_from_plane = CadFromPlane(right, down, n, origin + cx0 * right + cy0 * down);
         tp.width_m = cx1 - cx0;
         tp.height_m = cy1 - cy0;
         tp.keyframes = FrustumKeyframes(db, tp, options.frustum_samples_per_side);

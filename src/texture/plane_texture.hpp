@@ -15,6 +15,9 @@ struct PlaneTexture {
   PlaneTextureReport report;
 };
 
+// TextureRegion's error when TextureOptions::cancelled stops it.
+inline constexpr const char* kCancelledMessage = "texturing cancelled";
+
 inline int TexelsAlong(double length_m, double texel_m) {
   return std::max(1, static_cast<int>(std::ceil(length_m / texel_m - 1e-9)));
 }

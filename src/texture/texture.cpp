@@ -48,7 +48,7 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
   };
   auto cancelled = [&] {
     if (!options.cancelled || !options.cancelled()) return false;
-    r.message = "texturing cancelled";
+    r.message = texture_detail::kCancelledMessage;
     return true;
   };
 
@@ -110,7 +110,6 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
           openings.emplace_back(p, std::move(o));
     std::vector<TexturePlane> insert_planes;
     std::vector<PlaneTexture> insert_textures;
-    std::vector<PlaneTextureReport> insert_reports;
     for (size_t i = 0; i < openings.size(); ++i) {
       progress("windows", static_cast<int>(i), static_cast<int>(openings.size()));
       if (cancelled()) return Error{r.message};
@@ -138,14 +137,13 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
       (*planes)[host].holes.push_back(o.hole);
       ++r.windows_opened;
       for (size_t c = 0; c < charts.size(); ++c) {
-        insert_reports.push_back(charts_textured[c].report);
         insert_textures.push_back(std::move(charts_textured[c]));
         insert_planes.push_back(std::move(charts[c]));
       }
     }
     progress("windows", static_cast<int>(openings.size()), static_cast<int>(openings.size()));
     for (size_t i = 0; i < insert_planes.size(); ++i) {
-      r.planes.push_back(insert_reports[i]);
+      r.planes.push_back(insert_textures[i].report);
       textures.push_back(std::move(insert_textures[i]));
       planes->push_back(std::move(insert_planes[i]));
     }

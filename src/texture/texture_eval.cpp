@@ -155,6 +155,10 @@ TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, con
   std::int64_t facade_total = 0, hole_total = 0;
   std::vector<double> edge_max, edge_rms, edge_offset, truth_max, truth_rms;
   int truth_edges = 0;
+  auto psnr = [](double squared, std::int64_t n) {
+    const double mse = n > 0 ? squared / (3.0 * n) : 0;
+    return n > 0 ? (mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : 99) : 0;
+  };
   for (size_t v = 0; v < truth.poses.size(); ++v) {
     const TexturedView view = renderer.Render(camera, truth.poses[v], options.threads, supersample);
     // The as-built surface at each pixel centre: material and distance along the ray.
@@ -207,8 +211,7 @@ TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, con
     const std::int64_t n = q.facade_pixels - q.hole_pixels;
     all_squared += squared;
     all_pixels += n;
-    const double mse = n > 0 ? squared / (3.0 * n) : 0;
-    q.psnr_db = n > 0 ? (mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : 99) : 0;
+    q.psnr_db = psnr(squared, n);
     WriteRgb(options.views_dir, options.views_prefix + "_" + std::to_string(v), view.rgb, w, h);
     const std::vector<float> grey_truth = Grey(truth.rgb[v]), grey_model = Grey(composite);
     q.ssim = MeanSsim(grey_model, grey_truth, scored, w, h);
@@ -232,10 +235,6 @@ TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, con
     report.mean_ssim += q.ssim / truth.poses.size();
     report.views.push_back(q);
   }
-  auto psnr = [](double squared, std::int64_t n) {
-    const double mse = n > 0 ? squared / (3.0 * n) : 0;
-    return n > 0 ? (mse > 0 ? 10 * std::log10(255.0 * 255.0 / mse) : 99) : 0;
-  };
   report.pooled_psnr_db = psnr(all_squared, all_pixels);
   for (int k = 0; k < 2 * materials; ++k)
     if (class_pixels[k] > 0)

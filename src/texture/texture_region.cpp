@@ -152,9 +152,7 @@ Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, c
         y0 = std::min(y0, d.dot(down));
         y1 = std::max(y1, d.dot(down));
       }
-    Eigen::Matrix3d cad_from_plane_R;
-    cad_from_plane_R << right, down, -n;
-    tp.cad_from_plane = Rigid3d(Eigen::Quaterniond(cad_from_plane_R), on_plane_origin + x0 * right + y0 * down);
+    tp.cad_from_plane = texture_detail::CadFromPlane(right, down, n, on_plane_origin + x0 * right + y0 * down);
     tp.width_m = x1 - x0;
     tp.height_m = y1 - y0;
 

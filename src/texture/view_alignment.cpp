@@ -23,6 +23,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "image_projector.hpp"
+#include "plane_texture.hpp"
 #include "parallel.hpp"
 
 namespace plumbline::texture_detail {
@@ -349,7 +350,7 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
     std::mutex load_mutex;
     for (int chunk = 0; chunk < chunks; ++chunk) {
       progress(pass * chunks + chunk, passes * chunks);
-      if (options.cancelled && options.cancelled()) return Error{"texturing cancelled"};
+      if (options.cancelled && options.cancelled()) return Error{kCancelledMessage};
       const int first = chunk * kChunk, last = std::min<int>(first + kChunk, static_cast<int>(jobs.size()));
       ParallelFor(last - first, options.threads, [&](int i) {
         const Job& job = jobs[first + i];

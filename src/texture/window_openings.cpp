@@ -156,10 +156,7 @@ TexturePlane Chart(const Eigen::Vector3d& top_left, const Eigen::Vector3d& outwa
                    double width_m, double height_m) {
   TexturePlane tp;
   tp.outward_normal = outward;
-  const Eigen::Vector3d right = outward.cross(down);
-  Eigen::Matrix3d cad_from_plane_R;
-  cad_from_plane_R << right, down, -outward;
-  tp.cad_from_plane = Rigid3d(Eigen::Quaterniond(cad_from_plane_R), top_left);
+  tp.cad_from_plane = CadFromPlane(outward.cross(down), down, outward, top_left);
   tp.width_m = width_m;
   tp.height_m = height_m;
   tp.face_area_m2 = width_m * height_m;
@@ -225,7 +222,6 @@ std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const Texture
     }
     WindowOpening o;
     o.element = e;
-    o.design = d;
     o.outline = Eigen::AlignedBox2d(Eigen::Vector2d(*left, *top), Eigen::Vector2d(*right, *bottom));
     o.hole = Eigen::AlignedBox2d(o.outline.min() + frame_lo, o.outline.max() - frame_hi);
     o.depth_m = section->depth_m;

@@ -16,8 +16,8 @@ namespace plumbline::texture_detail {
 
 struct WindowOpening {
   int element = -1;             // the CAD window (index into CadModel::elements)
-  Eigen::AlignedBox2d design;   // the CAD's frame outline, host plane frame (x right, y down), metres
   Eigen::AlignedBox2d outline;  // the frame's outer edges as built, found in the host's texture
+                                // (host plane frame: x right, y down, metres)
   Eigen::AlignedBox2d hole;     // inside the frame: the outline less the CAD's frame widths
   double depth_m = 0;           // the glass behind the wall plane (the CAD's)
 };

@@ -101,7 +101,7 @@ TEST_F(Wizard, MeasurementsAreMeasuredAgainUnderTheNewRegistration) {
   ProjectData project = r->project;
   ProjectMeasurement width;
   width.id = 1;
-  width.keyframe_id = project.map.keyframes[static_cast<std::size_t>(clicks_.keyframe)].id;
+  width.keyframe_id = clicks_.keyframe;  // a Keyframe::id, as measurements store it
   width.from_px = clicks_.pixels[0];  // top-left
   width.to_px = clicks_.pixels[1];    // top-right
   width.distance_m = 99;
@@ -116,8 +116,10 @@ TEST_F(Wizard, MeasurementsAreMeasuredAgainUnderTheNewRegistration) {
   EXPECT_EQ(*failed, 1);
   auto db = SpatialDatabase::FromData(project, session_->cad);
   ASSERT_TRUE(db.ok()) << db.error().message;
-  const Measurement fresh =
-      MeasureOnPlane(**db, static_cast<std::size_t>(clicks_.keyframe), width.from_px, width.to_px);
+  const Keyframe* keyframe = project.map.FindKeyframe(clicks_.keyframe);
+  ASSERT_NE(keyframe, nullptr);
+  const Measurement fresh = MeasureOnPlane(**db, static_cast<std::size_t>(keyframe - project.map.keyframes.data()),
+                                           width.from_px, width.to_px);
   ASSERT_TRUE(fresh.ok) << fresh.error;
   EXPECT_DOUBLE_EQ(project.measurements[0].distance_m, fresh.distance_m);
   EXPECT_LT(project.measurements[0].sigma_m, 0.1);

@@ -109,7 +109,7 @@ TEST(ProjectPlanes, AVersion1FileLoadsWithNoPlanesAndSavesAsTheCurrentVersion) {
   EXPECT_EQ(v1->schema_version, 1);
   EXPECT_TRUE(v1->planes.empty());
   EXPECT_TRUE(v1->point_plane.empty());
-  EXPECT_TRUE(v1->region.empty());  // schema version 3's region table is not there either
+  EXPECT_TRUE(v1->region.empty());  // schema version 4's region table is not there either
   ASSERT_TRUE(v1->registered);
   EXPECT_EQ(v1->registration.method, "paper");
   EXPECT_EQ(v1->registration.cad_from_map.scale, 3.0);

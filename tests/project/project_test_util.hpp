@@ -116,7 +116,7 @@ inline ProjectData MakeSyntheticProject(int num_points = 40, bool registered = t
     AddSyntheticPlanes(p, rng);
   }
   AddSyntheticMeasurements(p, rng);
-  // A region (schema version 3) in selection order, not name order, one name non-ASCII.
+  // A region (schema version 4) in selection order, not name order, one name non-ASCII.
   p.region = {"IfcWindow_S1-03_2OLpx1mLH2DuRXoC$ZfVGc", "IfcWallStandardCase_Façade_0K",
               "IfcColumn_C1"};
   return p;
