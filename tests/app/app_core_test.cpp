@@ -133,15 +133,20 @@ TEST(StateDump, HoldsWhatTheTestsRead) {
 TEST(AppJob, CancelledRunsNeverLand) {
   std::atomic<bool> release{false};
   plumbline::app::Job<int> job;
-  job.Start("slow", [&release]() -> plumbline::Result<int> {
+  std::atomic<bool> finished{false};
+  job.Start("slow", [&release, &finished]() -> plumbline::Result<int> {
     while (!release) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    finished = true;
     return 1;
   });
   EXPECT_TRUE(job.busy());
   job.Cancel();
   EXPECT_FALSE(job.busy());
   release = true;
-  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  // The cancelled run has really finished (its result is there to be dropped) before the poll.
+  for (int i = 0; i < 5000 && !finished; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_TRUE(finished);
+  std::this_thread::sleep_for(std::chrono::milliseconds(5));  // past the result's hand-over
   EXPECT_FALSE(job.Poll().has_value());
   job.Start("fast", []() -> plumbline::Result<int> { return 2; });
   std::optional<plumbline::Result<int>> r;
