@@ -1,4 +1,5 @@
 #include "controller.hpp"
+#include "glm_eigen.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,8 +11,6 @@
 
 namespace plumbline::app {
 namespace {
-
-glm::dvec3 Glm(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 std::string NowIso8601Utc() {
   const std::time_t now = std::time(nullptr);
@@ -54,10 +53,7 @@ void Controller::FitView() {
 void Controller::QueryAtScreen(double x, double y) {
   if (!s_.db) return;
   const PickRay ray = s_.camera.RayThrough(x, y, s_.view3d);
-  const Eigen::Vector3d origin(ray.origin_in_cad.x, ray.origin_in_cad.y, ray.origin_in_cad.z);
-  const Eigen::Vector3d direction(ray.direction_in_cad.x, ray.direction_in_cad.y,
-                                  ray.direction_in_cad.z);
-  QueryResult result = QueryRay(*s_.db, origin, direction);
+  QueryResult result = QueryRay(*s_.db, Eig(ray.origin_in_cad), Eig(ray.direction_in_cad));
   if (!result.ok || !result.has_hit || result.element < 0) {
     // Empty space is not an error: the click clears the selection, as in any 3D viewer.
     ClearSelection();

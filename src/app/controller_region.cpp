@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "controller.hpp"
+#include "glm_eigen.hpp"
 
 namespace plumbline::app {
 namespace {
@@ -58,8 +59,7 @@ void Controller::AdoptRegion() {
   const Eigen::AlignedBox3d box = s_.db->cad().Bounds();
   const Eigen::Vector3d up = s_.db->cad().up_axis;
   if (!box.isEmpty()) {
-    s_.fly.camera.SetScene({up.x(), up.y(), up.z()}, {box.min().x(), box.min().y(), box.min().z()},
-                           {box.max().x(), box.max().y(), box.max().z()});
+    s_.fly.camera.SetScene(Glm(up), Glm(box.min()), Glm(box.max()));
     // Crossing the model takes about 15 s at the start speed.
     s_.fly.speed_m_per_s = std::clamp(box.diagonal().norm() / 15.0, 0.5, 20.0);
   }

@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "controller.hpp"
+#include "glm_eigen.hpp"
 #include "corner_snap_hook.hpp"
 
 namespace plumbline::app {
@@ -80,8 +81,7 @@ void Controller::WizardClickModel(double x, double y) {
   }
   const PickRay ray = s_.camera.RayThrough(x, y, s_.view3d);
   const std::optional<SnappedVertex> v = SnapToVertex(
-      *w.session, {ray.origin_in_cad.x, ray.origin_in_cad.y, ray.origin_in_cad.z},
-      {ray.direction_in_cad.x, ray.direction_in_cad.y, ray.direction_in_cad.z});
+      *w.session, Eig(ray.origin_in_cad), Eig(ray.direction_in_cad));
   if (!v) {
     s_.status = "no model under the cursor";
     return;
@@ -233,9 +233,8 @@ void Controller::PollWizardJobs() {
     model_edges_ = r->value().mesh.edge_positions;
     mesh_to_upload_ = std::move(r->value().mesh);
     const Eigen::AlignedBox3d box = w.session->cad.Bounds();
-    s_.camera.SetUp({w.session->cad.up_axis.x(), w.session->cad.up_axis.y(), w.session->cad.up_axis.z()});
-    if (!box.isEmpty())
-      s_.camera.Fit({box.min().x(), box.min().y(), box.min().z()}, {box.max().x(), box.max().y(), box.max().z()});
+    s_.camera.SetUp(Glm(w.session->cad.up_axis));
+    if (!box.isEmpty()) s_.camera.Fit(Glm(box.min()), Glm(box.max()));
     s_.mode = Mode::kRegister;
     ShowKeyframe(w.keyframe_index);
     s_.status = "site " + w.session->source + ": click 4 corners of an entity on the model";

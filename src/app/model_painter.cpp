@@ -1,4 +1,5 @@
 #include "model_painter.hpp"
+#include "glm_eigen.hpp"
 
 #include <algorithm>
 
@@ -140,7 +141,7 @@ void ModelPainter::Render(const AppState& s, int framebuffer_height, float scale
   mesh_program_->Set("u_clip_from_cad", clip_from_cad);
   // The light comes from over the viewer's shoulder, so that the facade facing the view is lit.
   const glm::dvec3 eye_dir = glm::normalize(s.camera.Eye() - s.camera.target());
-  const glm::dvec3 up(cad->up_axis.x(), cad->up_axis.y(), cad->up_axis.z());
+  const glm::dvec3 up = Glm(cad->up_axis);
   mesh_program_->Set("u_light_dir_in_cad", glm::vec3(glm::normalize(eye_dir + 0.6 * up)));
   mesh_program_->Set("u_highlight_element", s.has_selection ? s.selection.element : -1);
   mesh_program_->Set("u_highlight_color",

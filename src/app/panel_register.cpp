@@ -9,6 +9,7 @@
 #include <imgui_stdlib.h>
 
 #include "image_overlays.hpp"
+#include "glm_eigen.hpp"
 #include "panels.hpp"
 
 namespace plumbline::app {
@@ -99,7 +100,7 @@ void DrawWizardModelMarkers(const AppState& s) {
   draw->PushClipRect(ImVec2(v.x, v.y), ImVec2(v.x + v.width, v.y + v.height), true);
   for (std::size_t i = 0; i < s.wizard.cad_points.size(); ++i) {
     const Eigen::Vector3d& p = s.wizard.cad_points[i];
-    if (const std::optional<glm::dvec2> at = s.camera.ToScreen({p.x(), p.y(), p.z()}, v))
+    if (const std::optional<glm::dvec2> at = s.camera.ToScreen(Glm(p), v))
       Numbered(draw, ImVec2(static_cast<float>(at->x), static_cast<float>(at->y)), static_cast<int>(i + 1), kCorner);
   }
   draw->PopClipRect();

@@ -1,4 +1,5 @@
 #include "region_select.hpp"
+#include "glm_eigen.hpp"
 
 #include <algorithm>
 
@@ -52,8 +53,7 @@ std::vector<int> ElementsInScreenBox(const SpatialDatabase& db, const ViewCamera
   const CadModel& cad = db.cad();
   for (int e = 0; e < static_cast<int>(cad.elements.size()); ++e) {
     if (cad.elements[e].triangles.empty()) continue;
-    const Eigen::Vector3d c = OutwardFace(db, e).centre;
-    const glm::dvec3 centre_in_cad(c.x(), c.y(), c.z());
+    const glm::dvec3 centre_in_cad = Glm(OutwardFace(db, e).centre);
     // Behind the eye, ToScreen gives nothing; past the near plane it could mirror, so check depth.
     const glm::dvec4 in_view = camera.ViewFromCad() * glm::dvec4(centre_in_cad, 1.0);
     if (-in_view.z < camera.near_m()) continue;
@@ -71,10 +71,7 @@ std::vector<int> ElementsInScreenBox(const SpatialDatabase& db, const ViewCamera
 int ElementAtScreen(const SpatialDatabase& db, const ViewCamera& camera, const ScreenRect& viewport,
                     double screen_x, double screen_y) {
   const PickRay ray = camera.RayThrough(screen_x, screen_y, viewport);
-  const Eigen::Vector3d origin(ray.origin_in_cad.x, ray.origin_in_cad.y, ray.origin_in_cad.z);
-  const Eigen::Vector3d direction(ray.direction_in_cad.x, ray.direction_in_cad.y,
-                                  ray.direction_in_cad.z);
-  const std::optional<RayHit> hit = db.scene().FirstHit(origin, direction);
+  const std::optional<RayHit> hit = db.scene().FirstHit(Eig(ray.origin_in_cad), Eig(ray.direction_in_cad));
   return hit ? hit->element : -1;
 }
 

@@ -1,4 +1,5 @@
 #include "script_player.hpp"
+#include "glm_eigen.hpp"
 
 #include <GLFW/glfw3.h>
 #include <imgui.h>
@@ -125,7 +126,7 @@ void ScriptPlayer::Execute(const ScriptCommand& cmd, AppState& s, Controller& c)
     if (!e) return Fail(cmd, "no element '" + cmd.args[0] + "' in the model", c);
     const Eigen::Vector3d centre = OutwardFace(*s.db, static_cast<int>(*e)).centre;
     const std::optional<glm::dvec2> at =
-        s.camera.ToScreen(glm::dvec3(centre.x(), centre.y(), centre.z()), s.view3d);
+        s.camera.ToScreen(Glm(centre), s.view3d);
     if (!at || !s.view3d.Contains(static_cast<float>(at->x), static_cast<float>(at->y)))
       return Fail(cmd, "the element's face centre is outside the 3D view", c);
     Click(static_cast<float>(at->x), static_cast<float>(at->y), 0);

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "plumbline/spatial/query.hpp"
+#include "glm_eigen.hpp"
 #include "script_player.hpp"
 #include "script_region_fly.hpp"
 
@@ -30,7 +31,7 @@ bool ScriptPlayer::ExecuteRegionFly(const ScriptCommand& cmd, AppState& s, Contr
     if (!e) return fail("no element '" + cmd.args[0] + "' in the model");
     const Eigen::Vector3d centre = OutwardFace(*s.db, static_cast<int>(*e)).centre;
     const std::optional<glm::dvec2> at =
-        s.camera.ToScreen(glm::dvec3(centre.x(), centre.y(), centre.z()), s.view3d);
+        s.camera.ToScreen(Glm(centre), s.view3d);
     if (!at || !s.view3d.Contains(static_cast<float>(at->x), static_cast<float>(at->y)))
       return fail("the element's face centre is outside the 3D view");
     Frame f = current_;
