@@ -3,6 +3,10 @@ BUILD ?= build
 JOBS ?= 2
 SAMPLE ?= $(BUILD)/sites/sample
 DEMO_OUT ?= $(BUILD)/demo
+# ccache (installed by install-deps.sh) makes a rebuild of an unchanged file free.
+# CCACHE_BASEDIR makes its hits independent of where the clone lies (CI clones elsewhere).
+export CCACHE_BASEDIR ?= $(CURDIR)
+LAUNCHER := $(shell command -v ccache >/dev/null 2>&1 && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
 .PHONY: all deps configure build test demo clean
 
@@ -12,7 +16,7 @@ deps:
 	@bash scripts/install-deps.sh
 
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).configure.log 2>&1 || \
+	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(LAUNCHER) > $(BUILD).configure.log 2>&1 || \
 	  (cat $(BUILD).configure.log; exit 1)
 
 build: configure

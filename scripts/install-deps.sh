@@ -8,6 +8,7 @@ PACKAGES=(
   libceres-dev libsqlite3-dev nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libboost-math-dev libimgui-dev libstb-dev libepoxy-dev
   xvfb xauth libgl1-mesa-dri
+  colmap ccache
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

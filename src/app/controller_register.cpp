@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "controller.hpp"
+#include "plumbline/project/project_paths.hpp"
 #include "glm_eigen.hpp"
 #include "corner_snap_hook.hpp"
 
@@ -195,6 +196,10 @@ void Controller::WizardAccept(const std::string& path) {
       if (auto failed = RemeasureUnderNewRegistration(project, session->cad); !failed.ok()) return failed.error();
     }
     if (region) project.region = *region;
+    // Stored relative to where the project is saved, so that it survives being moved with them.
+    project.site_dir = PortableInputPath(session->site_dir, path);
+    project.cad_model = PortableInputPath(session->cad_model, path);
+    project.images_dir = PortableInputPath(session->images_dir, path);
     if (Status saved = SaveProject(project, path); !saved.ok()) return saved.error();
     // What was saved is what opens: the file, read back, as File > Open reads it.
     return OpenProjectFile(path);

@@ -8,7 +8,7 @@
 #include "plumbline/spatial/spatial_database.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/spatial/project_planes.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 
 namespace plumbline::app {
 

@@ -12,7 +12,7 @@
 #include "plumbline/spatial/project_planes.hpp"
 #include "plumbline/registration/register.hpp"
 #include "plumbline/slam/map_io.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 
 namespace plumbline::cli {
 namespace {

@@ -10,7 +10,7 @@
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/project/project.hpp"
 #include "plumbline/slam/map_io.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 
 namespace plumbline::cli {
 namespace {

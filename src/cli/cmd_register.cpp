@@ -1,5 +1,6 @@
-// plumbline register: align a site's SLAM map to its CAD model from four clicks, and save the
-// aligned spatial database as a project.
+// plumbline register: align a SLAM map to its CAD model from four clicks. Either a site folder
+// (its map and model; saved as a new project with --out) or a project made by `plumbline new`
+// (registered in place, in one transaction: a failed registration leaves the file as it was).
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -7,14 +8,17 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "plumbline/cad/cad_io.hpp"
+#include "plumbline/inputs/project_inputs.hpp"
+#include "plumbline/inputs/site.hpp"
 #include "plumbline/project/project.hpp"
+#include "plumbline/project/project_paths.hpp"
 #include "plumbline/registration/register.hpp"
 #include "plumbline/slam/map_io.hpp"
-#include "plumbline/synth/site.hpp"
 
 namespace plumbline::cli {
 namespace {
 
+namespace fs = std::filesystem;
 using nlohmann::json;
 
 json ErrorsJson(const RegistrationErrors& e) {
@@ -23,26 +27,89 @@ json ErrorsJson(const RegistrationErrors& e) {
           {"scale_error_rel", e.scale_error_rel}};
 }
 
+// The truth of a synthetic site for this map's keyframes (by image name, so that another map of
+// the same images, e.g. COLMAP's, is compared keyframe for keyframe).
+std::vector<Rigid3d> TruthFor(const Site& site, const SlamMap& map, bool* all_found) {
+  std::vector<Rigid3d> truth;
+  *all_found = true;
+  for (const Keyframe& k : map.keyframes) {
+    const auto it = std::find_if(site.keyframes.begin(), site.keyframes.end(), [&](const SiteKeyframeTruth& t) {
+      return fs::path(t.image).filename() == fs::path(k.image).filename();
+    });
+    if (it == site.keyframes.end()) {
+      *all_found = false;
+      truth.push_back(Rigid3d());
+    } else {
+      truth.push_back(it->cam_from_cad);
+    }
+  }
+  return truth;
+}
+
+int RegisterProjectInPlace(const std::string& file, const Args& args, const RegistrationOptions& base) {
+  const auto clicks_file = args.Get("--clicks");
+  if (!clicks_file) return Fail("register", "registering a project needs --clicks FILE (docs/registration.md)");
+  if (args.Get("--out")) return Fail("register", "a project is registered in place: drop --out");
+  auto project = LoadProject(file);
+  if (!project) return Fail("register", project.error().message);
+  auto clicks = ReadClicksJson(*clicks_file);
+  if (!clicks) return Fail("register", clicks.error().message);
+  if (auto id = ResolveClickedKeyframe(*clicks, project->map); !id)
+    return Fail("register", *clicks_file + ": " + id.error().message);
+  const std::vector<std::string> missing = MissingInputs(*project, file);
+  if (!missing.empty())
+    return Fail("register", file + ": input not found: " + missing.front() +
+                                " (point the project to it: plumbline relink " + file + " --model FILE --images DIR)");
+  const fs::path model = ResolveInputPath(project->cad_model, file);
+  auto cad = LoadCadModel(model);
+  if (!cad) return Fail("register", cad.error().message);
+  const RayCaster scene(*cad);
+  RegistrationInput input{&project->map, &scene, ResolveInputPath(project->images_dir, file), *clicks};
+  const RegistrationReport report = RegisterMap(input, base);
+  if (!report.success) return Fail("register", report.message);
+
+  json j = json::parse(RegistrationReportJson(report));
+  project->registration = {report.method, report.cad_from_map, j.dump()};
+  ApplyRegistration(*project);
+  // Planes were fitted in the old CAD frame; measurements stay (same keyframe and pixels).
+  const std::size_t old_planes = project->planes.size();
+  project->planes.clear();
+  project->point_plane.clear();
+  if (auto s = SaveProject(*project, file); !s) return Fail("register", s.error().message);
+  j["project"] = file;
+  if (old_planes) j["notes"].push_back(std::to_string(old_planes) + " planes of the previous registration cleared: run plumbline planes");
+  if (!project->measurements.empty())
+    j["notes"].push_back(std::to_string(project->measurements.size()) +
+                         " measurements kept with their previous distances: open the project to measure them again");
+  std::cout << j.dump(2) << "\n";
+  return 0;
+}
+
 }  // namespace
 
 int RunRegister(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--clicks", "--method"}, {"--help"}, &args); !e.empty())
+  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--clicks", "--method", "--map"}, {"--help"}, &args); !e.empty())
     return Fail("register", e);
   if (args.Has("--help") || args.positional.size() != 1) {
-    std::cout << "usage: plumbline register SITE_DIR --out PROJECT [--clicks FILE] [--method paper|refined]\n"
-                 "  four CAD<->keyframe clicks (default: the site's ground_truth.json clicks) align the\n"
-                 "  SLAM map to the CAD model; the aligned database is saved to PROJECT (SQLite).\n";
+    std::cout << "usage: plumbline register PROJECT --clicks FILE [--method paper|refined]\n"
+                 "       plumbline register SITE_DIR --out PROJECT [--clicks FILE] [--map PATH] [--method paper|refined]\n"
+                 "  four CAD<->keyframe clicks align the SLAM map to the CAD model. A project made by\n"
+                 "  plumbline new is registered in place; a site folder (default clicks: its\n"
+                 "  ground_truth.json; --map: another map of the same images, e.g. COLMAP's) is saved to PROJECT.\n";
     return args.Has("--help") ? 0 : 1;
   }
-  const auto out = args.Get("--out");
-  if (!out) return Fail("register", "--out PROJECT is required");
   RegistrationOptions options;
   options.method = args.Get("--method").value_or("refined");
   if (options.method != "paper" && options.method != "refined")
     return Fail("register", "--method must be paper or refined");
+  const std::string target = args.positional[0];
+  std::error_code ec;
+  if (fs::is_regular_file(target, ec)) return RegisterProjectInPlace(target, args, options);
 
-  auto site = LoadSite(args.positional[0]);
+  const auto out = args.Get("--out");
+  if (!out) return Fail("register", "--out PROJECT is required");
+  auto site = LoadSite(target);
   if (!site) return Fail("register", site.error().message);
   std::filesystem::path clicks_file = args.Get("--clicks").value_or("");
   if (clicks_file.empty()) {
@@ -54,12 +121,20 @@ int RunRegister(int argc, char** argv) {
   if (!clicks) return Fail("register", clicks.error().message);
   auto cad = LoadCadModel(site->cad_model);
   if (!cad) return Fail("register", cad.error().message);
-  auto map = ReadSlamMap(site->map_colmap);
-  if (!map) return Fail("register", map.error().message);
+  const fs::path map_path = args.Get("--map").value_or(site->map_colmap.string());
+  auto map_input = ReadMapInput(map_path);
+  if (!map_input) return Fail("register", map_input.error().message);
+  SlamMap& map = map_input->map;
+  // Clicks from the site's truth name the simulator's keyframe id; another map numbers its
+  // keyframes its own way, so they are matched by image name.
+  if (args.Get("--map") && args.Get("--clicks").value_or("").empty() && clicks->image.empty())
+    for (const SiteKeyframeTruth& t : site->keyframes)
+      if (t.id == clicks->keyframe) clicks->image = fs::path(t.image).filename().string();
+  if (auto s = CheckImagesAgainstMap(map, site->images_dir); !s) return Fail("register", s.error().message);
   const RayCaster scene(*cad);
 
   RegistrationInput input;
-  input.map = &*map;
+  input.map = &map;
   input.cad = &scene;
   input.images_dir = site->images_dir;
   input.clicks = *clicks;
@@ -69,19 +144,28 @@ int RunRegister(int argc, char** argv) {
 
   json j = json::parse(RegistrationReportJson(report));
   if (site->has_ground_truth) {
-    std::vector<Rigid3d> truth;
-    for (const auto& kf : site->keyframes) truth.push_back(kf.cam_from_cad);
-    j["ground_truth"]["paper"] = ErrorsJson(CompareWithTruth(report.cad_from_map_paper, site->cad_from_map, *map, truth));
-    if (report.refine.success)
-      j["ground_truth"]["refined"] =
-          ErrorsJson(CompareWithTruth(report.refine.cad_from_map, site->cad_from_map, *map, truth));
+    bool all_found = false;
+    const std::vector<Rigid3d> truth = TruthFor(*site, map, &all_found);
+    if (all_found) {
+      // The truth knows the simulator's map frame only: another map is judged by its keyframes.
+      const bool own_map = !args.Get("--map");
+      auto errors = [&](const Sim3d& est) {
+        return ErrorsJson(own_map ? CompareWithTruth(est, site->cad_from_map, map, truth)
+                                  : CompareKeyframesWithTruth(est, map, truth));
+      };
+      j["ground_truth"]["paper"] = errors(report.cad_from_map_paper);
+      if (report.refine.success) j["ground_truth"]["refined"] = errors(report.refine.cad_from_map);
+    }
   }
 
-  ProjectData project = MakeRegisteredProject(
-      std::move(*map), {report.method, report.cad_from_map, j.dump()}, std::filesystem::absolute(site->dir).string(),
-      std::filesystem::absolute(site->cad_model).string(), std::filesystem::absolute(site->images_dir).string());
+  ProjectData project = MakeRegisteredProject(std::move(map), {report.method, report.cad_from_map, j.dump()},
+                                              PortableInputPath(site->dir, *out), PortableInputPath(site->cad_model, *out),
+                                              PortableInputPath(site->images_dir, *out));
+  project.map_source = PortableInputPath(map_input->source, *out);
+  project.cad_fingerprint = CadFingerprint(*cad);
   if (auto s = SaveProject(project, *out); !s) return Fail("register", s.error().message);
   j["project"] = *out;
+  for (const std::string& note : map_input->notes) j["notes"].push_back(note);
   std::cout << j.dump(2) << "\n";
   return 0;
 }

@@ -19,8 +19,16 @@ commands:
   synth --out DIR         generate a synthetic inspection site with exact ground truth
         [--preset tiny|sample|paper | --config FILE] [--set key=value ...]
         [--model CAD_FILE] [--force] [--threads N]
-  register SITE_DIR --out PROJECT [--clicks FILE] [--method paper|refined]
-                          align the SLAM map to the CAD model from four clicks
+  new PROJECT --model FILE --images DIR (--map PATH | --mapper colmap) [--video FILE]
+                          an unregistered project from the engineer's own files, all checked
+  map --images DIR --out MAP_DIR [--video FILE]
+                          a map from photos or a video, with COLMAP as the mapper
+  register PROJECT --clicks FILE [--method paper|refined]
+                          align the project's map to its CAD model from four clicks, in place
+  register SITE_DIR --out PROJECT [--clicks FILE] [--map PATH] [--method paper|refined]
+                          the same for a synthetic site folder, saved as a new project
+  relink PROJECT [--model FILE] [--images DIR]
+                          point a project at moved inputs (checked to be the same)
   planes PROJECT [--threshold M]
                           fit planes to the registered map and keep them in the project
   measure PROJECT --keyframe K --from u,v --to u,v
@@ -53,6 +61,9 @@ int main(int argc, char** argv) {
     if (command == "info") return plumbline::cli::RunInfo(argc, argv);
     if (command == "synth") return plumbline::cli::RunSynth(argc, argv);
     if (command == "register") return plumbline::cli::RunRegister(argc, argv);
+    if (command == "new") return plumbline::cli::RunNew(argc, argv);
+    if (command == "relink") return plumbline::cli::RunRelink(argc, argv);
+    if (command == "map") return plumbline::cli::RunMap(argc, argv);
     if (command == "query") return plumbline::cli::RunQuery(argc, argv);
     if (command == "planes") return plumbline::cli::RunPlanes(argc, argv);
     if (command == "measure") return plumbline::cli::RunMeasure(argc, argv);

@@ -284,6 +284,10 @@ Result<ProjectData> LoadProject(const std::filesystem::path& file) {
     if (it == opened->meta.end()) return Error{name + ": meta." + keys[i] + " is missing"};
     *paths[i] = it->second;
   }
+  // Optional keys: files written before issue 12 lack them.
+  if (const auto it = opened->meta.find("map_source"); it != opened->meta.end()) project.map_source = it->second;
+  if (const auto it = opened->meta.find("cad_fingerprint"); it != opened->meta.end())
+    project.cad_fingerprint = it->second;
   if (const std::string why = ReadTables(opened->db, project); !why.empty())
     return Error{name + ": " + why};
   if (const std::string why = project_schema::FindProblem(project); !why.empty())

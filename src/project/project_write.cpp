@@ -203,6 +203,8 @@ bool WriteMeta(sqlite::Database& db, const ProjectData& project) {
       {"site_dir", project.site_dir},
       {"cad_model", project.cad_model},
       {"images_dir", project.images_dir},
+      {"map_source", project.map_source},
+      {"cad_fingerprint", project.cad_fingerprint},
       {"written_by", std::string("plumbline ") + PLUMBLINE_VERSION},
   };
   for (const auto& [key, value] : rows) {

@@ -58,6 +58,41 @@ double NccAt(const Template& t, const GrayImage& image, int x, int y, int r) {
   return dot / std::sqrt(var);
 }
 
+// Sub-pixel position of the integer peak (bx, by) whose score is `best`.
+Eigen::Vector2d SubPixelPeak(const Template& tmpl, const GrayImage& image1, int bx, int by, int r, double best) {
+  // Sub-pixel peak: a 2D quadratic fitted to the 3x3 scores around the best pixel (captures a
+  // peak elongated along an edge better than two 1D parabolas, which remain the fallback).
+  auto s_at = [&](int x, int y) { return NccAt(tmpl, image1, x, y, r); };
+  double grid[3][3];
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) grid[dy + 1][dx + 1] = s_at(bx + dx, by + dy);
+  // Least squares on the 3x3 stencil has closed-form coefficients.
+  double gx = 0, gy = 0, gxx = 0, gyy = 0, gxy = 0;
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const double v = grid[dy + 1][dx + 1];
+      gx += dx * v / 6.0;
+      gy += dy * v / 6.0;
+      gxy += dx * dy * v / 4.0;
+      gxx += (dx * dx - 2.0 / 3.0) * v / 2.0;  // second differences averaged over rows
+      gyy += (dy * dy - 2.0 / 3.0) * v / 2.0;
+    }
+  // f = c + gx x + gy y + gxx x^2 + gxy x y + gyy y^2; vertex where the gradient vanishes.
+  const double det = 4 * gxx * gyy - gxy * gxy;
+  Eigen::Vector2d offset(0, 0);
+  if (gxx < 0 && det > 1e-12) {
+    offset = Eigen::Vector2d((-2 * gyy * gx + gxy * gy) / det, (-2 * gxx * gy + gxy * gx) / det);
+  }
+  if (!(offset.cwiseAbs().maxCoeff() <= 0.75)) {
+    auto vertex = [](double l, double c, double rr) {
+      const double denom = l - 2 * c + rr;
+      return std::abs(denom) > 1e-12 ? std::clamp(0.5 * (l - rr) / denom, -0.5, 0.5) : 0.0;
+    };
+    offset = Eigen::Vector2d(vertex(grid[1][0], best, grid[1][2]), vertex(grid[0][1], best, grid[2][1]));
+  }
+  return Eigen::Vector2d(bx, by) + offset;
+}
+
 }  // namespace
 
 double PatchNcc(const GrayImage& image0, const Eigen::Vector2d& p0, const GrayImage& image1,
@@ -72,6 +107,12 @@ double PatchNcc(const GrayImage& image0, const Eigen::Vector2d& p0, const GrayIm
 NccMatch MatchAlongEpipolar(const GrayImage& image0, const GrayImage& image1, const Camera& camera,
                             const Rigid3d& cam1_from_cam0, const Eigen::Vector2d& pixel0,
                             const NccOptions& o) {
+  return MatchAlongEpipolar(image0, image1, camera, camera, cam1_from_cam0, pixel0, o);
+}
+
+NccMatch MatchAlongEpipolar(const GrayImage& image0, const GrayImage& image1, const Camera& camera,
+                            const Camera& camera1, const Rigid3d& cam1_from_cam0,
+                            const Eigen::Vector2d& pixel0, const NccOptions& o) {
   NccMatch m;
   const int r = o.patch_radius;
   if (!camera.IsInside(pixel0) || !image0.Contains(pixel0.x(), pixel0.y(), r)) {
@@ -94,7 +135,7 @@ NccMatch MatchAlongEpipolar(const GrayImage& image0, const GrayImage& image1, co
   const int samples = 4000;
   for (int i = 0; i <= samples; ++i) {
     const double d = d_min * std::pow(d_max / d_min, static_cast<double>(i) / samples);
-    const auto px = camera.Project(cam1_from_cam0 * (d * ray0));
+    const auto px = camera1.Project(cam1_from_cam0 * (d * ray0));
     if (px && image1.Contains(px->x(), px->y(), r)) curve.push_back(*px);
   }
   if (curve.empty()) {
@@ -144,37 +185,39 @@ NccMatch MatchAlongEpipolar(const GrayImage& image0, const GrayImage& image1, co
   m.score = best;
   m.second_score = second;
 
-  // Sub-pixel peak: a 2D quadratic fitted to the 3x3 scores around the best pixel (captures a
-  // peak elongated along an edge better than two 1D parabolas, which remain the fallback).
-  auto s_at = [&](int x, int y) { return NccAt(tmpl, image1, x, y, r); };
-  double grid[3][3];
-  for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx) grid[dy + 1][dx + 1] = s_at(bx + dx, by + dy);
-  // Least squares on the 3x3 stencil has closed-form coefficients.
-  double gx = 0, gy = 0, gxx = 0, gyy = 0, gxy = 0;
-  for (int dy = -1; dy <= 1; ++dy)
-    for (int dx = -1; dx <= 1; ++dx) {
-      const double v = grid[dy + 1][dx + 1];
-      gx += dx * v / 6.0;
-      gy += dy * v / 6.0;
-      gxy += dx * dy * v / 4.0;
-      gxx += (dx * dx - 2.0 / 3.0) * v / 2.0;  // second differences averaged over rows
-      gyy += (dy * dy - 2.0 / 3.0) * v / 2.0;
-    }
-  // f = c + gx x + gy y + gxx x^2 + gxy x y + gyy y^2; vertex where the gradient vanishes.
-  const double det = 4 * gxx * gyy - gxy * gxy;
-  Eigen::Vector2d offset(0, 0);
-  if (gxx < 0 && det > 1e-12) {
-    offset = Eigen::Vector2d((-2 * gyy * gx + gxy * gy) / det, (-2 * gxx * gy + gxy * gx) / det);
+  m.pixel = SubPixelPeak(tmpl, image1, bx, by, r, best);
+  // Every distinct peak good enough to be the match, best first (greedy, min_peak_separation_px
+  // apart), for the geometric choice among them when the facade repeats.
+  std::vector<std::pair<double, std::pair<int, int>>> maxima;
+  for (const auto& [k, s] : scores) {
+    if (s < o.min_score) continue;
+    const int x = static_cast<int>(k >> 32), y = static_cast<int>(static_cast<unsigned>(k & 0xffffffff));
+    bool local_max = true;
+    for (int dy = -1; dy <= 1 && local_max; ++dy)
+      for (int dx = -1; dx <= 1 && local_max; ++dx) {
+        const auto it = scores.find(key(x + dx, y + dy));
+        if ((dx || dy) && it != scores.end() && (it->second > s || (it->second == s && it->first < k)))
+          local_max = false;
+      }
+    if (local_max) maxima.push_back({s, {x, y}});
   }
-  if (!(offset.cwiseAbs().maxCoeff() <= 0.75)) {
-    auto vertex = [](double l, double c, double rr) {
-      const double denom = l - 2 * c + rr;
-      return std::abs(denom) > 1e-12 ? std::clamp(0.5 * (l - rr) / denom, -0.5, 0.5) : 0.0;
-    };
-    offset = Eigen::Vector2d(vertex(grid[1][0], best, grid[1][2]), vertex(grid[0][1], best, grid[2][1]));
+  std::sort(maxima.begin(), maxima.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  for (const auto& [s, xy] : maxima) {
+    if (static_cast<int>(m.peaks.size()) >= o.max_peaks) break;
+    bool separate = true;
+    for (const NccPeak& q : m.peaks)
+      if (std::hypot(xy.first - q.pixel.x(), xy.second - q.pixel.y()) < o.min_peak_separation_px) separate = false;
+    if (!separate) continue;
+    const bool is_best = xy.first == bx && xy.second == by;
+    m.peaks.push_back({is_best ? m.pixel : SubPixelPeak(tmpl, image1, xy.first, xy.second, r, s), s});
   }
-  m.pixel = Eigen::Vector2d(bx, by) + offset;
+  // The best pixel is a local maximum scoring best: it comes first whenever it is good enough.
+  if (!m.peaks.empty() && m.peaks.front().pixel != m.pixel) {
+    auto it = std::find_if(m.peaks.begin(), m.peaks.end(), [&](const NccPeak& q) { return q.pixel == m.pixel; });
+    if (it != m.peaks.end()) std::rotate(m.peaks.begin(), it, it + 1);
+  }
   if (best < o.min_score) {
     m.message = "no good match in keyframe 1 (best NCC " + std::to_string(best).substr(0, 5) +
                 " < " + std::to_string(o.min_score).substr(0, 4) + "): is the corner visible there?";

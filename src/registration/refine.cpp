@@ -152,7 +152,8 @@ RefineReport RefineOnce(const RefineInput& in, const Sim3d& initial, const Refin
         problem.AddResidualBlock(
             new ceres::AutoDiffCostFunction<ClickReprojection, 2, 1, 4, 3>(new ClickReprojection{
                 in.cad_points[i], k == 0 ? in.pixels0[i] : in.pixels1[i],
-                k == 0 ? in.cam0_from_map : in.cam1_from_map, *in.camera, 1.0 / o.click_sigma_px}),
+                k == 0 ? in.cam0_from_map : in.cam1_from_map,
+                k == 0 || !in.camera1 ? *in.camera : *in.camera1, 1.0 / o.click_sigma_px}),
             new ceres::CauchyLoss(1.0), &log_s, qd, t.data());
     if (residuals < 10) {
       report.message = "the map points are not near the CAD model's surfaces (only " +

@@ -18,17 +18,25 @@ double Ms(Clock::time_point since) {
   return std::chrono::duration<double, std::milli>(Clock::now() - since).count();
 }
 
-// Depths (map units, keyframe-0 camera) of map points observed in keyframe 0 near `pixel`.
-std::pair<double, double> DepthPrior(const SlamMap& map, const Keyframe& kf0, const Eigen::Vector2d& pixel,
-                                     double radius_px) {
-  double lo = 1e300, hi = 0;
+// Depths (map units, keyframe-0 camera) of map points observed in keyframe 0 near `pixel`: the
+// range and the median; hi = 0 when there are none.
+struct DepthRange {
+  double lo = 1e300, hi = 0, median = 0;
+};
+DepthRange DepthPrior(const SlamMap& map, const Keyframe& kf0, const Eigen::Vector2d& pixel, double radius_px) {
+  DepthRange d;
+  std::vector<double> depths;
   for (const MapPoint& p : map.points)
     for (const Observation& o : p.observations)
       if (o.keyframe_id == kf0.id && (o.pixel - pixel).norm() < radius_px) {
         const double z = (kf0.cam_from_world * p.position).z();
-        if (z > 0) lo = std::min(lo, z), hi = std::max(hi, z);
+        if (z > 0) d.lo = std::min(d.lo, z), d.hi = std::max(d.hi, z), depths.push_back(z);
       }
-  return {lo, hi};
+  if (!depths.empty()) {
+    std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+    d.median = depths[depths.size() / 2];
+  }
+  return d;
 }
 
 }  // namespace
@@ -41,9 +49,20 @@ Result<RegistrationClicks> ReadClicksJson(const std::filesystem::path& file) {
   if (j.contains("clicks")) j = j["clicks"];  // a whole ground_truth.json
   RegistrationClicks c;
   try {
-    if (j.contains("keyframe") && !j["keyframe"].is_number_integer())
-      return Error{file.string() + ": \"keyframe\" must be an integer keyframe id"};
-    c.keyframe = j.value("keyframe", std::int64_t{0});
+    if (j.contains("keyframe") && j["keyframe"].is_string()) {
+      c.image = j["keyframe"].get<std::string>();
+    } else if (j.contains("keyframe") && !j["keyframe"].is_number_integer()) {
+      return Error{file.string() + ": \"keyframe\" must be an integer keyframe id or an image name"};
+    } else {
+      c.keyframe = j.value("keyframe", std::int64_t{0});
+    }
+    if (j.contains("image")) {
+      if (!j["image"].is_string() || j["image"].get<std::string>().empty())
+        return Error{file.string() + ": \"image\" must be the clicked keyframe's image name"};
+      c.image = j["image"].get<std::string>();
+    }
+    if (!j.contains("keyframe") && !j.contains("image"))
+      return Error{file.string() + ": name the clicked keyframe: \"keyframe\": ID or \"image\": NAME"};
     const auto& pts = j.at("cad_points");
     const auto& px = j.at("pixels");
     if (pts.size() != 4 || px.size() != 4)
@@ -60,6 +79,44 @@ Result<RegistrationClicks> ReadClicksJson(const std::filesystem::path& file) {
   return c;
 }
 
+Status WriteClicksJson(const RegistrationClicks& c, const std::filesystem::path& file) {
+  nlohmann::json j;
+  j["keyframe"] = c.keyframe;
+  if (!c.image.empty()) j["image"] = c.image;
+  j["cad_points"] = nlohmann::json::array();
+  j["pixels"] = nlohmann::json::array();
+  for (int i = 0; i < 4; ++i) {
+    j["cad_points"].push_back({c.cad_points[i].x(), c.cad_points[i].y(), c.cad_points[i].z()});
+    j["pixels"].push_back({c.pixels[i].x(), c.pixels[i].y()});
+  }
+  return WriteFileAtomic(file, j.dump(2) + "\n");
+}
+
+Result<std::int64_t> ResolveClickedKeyframe(const RegistrationClicks& c, const SlamMap& map) {
+  auto some = [&map]() {
+    std::string names;
+    for (std::size_t k = 0; k < map.keyframes.size() && k < 3; ++k)
+      names += (k ? ", " : "") + std::to_string(map.keyframes[k].id) + " (" + map.keyframes[k].image + ")";
+    return " (the map has " + std::to_string(map.keyframes.size()) + " keyframes: " + names +
+           (map.keyframes.size() > 3 ? ", ..." : "") + ")";
+  };
+  if (c.image.empty()) {
+    if (map.FindKeyframe(c.keyframe)) return c.keyframe;
+    return Error{"the clicks name keyframe " + std::to_string(c.keyframe) + ", which the map does not have" + some()};
+  }
+  for (const Keyframe& k : map.keyframes)
+    if (k.image == c.image) return k.id;
+  const std::string wanted = std::filesystem::path(c.image).filename().string();
+  std::vector<std::int64_t> found;
+  for (const Keyframe& k : map.keyframes)
+    if (std::filesystem::path(k.image).filename().string() == wanted) found.push_back(k.id);
+  if (found.size() == 1) return found.front();
+  if (found.size() > 1)
+    return Error{"the clicks name image " + c.image + ", and " + std::to_string(found.size()) +
+                 " keyframes have that file name: give its path as the map stores it"};
+  return Error{"the clicks name image " + c.image + ", which no keyframe of the map shows" + some()};
+}
+
 RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOptions& o) {
   RegistrationReport r;
   r.method = o.method;
@@ -72,17 +129,16 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
   if (o.method != "paper" && o.method != "refined") return fail("unknown method '" + o.method + "' (paper, refined)");
   const SlamMap& map = *in.map;
   if (map.keyframes.size() < 2) return fail("the map has fewer than 2 keyframes: registration needs two");
-  // Keyframe 0 is the clicked one; keyframe 1 the next in capture order.
+  // Keyframe 0 is the clicked one; the second is chosen by overlap below.
+  const Result<std::int64_t> clicked = ResolveClickedKeyframe(in.clicks, map);
+  if (!clicked) return fail(clicked.error().message);
   const auto it0 = std::find_if(map.keyframes.begin(), map.keyframes.end(),
-                                [&](const Keyframe& k) { return k.id == in.clicks.keyframe; });
-  if (it0 == map.keyframes.end()) return fail("the clicks name keyframe " + std::to_string(in.clicks.keyframe) + ", which the map does not have");
-  if (it0 + 1 == map.keyframes.end()) return fail("the clicked keyframe is the map's last: there is no next keyframe to match into");
+                                [&](const Keyframe& k) { return k.id == *clicked; });
   const Keyframe& kf0 = *it0;
-  const Keyframe& kf1 = *(it0 + 1);
   r.keyframe0 = kf0.id;
-  r.keyframe1 = kf1.id;
   const Camera* cam = map.FindCamera(kf0.camera_id);
-  if (!cam || !map.FindCamera(kf1.camera_id)) return fail("keyframe camera missing from the map");
+  if (!cam) return fail("keyframe " + std::to_string(kf0.id) + ": its camera " + std::to_string(kf0.camera_id) +
+                        " is not in the map");
   for (int i = 0; i < 4; ++i) {
     if (!cam->IsInside(in.clicks.pixels[i]))
       return fail("click " + std::to_string(i + 1) + " (" + std::to_string(in.clicks.pixels[i].x()) + ", " +
@@ -102,40 +158,46 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
   r.timings_ms["p3p"] = Ms(t);
   if (!r.first_keyframe_pose.success) return fail("first keyframe pose: " + r.first_keyframe_pose.message);
 
-  // 2. NCC matches of the four clicks in keyframe 1, along the epipolar curves.
+  // 2. The second keyframe, chosen by overlap, and NCC matches of the four clicks in it along the
+  // epipolar curves, chosen among their peaks by the CAD quadrilateral (second_view.hpp).
   t = Clock::now();
   auto image0 = LoadGrayImage(in.images_dir / kf0.image);
   if (!image0) return fail(image0.error().message);
-  auto image1 = LoadGrayImage(in.images_dir / kf1.image);
-  if (!image1) return fail(image1.error().message);
   if (image0->width != cam->width || image0->height != cam->height)
     return fail((in.images_dir / kf0.image).string() + ": image size does not match the camera");
   r.timings_ms["load_images"] = Ms(t);
   t = Clock::now();
-  const Rigid3d cam1_from_cam0 = kf1.cam_from_world * kf0.cam_from_world.inverse();
+  SecondViewInput sv;
+  sv.map = &map;
+  sv.keyframe0 = kf0.id;
+  sv.image0 = &*image0;
+  sv.images_dir = in.images_dir;
+  sv.pixels0 = in.clicks.pixels;
+  sv.cad_points = in.clicks.cad_points;
   for (int i = 0; i < 4; ++i) {
-    NccOptions ncc = o.ncc;
-    const auto [lo, hi] = DepthPrior(map, kf0, in.clicks.pixels[i], o.depth_prior_radius_px);
-    if (hi > 0) {
-      ncc.min_depth = o.depth_prior_near_factor * lo;
-      ncc.max_depth = o.depth_prior_far_factor * hi;
+    const DepthRange prior = DepthPrior(map, kf0, in.clicks.pixels[i], o.depth_prior_radius_px);
+    if (prior.hi > 0) {
+      sv.min_depth[i] = o.depth_prior_near_factor * prior.lo;
+      sv.max_depth[i] = o.depth_prior_far_factor * prior.hi;
+      sv.prior_depth[i] = prior.median;
     }
-    r.matches[i] = MatchAlongEpipolar(*image0, *image1, *cam, cam1_from_cam0, in.clicks.pixels[i], ncc);
-    if (!r.matches[i].ok) return fail("corner " + std::to_string(i + 1) + ": " + r.matches[i].message);
   }
+  const SecondViewChoice choice = ChooseSecondView(sv, o.second_view, o.ncc, o.triangulation);
+  r.second_view_candidates = choice.candidates;
   r.timings_ms["ncc"] = Ms(t);
+  if (!choice.ok) return fail(choice.message);
+  const Keyframe& kf1 = *map.FindKeyframe(choice.candidates[choice.chosen].keyframe);
+  r.keyframe1 = kf1.id;
+  r.matches = choice.matches;
+  r.triangulated = choice.triangulated;
+  r.peak_used = choice.peak_used;
 
-  // 3. Triangulation in the SLAM frame.
-  t = Clock::now();
+  // 3. The four corners triangulated in the SLAM frame (by the choice above).
   std::vector<Eigen::Vector3d> in_map, in_cad;
   for (int i = 0; i < 4; ++i) {
-    r.triangulated[i] = TriangulateTwoView(*cam, kf0.cam_from_world, in.clicks.pixels[i], kf1.cam_from_world,
-                                           r.matches[i].pixel, o.triangulation);
-    if (!r.triangulated[i].ok) return fail("corner " + std::to_string(i + 1) + ": " + r.triangulated[i].message);
     in_map.push_back(r.triangulated[i].point_in_world);
     in_cad.push_back(in.clicks.cad_points[i]);
   }
-  r.timings_ms["triangulation"] = Ms(t);
 
   // 4. Horn's similarity: the paper's alignment.
   t = Clock::now();
@@ -165,6 +227,7 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
     for (int i = 0; i < 4; ++i) ri.pixels1[i] = r.matches[i].pixel;
     ri.cam0_from_map = kf0.cam_from_world;
     ri.cam1_from_map = kf1.cam_from_world;
+    ri.camera1 = map.FindCamera(kf1.camera_id);
     ri.anchor_in_map = 0.25 * (in_map[0] + in_map[1] + in_map[2] + in_map[3]);
     r.refine = RefineCadFromMap(ri, *horn, o.refine);
     r.timings_ms["refine"] = Ms(t);
@@ -188,6 +251,30 @@ RegistrationErrors CompareWithTruth(const Sim3d& est, const Sim3d& truth, const 
   for (size_t k = 0; k < n; ++k)
     sum += (est * map.keyframes[k].cam_from_world.Center() - true_cam_from_cad[k].Center()).norm();
   e.center_error_m = n ? sum / n : 0;
+  return e;
+}
+
+}  // namespace plumbline
+
+namespace plumbline {
+
+RegistrationErrors CompareKeyframesWithTruth(const Sim3d& est, const SlamMap& map,
+                                             const std::vector<Rigid3d>& true_cam_from_cad) {
+  RegistrationErrors e;
+  const size_t n = std::min(map.keyframes.size(), true_cam_from_cad.size());
+  if (n == 0) return e;
+  std::vector<Eigen::Vector3d> estimated, truth;
+  double angle = 0, centre = 0;
+  for (size_t k = 0; k < n; ++k) {
+    const Rigid3d cam_from_cad = TransformPose(map.keyframes[k].cam_from_world, est);
+    angle += RotationAngleDeg(cam_from_cad.rotation, true_cam_from_cad[k].rotation);
+    estimated.push_back(cam_from_cad.Center());
+    truth.push_back(true_cam_from_cad[k].Center());
+    centre += (estimated.back() - truth.back()).norm();
+  }
+  e.rotation_error_deg = angle / n;
+  e.center_error_m = centre / n;
+  if (const auto fit = EstimateSimilarityHorn(estimated, truth)) e.scale_error_rel = std::abs(fit->scale - 1.0);
   return e;
 }
 

@@ -20,15 +20,31 @@ std::string RegistrationReportJson(const RegistrationReport& r) {
   for (int i = 0; i < 4; ++i) {
     ncc.push_back({{"pixel", {r.matches[i].pixel.x(), r.matches[i].pixel.y()}},
                    {"score", r.matches[i].score},
-                   {"second_score", r.matches[i].second_score}});
+                   {"second_score", r.matches[i].second_score},
+                   {"peaks", r.matches[i].peaks.size()},
+                   {"peak_used", r.peak_used[i]}});
     tri.push_back({{"parallax_deg", r.triangulated[i].parallax_deg},
                    {"reprojection_px", {r.triangulated[i].reprojection_error_px.x(),
                                         r.triangulated[i].reprojection_error_px.y()}}});
+  }
+  json second = json::array();
+  for (const SecondViewCandidate& c : r.second_view_candidates) {
+    json cj = {{"keyframe", c.keyframe},
+               {"shared_points", c.shared_points},
+               {"baseline_ratio", c.baseline_ratio},
+               {"combinations", c.combinations},
+               {"consistent", c.consistent},
+               {"support", c.support},
+               {"chosen", c.keyframe == r.keyframe1}};
+    if (c.consistent) cj["quad_residual_rel"] = c.quad_residual_rel;
+    if (!c.message.empty()) cj["message"] = c.message;
+    second.push_back(cj);
   }
   json j = {{"method", r.method},
             {"cad_from_map", SimJson(r.cad_from_map)},
             {"cad_from_map_paper", SimJson(r.cad_from_map_paper)},
             {"keyframes", {r.keyframe0, r.keyframe1}},
+            {"second_keyframe_candidates", second},
             {"timings_ms", r.timings_ms},
             {"residuals",
              {{"p3p_rms_px", r.first_keyframe_pose.rms_px},

@@ -9,8 +9,15 @@ namespace plumbline {
 Triangulated TriangulateTwoView(const Camera& camera, const Rigid3d& cam0_from_world,
                                 const Eigen::Vector2d& pixel0, const Rigid3d& cam1_from_world,
                                 const Eigen::Vector2d& pixel1, const TriangulationOptions& options) {
+  return TriangulateTwoView(camera, cam0_from_world, pixel0, camera, cam1_from_world, pixel1, options);
+}
+
+Triangulated TriangulateTwoView(const Camera& camera0, const Rigid3d& cam0_from_world,
+                                const Eigen::Vector2d& pixel0, const Camera& camera1,
+                                const Rigid3d& cam1_from_world, const Eigen::Vector2d& pixel1,
+                                const TriangulationOptions& options) {
   Triangulated t;
-  const Eigen::Vector2d x0 = camera.NormalizedFromPixel(pixel0), x1 = camera.NormalizedFromPixel(pixel1);
+  const Eigen::Vector2d x0 = camera0.NormalizedFromPixel(pixel0), x1 = camera1.NormalizedFromPixel(pixel1);
   const Eigen::Matrix<double, 3, 4> P0 = cam0_from_world.matrix(), P1 = cam1_from_world.matrix();
   // Hartley & Zisserman 12.2: x P.row(2) - P.row(0) = 0 and y P.row(2) - P.row(1) = 0 per view.
   Eigen::Matrix4d A;
@@ -33,10 +40,10 @@ Triangulated TriangulateTwoView(const Camera& camera, const Rigid3d& cam0_from_w
     t.message = "the triangulated point lies behind a camera (wrong match?)";
     return t;
   }
-  const auto r0 = camera.Project(p0), r1 = camera.Project(p1);
+  const auto r0 = camera0.Project(p0), r1 = camera1.Project(p1);
   t.reprojection_error_px = Eigen::Vector2d((*r0 - pixel0).norm(), (*r1 - pixel1).norm());
   if (t.parallax_deg < options.min_parallax_deg) {
-    t.message = "too little parallax between keyframes 0 and 1 (" +
+    t.message = "too little parallax between the two keyframes (" +
                 std::to_string(t.parallax_deg).substr(0, 4) + " deg < " +
                 std::to_string(options.min_parallax_deg).substr(0, 4) + " deg) to fix the depth";
     return t;

@@ -223,7 +223,8 @@ SlamMap AssembleMap(std::vector<RawCamera> cameras, std::vector<RawImage> images
                                     std::to_string(idx) + " of image " + std::to_string(image_id) +
                                     ", which has only " + std::to_string(im.points2d.size()));
       p.observations.push_back({image_id, im.points2d[*k]});
-      // No first-observer field: keyframes are in capture order, so the lowest id saw it first.
+      // No first-observer field: the lowest id saw it first (SortKeyframesByCaptureOrder
+      // re-derives it when the ids are not in capture order).
       if (p.reference_keyframe == -1 || image_id < p.reference_keyframe)
         p.reference_keyframe = image_id;
     }

@@ -1,6 +1,8 @@
 #include "plumbline/slam/slam_map.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <unordered_map>
 #include <string>
 #include <unordered_set>
 
@@ -88,4 +90,53 @@ std::optional<Eigen::Quaterniond> QuaternionFromFile(double w, double x, double 
 }
 
 }  // namespace slam_io
+namespace {
+
+// File names compared with their digit runs as numbers, so that frame_9 comes before frame_10.
+bool NaturalLess(const std::string& a, const std::string& b) {
+  std::size_t i = 0, j = 0;
+  while (i < a.size() && j < b.size()) {
+    const bool da = a[i] >= '0' && a[i] <= '9', db = b[j] >= '0' && b[j] <= '9';
+    if (da && db) {
+      std::size_t ei = i, ej = j;
+      while (ei < a.size() && a[ei] >= '0' && a[ei] <= '9') ++ei;
+      while (ej < b.size() && b[ej] >= '0' && b[ej] <= '9') ++ej;
+      // Compare the runs as numbers without overflow: strip leading zeros, then length, then digits.
+      std::size_t si = i, sj = j;
+      while (si + 1 < ei && a[si] == '0') ++si;
+      while (sj + 1 < ej && b[sj] == '0') ++sj;
+      if (ei - si != ej - sj) return ei - si < ej - sj;
+      const int c = a.compare(si, ei - si, b, sj, ej - sj);
+      if (c != 0) return c < 0;
+      i = ei, j = ej;
+    } else {
+      if (a[i] != b[j]) return a[i] < b[j];
+      ++i, ++j;
+    }
+  }
+  return a.size() - i < b.size() - j;
+}
+
+}  // namespace
+
+bool NaturalNameLess(const std::string& a, const std::string& b) { return NaturalLess(a, b); }
+
+bool SortKeyframesByCaptureOrder(SlamMap& map) {
+  if (std::any_of(map.keyframes.begin(), map.keyframes.end(), [](const Keyframe& k) { return k.image.empty(); }))
+    return false;
+  std::stable_sort(map.keyframes.begin(), map.keyframes.end(),
+                   [](const Keyframe& a, const Keyframe& b) { return NaturalLess(a.image, b.image); });
+  std::unordered_map<std::int64_t, std::size_t> rank;
+  for (std::size_t k = 0; k < map.keyframes.size(); ++k) rank[map.keyframes[k].id] = k;
+  for (MapPoint& p : map.points) {
+    std::int64_t first = -1;
+    for (const Observation& o : p.observations) {
+      const auto it = rank.find(o.keyframe_id);
+      if (it != rank.end() && (first == -1 || it->second < rank.at(first))) first = o.keyframe_id;
+    }
+    if (first != -1) p.reference_keyframe = first;
+  }
+  return true;
+}
+
 }  // namespace plumbline

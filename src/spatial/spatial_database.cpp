@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "plumbline/cad/cad_io.hpp"
+#include "plumbline/project/project_paths.hpp"
 
 namespace plumbline {
 
@@ -10,12 +11,14 @@ Result<std::unique_ptr<SpatialDatabase>> SpatialDatabase::Open(const std::filesy
   auto project = LoadProject(file);
   if (!project) return project.error();
   if (project->cad_model.empty()) return Error{file.string() + ": the project names no CAD model"};
-  std::filesystem::path cad_path = project->cad_model;
-  if (cad_path.is_relative()) cad_path = file.parent_path() / cad_path;
+  const std::filesystem::path cad_path = ResolveInputPath(project->cad_model, file);
+  std::error_code ec;
+  if (!std::filesystem::exists(cad_path, ec))
+    return Error{file.string() + ": its CAD model " + cad_path.string() +
+                 " is not there (moved? plumbline relink " + file.string() + " --model FILE)"};
   auto cad = LoadCadModel(cad_path);
   if (!cad) return cad.error();
-  std::filesystem::path images = project->images_dir;
-  if (images.is_relative()) images = file.parent_path() / images;
+  const std::filesystem::path images = ResolveInputPath(project->images_dir, file);
   auto db = FromData(std::move(*project), std::move(*cad));
   if (!db) return Error{file.string() + ": " + db.error().message};
   (*db)->images_dir_ = images;

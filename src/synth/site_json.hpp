@@ -8,7 +8,7 @@
 #include "plumbline/synth/building.hpp"
 #include "plumbline/synth/flight.hpp"
 #include "plumbline/synth/map_simulator.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 
 namespace plumbline {
 

@@ -17,8 +17,9 @@
 #include <string>
 
 #include "plumbline/project/project.hpp"
+#include "plumbline/project/project_paths.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 #include "plumbline/texture/texture.hpp"
 #include "plumbline/texture/texture_eval.hpp"
 
@@ -48,7 +49,11 @@ class AppFlyGui : public ::testing::Test {
     ASSERT_TRUE(site_.has_ground_truth);
     ASSERT_GE(site_.windows.size(), 3u);
     project_ = dir_ / "tiny.plumbline";
-    fs::copy_file(TINY_PROJECT, project_);
+    // Its inputs stay where they are: stored relative to the copy, they are found from there.
+    Result<ProjectData> original = LoadProject(TINY_PROJECT);
+    ASSERT_TRUE(original.ok()) << original.error().message;
+    RebaseInputPaths(*original, TINY_PROJECT, project_);
+    ASSERT_TRUE(SaveProject(*original, project_).ok());
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
@@ -344,11 +349,8 @@ TEST_F(AppFlyGui, TexturingAProjectWithoutPlanesIsAnErrorInTheWindow) {
   ASSERT_TRUE(project.ok()) << project.error().message;
   project->planes.clear();
   project->point_plane.clear();
-  project->cad_model =
-      fs::absolute(fs::path(TINY_PROJECT).parent_path() / project->cad_model).string();
-  project->images_dir =
-      fs::absolute(fs::path(TINY_PROJECT).parent_path() / project->images_dir).string();
   const fs::path no_planes = dir_ / "no-planes.plumbline";
+  RebaseInputPaths(*project, project_, no_planes);
   ASSERT_TRUE(SaveProject(*project, no_planes).ok());
   ASSERT_EQ(RunApp(no_planes,
                    "wait_idle\ntexture\nwait_idle 60\nkey t\nwait_frames 1\ndump_state " +

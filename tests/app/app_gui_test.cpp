@@ -17,7 +17,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "plumbline/project/project.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/project/project_paths.hpp"
+#include "plumbline/inputs/site.hpp"
 
 namespace plumbline {
 namespace {
@@ -43,7 +44,11 @@ class AppGui : public ::testing::Test {
     ASSERT_TRUE(site_.has_ground_truth);
     // A copy, so that saving in one test cannot change what another opens.
     project_ = dir_ / "tiny.plumbline";
-    fs::copy_file(TINY_PROJECT, project_);
+    // Its inputs stay where they are: stored relative to the copy, they are found from there.
+    Result<ProjectData> original = LoadProject(TINY_PROJECT);
+    ASSERT_TRUE(original.ok()) << original.error().message;
+    RebaseInputPaths(*original, TINY_PROJECT, project_);
+    ASSERT_TRUE(SaveProject(*original, project_).ok());
   }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);

@@ -12,7 +12,7 @@
 #include "model_mesh.hpp"
 #include "plumbline/metric/measure.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 
 namespace plumbline::app {
 namespace {

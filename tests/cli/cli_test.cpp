@@ -199,13 +199,15 @@ TEST(CliRegister, BadInputExits2AndLeavesTheProjectUntouched) {
   fs::remove_all(broken);
   fs::copy(TINY_SITE, broken, fs::copy_options::recursive);
   {
-    const std::string img = broken + "/images/kf_0001.jpg";
+    // The clicked keyframe's image (the tiny site's clicks are in keyframe 0): a broken partner
+    // image would only drop that candidate for the second keyframe.
+    const std::string img = broken + "/images/kf_0000.jpg";
     const std::string bytes = ReadAll(img);
     std::ofstream(img, std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() / 2);
   }
   r = Plumbline("register " + broken + " --out " + project);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("kf_0001.jpg"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("kf_0000.jpg"), std::string::npos) << r.err;
   EXPECT_TRUE(ReadAll(project) == before);
 }
 

@@ -12,7 +12,7 @@
 #include "plumbline/registration/register.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 
 namespace plumbline::testing {
 

@@ -6,7 +6,7 @@
 
 #include <cmath>
 
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 
 namespace plumbline {
 namespace {

@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/registered_site.hpp"
+#include "plumbline/synth/site.hpp"
 
 namespace plumbline {
 namespace {

@@ -16,7 +16,7 @@
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/cad/ray_caster.hpp"
 #include "plumbline/image/gray_image.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 
 namespace plumbline {
 namespace {

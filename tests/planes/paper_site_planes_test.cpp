@@ -16,7 +16,7 @@
 #include "plumbline/planes/plane_fit.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/synth/building.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 
 namespace plumbline {
 namespace {

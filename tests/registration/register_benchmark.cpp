@@ -13,7 +13,7 @@
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/registration/register.hpp"
 #include "plumbline/slam/map_io.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 
 namespace {
 

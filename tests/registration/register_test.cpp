@@ -3,11 +3,17 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdio>
+#include <map>
+#include <random>
+
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/slam/map_io.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 
 namespace plumbline {
 namespace {
@@ -128,6 +134,162 @@ TEST(Register, CornersNotInKeyframeOneFail) {
   const RegistrationReport r = RegisterMap(in);
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.message.find("keyframe 1"), std::string::npos) << r.message;
+}
+
+
+// The truth for `map`'s keyframes, matched by image name (the map may be reordered or renumbered).
+std::vector<Rigid3d> TruthByImage(const Fixture& f, const SlamMap& map) {
+  std::vector<Rigid3d> truth;
+  for (const Keyframe& k : map.keyframes)
+    for (const SiteKeyframeTruth& t : f.site.keyframes)
+      if (std::filesystem::path(t.image).filename() == k.image) truth.push_back(t.cam_from_cad);
+  return truth;
+}
+
+TEST(Register, SecondKeyframeIsChosenByOverlapAndSaid) {
+  const Fixture& f = Tiny();
+  const RegistrationReport r = RegisterMap(Input(f));
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_FALSE(r.second_view_candidates.empty());
+  // Ranked by shared map points; the clicked keyframe is never its own partner.
+  for (std::size_t c = 0; c < r.second_view_candidates.size(); ++c) {
+    EXPECT_NE(r.second_view_candidates[c].keyframe, r.keyframe0);
+    if (c) EXPECT_LE(r.second_view_candidates[c].shared_points, r.second_view_candidates[c - 1].shared_points);
+  }
+  const auto chosen = std::find_if(r.second_view_candidates.begin(), r.second_view_candidates.end(),
+                                   [&](const SecondViewCandidate& c) { return c.keyframe == r.keyframe1; });
+  ASSERT_NE(chosen, r.second_view_candidates.end());
+  EXPECT_TRUE(chosen->consistent);
+  EXPECT_LT(chosen->quad_residual_rel, 0.05);
+  // Every candidate that saw the four corners agrees on where they are.
+  int consistent = 0;
+  for (const SecondViewCandidate& c : r.second_view_candidates) consistent += c.consistent;
+  EXPECT_EQ(chosen->support, consistent - 1);
+  EXPECT_NE(RegistrationReportJson(r).find("second_keyframe_candidates"), std::string::npos);
+}
+
+TEST(Register, AMapThatIsNotTheSimulatorsRegistersAsWell) {
+  // COLMAP's kind of map: ids that start at 17 and have gaps, keyframes not in capture order,
+  // two cameras (the same intrinsics under two ids), and a world frame in which keyframe 0 is
+  // not at the identity (a similarity applied to every pose and point).
+  const Fixture& f = Tiny();
+  SlamMap map = f.map;
+  Camera second = map.cameras[0];
+  second.id = 42;
+  map.cameras.push_back(second);
+  const Sim3d world_from_old(2.5, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())),
+                             Eigen::Vector3d(10, -4, 7));
+  std::map<std::int64_t, std::int64_t> new_id;
+  for (std::size_t k = 0; k < map.keyframes.size(); ++k) {
+    Keyframe& kf = map.keyframes[k];
+    new_id[kf.id] = 17 + 3 * static_cast<std::int64_t>(k) + (k % 2);
+    kf.id = new_id[kf.id];
+    if (k % 2) kf.camera_id = 42;
+    kf.cam_from_world = TransformPose(kf.cam_from_world, world_from_old);
+  }
+  for (MapPoint& p : map.points) {
+    p.position = world_from_old * p.position;
+    p.reference_keyframe = new_id[p.reference_keyframe];
+    for (Observation& o : p.observations) o.keyframe_id = new_id[o.keyframe_id];
+  }
+  std::mt19937 rng(3);
+  std::shuffle(map.keyframes.begin(), map.keyframes.end(), rng);
+  RegistrationInput in = Input(f);
+  in.map = &map;
+  in.clicks.image = f.map.FindKeyframe(f.clicks.keyframe)->image;  // by name: the id changed
+  in.clicks.keyframe = -1;
+  const RegistrationReport r = RegisterMap(in);
+  ASSERT_TRUE(r.success) << r.message;
+  EXPECT_EQ(r.keyframe0, new_id[f.clicks.keyframe]);
+  const RegistrationErrors e = CompareKeyframesWithTruth(r.cad_from_map, map, TruthByImage(f, map));
+  std::printf("renumbered map: rot %.4f deg centre %.4f m scale %.5f, second keyframe %lld\n", e.rotation_error_deg,
+              e.center_error_m, e.scale_error_rel, static_cast<long long>(r.keyframe1));
+  EXPECT_LT(e.rotation_error_deg, 0.05);
+  EXPECT_LT(e.center_error_m, 0.02);
+  EXPECT_LT(e.scale_error_rel, 0.002);
+}
+
+TEST(Register, ClicksNamingAnUnknownKeyframeOrImageSaySo) {
+  const Fixture& f = Tiny();
+  RegistrationInput in = Input(f);
+  in.clicks.keyframe = 999;
+  RegistrationReport r = RegisterMap(in);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.message.find("keyframe 999, which the map does not have"), std::string::npos) << r.message;
+  in.clicks.image = "no_such_image.jpg";
+  r = RegisterMap(in);
+  EXPECT_FALSE(r.success);
+  EXPECT_NE(r.message.find("no_such_image.jpg"), std::string::npos) << r.message;
+}
+
+TEST(Register, ARepeatedCornerAlongTheEpipolarCurveIsResolvedByTheQuadrilateral) {
+  // The facade repeats: a copy of corner 1's surroundings is pasted into the second keyframe where
+  // corner 1's epipolar curve passes 1.3 times deeper, and the true place made noisier, so
+  // that the copy is the best NCC peak. The paper's "best peak" would take it; the four corners
+  // must form the clicked quadrilateral, so registration takes the true one.
+  const Fixture& f = Tiny();
+  RegistrationOptions one;
+  one.second_view.max_candidates = 1;  // only the best-overlap keyframe: no votes to help
+  const RegistrationReport clean = RegisterMap(Input(f), one);
+  ASSERT_TRUE(clean.success) << clean.message;
+  const Keyframe& kf0 = *f.map.FindKeyframe(clean.keyframe0);
+  const Keyframe& kf1 = *f.map.FindKeyframe(clean.keyframe1);
+  const Camera& cam = f.map.cameras[0];
+  const Eigen::Vector3d c0 = kf0.cam_from_world.Center();
+  const Eigen::Vector3d deeper = c0 + 1.3 * (clean.triangulated[0].point_in_world - c0);
+  const auto fake_px = cam.Project(kf1.cam_from_world * deeper);
+  ASSERT_TRUE(fake_px.has_value());
+  const Eigen::Vector2d true_px = clean.matches[0].pixel;
+  ASSERT_GT((*fake_px - true_px).norm(), 12.0);
+
+  const std::filesystem::path dir = std::filesystem::path(TINY_SITE).parent_path() / "register-repeated";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  for (const auto& e : std::filesystem::directory_iterator(f.site.images_dir))
+    std::filesystem::copy_file(e.path(), dir / e.path().filename());
+  cv::Mat image = cv::imread((f.site.images_dir / kf1.image).string());
+  const int half = 12;
+  // The copy is taken at the true match's sub-pixel position and pasted at whole pixels, so that
+  // it looks to the matcher exactly as the true corner did; the true corner is then made noisier.
+  const cv::Point at(static_cast<int>(std::lround(fake_px->x())), static_cast<int>(std::lround(fake_px->y())));
+  const cv::Rect to(at.x - half, at.y - half, 2 * half + 1, 2 * half + 1);
+  const cv::Rect from(static_cast<int>(std::lround(true_px.x())) - half, static_cast<int>(std::lround(true_px.y())) - half,
+                      2 * half + 1, 2 * half + 1);
+  ASSERT_EQ((from & cv::Rect(0, 0, image.cols, image.rows)), from);
+  ASSERT_EQ((to & cv::Rect(0, 0, image.cols, image.rows)), to);
+  cv::Mat patch;
+  cv::getRectSubPix(image, to.size(), cv::Point2f(static_cast<float>(true_px.x()), static_cast<float>(true_px.y())),
+                    patch);
+  patch.copyTo(image(to));
+  cv::Mat noise(from.size(), CV_16SC3);
+  cv::RNG(1).fill(noise, cv::RNG::NORMAL, 0, 18);
+  cv::Mat noisy;
+  image(from).convertTo(noisy, CV_16SC3);
+  noisy += noise;
+  noisy.convertTo(image(from), CV_8UC3);
+  ASSERT_TRUE(cv::imwrite((dir / kf1.image).string(), image, {cv::IMWRITE_JPEG_QUALITY, 100}));
+
+  RegistrationInput in = Input(f);
+  in.images_dir = dir;
+  const RegistrationReport r = RegisterMap(in, one);
+  ASSERT_TRUE(r.success) << r.message;
+  ASSERT_EQ(r.keyframe1, kf1.id);
+  // The copy really was the best peak, and the true one was taken.
+  for (const NccPeak& p : r.matches[0].peaks)
+    std::printf("peak (%.1f, %.1f) NCC %.3f; fake (%.1f, %.1f), true (%.1f, %.1f)\n", p.pixel.x(), p.pixel.y(), p.score,
+                fake_px->x(), fake_px->y(), true_px.x(), true_px.y());
+  ASSERT_GE(r.matches[0].peaks.size(), 2u);
+  EXPECT_LT((r.matches[0].peaks[0].pixel - Eigen::Vector2d(at.x, at.y)).norm(), 1.0);
+  EXPECT_GT(r.peak_used[0], 0);
+  EXPECT_LT((r.matches[0].pixel - true_px).norm(), 1.0);
+  const RegistrationErrors e = CompareWithTruth(r.cad_from_map, f.site.cad_from_map, f.map, f.truth);
+  EXPECT_LT(e.center_error_m, 0.02);
+  // With one peak per corner (the paper's matcher) the copy is taken and nothing fits.
+  RegistrationOptions paper_like = one;
+  paper_like.ncc.max_peaks = 1;
+  const RegistrationReport refused = RegisterMap(in, paper_like);
+  EXPECT_FALSE(refused.success);
+  EXPECT_NE(refused.message.find("quadrilateral"), std::string::npos) << refused.message;
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 #include "plumbline/registration/register.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/synth/building.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 #include "../common/registered_site.hpp"
 
 namespace plumbline {

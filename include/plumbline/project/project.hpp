@@ -59,10 +59,17 @@ struct RegistrationRecord {
 struct ProjectData {
   // The file's schema version after LoadProject; SaveProject always writes kProjectSchemaVersion.
   int schema_version = kProjectSchemaVersion;
-  // Inputs, as paths (absolute, or relative to the project file's folder).
-  std::string site_dir;
+  // Inputs, as paths (absolute, or relative to the project file's folder: project_paths.hpp).
+  std::string site_dir;  // the synthetic site it came from; empty for a project made from files
   std::string cad_model;
   std::string images_dir;
+  // Where the map was read from (a COLMAP folder, a .msg, a .json), as the paths above; may be
+  // empty (older files).
+  std::string map_source;
+  // What identifies the CAD model (inputs/project_inputs.hpp, CadFingerprint): element count and a
+  // digest of the element names, so that relinking a moved model can check it is the same one.
+  // Empty in older files.
+  std::string cad_fingerprint;
   // The SLAM map as read (map frame).
   SlamMap map;
   // The aligned spatial database: the registration and, derived from it, every keyframe pose

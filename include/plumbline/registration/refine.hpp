@@ -44,7 +44,8 @@ struct RefineOptions {
 };
 
 struct RefineInput {
-  const Camera* camera = nullptr;
+  const Camera* camera = nullptr;   // keyframe 0's
+  const Camera* camera1 = nullptr;  // keyframe 1's; null = the same as keyframe 0's
   const RayCaster* scene = nullptr;  // the CAD model
   std::vector<Eigen::Vector3d> points_in_map;
   // Optional, index-aligned: each point's depth in its reference keyframe (map units). Monocular

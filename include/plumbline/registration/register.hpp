@@ -1,5 +1,6 @@
 // The registration pipeline (paper 5.1-5.2 and the refinement beyond it): four clicks on the CAD
-// model and in keyframe 0 -> first keyframe's pose (P3P) -> NCC matches in keyframe 1 ->
+// model and in a keyframe ("keyframe 0") -> its pose (P3P) -> NCC matches in a second keyframe
+// chosen by overlap ("keyframe 1", second_view.hpp) ->
 // triangulation in the SLAM frame -> Horn's similarity ("paper") -> Ceres refinement ("refined").
 #pragma once
 
@@ -13,6 +14,7 @@
 #include "plumbline/registration/ncc_matcher.hpp"
 #include "plumbline/registration/pose_from_four.hpp"
 #include "plumbline/registration/refine.hpp"
+#include "plumbline/registration/second_view.hpp"
 #include "plumbline/registration/triangulation.hpp"
 #include "plumbline/slam/slam_map.hpp"
 
@@ -20,13 +22,24 @@ namespace plumbline {
 
 struct RegistrationClicks {
   std::int64_t keyframe = 0;  // the keyframe the pixels were clicked in (the paper: the first)
+  // Or that keyframe named by its image (Keyframe::image, or just its file name); when set, it
+  // decides and `keyframe` is filled from the map (ResolveClickedKeyframe).
+  std::string image;
   std::array<Eigen::Vector3d, 4> cad_points;  // corners clicked on the model, CAD frame
   std::array<Eigen::Vector2d, 4> pixels;      // the same corners clicked in the keyframe
 };
 
-// Reads {"keyframe", "cad_points": [[x,y,z] x4], "pixels": [[u,v] x4]} (the `clicks` object of a
-// site's ground_truth.json has this shape; a whole ground_truth.json is accepted too).
+// Reads the clicks file (docs/registration.md, "The clicks file"): {"keyframe": ID or "image":
+// NAME, "cad_points": [[x,y,z] x4], "pixels": [[u,v] x4]} (the `clicks` object of a site's
+// ground_truth.json has this shape; a whole ground_truth.json is accepted too). Pixels are
+// distorted image pixels (OpenCV convention), CAD points in the model's frame, metres.
 Result<RegistrationClicks> ReadClicksJson(const std::filesystem::path& file);
+// Writes the clicks in the same format (atomically), naming the keyframe by id and by image.
+Status WriteClicksJson(const RegistrationClicks& clicks, const std::filesystem::path& file);
+// The id of the clicked keyframe in `map`: by image name when clicks.image is set (the whole
+// stored name, else a unique file name), else clicks.keyframe, which the map must have.
+// Errors say what the map lacks and name a few keyframes it has.
+Result<std::int64_t> ResolveClickedKeyframe(const RegistrationClicks& clicks, const SlamMap& map);
 
 struct RegistrationOptions {
   std::string method = "refined";  // "paper" (Horn on the four triangulated points) or "refined"
@@ -37,6 +50,7 @@ struct RegistrationOptions {
   NccOptions ncc;
   TriangulationOptions triangulation;
   RefineOptions refine;
+  SecondViewOptions second_view;
   // The NCC search depth range comes from map points seen in keyframe 0 within this radius of
   // each click: [near_factor * min depth, far_factor * max depth].
   double depth_prior_radius_px = 60;
@@ -58,7 +72,10 @@ struct RegistrationReport {
   Sim3d cad_from_map_paper;  // Horn on the four triangulated points (always computed)
   PoseFromFourReport first_keyframe_pose;
   std::int64_t keyframe0 = 0, keyframe1 = 0;
-  std::array<NccMatch, 4> matches;
+  std::array<NccMatch, 4> matches;  // in keyframe1
+  std::array<int, 4> peak_used{};   // which of each corner's NCC peaks (0 = the best)
+  // The second keyframes tried, best-ranked first (second_view.hpp); keyframe1 is among them.
+  std::vector<SecondViewCandidate> second_view_candidates;
   std::array<Triangulated, 4> triangulated;
   double horn_rms_m = 0;  // of the four points after Horn, CAD frame
   RefineReport refine;
@@ -80,6 +97,12 @@ std::string RegistrationReportJson(const RegistrationReport& report);
 struct RegistrationErrors {
   double rotation_error_deg = 0, center_error_m = 0, scale_error_rel = 0;
 };
+// The same errors measured on the keyframes alone, for a map whose own frame the truth does not
+// know (another SfM/SLAM map of the site's images): rotation = mean angle between each estimated
+// and true camera orientation; centre = mean camera-centre error; scale = |s - 1| of the
+// similarity that best maps the estimated centres onto the true ones (Horn).
+RegistrationErrors CompareKeyframesWithTruth(const Sim3d& estimate, const SlamMap& map,
+                                             const std::vector<Rigid3d>& true_cam_from_cad);
 RegistrationErrors CompareWithTruth(const Sim3d& estimate, const Sim3d& truth, const SlamMap& map,
                                     const std::vector<Rigid3d>& true_cam_from_cad);
 

@@ -30,5 +30,10 @@ Triangulated TriangulateTwoView(const Camera& camera, const Rigid3d& cam0_from_w
                                 const Eigen::Vector2d& pixel0, const Rigid3d& cam1_from_world,
                                 const Eigen::Vector2d& pixel1,
                                 const TriangulationOptions& options = {});
+// The same with a camera per view (keyframes of different cameras).
+Triangulated TriangulateTwoView(const Camera& camera0, const Rigid3d& cam0_from_world,
+                                const Eigen::Vector2d& pixel0, const Camera& camera1,
+                                const Rigid3d& cam1_from_world, const Eigen::Vector2d& pixel1,
+                                const TriangulationOptions& options = {});
 
 }  // namespace plumbline

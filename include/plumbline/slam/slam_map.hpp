@@ -50,4 +50,13 @@ struct SlamMap {
   std::size_t ObservationCount() const;
 };
 
+// File names in capture order: digit runs compare as numbers ("frame_9" < "frame_10").
+bool NaturalNameLess(const std::string& a, const std::string& b);
+
+// Puts the keyframes in capture order, taken from their image names (drone photos and video
+// frames are named in capture order; COLMAP numbers images in the order it extracted them, which
+// is not: shared/BUILD-NOTES.md), and makes each point's reference keyframe its earliest observer
+// in that order. Ids are kept. Does nothing, and returns false, when some keyframe has no name.
+bool SortKeyframesByCaptureOrder(SlamMap& map);
+
 }  // namespace plumbline

@@ -10,7 +10,7 @@
 #include <Eigen/Core>
 
 #include "plumbline/cad/cad_model.hpp"
-#include "plumbline/synth/site_config.hpp"
+#include "plumbline/inputs/site_config.hpp"
 #include "plumbline/util/result.hpp"
 
 namespace plumbline {

@@ -6,7 +6,7 @@
 
 #include "plumbline/geometry/rigid3.hpp"
 #include "plumbline/synth/building.hpp"
-#include "plumbline/synth/site_config.hpp"
+#include "plumbline/inputs/site_config.hpp"
 
 namespace plumbline {
 

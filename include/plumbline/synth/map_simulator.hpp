@@ -12,7 +12,7 @@
 #include "plumbline/cad/ray_caster.hpp"
 #include "plumbline/slam/slam_map.hpp"
 #include "plumbline/synth/renderer.hpp"
-#include "plumbline/synth/site_config.hpp"
+#include "plumbline/inputs/site_config.hpp"
 
 namespace plumbline {
 

@@ -1,7 +1,7 @@
 // LoadSite: reads site.json and ground_truth.json back into a Site.
 #include <nlohmann/json.hpp>
 
-#include "plumbline/synth/site.hpp"
+#include "plumbline/inputs/site.hpp"
 #include "plumbline/util/files.hpp"
 
 namespace plumbline {

@@ -1,4 +1,4 @@
-#include "plumbline/synth/site_config.hpp"
+#include "plumbline/inputs/site_config.hpp"
 
 #include <cstdlib>
 #include <functional>
