@@ -10,6 +10,7 @@
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/project/project.hpp"
 #include "plumbline/slam/map_io.hpp"
+#include "plumbline/inputs/project_inputs.hpp"
 #include "plumbline/inputs/site.hpp"
 
 namespace plumbline::cli {
@@ -93,6 +94,9 @@ int RunInfo(int argc, char** argv) {
            {"schema_version", project->schema_version},
            {"site_dir", project->site_dir},
            {"cad_model", project->cad_model},
+           {"images_dir", project->images_dir},
+           {"map_source", project->map_source},
+           {"missing_inputs", MissingInputs(*project, path)},
            {"registered", project->registered},
            {"planes", project->planes.size()},
            {"map", MapInfo(project->map, path.string())}};

@@ -22,11 +22,13 @@ int RunMap(int argc, char** argv) {
   Args args;
   std::vector<std::string> keys = MappingValueKeys();
   keys.insert(keys.end(), {"--images", "--out"});
-  if (auto e = ParseArgs(argc, argv, 2, keys, {"--help"}, &args); !e.empty()) return Fail("map", e);
+  std::vector<std::string> flags = MappingFlagKeys();
+  flags.push_back("--help");
+  if (auto e = ParseArgs(argc, argv, 2, keys, flags, &args); !e.empty()) return Fail("map", e);
   if (args.Has("--help") || !args.positional.empty() || !args.Get("--images") || !args.Get("--out")) {
     std::cout << "usage: plumbline map --images DIR --out MAP_DIR [--video FILE [--every N] [--max-frames K]]\n"
                  "                     [--matcher sequential|exhaustive] [--camera-model OPENCV|SIMPLE_RADIAL|...]\n"
-                 "                     [--threads N] [--max-features N]\n"
+                 "                     [--camera-params P1,P2,... [--fixed-intrinsics]] [--threads N] [--max-features N]\n"
                  "  runs COLMAP (feature_extractor, the matcher, mapper, model_converter) on the images and\n"
                  "  writes MAP_DIR (map.json lists the models, largest first). With --video, its frames\n"
                  "  (every N-th, blurred ones dropped, at most K) are first written to DIR.\n";

@@ -29,11 +29,14 @@ int RunNew(int argc, char** argv) {
   Args args;
   std::vector<std::string> keys = MappingValueKeys();
   keys.insert(keys.end(), {"--model", "--images", "--map", "--mapper"});
-  if (auto e = ParseArgs(argc, argv, 2, keys, {"--help", "--force"}, &args); !e.empty()) return Fail("new", e);
+  std::vector<std::string> flags = MappingFlagKeys();
+  flags.insert(flags.end(), {"--help", "--force"});
+  if (auto e = ParseArgs(argc, argv, 2, keys, flags, &args); !e.empty()) return Fail("new", e);
   if (args.Has("--help") || args.positional.size() != 1) {
     std::cout << "usage: plumbline new PROJECT --model FILE --images DIR (--map PATH | --mapper colmap)\n"
                  "                     [--video FILE [--every N] [--max-frames K]] [--force]\n"
                  "                     [--matcher sequential|exhaustive] [--camera-model MODEL] [--threads N]\n"
+                 "                     [--camera-params P1,P2,... [--fixed-intrinsics]]\n"
                  "  writes an unregistered project: the CAD model (IFC, glTF, OBJ, ...), the images and\n"
                  "  their map (a COLMAP model folder, a stella_vslam .msg, a plumbline .json or a\n"
                  "  plumbline map folder). --mapper colmap builds the map into PROJECT's folder\n"

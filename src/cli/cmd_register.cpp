@@ -12,6 +12,7 @@
 #include "plumbline/inputs/site.hpp"
 #include "plumbline/project/project.hpp"
 #include "plumbline/project/project_paths.hpp"
+#include "plumbline/registration/horn.hpp"
 #include "plumbline/registration/register.hpp"
 #include "plumbline/slam/map_io.hpp"
 
@@ -153,6 +154,20 @@ int RunRegister(int argc, char** argv) {
         return ErrorsJson(own_map ? CompareWithTruth(est, site->cad_from_map, map, truth)
                                   : CompareKeyframesWithTruth(est, map, truth));
       };
+      // The best any registration could do with this map: the similarity that puts its camera
+      // centres on the true ones (Horn), and what is left; it separates the map's own error from
+      // the registration's.
+      std::vector<Eigen::Vector3d> in_map, in_cad;
+      for (std::size_t k = 0; k < map.keyframes.size(); ++k) {
+        in_map.push_back(map.keyframes[k].cam_from_world.Center());
+        in_cad.push_back(truth[k].Center());
+      }
+      if (const auto oracle = EstimateSimilarityHorn(in_map, in_cad)) {
+        double sum = 0;
+        for (std::size_t k = 0; k < in_map.size(); ++k) sum += (*oracle * in_map[k] - in_cad[k]).squaredNorm();
+        j["ground_truth"]["map_best_fit"] = errors(*oracle);
+        j["ground_truth"]["map_best_fit"]["center_rms_m"] = std::sqrt(sum / in_map.size());
+      }
       j["ground_truth"]["paper"] = errors(report.cad_from_map_paper);
       if (report.refine.success) j["ground_truth"]["refined"] = errors(report.refine.cad_from_map);
     }

@@ -54,16 +54,22 @@ bool SetInt(const Args& args, const char* key, long lo, long hi, int* out, std::
 
 }  // namespace
 
+std::vector<std::string> MappingFlagKeys() { return {"--fixed-intrinsics"}; }
+
 std::vector<std::string> MappingValueKeys() {
-  return {"--video", "--every", "--max-frames", "--matcher", "--camera-model", "--threads", "--max-features"};
+  return {"--video",   "--every",         "--max-frames",   "--matcher",     "--camera-model",
+          "--threads", "--max-features", "--camera-params", "--max-image-size"};
 }
 
 std::string ParseMappingOptions(const Args& args, ColmapOptions* colmap, VideoFramesOptions* video) {
   std::string error;
   if (auto m = args.Get("--matcher")) colmap->matcher = *m;
   if (auto m = args.Get("--camera-model")) colmap->camera_model = *m;
+  if (auto p = args.Get("--camera-params")) colmap->camera_params = *p;
+  if (args.Has("--fixed-intrinsics")) colmap->refine_intrinsics = false;
   if (!SetInt(args, "--threads", 0, 256, &colmap->threads, &error) ||
       !SetInt(args, "--max-features", 100, 100000, &colmap->max_num_features, &error) ||
+      !SetInt(args, "--max-image-size", 100, 100000, &colmap->max_image_size, &error) ||
       !SetInt(args, "--every", 1, 100000, &video->every, &error) ||
       !SetInt(args, "--max-frames", 2, 100000, &video->max_frames, &error))
     return error;

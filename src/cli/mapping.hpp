@@ -14,6 +14,7 @@ namespace plumbline::cli {
 
 // The option names both commands take (values), for ParseArgs.
 std::vector<std::string> MappingValueKeys();
+std::vector<std::string> MappingFlagKeys();
 
 // Fills the options from --matcher, --camera-model, --threads, --max-features, --every,
 // --max-frames; an error message names the bad option, empty on success.

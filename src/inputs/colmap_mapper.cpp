@@ -2,6 +2,8 @@
 // pick and convert models -> index), run in a hidden work folder that becomes out_dir at the end.
 #include "plumbline/inputs/colmap_mapper.hpp"
 
+#include <cctype>
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -272,6 +274,10 @@ Status RunPipeline(Run& run, const fs::path& images_dir, const std::vector<std::
                                       Threads(o.threads),
                                       "--SiftExtraction.max_num_features",
                                       std::to_string(o.max_num_features)};
+  if (!o.camera_params.empty()) {
+    extract.push_back("--ImageReader.camera_params");
+    extract.push_back(o.camera_params);
+  }
   if (o.max_image_size > 0) {
     extract.push_back("--SiftExtraction.max_image_size");
     extract.push_back(std::to_string(o.max_image_size));
@@ -287,11 +293,13 @@ Status RunPipeline(Run& run, const fs::path& images_dir, const std::vector<std::
       !s)
     return s;
   fs::create_directories(run.work / "sparse", ec);  // mapper wants its output folder to exist
-  if (auto s = RunStep(run, "map", "mapping", "mapper",
-                       {"--database_path", "database.db", "--image_path", images_dir.string(),
-                        "--output_path", "sparse", "--Mapper.num_threads", Threads(o.threads)});
-      !s)
-    return s;
+  std::vector<std::string> mapper = {"--database_path", "database.db", "--image_path", images_dir.string(),
+                                     "--output_path", "sparse", "--Mapper.num_threads", Threads(o.threads)};
+  if (!o.refine_intrinsics)
+    for (const char* flag : {"--Mapper.ba_refine_focal_length", "--Mapper.ba_refine_principal_point",
+                             "--Mapper.ba_refine_extra_params"})
+      mapper.insert(mapper.end(), {flag, "0"});
+  if (auto s = RunStep(run, "map", "mapping", "mapper", mapper); !s) return s;
   if (auto s = PickAndConvertModels(run); !s) return s;
   return WriteIndex(run, images);
 }
@@ -317,6 +325,17 @@ Status ColmapOptions::Check() const {
     return Error{"COLMAP options: camera_model '" + camera_model +
                  "' is not a COLMAP camera model (SIMPLE_PINHOLE, PINHOLE, SIMPLE_RADIAL, RADIAL, "
                  "OPENCV, FULL_OPENCV, ...)"};
+  if (!camera_params.empty()) {
+    std::size_t numbers = 1;
+    for (char c : camera_params) {
+      if (c == ',') ++numbers;
+      else if (!std::isdigit(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '+' && c != 'e' && c != 'E')
+        return Error{"COLMAP options: camera_params '" + camera_params + "' must be numbers separated by commas"};
+    }
+    if (numbers < 3) return Error{"COLMAP options: camera_params needs at least f, cx, cy"};
+  }
+  if (!refine_intrinsics && camera_params.empty())
+    return Error{"COLMAP options: fixed intrinsics (refine_intrinsics off) need camera_params"};
   if (threads < 0) return Error{"COLMAP options: threads must be >= 0 (0 = all cores)"};
   if (max_num_features < 1) return Error{"COLMAP options: max_num_features must be >= 1"};
   if (max_image_size < 0) return Error{"COLMAP options: max_image_size must be >= 0 (0 = default)"};

@@ -7,3 +7,15 @@ target_compile_definitions(cli_test PRIVATE
   SCRATCH_DIR="${CMAKE_BINARY_DIR}/test-scratch")
 add_dependencies(cli_test plumbline)
 gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED tiny_site)
+
+# A project from files, COLMAP as the mapper (the real colmap), a video, moving and relinking.
+add_executable(cli_inputs_test cli_inputs_test.cpp)
+target_link_libraries(cli_inputs_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json
+  opencv_core opencv_imgcodecs opencv_videoio)
+target_compile_definitions(cli_inputs_test PRIVATE
+  PLUMBLINE_SHARED_DIR="${PLUMBLINE_SHARED_DIR}"
+  PLUMBLINE_BIN="$<TARGET_FILE:plumbline>"
+  TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny"
+  SCRATCH_DIR="${CMAKE_BINARY_DIR}/test-scratch")
+add_dependencies(cli_inputs_test plumbline)
+gtest_discover_tests(cli_inputs_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
