@@ -7,10 +7,11 @@
 add_library(plumbline_app_core STATIC
   app_options.cpp script.cpp view_camera.cpp layout.cpp model_mesh.cpp state_dump.cpp
   frame_timer.cpp image_view.cpp outline.cpp wizard.cpp region_select.cpp fly_camera.cpp
-  region_fly_dump.cpp script_region_fly.cpp)
+  region_fly_dump.cpp script_region_fly.cpp recent_projects.cpp file_browser.cpp project_opening.cpp
+  new_project.cpp project_dialogs_dump.cpp script_project.cpp)
 target_include_directories(plumbline_app_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(plumbline_app_core PUBLIC plumbline_spatial plumbline_metric plumbline_registration
-  plumbline_synth plumbline_planes glm::glm
+  plumbline_synth plumbline_planes plumbline_inputs glm::glm Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json)
 
 # Debian ships the ImGui backends as sources only (shared/BUILD-NOTES.md). The OpenGL backend
@@ -30,7 +31,9 @@ add_executable(plumbline-app
   view_input.cpp script_player.cpp panel_left.cpp panel_image.cpp panel_views.cpp
   panel_status.cpp image_overlays.cpp controller_register.cpp panel_register.cpp
   controller_region.cpp controller_fly.cpp texture_job.cpp textured_painter.cpp region_mask.cpp
-  region_input.cpp fly_input.cpp panel_region.cpp script_player_region_fly.cpp)
+  region_input.cpp fly_input.cpp panel_region.cpp script_player_region_fly.cpp
+  controller_project.cpp panel_new_project.cpp panel_locate.cpp panel_browser.cpp
+  script_player_project.cpp)
 target_link_libraries(plumbline-app PRIVATE plumbline_app_core plumbline_imgui_backends plumbline_texture
   opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json Threads::Threads)
 # Shaders are read at run time: $PLUMBLINE_SHADER_DIR, then shaders/ next to the executable, then

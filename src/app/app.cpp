@@ -128,6 +128,7 @@ int RunApp(const AppOptions& options) {
         gpu->textured_ok = true;
       }
     }
+    controller.LoadRecentProjects();
     if (!options.project.empty()) {
       state.open_path_input = options.project;
       controller.OpenProject(options.project);
@@ -172,6 +173,8 @@ int RunApp(const AppOptions& options) {
       DrawViewStrip(state, controller, layout, gpu->thumbnails);
       DrawStatusBar(state, controller, layout);
       DrawWizardModelMarkers(state);
+      DrawNewProjectWindow(state, controller, layout);
+      DrawLocatePrompt(state, controller, layout);
       DrawErrorBanner(state, layout);
       ImGui::Render();
 

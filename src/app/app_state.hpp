@@ -18,6 +18,7 @@
 #include "plumbline/project/project.hpp"
 #include "plumbline/spatial/query.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
+#include "project_dialogs_state.hpp"
 #include "region_select.hpp"
 #include "texturing_state.hpp"
 #include "view_camera.hpp"
@@ -123,8 +124,11 @@ struct AppState {
   bool saving = false;
   PendingMeasurement pending;
 
-  // The registration wizard (section 5.1): a site being registered, or the open project again.
+  // The registration wizard (section 5.1): a site being registered, a project made from files,
+  // or the open project again.
   WizardState wizard;
+  // File > New project, the Locate prompt, the folder browser, the recent projects (issue 12).
+  ProjectDialogs dialogs;
 
   // The inspection region (paper Figure 2a), saved with the project; texturing it; the
   // fly-through of the textured model (issue 7; region_select.hpp, fly_camera.hpp).

@@ -13,19 +13,10 @@
 #include "image_loader.hpp"
 #include "jobs.hpp"
 #include "model_mesh.hpp"
+#include "project_opening.hpp"
 #include "texture_job.hpp"
 
 namespace plumbline::app {
-
-struct OpenedProject {
-  std::shared_ptr<const SpatialDatabase> db;
-  ModelMesh mesh;
-  double seconds = 0;
-  std::string path;  // the project file it was read from
-};
-
-// Reads a project file and builds its model mesh, as a job does (File > Open, the wizard's Accept).
-Result<OpenedProject> OpenProjectFile(const std::string& path);
 
 struct ThumbnailImages {
   std::vector<std::optional<RgbaImage>> images;  // per ranked view; nullopt: see errors
@@ -37,7 +28,9 @@ class Controller {
   explicit Controller(AppState& state) : s_(state) {}
 
   // File > Open. The current project stays open until the new one has loaded; on failure it
-  // stays, and the error goes to the banner.
+  // stays, and the error goes to the banner. A registered project opens for inspection, an
+  // unregistered one in the registration wizard, one whose inputs moved in the Locate prompt
+  // (project_opening.hpp).
   void OpenProject(const std::string& path);
   void PollJobs();
   // No background work running and nothing waiting for the painters.
@@ -77,6 +70,31 @@ class Controller {
   // Saves the registered project to `project_path` (all or nothing) and opens it.
   void WizardAccept(const std::string& project_path);
 
+  // The clicks as a clicks file (WriteClicksJson: the keyframe by id and image name), so that
+  // `plumbline register PROJECT --clicks FILE` does the same registration. Needs 4 + 4 clicks.
+  void WizardSaveClicks(const std::string& path);
+
+  // File > New project, Locate..., the folder browser, recent projects (issue 12 item 3;
+  // controller_project.cpp).
+  void ShowNewProject();
+  void CloseNewProject();
+  // The window's Create: CreateNewProject off the UI thread, progress in the status bar, then the
+  // registration wizard on the new project. Refused over unsaved work.
+  void CreateProject();
+  void CancelCreateProject();  // stops COLMAP at its next poll; nothing is written
+  void LoadRecentProjects();   // at start, from RecentProjectsFile()
+  void OpenRecent(std::size_t index);
+  // The browser of a field (its "..." button), starting at `start` (the field's value).
+  void Browse(BrowseField field, const std::string& start);
+  void BrowserClick(const std::string& name);
+  void BrowserDoubleClick(const std::string& name);
+  void BrowserChoose();  // the picked path goes into the field, or to Relink for a Locate field
+  void CloseBrowser();
+  // Locate...: `input` ("model" or "images") of the project in the Locate prompt is at `path`;
+  // checked by RelinkProject (a wrong one: the banner says why, nothing changes), saved, opened.
+  void Relink(const std::string& input, const std::string& path);
+  void CloseLocate();
+
   // The inspection region (paper Figure 2a; controller_region.cpp). Element indices into
   // CadModel::elements; the view's Shift+click and Shift+drag and the Region panel call these.
   void ToggleRegionElement(int element);
@@ -112,11 +130,17 @@ class Controller {
   void AdoptRegion();
   void PollTexturing();
   void PollWizardJobs();
+  void PollProjectJobs();
+  // An opened project file of any kind (open, create, relink).
+  void AdoptOpening(ProjectOpening opening);
+  // The wizard on `session`: the open project closes, Register mode (site, unregistered project).
+  void AdoptSession(std::shared_ptr<const WizardSession> session, ModelMesh mesh, std::string out_path);
+  void RememberRecent(const std::string& path);
   std::filesystem::path ImagePathOf(int keyframe_index) const;  // the open project's or the wizard's
   int KeyframeCount() const;
 
   AppState& s_;
-  Job<OpenedProject> open_job_;
+  Job<ProjectOpening> open_job_;
   Job<KeyframeImage> image_job_;
   Job<ThumbnailImages> thumbnail_job_;
   Job<std::vector<DetectedWindow>> windows_job_;
@@ -138,6 +162,9 @@ class Controller {
   Job<WizardResult> wizard_job_;
   std::shared_ptr<const WizardSession> wizard_job_session_;  // what the running registration registers
   Job<OpenedProject> accept_job_;
+  Job<CreatedProject> create_job_;
+  std::shared_ptr<JobProgress> create_progress_;
+  Job<ProjectOpening> relink_job_;
   // The shown model's edges (CAD frame), kept from its mesh for the wizard's reprojection check.
   std::vector<float> model_edges_;
   // Bumps on every change to the measurements; a save that finishes with the revision it started

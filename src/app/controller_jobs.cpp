@@ -18,21 +18,7 @@ void Controller::OpenProject(const std::string& path) {
   }
   s_.opening = true;
   s_.status = "opening " + path + " ...";
-  open_job_.Start("opening " + path, [path] { return OpenProjectFile(path); });
-}
-
-Result<OpenedProject> OpenProjectFile(const std::string& path) {
-  const auto start = std::chrono::steady_clock::now();
-  Result<std::unique_ptr<SpatialDatabase>> db = SpatialDatabase::Open(path);
-  if (!db.ok()) return Error{db.error().message};
-  OpenedProject opened;
-  opened.mesh = BuildModelMesh((*db)->cad());
-  if (opened.mesh.triangle_count() == 0)
-    return Error{path + ": the CAD model " + (*db)->cad().source + " has no triangles to show"};
-  opened.db = std::shared_ptr<const SpatialDatabase>(std::move(*db));
-  opened.path = path;
-  opened.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return opened;
+  open_job_.Start("opening " + path, [path] { return OpenAnyProjectFile(path); });
 }
 
 std::string Controller::UnsavedWork(const std::string& what) const {
@@ -86,19 +72,17 @@ void Controller::Adopt(OpenedProject opened) {
                 opened.seconds, s_.db->cad().elements.size(), keyframes.size(),
                 s_.db->project().point_in_cad.size());
   s_.status = text;
+  RememberRecent(opened.path);
 }
 
 void Controller::PollJobs() {
   PollWizardJobs();
-  if (std::optional<Result<OpenedProject>> r = open_job_.Poll()) {
+  if (std::optional<Result<ProjectOpening>> r = open_job_.Poll()) {
     s_.opening = false;
     if (!r->ok()) {
       ReportError("open: " + r->error().message);
-    } else if (std::string why = UnsavedWork("open " + r->value().path); !why.empty()) {
-      // Measured or marked while it loaded: the open project stays, with its work.
-      ReportError(why);
     } else {
-      Adopt(std::move(r->value()));
+      AdoptOpening(std::move(r->value()));
     }
   }
   if (std::optional<Result<KeyframeImage>> r = image_job_.Poll()) {
@@ -154,12 +138,13 @@ void Controller::PollJobs() {
     }
   }
   PollTexturing();
+  PollProjectJobs();
 }
 
 bool Controller::Idle() const {
   return !open_job_.busy() && !image_job_.busy() && !thumbnail_job_.busy() &&
          !windows_job_.busy() && !save_job_.busy() && !site_job_.busy() && !wizard_job_.busy() &&
-         !accept_job_.busy() && !mesh_to_upload_ && !image_to_upload_ &&
+         !accept_job_.busy() && !create_job_.busy() && !relink_job_.busy() && !mesh_to_upload_ && !image_to_upload_ &&
          thumbnails_to_upload_.empty() && !texture_job_.busy() && !textured_to_upload_;
 }
 
@@ -179,6 +164,7 @@ std::vector<std::string> Controller::BusyLabels() const {
   add(site_job_);
   add(wizard_job_);
   add(accept_job_);
+  add(relink_job_);  // the create job has its own progress bar (DrawProjectStatus)
   return out;
 }
 

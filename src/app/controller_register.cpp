@@ -10,6 +10,13 @@
 namespace plumbline::app {
 namespace {
 
+// Beside the project Accept saves: P.plumbline -> P.clicks.json.
+std::string DefaultClicksPath(const std::string& out_path) {
+  if (out_path.empty()) return "clicks.json";
+  std::filesystem::path p(out_path);
+  return (p.parent_path() / (p.stem().string() + ".clicks.json")).string();
+}
+
 std::string Fixed(const char* format, double value) {
   char text[64];
   std::snprintf(text, sizeof(text), format, value);
@@ -64,6 +71,7 @@ void Controller::RegisterOpenProject() {
   s_.wizard = WizardState{};
   s_.wizard.session = SessionFromProject(s_.db->project(), s_.db->cad(), s_.project_path);
   s_.wizard.out_path = s_.project_path;
+  s_.wizard.clicks_path = DefaultClicksPath(s_.project_path);
   s_.mode = Mode::kRegister;
   ShowKeyframe(0);
   s_.status = "register the project again: click 4 corners of an entity on the model";
@@ -187,6 +195,10 @@ void Controller::WizardAccept(const std::string& path) {
   if (s_.db) {
     measurements = s_.measurements;
     region = RegionNames(s_.db->cad(), s_.region);
+  } else if (session->kind == WizardKind::kProject) {
+    // An unregistered project registered into its own file keeps what that file held.
+    measurements = session->kept_measurements;
+    region = session->kept_region;
   }
   accept_job_.Start("saving " + path, [result, session, path, measurements, region]() -> Result<OpenedProject> {
     ProjectData project = result->project;
@@ -200,11 +212,63 @@ void Controller::WizardAccept(const std::string& path) {
     project.site_dir = PortableInputPath(session->site_dir, path);
     project.cad_model = PortableInputPath(session->cad_model, path);
     project.images_dir = PortableInputPath(session->images_dir, path);
+    project.map_source = PortableInputPath(session->map_source, path);
+    project.cad_fingerprint = session->cad_fingerprint;
     if (Status saved = SaveProject(project, path); !saved.ok()) return saved.error();
     // What was saved is what opens: the file, read back, as File > Open reads it.
     return OpenProjectFile(path);
   });
   w.out_path = path;
+}
+
+void Controller::AdoptSession(std::shared_ptr<const WizardSession> session, ModelMesh mesh, std::string out_path) {
+  WizardState& w = s_.wizard;
+  // The project that was open closes: its model and map are not the session's, and nothing that
+  // was running for it (an image, a texturing run, a registration) may land on the session.
+  CancelProjectJobs();
+  LeaveFlyThrough();
+  s_.texturing.ResetKeepingOptions();
+  s_.region = InspectionRegion{};
+  s_.pending = PendingMeasurement{};
+  s_.measurements_unsaved = false;
+  ++revision_;
+  s_.db.reset();
+  ++s_.db_generation;
+  s_.project_path.clear();
+  ClearSelection();
+  s_.shown = ShownKeyframe{};
+  s_.measurements.clear();
+  s_.keyframe_index_by_id.clear();
+  const std::string site_input = w.site_input;
+  w = WizardState{};
+  w.site_input = site_input;
+  w.session = std::move(session);
+  w.out_path = std::move(out_path);
+  w.clicks_path = DefaultClicksPath(w.out_path);
+  model_edges_ = mesh.edge_positions;
+  mesh_to_upload_ = std::move(mesh);
+  const Eigen::AlignedBox3d box = w.session->cad.Bounds();
+  s_.camera.SetUp(Glm(w.session->cad.up_axis));
+  if (!box.isEmpty()) s_.camera.Fit(Glm(box.min()), Glm(box.max()));
+  s_.mode = Mode::kRegister;
+  ShowKeyframe(w.keyframe_index);
+}
+
+void Controller::WizardSaveClicks(const std::string& path) {
+  WizardState& w = s_.wizard;
+  if (!w.session) return ReportError("save clicks: nothing is being registered");
+  if (w.cad_points.size() != 4 || w.pixels.size() != 4)
+    return ReportError("save clicks: click 4 corners on the model and the same 4 in the keyframe first");
+  if (path.empty()) return ReportError("save clicks: give the file to write");
+  const Keyframe& k = w.session->map.keyframes[w.keyframe_index];
+  RegistrationClicks clicks;
+  clicks.keyframe = k.id;
+  clicks.image = k.image;
+  for (int i = 0; i < 4; ++i) clicks.cad_points[i] = w.cad_points[i], clicks.pixels[i] = w.pixels[i];
+  if (Status written = WriteClicksJson(clicks, path); !written.ok())
+    return ReportError("save clicks: " + written.error().message);
+  w.clicks_path = path;
+  s_.status = "clicks saved to " + path + " (keyframe " + std::to_string(k.id) + ", " + k.image + ")";
 }
 
 void Controller::PollWizardJobs() {
@@ -214,35 +278,10 @@ void Controller::PollWizardJobs() {
     if (!r->ok()) return ReportError("register: " + r->error().message);
     // Measured or marked while the site loaded: the open project stays, with its work.
     if (std::string why = UnsavedWork("register"); !why.empty()) return ReportError(why);
-    // The project that was open closes: its model and map are not the site's, and nothing that
-    // was running for it (an image, a texturing run, a registration) may land on the site.
-    CancelProjectJobs();
-    LeaveFlyThrough();
-    s_.texturing.ResetKeepingOptions();
-    s_.region = InspectionRegion{};
-    s_.pending = PendingMeasurement{};
-    s_.measurements_unsaved = false;
-    ++revision_;
-    s_.db.reset();
-    ++s_.db_generation;
-    s_.project_path.clear();
-    ClearSelection();
-    s_.shown = ShownKeyframe{};
-    s_.measurements.clear();
-    s_.keyframe_index_by_id.clear();
-    const std::string site_input = w.site_input;
-    w = WizardState{};
-    w.site_input = site_input;
-    w.session = r->value().session;
-    w.out_path = (std::filesystem::path(w.session->site_dir) / "registered.plumbline").string();
-    model_edges_ = r->value().mesh.edge_positions;
-    mesh_to_upload_ = std::move(r->value().mesh);
-    const Eigen::AlignedBox3d box = w.session->cad.Bounds();
-    s_.camera.SetUp(Glm(w.session->cad.up_axis));
-    if (!box.isEmpty()) s_.camera.Fit(Glm(box.min()), Glm(box.max()));
-    s_.mode = Mode::kRegister;
-    ShowKeyframe(w.keyframe_index);
-    s_.status = "site " + w.session->source + ": click 4 corners of an entity on the model";
+    auto session = r->value().session;
+    AdoptSession(session, std::move(r->value().mesh),
+                 (std::filesystem::path(session->site_dir) / "registered.plumbline").string());
+    s_.status = "site " + session->source + ": click 4 corners of an entity on the model";
   }
   if (std::optional<Result<WizardResult>> r = wizard_job_.Poll()) {
     const bool same_session = wizard_job_session_ == w.session;

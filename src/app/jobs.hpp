@@ -20,6 +20,33 @@
 
 namespace plumbline::app {
 
+// How far a job is, written from its thread (a core progress callback) and read by the UI thread
+// once per frame; Cancel, from the UI thread, asks the job to stop at its next check (a core
+// `cancelled` callback).
+class JobProgress {
+ public:
+  void Cancel() { cancel_ = true; }
+  bool cancelled() const { return cancel_; }
+  void Set(const std::string& stage, int done, int total) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stage_ = stage;
+    done_ = done;
+    total_ = total;
+  }
+  void Get(std::string* stage, int* done, int* total) const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    *stage = stage_;
+    *done = done_;
+    *total = total_;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::atomic<bool> cancel_{false};
+  std::string stage_ = "starting";
+  int done_ = 0, total_ = 0;
+};
+
 template <class T>
 class Job {
  public:

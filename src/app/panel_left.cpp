@@ -1,4 +1,6 @@
 #include <cstdio>
+#include <optional>
+#include <string>
 
 #include <imgui.h>
 #include <imgui_stdlib.h>
@@ -14,6 +16,26 @@ int FixedPanelFlags() {
 
 namespace {
 
+void FileMenu(AppState& s, Controller& c) {
+  if (!ImGui::BeginMenuBar()) return;
+  if (ImGui::BeginMenu("File")) {
+    if (ImGui::MenuItem("New project...")) c.ShowNewProject();
+    if (ImGui::BeginMenu("Open recent", !s.dialogs.recent.empty())) {
+      std::optional<std::size_t> open;
+      for (std::size_t i = 0; i < s.dialogs.recent.size(); ++i) {
+        const RecentProject& r = s.dialogs.recent[i];
+        const std::string label = r.path + (r.exists ? "" : " (missing)") + "##" + std::to_string(i);
+        if (ImGui::MenuItem(label.c_str(), nullptr, false, r.exists)) open = i;
+      }
+      ImGui::EndMenu();
+      if (open) c.OpenRecent(*open);
+    }
+    if (ImGui::MenuItem("Save", "Ctrl+S", false, s.db && !s.saving)) c.Save();
+    ImGui::EndMenu();
+  }
+  ImGui::EndMenuBar();
+}
+
 void ProjectSection(AppState& s, Controller& c) {
   ImGui::TextWrapped("%s", s.project_path.empty() ? "(no project)" : s.project_path.c_str());
   ImGui::SetNextItemWidth(-60);
@@ -22,6 +44,8 @@ void ProjectSection(AppState& s, Controller& c) {
                                               ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
   if (ImGui::Button("Open") || enter) c.OpenProject(s.open_path_input);
+  if (ImGui::Button("New project...")) c.ShowNewProject();
+  ImGui::SameLine();
   ImGui::BeginDisabled(!s.db || s.saving);
   const std::string save = s.measurements_unsaved || s.region.unsaved() ? "Save *  (Ctrl+S)" : "Save  (Ctrl+S)";
   if (ImGui::Button(save.c_str())) c.Save();
@@ -127,7 +151,8 @@ void MeasurementList(AppState& s, Controller& c) {
 void DrawLeftPanel(AppState& s, Controller& c, const Layout& layout) {
   ImGui::SetNextWindowPos(ImVec2(layout.left.x, layout.left.y));
   ImGui::SetNextWindowSize(ImVec2(layout.left.width, layout.left.height));
-  ImGui::Begin("plumbline", nullptr, FixedPanelFlags());
+  ImGui::Begin("plumbline", nullptr, FixedPanelFlags() | ImGuiWindowFlags_MenuBar);
+  FileMenu(s, c);
   if (ImGui::CollapsingHeader("Project", ImGuiTreeNodeFlags_DefaultOpen)) ProjectSection(s, c);
   if (ImGui::CollapsingHeader("Mode and layers", ImGuiTreeNodeFlags_DefaultOpen))
     ModeAndLayers(s, c);

@@ -45,6 +45,13 @@ void Steps(AppState& s, Controller& c) {
   ImGui::BeginDisabled(!w.ready());
   if (ImGui::Button(w.running ? "Registering ..." : "3. Register")) c.WizardRun();
   ImGui::EndDisabled();
+  if (w.cad_points.size() == 4 && w.pixels.size() == 4) {
+    // The clicks as a file, for `plumbline register PROJECT --clicks FILE`.
+    ImGui::SetNextItemWidth(-100);
+    ImGui::InputTextWithHint("##clicks", "clicks file (.json)", &w.clicks_path);
+    ImGui::SameLine();
+    if (ImGui::Button("Save clicks...")) c.WizardSaveClicks(w.clicks_path);
+  }
 }
 
 void Result(AppState& s, Controller& c) {

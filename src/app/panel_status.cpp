@@ -27,6 +27,7 @@ void DrawStatusBar(const AppState& s, const Controller& c, const Layout& layout)
     ImGui::TextDisabled("|");
     ImGui::SameLine();
   }
+  DrawProjectStatus(s);
   DrawRegionStatus(s);
   ImGui::TextUnformatted(s.status.c_str());
   char right[128];

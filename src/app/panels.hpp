@@ -15,7 +15,8 @@ namespace plumbline::app {
 // Fixed panels: no moving, resizing, collapsing or saved settings.
 int FixedPanelFlags();
 
-// Left: project (open, save), mode, layers, element search, selection, measurement list.
+// Left: the File menu (New project, Open recent, Save), project (open, save), mode, layers,
+// element search, selection, measurement list.
 void DrawLeftPanel(AppState& state, Controller& controller, const Layout& layout);
 // Right: the shown keyframe with zoom/pan, overlays (outline, measurements, detected windows),
 // the magnifier.
@@ -36,5 +37,12 @@ void DrawWizardModelMarkers(const AppState& state);
 // and the texturing progress and fly-through speed at the start of the status bar.
 void DrawRegionSection(AppState& state, Controller& controller);
 void DrawRegionStatus(const AppState& state);
+// File > New project, the Locate prompt and the folder browser both use (issue 12 item 3;
+// panel_new_project.cpp, panel_locate.cpp, panel_browser.cpp). DrawProjectStatus: the Create
+// run's stage and done/total at the start of the status bar.
+void DrawNewProjectWindow(AppState& state, Controller& controller, const Layout& layout);
+void DrawLocatePrompt(AppState& state, Controller& controller, const Layout& layout);
+void DrawFileBrowser(AppState& state, Controller& controller, float list_height);
+void DrawProjectStatus(const AppState& state);
 
 }  // namespace plumbline::app

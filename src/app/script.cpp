@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "script_project.hpp"
 #include "script_region_fly.hpp"
 
 namespace plumbline::app {
@@ -34,6 +35,13 @@ const std::map<std::string, Syntax>& Commands() {
       {"region_clear", {0, 0, 0, 0}},  {"texture", {0, 1, 0, 1}},
       {"fly_dt", {1, 1, 0, 0}},        {"fly_speed", {1, 1, 0, 0}},
       {"fly_to", {5, 5, 0, 0}},        {"hold", {1, 1, 1, 1}},
+      // New project, the browser, Locate, the clicks file (script_project.hpp).
+      {"file_new", {0, 0, 0, 0}},      {"new_project", {0, 0, 4, 4}},
+      {"new_project_cancel", {0, 0, 0, 0}},
+      {"browse", {0, 0, 1, 2}},        {"browse_click", {0, 0, -1, -1}},
+      {"browse_double", {0, 0, -1, -1}}, {"browse_choose", {0, 0, 0, 0}},
+      {"relink", {0, 0, 2, 2}},        {"save_clicks", {0, 0, 0, 1}},
+      {"open_recent", {1, 1, 0, 0}},
   };
   return kCommands;
 }
@@ -103,6 +111,7 @@ Result<std::vector<ScriptCommand>> ParseScript(const std::string& text, const st
     if (c.name == "wait_frames" && c.numbers[0] < 0)
       return Error{where + "wait_frames needs a count >= 0"};
     if (const std::string why = CheckRegionFlyCommand(c); !why.empty()) return Error{where + why};
+    if (const std::string why = CheckProjectCommand(c); !why.empty()) return Error{where + why};
     commands.push_back(std::move(c));
   }
   return commands;

@@ -74,7 +74,7 @@ void ScriptPlayer::Click(float x, float y, int button) {
 }
 
 void ScriptPlayer::Execute(const ScriptCommand& cmd, AppState& s, Controller& c) {
-  if (ExecuteRegionFly(cmd, s, c)) return;
+  if (ExecuteRegionFly(cmd, s, c) || ExecuteProject(cmd, s, c)) return;
   const std::vector<double>& n = cmd.numbers;
   const std::string& name = cmd.name;
   if (name == "wait_frames") {

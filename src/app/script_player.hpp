@@ -43,6 +43,8 @@ class ScriptPlayer {
   void Execute(const ScriptCommand& command, AppState& state, Controller& controller);
   // The region, texturing and fly-through commands (script_region_fly.hpp); false for others.
   bool ExecuteRegionFly(const ScriptCommand& command, AppState& state, Controller& controller);
+  // New project, the browser, Locate and the clicks file (script_project.hpp); false for others.
+  bool ExecuteProject(const ScriptCommand& command, AppState& state, Controller& controller);
   void Click(float x, float y, int button);
   void Fail(const ScriptCommand& command, const std::string& why, Controller& controller);
 

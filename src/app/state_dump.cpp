@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "project_dialogs_dump.hpp"
 #include "region_fly_dump.hpp"
 
 namespace plumbline::app {
@@ -106,6 +107,7 @@ json Wizard(const AppState& s) {
   for (const Eigen::Vector3d& p : w.cad_points) cad.push_back(Vec(p));
   for (const Eigen::Vector2d& p : w.pixels) px.push_back(Vec(p));
   json j = {{"session", w.session ? json(w.session->source) : json(nullptr)},
+            {"kind", w.session ? json(WizardKindName(w.session->kind)) : json(nullptr)},
             {"opening", w.opening},
             {"keyframe_index", w.keyframe_index},
             {"cad_points", cad},
@@ -113,6 +115,7 @@ json Wizard(const AppState& s) {
             {"running", w.running},
             {"saving", w.saving},
             {"out_path", w.out_path},
+            {"clicks_path", w.clicks_path},
             {"result", nullptr}};
   if (w.has_result && w.result) {
     const WizardResult& r = *w.result;
@@ -171,6 +174,10 @@ std::string DumpStateJson(const AppState& s) {
       {"region", RegionJson(s)},
       {"texturing", TexturingJson(s)},
       {"fly", FlyJson(s)},
+      {"new_project", NewProjectJson(s)},
+      {"browser", BrowserJson(s)},
+      {"recent_projects", RecentProjectsJson(s)},
+      {"missing_inputs", MissingInputsJson(s)},
       {"errors", s.errors},
       {"status", s.status},
       {"frame_times",

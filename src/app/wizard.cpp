@@ -8,9 +8,20 @@
 #include "plumbline/spatial/spatial_database.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/spatial/project_planes.hpp"
+#include "plumbline/inputs/project_inputs.hpp"
 #include "plumbline/inputs/site.hpp"
+#include "plumbline/project/project_paths.hpp"
 
 namespace plumbline::app {
+
+const char* WizardKindName(WizardKind kind) {
+  switch (kind) {
+    case WizardKind::kSite: return "site";
+    case WizardKind::kProject: return "project";
+    case WizardKind::kAgain: return "again";
+  }
+  return "?";
+}
 
 Result<std::shared_ptr<const WizardSession>> OpenSiteSession(const std::filesystem::path& site_dir) {
   Result<Site> site = LoadSite(site_dir);
@@ -28,6 +39,8 @@ Result<std::shared_ptr<const WizardSession>> OpenSiteSession(const std::filesyst
   session->site_dir = std::filesystem::absolute(site->dir).lexically_normal().string();
   session->cad_model = std::filesystem::absolute(site->cad_model).lexically_normal().string();
   session->images_dir = std::filesystem::absolute(site->images_dir).lexically_normal().string();
+  session->map_source = std::filesystem::absolute(site->map_colmap).lexically_normal().string();
+  session->cad_fingerprint = CadFingerprint(*cad);
   session->map = std::move(*map);
   session->cad = std::move(*cad);
   session->scene = std::make_unique<RayCaster>(session->cad);
@@ -37,6 +50,7 @@ Result<std::shared_ptr<const WizardSession>> OpenSiteSession(const std::filesyst
 std::shared_ptr<const WizardSession> SessionFromProject(const ProjectData& project, const CadModel& cad,
                                                         const std::string& source) {
   auto session = std::make_shared<WizardSession>();
+  session->kind = WizardKind::kAgain;
   session->source = source;
   // Relative inputs are relative to the project file's folder (project.hpp); the new project is
   // saved where the engineer says, so they are made absolute here.
@@ -47,10 +61,39 @@ std::shared_ptr<const WizardSession> SessionFromProject(const ProjectData& proje
   session->site_dir = resolve(project.site_dir);
   session->cad_model = resolve(project.cad_model);
   session->images_dir = resolve(project.images_dir);
+  session->map_source = resolve(project.map_source);
+  session->cad_fingerprint = project.cad_fingerprint.empty() ? CadFingerprint(cad) : project.cad_fingerprint;
   session->map = project.map;
   session->cad = cad;
   session->scene = std::make_unique<RayCaster>(session->cad);
   return session;
+}
+
+Result<std::shared_ptr<const WizardSession>> SessionFromUnregisteredProject(const ProjectData& project,
+                                                                            const std::filesystem::path& file) {
+  auto absolute = [&file](const std::string& stored) {
+    const std::filesystem::path p = ResolveInputPath(stored, file);
+    return p.empty() ? std::string() : std::filesystem::absolute(p).lexically_normal().string();
+  };
+  const std::string map_source = absolute(project.map_source);
+  if (Status usable = CheckMapUsable(project.map, map_source.empty() ? file : std::filesystem::path(map_source)); !usable.ok())
+    return usable.error();
+  auto session = std::make_shared<WizardSession>();
+  session->kind = WizardKind::kProject;
+  session->source = file.string();
+  session->site_dir = absolute(project.site_dir);
+  session->cad_model = absolute(project.cad_model);
+  session->images_dir = absolute(project.images_dir);
+  session->map_source = map_source;
+  Result<CadModel> cad = LoadCadModel(session->cad_model);
+  if (!cad.ok()) return cad.error();
+  session->cad_fingerprint = project.cad_fingerprint.empty() ? CadFingerprint(*cad) : project.cad_fingerprint;
+  session->kept_measurements = project.measurements;
+  session->kept_region = project.region;
+  session->map = project.map;
+  session->cad = std::move(*cad);
+  session->scene = std::make_unique<RayCaster>(session->cad);
+  return std::shared_ptr<const WizardSession>(std::move(session));
 }
 
 std::optional<SnappedVertex> SnapToVertex(const WizardSession& session, const Eigen::Vector3d& origin,

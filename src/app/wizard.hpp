@@ -24,10 +24,20 @@
 
 namespace plumbline::app {
 
+// What the wizard registers: a site folder (saved as a new project), a project made from files
+// and not registered yet (registered into its own file), or the open project again.
+enum class WizardKind { kSite, kProject, kAgain };
+const char* WizardKindName(WizardKind kind);  // "site", "project", "again"
+
 struct WizardSession {
+  WizardKind kind = WizardKind::kSite;
   std::string source;  // the site folder or project file it came from, for messages
-  // The new project's inputs, as ProjectData keeps them.
-  std::string site_dir, cad_model, images_dir;
+  // The new project's inputs, absolute (Accept stores them relative to where it saves).
+  std::string site_dir, cad_model, images_dir, map_source;
+  std::string cad_fingerprint;  // CadFingerprint of cad, kept in the saved project for relinking
+  // An unregistered project's own measurements and region, saved with its registration.
+  std::vector<ProjectMeasurement> kept_measurements;
+  std::vector<std::string> kept_region;
   SlamMap map;
   CadModel cad;
   std::unique_ptr<RayCaster> scene;  // refers to cad: the session never moves (shared_ptr)
@@ -38,6 +48,11 @@ Result<std::shared_ptr<const WizardSession>> OpenSiteSession(const std::filesyst
 // The open project's map and model, to register it again.
 std::shared_ptr<const WizardSession> SessionFromProject(const ProjectData& project, const CadModel& cad,
                                                         const std::string& source);
+// An unregistered project (plumbline new, File > New project) read from `project_file`: its map,
+// and its model and images resolved against the project file (project_paths.hpp). Errors name the
+// model that does not load or the map that cannot be registered (fewer than two keyframes).
+Result<std::shared_ptr<const WizardSession>> SessionFromUnregisteredProject(const ProjectData& project,
+                                                                            const std::filesystem::path& project_file);
 
 // The vertex of the element under a pick ray nearest the hit point (the paper's clicks are corners
 // of an entity); nullopt when the ray misses the model.

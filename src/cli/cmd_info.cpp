@@ -100,6 +100,12 @@ int RunInfo(int argc, char** argv) {
            {"registered", project->registered},
            {"planes", project->planes.size()},
            {"map", MapInfo(project->map, path.string())}};
+    if (!project->keyframe_checks.empty()) {
+      int counts[3] = {0, 0, 0};
+      for (const KeyframeCheck& c : project->keyframe_checks)
+        ++counts[c.state == "agrees" ? 0 : c.state == "undecided" ? 1 : 2];
+      out["keyframe_check"] = {{"agrees", counts[0]}, {"undecided", counts[1]}, {"excluded", counts[2]}};
+    }
     if (project->registered) {
       out["method"] = project->registration.method;
       out["cad_from_map"] = SimJson(project->registration.cad_from_map);

@@ -10,11 +10,13 @@
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/inputs/project_inputs.hpp"
 #include "plumbline/inputs/site.hpp"
+#include "plumbline/metric/keyframe_check.hpp"
 #include "plumbline/project/project.hpp"
 #include "plumbline/project/project_paths.hpp"
 #include "plumbline/registration/horn.hpp"
 #include "plumbline/registration/register.hpp"
 #include "plumbline/slam/map_io.hpp"
+#include "plumbline/spatial/spatial_database.hpp"
 
 namespace plumbline::cli {
 namespace {
@@ -47,6 +49,37 @@ std::vector<Rigid3d> TruthFor(const Site& site, const SlamMap& map, bool* all_fo
   return truth;
 }
 
+// Every keyframe checked against the model through its new pose (metric/keyframe_check.hpp);
+// the verdicts go into the project, a summary into the output.
+json CheckKeyframesInto(ProjectData& project, const CadModel& cad, const fs::path& project_file,
+                        const RegistrationReport& registration) {
+  ProjectData resolved = project;  // images as stored are relative to the project file
+  resolved.images_dir = ResolveInputPath(project.images_dir, project_file).string();
+  auto db = SpatialDatabase::FromData(std::move(resolved), cad);
+  if (!db) return {{"error", db.error().message}};
+  KeyframeCheckOptions options;
+  // The clicked keyframe and its partner are right by construction: trust starts there.
+  options.trusted_keyframes = {registration.keyframe0, registration.keyframe1};
+  options.progress = [](int done, int total) {
+    if (done == total || done % 25 == 0) std::fprintf(stderr, "plumbline: keyframes checked %d/%d\n", done, total);
+  };
+  KeyframeCheckReport r = CheckKeyframes(**db, options);
+  if (!r.error.empty()) return {{"error", r.error}};
+  json excluded = json::array();
+  for (std::size_t k = 0; k < r.keyframes.size(); ++k)
+    if (r.keyframes[k].state == "excluded")
+      excluded.push_back({{"keyframe", r.keyframes[k].keyframe_id},
+                          {"image", project.map.keyframes[k].image},
+                          {"reason", r.keyframes[k].reason}});
+  project.keyframe_checks = std::move(r.keyframes);
+  return {{"agrees", r.agrees},
+          {"undecided", r.undecided},
+          {"excluded", r.excluded},
+          {"excluded_keyframes", excluded},
+          {"view_pairs", {{"compared", r.pairs_compared}, {"agreeing", r.pairs_agreeing}, {"disagreeing", r.pairs_disagreeing}}},
+          {"median_step_m", r.median_step_m}};
+}
+
 int RegisterProjectInPlace(const std::string& file, const Args& args, const RegistrationOptions& base) {
   const auto clicks_file = args.Get("--clicks");
   if (!clicks_file) return Fail("register", "registering a project needs --clicks FILE (docs/registration.md)");
@@ -76,6 +109,7 @@ int RegisterProjectInPlace(const std::string& file, const Args& args, const Regi
   const std::size_t old_planes = project->planes.size();
   project->planes.clear();
   project->point_plane.clear();
+  if (!args.Has("--no-check")) j["keyframe_check"] = CheckKeyframesInto(*project, *cad, file, report);
   if (auto s = SaveProject(*project, file); !s) return Fail("register", s.error().message);
   j["project"] = file;
   if (old_planes) j["notes"].push_back(std::to_string(old_planes) + " planes of the previous registration cleared: run plumbline planes");
@@ -90,14 +124,17 @@ int RegisterProjectInPlace(const std::string& file, const Args& args, const Regi
 
 int RunRegister(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--clicks", "--method", "--map"}, {"--help"}, &args); !e.empty())
+  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--clicks", "--method", "--map"}, {"--help", "--no-check"}, &args); !e.empty())
     return Fail("register", e);
   if (args.Has("--help") || args.positional.size() != 1) {
-    std::cout << "usage: plumbline register PROJECT --clicks FILE [--method paper|refined]\n"
+    std::cout << "usage: plumbline register PROJECT --clicks FILE [--method paper|refined] [--no-check]\n"
                  "       plumbline register SITE_DIR --out PROJECT [--clicks FILE] [--map PATH] [--method paper|refined]\n"
+                 "                          [--no-check]\n"
                  "  four CAD<->keyframe clicks align the SLAM map to the CAD model. A project made by\n"
                  "  plumbline new is registered in place; a site folder (default clicks: its\n"
-                 "  ground_truth.json; --map: another map of the same images, e.g. COLMAP's) is saved to PROJECT.\n";
+                 "  ground_truth.json; --map: another map of the same images, e.g. COLMAP's) is saved to PROJECT.\n"
+                 "  Then every keyframe is checked against the model; those that disagree are excluded\n"
+                 "  from queries, inspection and texturing (--no-check: skip).\n";
     return args.Has("--help") ? 0 : 1;
   }
   RegistrationOptions options;
@@ -178,6 +215,7 @@ int RunRegister(int argc, char** argv) {
                                               PortableInputPath(site->images_dir, *out));
   project.map_source = PortableInputPath(map_input->source, *out);
   project.cad_fingerprint = CadFingerprint(*cad);
+  if (!args.Has("--no-check")) j["keyframe_check"] = CheckKeyframesInto(project, *cad, *out, report);
   if (auto s = SaveProject(project, *out); !s) return Fail("register", s.error().message);
   j["project"] = *out;
   for (const std::string& note : map_input->notes) j["notes"].push_back(note);

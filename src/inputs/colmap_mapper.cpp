@@ -83,7 +83,8 @@ Status RunStep(Run& run, const std::string& stage, const std::string& what,
   SubprocessOptions sub;
   sub.argv = {run.options.program, command};
   sub.argv.insert(sub.argv.end(), args.begin(), args.end());
-  sub.env = {{"QT_QPA_PLATFORM", "offscreen"}};
+  // glog's files go into the run's folder, not /tmp (where every COLMAP step would leave two).
+  sub.env = {{"QT_QPA_PLATFORM", "offscreen"}, {"GLOG_log_dir", fs::absolute(run.work).string()}};
   sub.working_dir = run.work;
   sub.log_file = run.log();
   sub.cancelled = run.options.cancelled;

@@ -14,6 +14,7 @@ void ApplyRegistration(ProjectData& project) {
   project.point_in_cad.reserve(map.points.size());
   for (const MapPoint& p : map.points) project.point_in_cad.push_back(cad_from_map * p.position);
   project.registered = true;
+  project.keyframe_checks.clear();  // checks of the previous registration's poses
 }
 
 ProjectData MakeRegisteredProject(SlamMap map, RegistrationRecord registration, std::string site_dir,

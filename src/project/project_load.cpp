@@ -246,6 +246,24 @@ std::string ReadTables(Database& db, ProjectData& p) {
     if (!why.empty()) return why;
   }
 
+  // Version 5 added the keyframe checks.
+  if (p.schema_version >= 5) {
+    why = ForEachRow(db, "keyframe_checks",
+                     "SELECT keyframe_id, state, windows_expected, windows_agreeing, points, points_on_model, "
+                     "reason FROM keyframe_checks ORDER BY ordinal",
+                     [&](Row& r) {
+                       KeyframeCheck c;
+                       c.keyframe_id = r.Int(0, "keyframe_id");
+                       c.state = r.Text(1, "state");
+                       c.windows_expected = r.SmallInt(2, "windows_expected", 0, INT32_MAX);
+                       c.windows_agreeing = r.SmallInt(3, "windows_agreeing", 0, INT32_MAX);
+                       c.points = r.SmallInt(4, "points", 0, INT32_MAX);
+                       c.points_on_model = r.SmallInt(5, "points_on_model", 0, INT32_MAX);
+                       c.reason = r.Text(6, "reason");
+                       p.keyframe_checks.push_back(std::move(c));
+                     });
+    if (!why.empty()) return why;
+  }
   std::unordered_map<std::int64_t, std::size_t> point_index;
   point_index.reserve(map.points.size());
   for (std::size_t i = 0; i < map.points.size(); ++i) point_index.emplace(map.points[i].id, i);

@@ -96,6 +96,20 @@ CREATE TABLE region (
 );
 )sql";
 
+// Version 5. One row per keyframe checked against the model, in map order.
+const char* const kKeyframeChecksTable = R"sql(
+CREATE TABLE keyframe_checks (
+  keyframe_id      INTEGER PRIMARY KEY REFERENCES keyframes(id),
+  ordinal          INTEGER NOT NULL UNIQUE,
+  state            TEXT NOT NULL,
+  windows_expected INTEGER NOT NULL,
+  windows_agreeing INTEGER NOT NULL,
+  points           INTEGER NOT NULL,
+  points_on_model  INTEGER NOT NULL,
+  reason           TEXT NOT NULL
+);
+)sql";
+
 const char* const kIndexes = "CREATE INDEX observations_by_keyframe ON observations (keyframe_id);";
 
 std::string DescribeFailure(const sqlite::Database& db) {

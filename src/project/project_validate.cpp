@@ -120,9 +120,30 @@ std::string FindRegionProblem(const ProjectData& project) {
   return {};
 }
 
+// One check per keyframe, in map order, only for a registered map, with a known state.
+std::string FindKeyframeCheckProblem(const ProjectData& project) {
+  if (project.keyframe_checks.empty()) return {};
+  if (!project.registered) return "keyframe checks in a project that is not registered";
+  if (project.keyframe_checks.size() != project.map.keyframes.size())
+    return "keyframe checks: " + std::to_string(project.keyframe_checks.size()) + " for " +
+           std::to_string(project.map.keyframes.size()) + " keyframes (one per keyframe, in map order)";
+  for (std::size_t i = 0; i < project.keyframe_checks.size(); ++i) {
+    const KeyframeCheck& c = project.keyframe_checks[i];
+    if (c.keyframe_id != project.map.keyframes[i].id)
+      return "keyframe check " + std::to_string(i) + ": names keyframe " + std::to_string(c.keyframe_id) + ", expected " +
+             std::to_string(project.map.keyframes[i].id);
+    if (c.state != "agrees" && c.state != "undecided" && c.state != "excluded")
+      return "keyframe check of keyframe " + std::to_string(c.keyframe_id) + ": unknown state '" + c.state + "'";
+    if (c.windows_agreeing > c.windows_expected || c.points_on_model > c.points)
+      return "keyframe check of keyframe " + std::to_string(c.keyframe_id) + ": more agreeing than checked";
+  }
+  return {};
+}
+
 }  // namespace
 
 std::string FindProblem(const ProjectData& project) {
+  if (std::string why = FindKeyframeCheckProblem(project); !why.empty()) return why;
   if (std::string why = FindMapProblem(project.map); !why.empty()) return why;
   if (std::string why = FindPlaneProblem(project); !why.empty()) return why;
   if (std::string why = FindMeasurementProblem(project); !why.empty()) return why;

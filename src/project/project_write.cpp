@@ -194,6 +194,24 @@ bool WriteRegion(sqlite::Database& db, const ProjectData& project) {
   return true;
 }
 
+bool WriteKeyframeChecks(sqlite::Database& db, const ProjectData& project) {
+  std::optional<Statement> s = db.Prepare("INSERT INTO keyframe_checks VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  if (!s) return false;
+  for (std::size_t i = 0; i < project.keyframe_checks.size(); ++i) {
+    const KeyframeCheck& c = project.keyframe_checks[i];
+    s->Bind(1, c.keyframe_id);
+    s->Bind(2, static_cast<std::int64_t>(i));
+    s->Bind(3, c.state);
+    s->Bind(4, c.windows_expected);
+    s->Bind(5, c.windows_agreeing);
+    s->Bind(6, c.points);
+    s->Bind(7, c.points_on_model);
+    s->Bind(8, c.reason);
+    if (!s->Run()) return false;
+  }
+  return true;
+}
+
 bool WriteMeta(sqlite::Database& db, const ProjectData& project) {
   std::optional<Statement> s = db.Prepare("INSERT INTO meta VALUES (?, ?)");
   if (!s) return false;

@@ -1,4 +1,4 @@
-// One writer per table of schema version 4, in the order SaveProject writes them. Private to
+// One writer per table of schema version 5, in the order SaveProject writes them. Private to
 // src/project/.
 #pragma once
 
@@ -24,6 +24,7 @@ bool WriteRegistration(sqlite::Database& db, const ProjectData& project);
 bool WritePlanes(sqlite::Database& db, const ProjectData& project);
 bool WriteMeasurements(sqlite::Database& db, const ProjectData& project);
 bool WriteRegion(sqlite::Database& db, const ProjectData& project);
+bool WriteKeyframeChecks(sqlite::Database& db, const ProjectData& project);
 bool WriteMeta(sqlite::Database& db, const ProjectData& project);
 
 // meta goes last: should the pages of an unfinished transaction ever reach a file without their
@@ -37,6 +38,7 @@ inline constexpr Table kTables[] = {
     {"planes", WritePlanes},
     {"measurements", WriteMeasurements},
     {"region", WriteRegion},
+    {"keyframe_checks", WriteKeyframeChecks},
     {"meta", WriteMeta},
 };
 

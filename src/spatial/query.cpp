@@ -80,6 +80,7 @@ std::vector<RankedView> RankViews(const SpatialDatabase& db, const ElementFace& 
   };
   std::vector<Candidate> candidates;
   for (size_t k = 0; k < kfs.size(); ++k) {
+    if (db.Excluded(k)) continue;
     const auto& g = db.Geometry(k);
     const Camera& cam = db.CameraOf(k);
     const Eigen::Vector3d to_face = face.centre - g.centre;

@@ -55,6 +55,9 @@ Result<std::unique_ptr<SpatialDatabase>> SpatialDatabase::FromData(ProjectData p
       }
     db->slack_px_.push_back(slack);
   }
+  db->excluded_.assign(db->project_.map.keyframes.size(), false);
+  for (std::size_t k = 0; k < db->project_.keyframe_checks.size() && k < db->excluded_.size(); ++k)
+    db->excluded_[k] = db->project_.keyframe_checks[k].state == "excluded";
   for (const Rigid3d& pose : db->project_.keyframe_cam_from_cad)
     db->geometry_.push_back({pose.R(), pose.translation, pose.Center()});
   return db;

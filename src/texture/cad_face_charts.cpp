@@ -156,6 +156,7 @@ std::vector<int> FrustumKeyframes(const SpatialDatabase& db, const TexturePlane&
   const Eigen::Vector3d origin = tp.cad_from_plane.translation;
   std::vector<int> keyframes;
   for (size_t k = 0; k < db.project().keyframe_cam_from_cad.size(); ++k) {
+    if (db.Excluded(k)) continue;  // its pose disagrees with the model (keyframe_check.hpp)
     const auto& g = db.Geometry(k);
     if (tp.outward_normal.dot(g.centre - origin) <= 0) continue;  // behind the face
     const ImageProjector projector(db.CameraOf(k));

@@ -3,7 +3,7 @@
 # --script and checked through --dump-state and --screenshot.
 plumbline_test(app_test
   SOURCES script_test.cpp view_camera_test.cpp model_mesh_test.cpp app_core_test.cpp region_select_test.cpp
-          fly_camera_test.cpp script_region_fly_test.cpp
+          fly_camera_test.cpp script_region_fly_test.cpp project_dialogs_test.cpp
   LIBS plumbline_app_core)
 
 # The registered project the GUI tests open: the tiny site (fixture tiny_site), registered and with
@@ -28,9 +28,10 @@ add_dependencies(app_gui_test plumbline-app)
 gtest_discover_tests(app_gui_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
 
-# The registration wizard's work, without a window, on the tiny site.
-add_executable(wizard_test wizard_test.cpp)
-target_link_libraries(wizard_test PRIVATE plumbline_app_core GTest::gtest_main)
+# The registration wizard's work, without a window, on the tiny site; File > New project and
+# Locate without a window (new_project_test.cpp, with a fake colmap).
+add_executable(wizard_test wizard_test.cpp new_project_test.cpp)
+target_link_libraries(wizard_test PRIVATE plumbline_app_core opencv_core opencv_imgcodecs GTest::gtest_main)
 target_compile_definitions(wizard_test PRIVATE TINY_SITE="${APP_TINY_SITE}")
 gtest_discover_tests(wizard_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
 

@@ -140,6 +140,19 @@ inline void ExpectProjectsEqual(const ProjectData& want, const ProjectData& got)
   EXPECT_EQ(want.site_dir, got.site_dir);
   EXPECT_EQ(want.cad_model, got.cad_model);
   EXPECT_EQ(want.images_dir, got.images_dir);
+  EXPECT_EQ(want.map_source, got.map_source);
+  EXPECT_EQ(want.cad_fingerprint, got.cad_fingerprint);
+  ASSERT_EQ(want.keyframe_checks.size(), got.keyframe_checks.size());
+  for (std::size_t i = 0; i < want.keyframe_checks.size(); ++i) {
+    const KeyframeCheck &a = want.keyframe_checks[i], &b = got.keyframe_checks[i];
+    EXPECT_EQ(a.keyframe_id, b.keyframe_id);
+    EXPECT_EQ(a.state, b.state);
+    EXPECT_EQ(a.windows_expected, b.windows_expected);
+    EXPECT_EQ(a.windows_agreeing, b.windows_agreeing);
+    EXPECT_EQ(a.points, b.points);
+    EXPECT_EQ(a.points_on_model, b.points_on_model);
+    EXPECT_EQ(a.reason, b.reason);
+  }
   ASSERT_EQ(want.map.cameras.size(), got.map.cameras.size());
   for (std::size_t i = 0; i < want.map.cameras.size(); ++i) {
     const Camera &w = want.map.cameras[i], &g = got.map.cameras[i];

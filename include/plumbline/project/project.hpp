@@ -20,11 +20,12 @@ namespace plumbline {
 
 // The schema this build writes, and the oldest it still reads. Version 2 added the planes and the
 // point-plane assignment; version 3 the engineer's measurements (the workstation's list, paper
-// section 5.5); version 4 the inspection region (paper Figure 2a). Older files load with what
-// they lack empty, and saving one writes version 4.
+// section 5.5); version 4 the inspection region (paper Figure 2a); version 5 the keyframe checks
+// against the model (issue 12). Older files load with what they lack empty, and saving one writes
+// version 5.
 // Files outside [kOldestReadableProjectSchema, kProjectSchemaVersion] are refused with a message
 // saying which.
-inline constexpr int kProjectSchemaVersion = 4;
+inline constexpr int kProjectSchemaVersion = 5;
 inline constexpr int kOldestReadableProjectSchema = 1;
 
 // A plane fitted to the aligned map (paper section 5.3), CAD frame: normal . x + offset = 0, with
@@ -47,6 +48,19 @@ struct ProjectMeasurement {
   std::string method;   // "plane" or "paper" (metric/measure.hpp)
   std::string element;  // the CAD element whose plane was used; may be empty
   std::string created;  // when it was measured, ISO 8601 UTC ("2024-05-01T12:00:00Z")
+};
+
+// A keyframe of the registered map checked against the model (metric/keyframe_check.hpp): does
+// what it shows agree with the CAD model seen through its pose? An excluded keyframe is left out
+// of queries, inspection and texturing; the others are used.
+struct KeyframeCheck {
+  std::int64_t keyframe_id = 0;
+  std::string state;  // "agrees", "undecided" (too little to tell) or "excluded"
+  int windows_expected = 0;   // CAD windows its pose shows whole
+  int windows_agreeing = 0;   // of those, a detected window lies on the projected outline
+  int points = 0;             // map points it observes
+  int points_on_model = 0;    // of those, within the check's distance of a CAD surface
+  std::string reason;         // for the engineer
 };
 
 // The registration result kept in the project.
@@ -93,6 +107,9 @@ struct ProjectData {
   // takes every facade plane. Empty before version 4. Names are not checked against the model here
   // (the project does not load it); an entry the model lacks is the texturing's error.
   std::vector<std::string> region;
+  // The registered keyframes checked against the model, one per keyframe in map order, or empty
+  // (not checked: older files, or a registration that ran no check). Only when registered.
+  std::vector<KeyframeCheck> keyframe_checks;
 };
 
 // A registered project from a map and its registration: the inputs' paths as given, the
@@ -101,8 +118,8 @@ ProjectData MakeRegisteredProject(SlamMap map, RegistrationRecord registration, 
                                   std::string cad_model, std::string images_dir);
 
 // Fills keyframe_cam_from_cad (TransformPose of each cam_from_map, metric translation) and
-// point_in_cad (cad_from_map * position, metres) from map and registration.cad_from_map, and sets
-// registered.
+// point_in_cad (cad_from_map * position, metres) from map and registration.cad_from_map, sets
+// registered, and clears keyframe_checks (they checked the previous poses).
 void ApplyRegistration(ProjectData& project);
 
 struct ProjectSaveOptions {

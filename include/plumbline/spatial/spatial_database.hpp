@@ -43,6 +43,9 @@ class SpatialDatabase {
     Eigen::Vector3d t, centre;
   };
   const KeyframeGeometry& Geometry(std::size_t keyframe_index) const { return geometry_[keyframe_index]; }
+  // Whether the keyframe check excluded it (its pose disagrees with the model): it is in no
+  // ranked view, so queries, inspection and texturing leave it out.
+  bool Excluded(std::size_t keyframe_index) const { return excluded_[keyframe_index]; }
   // Keyframe images are resolved against the project's images_dir.
   std::filesystem::path ImagePath(std::size_t keyframe_index) const;
 
@@ -56,6 +59,7 @@ class SpatialDatabase {
   std::vector<KeyframeGeometry> geometry_;
   std::vector<double> slack_px_;  // per camera
   std::filesystem::path images_dir_;
+  std::vector<bool> excluded_;
   Eigen::Vector3d model_centre_ = Eigen::Vector3d::Zero();  // resolved against the project file's folder
 };
 

@@ -1,0 +1,62 @@
+#include "project_opening.hpp"
+
+#include <chrono>
+
+namespace plumbline::app {
+
+Result<OpenedProject> OpenProjectFile(const std::string& path) {
+  const auto start = std::chrono::steady_clock::now();
+  Result<std::unique_ptr<SpatialDatabase>> db = SpatialDatabase::Open(path);
+  if (!db.ok()) return Error{db.error().message};
+  OpenedProject opened;
+  opened.mesh = BuildModelMesh((*db)->cad());
+  if (opened.mesh.triangle_count() == 0)
+    return Error{path + ": the CAD model " + (*db)->cad().source + " has no triangles to show"};
+  opened.db = std::shared_ptr<const SpatialDatabase>(std::move(*db));
+  opened.path = path;
+  opened.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return opened;
+}
+
+Result<ProjectOpening> OpenAnyProjectFile(const std::string& path) {
+  Result<ProjectData> project = LoadProject(path);
+  if (!project.ok()) return project.error();
+  ProjectOpening out;
+  out.path = path;
+  // MissingInputs says "model <path>" / "images <path>".
+  for (const std::string& m : MissingInputs(*project, path)) {
+    const std::size_t space = m.find(' ');
+    out.missing.push_back({m.substr(0, space), space == std::string::npos ? "" : m.substr(space + 1)});
+  }
+  if (!out.missing.empty()) {
+    out.kind = ProjectOpening::Kind::kMissingInputs;
+    return out;
+  }
+  if (project->registered) {
+    Result<OpenedProject> opened = OpenProjectFile(path);
+    if (!opened.ok()) return opened.error();
+    out.opened = std::move(*opened);
+    return out;
+  }
+  Result<std::shared_ptr<const WizardSession>> session = SessionFromUnregisteredProject(*project, path);
+  if (!session.ok()) return Error{path + ": " + session.error().message};
+  out.kind = ProjectOpening::Kind::kUnregistered;
+  out.session = std::move(*session);
+  out.mesh = BuildModelMesh(out.session->cad);
+  if (out.mesh.triangle_count() == 0)
+    return Error{path + ": the CAD model " + out.session->cad_model + " has no triangles to show"};
+  return out;
+}
+
+Result<ProjectOpening> RelinkAndOpen(const std::string& path, const RelinkInputs& inputs,
+                                     std::vector<std::string>* relinked) {
+  Result<ProjectData> project = LoadProject(path);
+  if (!project.ok()) return project.error();
+  Result<std::vector<std::string>> done = RelinkProject(*project, path, inputs);
+  if (!done.ok()) return done.error();
+  if (Status saved = SaveProject(*project, path); !saved.ok()) return saved.error();
+  if (relinked) *relinked = std::move(*done);
+  return OpenAnyProjectFile(path);
+}
+
+}  // namespace plumbline::app

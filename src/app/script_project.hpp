@@ -1,0 +1,29 @@
+// Script commands of File > New project, the folder browser, Locate... and the wizard's clicks
+// file (docs/workstation.md, "Scripts"); played by ScriptPlayer::ExecuteProject
+// (script_player_project.cpp). Paths are single words here (no spaces):
+//
+//   file_new                      File > New project... (opens the window)
+//   new_project MODEL IMAGES MAP|colmap PROJECT   fills the window's fields (colmap: the COLMAP
+//                                 checkbox), then Create
+//   new_project_cancel            the window's Cancel while Create runs
+//   browse FIELD [PATH]           a field's "..." browser, at PATH (FIELD: model images map project
+//                                 locate_model locate_images)
+//   browse_click NAME             a click on an entry (".." goes up): enters a folder, selects a file
+//   browse_double NAME            a double-click on an entry: picks a file
+//   browse_choose                 the browser's Choose button
+//   relink model|images PATH      Locate...: the moved input is at PATH
+//   save_clicks [FILE]            the wizard's Save clicks... (default: beside the project)
+//   open_recent I                 the I-th recent project (0 = newest)
+#pragma once
+
+#include <string>
+
+#include "script.hpp"
+
+namespace plumbline::app {
+
+// Empty when the command's arguments make sense (after the generic count check in ParseScript);
+// otherwise why not. Commands that are not these pass.
+std::string CheckProjectCommand(const ScriptCommand& command);
+
+}  // namespace plumbline::app

@@ -1,0 +1,137 @@
+#include "view_consistency.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace plumbline::view_consistency {
+namespace {
+
+// A full-resolution pixel as a half-resolution one: half pixel i is centred on full 2i + 0.5.
+Eigen::Vector2d ToHalf(const Eigen::Vector2d& full) { return (full - Eigen::Vector2d(0.5, 0.5)) / 2; }
+
+// Samples of `image` (half resolution) at the projections of `points` through `k`'s pose; false
+// when one falls outside.
+bool Sample(const SpatialDatabase& db, std::size_t k, const GrayImage& image, const std::vector<Eigen::Vector3d>& points,
+            std::vector<double>* out) {
+  const auto& g = db.Geometry(k);
+  const Camera& cam = db.CameraOf(k);
+  out->clear();
+  for (const Eigen::Vector3d& x : points) {
+    const auto px = cam.Project(g.R * x + g.t);
+    if (!px) return false;
+    const Eigen::Vector2d h = ToHalf(*px);
+    if (!image.Contains(h.x(), h.y(), 1)) return false;
+    out->push_back(image.Sample(h.x(), h.y()));
+  }
+  return true;
+}
+
+// Zero-mean, unit-norm in place; false for a flat patch (nothing to compare).
+bool Normalise(std::vector<double>& v) {
+  double mean = 0;
+  for (double x : v) mean += x;
+  mean /= v.size();
+  double norm = 0;
+  for (double& x : v) x -= mean, norm += x * x;
+  if (norm < 4.0 * v.size()) return false;  // below 2 grey levels of spread
+  norm = std::sqrt(norm);
+  for (double& x : v) x /= norm;
+  return true;
+}
+
+}  // namespace
+
+GrayImage HalfResolution(const GrayImage& image) {
+  GrayImage h;
+  h.width = image.width / 2;
+  h.height = image.height / 2;
+  h.pixels.resize(static_cast<std::size_t>(h.width) * h.height);
+  for (int y = 0; y < h.height; ++y)
+    for (int x = 0; x < h.width; ++x)
+      h.pixels[static_cast<std::size_t>(y) * h.width + x] =
+          0.25f * (image.at(2 * x, 2 * y) + image.at(2 * x + 1, 2 * y) + image.at(2 * x, 2 * y + 1) +
+                   image.at(2 * x + 1, 2 * y + 1));
+  return h;
+}
+
+PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images,
+                        const std::vector<std::vector<std::size_t>>& on_model, const Options& o) {
+  PairScores scores;
+  const ProjectData& p = db.project();
+  const std::size_t n = p.map.keyframes.size();
+  const double cos_max = std::cos(o.max_view_angle_deg * M_PI / 180);
+  const int r = o.patch_radius, s = o.search_radius;
+  std::vector<double> a, b;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (images[k].pixels.empty()) continue;
+    const auto& gk = db.Geometry(k);
+    // Where keyframe k's pose says it sees the model: a grid of pixels cast onto it. Sampling
+    // what the model predicts (not only where k found features) also tests where k's image shows
+    // sky or another wall while the model says wall: the corners of the building.
+    const Camera& cam_k = db.CameraOf(k);
+    const int cols = 8, rows = std::max(2, o.samples_per_keyframe / cols);
+    for (int gy = 0; gy < rows; ++gy)
+      for (int gx = 0; gx < cols; ++gx) {
+      const Eigen::Vector2d pixel((gx + 0.5) * cam_k.width / cols, (gy + 0.5) * cam_k.height / rows);
+      const Eigen::Vector3d ray_in_cad = gk.R.transpose() * cam_k.RayFromPixel(pixel);
+      const auto hit = db.scene().FirstHit(gk.centre, ray_in_cad);
+      if (!hit) continue;
+      struct { Eigen::Vector3d point, normal; } hit_surface{hit->point, hit->normal};
+      const auto* surface = &hit_surface;
+      const Eigen::Vector3d c = surface->point;
+      Eigen::Vector3d normal = surface->normal;
+      if (normal.dot(gk.centre - c) < 0) normal = -normal;  // the side keyframe k sees
+      const Eigen::Vector3d ray_k = (c - gk.centre).normalized();
+      // The surface grid: spacing from keyframe k's pixel footprint at the point.
+      const double step = o.sample_spacing_px * (c - gk.centre).norm() / db.CameraOf(k).fx;
+      const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+      auto grid = [&](int du, int dv) {
+        std::vector<Eigen::Vector3d> g;
+        for (int v = -r; v <= r; ++v)
+          for (int u = -r; u <= r; ++u) g.push_back(c + 0.005 * normal + step * ((u + du) * t1 + (v + dv) * t2));
+        return g;
+      };
+      if (!Sample(db, k, images[k], grid(0, 0), &a)) continue;
+      const bool flat_k = !Normalise(a);
+      // Neighbours: keyframes that see the point from nearly the same side, nearest first.
+      std::vector<std::pair<double, std::size_t>> near;
+      for (std::size_t j = 0; j < n; ++j) {
+        if (j == k || images[j].pixels.empty()) continue;
+        const auto& gj = db.Geometry(j);
+        const Eigen::Vector3d to = c - gj.centre;
+        if (normal.dot(-to) <= 0 || to.normalized().dot(ray_k) < cos_max) continue;
+        const auto px = db.CameraOf(j).Project(gj.R * c + gj.t);
+        if (!px || !db.CameraOf(j).IsInside(*px)) continue;
+        near.push_back({(gj.centre - gk.centre).norm(), j});
+      }
+      std::sort(near.begin(), near.end());
+      int compared = 0;
+      for (const auto& [distance, j] : near) {
+        if (compared >= o.neighbours) break;
+        const auto& gj = db.Geometry(j);
+        const Eigen::Vector3d to = c + 0.01 * normal - gj.centre;
+        if (db.scene().Occluded(gj.centre, to, 0.0, to.norm() - 0.02)) continue;
+        // Flat in one and textured in the other is a disagreement (0); flat in both says nothing.
+        if (!Sample(db, j, images[j], grid(0, 0), &b)) continue;
+        const bool flat_j = !Normalise(b);
+        ++compared;
+        if (flat_k || flat_j) {
+          if (flat_k != flat_j) scores[{std::min(k, j), std::max(k, j)}].push_back(0.0);
+          continue;
+        }
+        double best = -1;
+        for (int dv = -s; dv <= s; ++dv)
+          for (int du = -s; du <= s; ++du) {
+            if (!Sample(db, j, images[j], grid(du, dv), &b) || !Normalise(b)) continue;
+            double dot = 0;
+            for (std::size_t q = 0; q < a.size(); ++q) dot += a[q] * b[q];
+            best = std::max(best, dot);
+          }
+        if (best > -1) scores[{std::min(k, j), std::max(k, j)}].push_back(best);
+      }
+    }
+  }
+  return scores;
+}
+
+}  // namespace plumbline::view_consistency

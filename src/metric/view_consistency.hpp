@@ -1,0 +1,39 @@
+// Do two keyframes agree on what a wall looks like? Pairs of registered keyframes compared through
+// the model: a grid of one keyframe's pixels is cast onto the model, and around each hit a small
+// grid on the surface is projected into both images and compared by NCC (the best over a small search in the
+// surface plane, so that centimetres of pose error do not count). Private to src/metric/
+// (keyframe_check.cpp).
+#pragma once
+
+#include <cstddef>
+#include <map>
+#include <utility>
+#include <vector>
+
+#include "plumbline/image/gray_image.hpp"
+#include "plumbline/spatial/spatial_database.hpp"
+
+namespace plumbline::view_consistency {
+
+struct Options {
+  int samples_per_keyframe = 48;   // pixels cast onto the model per keyframe (an 8-column grid)
+  int neighbours = 8;              // other keyframes compared per point, nearest centres first
+  double max_view_angle_deg = 40;  // between the two viewing rays at the point
+  int patch_radius = 5;            // 11 x 11 samples on the surface
+  double sample_spacing_px = 4;    // in the first keyframe's full-resolution pixels
+  int search_radius = 4;           // grid steps searched in each surface direction
+};
+
+// One keyframe pair's comparisons: the NCC of each compared point.
+using PairScores = std::map<std::pair<std::size_t, std::size_t>, std::vector<double>>;
+
+// `images`: every keyframe's image at half resolution (index-aligned with the map's keyframes; an
+// empty image is skipped). `on_model[k]`: indices of map points keyframe k observes that lie on
+// the model. Pairs are keyed (smaller index, larger index).
+PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images,
+                        const std::vector<std::vector<std::size_t>>& on_model, const Options& options);
+
+// Half resolution by 2x2 means (pixel (i, j) covers full-resolution pixels 2i..2i+1).
+GrayImage HalfResolution(const GrayImage& image);
+
+}  // namespace plumbline::view_consistency
