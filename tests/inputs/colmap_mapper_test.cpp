@@ -189,6 +189,8 @@ TEST(ColmapOptions, CheckNamesTheBadOption) {
   EXPECT_NE(bad([](ColmapOptions& o) { o.min_model_images = 0; }).find("min_model_images"),
             std::string::npos);
   EXPECT_TRUE(bad([](ColmapOptions& o) { o.camera_model = "FULL_OPENCV"; }).empty());
+  EXPECT_NE(bad([](ColmapOptions& o) { o.camera_params = "500;320"; }).find("camera_params"), std::string::npos);
+  EXPECT_NE(bad([](ColmapOptions& o) { o.refine_intrinsics = false; }).find("camera_params"), std::string::npos);
 }
 
 TEST(RunColmapMapper, OneModelWithProgressIndexAndLeftOutImage) {
@@ -255,7 +257,7 @@ TEST(RunColmapMapper, OneModelWithProgressIndexAndLeftOutImage) {
   const std::string calls = Slurp(tmp.path() / "calls.txt");
   for (const char* a :
        {"feature_extractor --database_path database.db --image_path", "--image_list_path",
-        "--ImageReader.single_camera 1 --ImageReader.camera_model OPENCV",
+        "--ImageReader.single_camera 1 --ImageReader.camera_model RADIAL",
         "--SiftExtraction.use_gpu 0 --SiftExtraction.num_threads -1",
         "--SiftExtraction.max_num_features 4096",
         "sequential_matcher --database_path database.db --SiftMatching.use_gpu 0 "
@@ -265,6 +267,8 @@ TEST(RunColmapMapper, OneModelWithProgressIndexAndLeftOutImage) {
         "QT=offscreen"})
     EXPECT_NE(calls.find(a), std::string::npos) << a << "\nin\n" << calls;
   EXPECT_EQ(calls.find("max_image_size"), std::string::npos);
+  EXPECT_EQ(calls.find("camera_params"), std::string::npos);  // self-calibrated by default
+  EXPECT_EQ(calls.find("ba_refine"), std::string::npos);
 }
 
 TEST(RunColmapMapper, SplitModelsAreOrderedAndSmallOnesDropped) {
@@ -276,6 +280,9 @@ TEST(RunColmapMapper, SplitModelsAreOrderedAndSmallOnesDropped) {
   options.program = WriteFake(tmp.path(), {"3 5 2"}).string();
   options.matcher = "exhaustive";
   options.max_image_size = 1600;
+  // A calibrated camera, kept fixed through COLMAP's bundle adjustment.
+  options.camera_params = "500,320,180,-0.06,0.012";
+  options.refine_intrinsics = false;
   std::vector<ColmapProgress> match;
   options.progress = [&](const ColmapProgress& p) {
     if (p.stage == "match") match.push_back(p);
@@ -305,6 +312,10 @@ TEST(RunColmapMapper, SplitModelsAreOrderedAndSmallOnesDropped) {
   const std::string calls = Slurp(tmp.path() / "calls.txt");
   EXPECT_NE(calls.find("exhaustive_matcher --database_path database.db"), std::string::npos);
   EXPECT_NE(calls.find("--SiftExtraction.max_image_size 1600"), std::string::npos);
+  EXPECT_NE(calls.find("--ImageReader.camera_params 500,320,180,-0.06,0.012"), std::string::npos);
+  for (const char* flag : {"--Mapper.ba_refine_focal_length 0", "--Mapper.ba_refine_principal_point 0",
+                           "--Mapper.ba_refine_extra_params 0"})
+    EXPECT_NE(calls.find(flag), std::string::npos) << flag;
 }
 
 // Nothing of a failed run is left: no out_dir and no work folder beside it.
