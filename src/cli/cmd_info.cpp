@@ -1,6 +1,7 @@
 // plumbline info: what is in a file someone sent you — a CAD model, a SLAM map or a site folder.
 #include <fstream>
 #include <iostream>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -101,10 +102,9 @@ int RunInfo(int argc, char** argv) {
            {"planes", project->planes.size()},
            {"map", MapInfo(project->map, path.string())}};
     if (!project->keyframe_checks.empty()) {
-      int counts[3] = {0, 0, 0};
-      for (const KeyframeCheck& c : project->keyframe_checks)
-        ++counts[c.state == "agrees" ? 0 : c.state == "undecided" ? 1 : 2];
-      out["keyframe_check"] = {{"agrees", counts[0]}, {"undecided", counts[1]}, {"excluded", counts[2]}};
+      std::map<std::string, int> counts = {{"agrees", 0}, {"undecided", 0}, {"excluded", 0}, {"relocalised", 0}};
+      for (const KeyframeCheck& c : project->keyframe_checks) ++counts[c.state];
+      out["keyframe_check"] = counts;
     }
     if (project->registered) {
       out["method"] = project->registration.method;

@@ -229,6 +229,12 @@ KeyframeCheckReport CheckKeyframes(const SpatialDatabase& db, const KeyframeChec
     }
   }
 
+  r.run.assign(run_of.begin(), run_of.end());
+  r.trusted_agreements.assign(n, 0);
+  if (views_test)
+    for (std::size_t k = 0; k < n; ++k)
+      for (std::size_t j : agree_with[k])
+        r.trusted_agreements[k] += run_of[j] != run_of[k] && run_state[run_of[j]] == 1;
   for (std::size_t k = 0; k < n; ++k) {
     KeyframeCheck c;
     c.keyframe_id = keyframes[k].id;

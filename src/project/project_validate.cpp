@@ -132,7 +132,7 @@ std::string FindKeyframeCheckProblem(const ProjectData& project) {
     if (c.keyframe_id != project.map.keyframes[i].id)
       return "keyframe check " + std::to_string(i) + ": names keyframe " + std::to_string(c.keyframe_id) + ", expected " +
              std::to_string(project.map.keyframes[i].id);
-    if (c.state != "agrees" && c.state != "undecided" && c.state != "excluded")
+    if (c.state != "agrees" && c.state != "undecided" && c.state != "excluded" && c.state != "relocalised")
       return "keyframe check of keyframe " + std::to_string(c.keyframe_id) + ": unknown state '" + c.state + "'";
     if (c.windows_agreeing > c.windows_expected || c.points_on_model > c.points)
       return "keyframe check of keyframe " + std::to_string(c.keyframe_id) + ": more agreeing than checked";

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "../common/registered_site.hpp"
+#include "plumbline/metric/keyframe_relocalise.hpp"
 #include "plumbline/spatial/query.hpp"
 
 namespace plumbline {
@@ -59,7 +60,9 @@ TEST(KeyframeCheck, KeyframesOfAGluedFacadeAreExcludedAndLeaveTheQueries) {
   }
   auto db = SpatialDatabase::FromData(p, cad);
   ASSERT_TRUE(db.ok()) << db.error().message;
-  const KeyframeCheckReport r = CheckKeyframes(**db);
+  KeyframeCheckOptions options;
+  options.trusted_keyframes = {p.map.keyframes[0].id, p.map.keyframes[1].id};  // as register trusts its clicks
+  const KeyframeCheckReport r = CheckKeyframes(**db, options);
   ASSERT_TRUE(r.error.empty()) << r.error;
   for (std::size_t k = 0; k < n; ++k) {
     const bool is_glued = glued.count(r.keyframes[k].keyframe_id) > 0;
@@ -81,6 +84,25 @@ TEST(KeyframeCheck, KeyframesOfAGluedFacadeAreExcludedAndLeaveTheQueries) {
     }
   }
   EXPECT_GT(views, 0);
+
+  // Re-localised by their windows: the four move back where the registration had them (within 10
+  // cm), confirmed by the keyframes that see the same wall.
+  const ProjectData before = s->db->project();
+  ProjectData fixed = p;
+  RelocaliseOptions relocalise;
+  relocalise.check = options;
+  const RelocaliseReport relocalised = RelocaliseExcludedRuns(**db, r, fixed, relocalise);
+  ASSERT_TRUE(relocalised.error.empty()) << relocalised.error;
+  ASSERT_EQ(relocalised.runs.size(), 1u);
+  EXPECT_TRUE(relocalised.runs[0].relocalised) << relocalised.runs[0].reason << " (" << relocalised.runs[0].hypotheses << " hypotheses)";
+  EXPECT_EQ(relocalised.keyframes_relocalised, 4);
+  for (std::size_t k = n - 4; k < n; ++k) {
+    EXPECT_EQ(fixed.keyframe_checks[k].state, "relocalised") << fixed.keyframe_checks[k].reason;
+    EXPECT_LT((fixed.keyframe_cam_from_cad[k].Center() - before.keyframe_cam_from_cad[k].Center()).norm(), 0.10)
+        << "keyframe " << p.map.keyframes[k].id;
+    // From window centres alone (as-built sizes differ from the design): measured 0.52 degrees.
+    EXPECT_LT(RotationAngleDeg(fixed.keyframe_cam_from_cad[k].rotation, before.keyframe_cam_from_cad[k].rotation), 1.0);
+  }
 }
 
 }  // namespace

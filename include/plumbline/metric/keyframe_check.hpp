@@ -56,6 +56,8 @@ struct KeyframeCheckReport {
   int agrees = 0, undecided = 0, excluded = 0;
   int pairs_compared = 0, pairs_agreeing = 0, pairs_disagreeing = 0;  // the views test
   double median_step_m = 0;                // between consecutive keyframes, CAD frame
+  std::vector<int> run;                    // per keyframe, its run of the flight (views test)
+  std::vector<int> trusted_agreements;     // per keyframe, agreeing pairs with trusted runs but its own
   std::string error;  // an image that could not be read; keyframes is then empty
 };
 

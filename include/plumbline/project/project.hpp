@@ -52,10 +52,12 @@ struct ProjectMeasurement {
 
 // A keyframe of the registered map checked against the model (metric/keyframe_check.hpp): does
 // what it shows agree with the CAD model seen through its pose? An excluded keyframe is left out
-// of queries, inspection and texturing; the others are used.
+// of queries, inspection and texturing; the others are used. A relocalised keyframe's
+// keyframe_cam_from_cad (and its own points' point_in_cad) were corrected against the model and no
+// longer follow registration.cad_from_map (metric/keyframe_relocalise.hpp).
 struct KeyframeCheck {
   std::int64_t keyframe_id = 0;
-  std::string state;  // "agrees", "undecided" (too little to tell) or "excluded"
+  std::string state;  // "agrees", "undecided" (too little to tell), "excluded" or "relocalised"
   int windows_expected = 0;   // CAD windows its pose shows whole
   int windows_agreeing = 0;   // of those, a detected window lies on the projected outline
   int points = 0;             // map points it observes

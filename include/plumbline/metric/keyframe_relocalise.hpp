@@ -1,0 +1,59 @@
+// Re-localising keyframes the check excluded (keyframe_check.hpp) against the model (issue 12
+// item 6). An excluded run of the flight is one SfM component placed wrong as a whole (COLMAP glued
+// the sample preset's east facade onto the south one): its keyframes are right relative to each
+// other, so one rigid correction of the run puts them right. Hypotheses come from its detected
+// windows: each detection paired with each CAD window gives a pose (P3P + fourth point,
+// pose_from_four.hpp) of that keyframe and so a correction of the run. Repeated windows make most
+// of them plausible for one keyframe; across the run's keyframes the right one explains every
+// detection with a CAD window and predicts no window where the images show none (the building's
+// corners bound a facade). The best few are then checked like any registration: the run's
+// keyframes, moved, must pass the keyframe check, and their views must agree with keyframes that
+// were trusted before (min_confirmations pairs); else the run stays excluded. On a building whose
+// facades repeat each other and that no trusted keyframe sees, no placement is confirmed: the run
+// is left excluded rather than put on a wall it may not show.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "plumbline/metric/keyframe_check.hpp"
+
+namespace plumbline {
+
+struct RelocaliseOptions {
+  int keyframes_per_run = 3;   // keyframes of a run whose detections seed hypotheses (most detections first)
+  double max_pose_rms_px = 10;  // a detection-to-CAD-window pose must reproject its corners this well
+  // Placements verified by the full check: the best distinct ones within score_margin of the best.
+  int candidates = 6;
+  double score_margin = 3;
+  // Of those that pass the check, the one with the most of the run's own points on the model wins
+  // when it leads the next by this fraction; else the run stays excluded as ambiguous.
+  double min_point_margin = 0.03;
+  // Agreeing view pairs between the moved run and keyframes that were trusted before it moved;
+  // fewer: the placement is unconfirmed and the run stays excluded.
+  int min_confirmations = 3;
+  int min_run_keyframes = 2;   // shorter runs are left excluded (one image proves little)
+  KeyframeCheckOptions check;  // for detection, matching and the final check
+};
+
+struct RunRelocalisation {
+  std::vector<std::int64_t> keyframes;  // the run
+  bool relocalised = false;
+  int hypotheses = 0;
+  double score = 0, runner_up = 0;      // windows explained minus unexplained, over the run
+  std::string reason;
+};
+
+struct RelocaliseReport {
+  std::vector<RunRelocalisation> runs;  // one per excluded run
+  int keyframes_relocalised = 0;
+  std::string error;
+};
+
+// Tries every excluded run of `checked` (CheckKeyframes of `project`); a run that is relocalised
+// gets its keyframes' cam_from_cad and its own points' CAD positions moved in `project`, and its
+// checks replaced (state "relocalised"). `db` is the project as checked.
+RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const KeyframeCheckReport& checked,
+                                        ProjectData& project, const RelocaliseOptions& options = {});
+
+}  // namespace plumbline
