@@ -6,12 +6,14 @@
 #include <nlohmann/json.hpp>
 
 #include "args.hpp"
+#include "check_keyframes.hpp"
 #include "commands.hpp"
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/metric/paper_experiment.hpp"
 #include "plumbline/spatial/project_planes.hpp"
 #include "plumbline/registration/register.hpp"
 #include "plumbline/slam/map_io.hpp"
+#include "plumbline/inputs/project_inputs.hpp"
 #include "plumbline/inputs/site.hpp"
 
 namespace plumbline::cli {
@@ -33,13 +35,15 @@ json TJson(const WelchTest& t) {
 
 int RunEval(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--click-noise", "--out", "--windows", "--seed"}, {"--json", "--help", "--snap"}, &args);
+  if (auto e = ParseArgs(argc, argv, 2, {"--click-noise", "--out", "--windows", "--seed", "--map"}, {"--json", "--help", "--snap"}, &args);
       !e.empty())
     return Fail("eval", e);
   if (args.Has("--help") || args.positional.size() != 2 || args.positional[0] != "paper") {
-    std::cout << "usage: plumbline eval paper SITE_DIR [--click-noise PX] [--windows N] [--seed S] [--snap] [--json] [--out DIR]\n"
+    std::cout << "usage: plumbline eval paper SITE_DIR [--map PATH] [--click-noise PX] [--windows N] [--seed S] [--snap] [--json]\n"
+                 "                       [--out DIR]\n"
                  "  reproduces the paper's section 6 on a site with ground truth; writes figure6.png to DIR;\n"
-                 "  --snap: the plane method's clicks are snapped to corners first (the magnifier's snap)\n";
+                 "  --snap: the plane method's clicks are snapped to corners first (the magnifier's snap)\n"
+                 "  --map: another map of the site's keyframes (e.g. COLMAP's), checked against the model\n";
     return args.Has("--help") ? 0 : 1;
   }
   ExperimentOptions options;
@@ -59,12 +63,19 @@ int RunEval(int argc, char** argv) {
   auto site = LoadSite(args.positional[1]);
   if (!site) return Fail("eval", site.error().message);
   if (!site->has_ground_truth) return Fail("eval", site->dir.string() + ": the site has no ground_truth.json");
-  auto map = ReadSlamMap(site->map_colmap);
-  if (!map) return Fail("eval", map.error().message);
+  // Another map of the same keyframes (--map, e.g. COLMAP's) is read as an engineer's would be;
+  // the clicks then name their keyframe by image and the truth is matched by image name.
+  const bool own_map = !args.Get("--map");
+  auto map_input = ReadMapInput(args.Get("--map").value_or(site->map_colmap.string()));
+  if (!map_input) return Fail("eval", map_input.error().message);
+  auto map = std::optional<SlamMap>(std::move(map_input->map));
   auto cad = LoadCadModel(site->cad_model);
   if (!cad) return Fail("eval", cad.error().message);
   auto clicks = ReadClicksJson(site->ground_truth);
   if (!clicks) return Fail("eval", clicks.error().message);
+  if (!own_map)
+    for (const SiteKeyframeTruth& t : site->keyframes)
+      if (t.id == clicks->keyframe) clicks->image = std::filesystem::path(t.image).filename().string();
 
   // Register (refined) and fit planes, as an engineer would before measuring.
   RegistrationReport reg;
@@ -80,14 +91,18 @@ int RunEval(int argc, char** argv) {
           .dump();
   ProjectData project = MakeRegisteredProject(std::move(*map), {reg.method, reg.cad_from_map, uncertainty},
                                               site->dir.string(), site->cad_model.string(), site->images_dir.string());
+  json check;
+  project.images_dir = std::filesystem::absolute(site->images_dir).string();
+  if (!own_map) check = CheckKeyframesInto(project, *cad, std::filesystem::absolute(site->dir) / "eval.plumbline", reg);
   FitProjectPlanes(&project);
   auto db = SpatialDatabase::FromData(std::move(project), std::move(*cad));
   if (!db) return Fail("eval", db.error().message);
 
   std::vector<WindowTruthInput> windows;
   for (const auto& w : site->windows) windows.push_back({w.element, w.asbuilt_corners, w.asbuilt_width_m, w.asbuilt_height_m});
-  std::vector<Rigid3d> truth;
-  for (const auto& k : site->keyframes) truth.push_back(k.cam_from_cad);
+  bool all_found = false;
+  const std::vector<Rigid3d> truth = TrueCamFromCadByImage(*site, (*db)->project().map, &all_found);
+  if (!all_found) return Fail("eval", "the map names keyframe images the site's truth does not have");
   const ExperimentReport r = RunPaperExperiment(**db, windows, truth, options);
   if (!r.ok) return Fail("eval", r.error);
   const std::filesystem::path out_dir = args.Get("--out").value_or("plumbline-eval");
@@ -99,7 +114,7 @@ int RunEval(int argc, char** argv) {
     anova[a.source == "Sample" ? "sample" : a.source == "Width/Height" ? "width_height"
                                         : a.source == "Interaction" ? "interaction" : "within"] =
         {{"ss", a.ss}, {"df", a.df}, {"ms", a.ms}, {"f", a.f}, {"p_value", a.p}, {"f_critical", a.f_critical}};
-  const json j = {{"windows", r.windows},
+  json j = {{"windows", r.windows},
                   {"distances", r.samples.size() / 2},
                   {"click_noise_px", options.click_noise_px},
                   {"snap_plane_clicks", options.snap_plane_clicks},
@@ -108,6 +123,7 @@ int RunEval(int argc, char** argv) {
                   {"t_test", {{"width", TJson(r.t_width)}, {"height", TJson(r.t_height)}}},
                   {"anova", anova},
                   {"figure6", png.string()}};
+  if (!own_map) j["keyframe_check"] = check;
   if (args.Has("--json")) {
     std::cout << j.dump(2) << "\n";
     return 0;

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "args.hpp"
+#include "check_keyframes.hpp"
 #include "commands.hpp"
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/inputs/project_inputs.hpp"
@@ -30,76 +31,6 @@ json ErrorsJson(const RegistrationErrors& e) {
   return {{"rotation_error_deg", e.rotation_error_deg},
           {"center_error_m", e.center_error_m},
           {"scale_error_rel", e.scale_error_rel}};
-}
-
-// The truth of a synthetic site for this map's keyframes (by image name, so that another map of
-// the same images, e.g. COLMAP's, is compared keyframe for keyframe).
-std::vector<Rigid3d> TruthFor(const Site& site, const SlamMap& map, bool* all_found) {
-  std::vector<Rigid3d> truth;
-  *all_found = true;
-  for (const Keyframe& k : map.keyframes) {
-    const auto it = std::find_if(site.keyframes.begin(), site.keyframes.end(), [&](const SiteKeyframeTruth& t) {
-      return fs::path(t.image).filename() == fs::path(k.image).filename();
-    });
-    if (it == site.keyframes.end()) {
-      *all_found = false;
-      truth.push_back(Rigid3d());
-    } else {
-      truth.push_back(it->cam_from_cad);
-    }
-  }
-  return truth;
-}
-
-// Every keyframe checked against the model through its new pose (metric/keyframe_check.hpp);
-// the verdicts go into the project, a summary into the output.
-json CheckKeyframesInto(ProjectData& project, const CadModel& cad, const fs::path& project_file,
-                        const RegistrationReport& registration) {
-  ProjectData resolved = project;  // images as stored are relative to the project file
-  resolved.images_dir = ResolveInputPath(project.images_dir, project_file).string();
-  auto db = SpatialDatabase::FromData(resolved, cad);
-  if (!db) return {{"error", db.error().message}};
-  KeyframeCheckOptions options;
-  // The clicked keyframe and its partner are right by construction: trust starts there.
-  options.trusted_keyframes = {registration.keyframe0, registration.keyframe1};
-  options.progress = [](int done, int total) {
-    if (done == total || done % 25 == 0) std::fprintf(stderr, "plumbline: keyframes checked %d/%d\n", done, total);
-  };
-  const KeyframeCheckReport r = CheckKeyframes(**db, options);
-  if (!r.error.empty()) return {{"error", r.error}};
-  resolved.keyframe_checks = r.keyframes;
-  // Excluded runs re-localised against the model by their windows, when one placement explains them.
-  RelocaliseOptions relocalise;
-  relocalise.check = options;
-  relocalise.check.progress = nullptr;
-  const RelocaliseReport moved = r.excluded > 0 ? RelocaliseExcludedRuns(**db, r, resolved, relocalise) : RelocaliseReport{};
-  json runs = json::array();
-  for (const RunRelocalisation& run : moved.runs)
-    runs.push_back({{"keyframes", run.keyframes.size()},
-                    {"first", run.keyframes.front()},
-                    {"relocalised", run.relocalised},
-                    {"hypotheses", run.hypotheses},
-                    {"score", run.score},
-                    {"runner_up", run.runner_up},
-                    {"reason", run.reason}});
-  project.keyframe_checks = resolved.keyframe_checks;
-  project.keyframe_cam_from_cad = resolved.keyframe_cam_from_cad;
-  project.point_in_cad = resolved.point_in_cad;
-  std::map<std::string, int> counts = {{"agrees", 0}, {"undecided", 0}, {"excluded", 0}, {"relocalised", 0}};
-  json excluded = json::array();
-  for (std::size_t k = 0; k < project.keyframe_checks.size(); ++k) {
-    const KeyframeCheck& c = project.keyframe_checks[k];
-    ++counts[c.state];
-    if (c.state == "excluded" || c.state == "relocalised")
-      excluded.push_back({{"keyframe", c.keyframe_id}, {"image", project.map.keyframes[k].image},
-                          {"state", c.state}, {"reason", c.reason}});
-  }
-  json out = counts;
-  out["changed_keyframes"] = excluded;
-  out["relocalised_runs"] = runs;
-  if (!moved.error.empty()) out["relocalise_error"] = moved.error;
-  out["view_pairs"] = {{"compared", r.pairs_compared}, {"agreeing", r.pairs_agreeing}, {"disagreeing", r.pairs_disagreeing}};
-  return out;
 }
 
 int RegisterProjectInPlace(const std::string& file, const Args& args, const RegistrationOptions& base) {
@@ -205,7 +136,7 @@ int RunRegister(int argc, char** argv) {
   json j = json::parse(RegistrationReportJson(report));
   if (site->has_ground_truth) {
     bool all_found = false;
-    const std::vector<Rigid3d> truth = TruthFor(*site, map, &all_found);
+    const std::vector<Rigid3d> truth = TrueCamFromCadByImage(*site, map, &all_found);
     if (all_found) {
       // The truth knows the simulator's map frame only: another map is judged by its keyframes.
       const bool own_map = !args.Get("--map");
@@ -238,6 +169,24 @@ int RunRegister(int argc, char** argv) {
   project.map_source = PortableInputPath(map_input->source, *out);
   project.cad_fingerprint = CadFingerprint(*cad);
   if (!args.Has("--no-check")) j["keyframe_check"] = CheckKeyframesInto(project, *cad, *out, report);
+  // Against the truth, the keyframes the check kept, at the poses the project now holds
+  // (relocalised ones included): what queries, inspection and texturing use.
+  if (site->has_ground_truth && !project.keyframe_checks.empty()) {
+    bool all_found = false;
+    const std::vector<Rigid3d> truth = TrueCamFromCadByImage(*site, project.map, &all_found);
+    double angle = 0, centre = 0;
+    int kept = 0;
+    for (std::size_t k = 0; all_found && k < project.map.keyframes.size(); ++k) {
+      if (project.keyframe_checks[k].state == "excluded") continue;
+      angle += RotationAngleDeg(project.keyframe_cam_from_cad[k].rotation, truth[k].rotation);
+      centre += (project.keyframe_cam_from_cad[k].Center() - truth[k].Center()).norm();
+      ++kept;
+    }
+    if (kept > 0)
+      j["ground_truth"]["kept_keyframes"] = {{"keyframes", kept},
+                                             {"rotation_error_deg", angle / kept},
+                                             {"center_error_m", centre / kept}};
+  }
   if (auto s = SaveProject(project, *out); !s) return Fail("register", s.error().message);
   j["project"] = *out;
   for (const std::string& note : map_input->notes) j["notes"].push_back(note);

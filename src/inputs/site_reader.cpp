@@ -1,4 +1,6 @@
 // LoadSite: reads site.json and ground_truth.json back into a Site.
+#include <map>
+
 #include <nlohmann/json.hpp>
 
 #include "plumbline/inputs/site.hpp"
@@ -116,6 +118,19 @@ Result<Site> LoadSite(const fs::path& dir) {
     s.has_ground_truth = true;
   }
   return s;
+}
+
+std::vector<Rigid3d> TrueCamFromCadByImage(const Site& site, const SlamMap& map, bool* all_found) {
+  std::map<std::string, Rigid3d> by_name;
+  for (const SiteKeyframeTruth& t : site.keyframes) by_name[fs::path(t.image).filename().string()] = t.cam_from_cad;
+  std::vector<Rigid3d> truth;
+  *all_found = true;
+  for (const Keyframe& k : map.keyframes) {
+    const auto it = by_name.find(fs::path(k.image).filename().string());
+    *all_found &= it != by_name.end();
+    truth.push_back(it != by_name.end() ? it->second : Rigid3d());
+  }
+  return truth;
 }
 
 Result<std::vector<Eigen::Vector3d>> LoadTrueMapPoints(const Site& site) {

@@ -11,6 +11,7 @@
 #include "plumbline/geometry/camera.hpp"
 #include "plumbline/geometry/rigid3.hpp"
 #include "plumbline/inputs/site_config.hpp"
+#include "plumbline/slam/slam_map.hpp"
 #include "plumbline/util/result.hpp"
 
 namespace plumbline {
@@ -48,6 +49,11 @@ struct Site {
 
 // Reads site.json (and ground_truth.json when present); errors name the file and the key.
 Result<Site> LoadSite(const std::filesystem::path& dir);
+
+// The true cam_from_cad of each keyframe of `map`, matched to the site's keyframes by image file
+// name (so that another map of the same images, e.g. COLMAP's, is compared keyframe for keyframe);
+// identity and *all_found = false for a keyframe the site lacks.
+std::vector<Rigid3d> TrueCamFromCadByImage(const Site& site, const SlamMap& map, bool* all_found);
 
 // True map point positions (CAD frame) by point id, from the site's truth file.
 Result<std::vector<Eigen::Vector3d>> LoadTrueMapPoints(const Site& site);
