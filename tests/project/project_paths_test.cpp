@@ -3,6 +3,7 @@
 #include "plumbline/project/project_paths.hpp"
 
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
 #include "plumbline/project/project.hpp"
 #include "project_test_util.hpp"
@@ -50,6 +51,40 @@ TEST(ProjectPaths, MapSourceAndFingerprintAreKept) {
   ASSERT_TRUE(back.ok()) << back.error().message;
   EXPECT_EQ(back->map_source, p.map_source);
   EXPECT_EQ(back->cad_fingerprint, p.cad_fingerprint);
+}
+
+TEST(ProjectPaths, AVersion4FileLoadsWithNoChecksAndSavesAsVersion5) {
+  test::ScratchDir dir;
+  ProjectData p = test::MakeSyntheticProject(10, /*registered=*/true);
+  for (const Keyframe& k : p.map.keyframes) p.keyframe_checks.push_back({k.id, "agrees", 2, 2, 10, 9, "fine"});
+  const fs::path file = dir / "v4.plumbline";
+  ASSERT_TRUE(SaveProject(p, file).ok());
+  {  // A version 4 file: no keyframe_checks table, '4' in meta.
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
+    ASSERT_EQ(sqlite3_exec(db, "DROP TABLE keyframe_checks; UPDATE meta SET value = '4' WHERE key = 'schema_version';",
+                           nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+  }
+  Result<ProjectData> v4 = LoadProject(file);
+  ASSERT_TRUE(v4.ok()) << v4.error().message;
+  EXPECT_EQ(v4->schema_version, 4);
+  EXPECT_TRUE(v4->keyframe_checks.empty());
+  EXPECT_EQ(v4->map.keyframes.size(), p.map.keyframes.size());
+  ASSERT_TRUE(SaveProject(*v4, file).ok());
+  Result<ProjectData> v5 = LoadProject(file);
+  ASSERT_TRUE(v5.ok()) << v5.error().message;
+  EXPECT_EQ(v5->schema_version, kProjectSchemaVersion);
+  // And the checks of a version 5 file come back as saved; a wrong count is refused.
+  ASSERT_TRUE(SaveProject(p, file).ok());
+  Result<ProjectData> back = LoadProject(file);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  test::ExpectProjectsEqual(p, *back);
+  p.keyframe_checks.pop_back();
+  const Status refused = SaveProject(p, dir / "bad.plumbline");
+  ASSERT_FALSE(refused.ok());
+  EXPECT_NE(refused.error().message.find("one per keyframe"), std::string::npos) << refused.error().message;
 }
 
 }  // namespace
