@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "controller.hpp"
+#include "glm_eigen.hpp"
 
 namespace plumbline::app {
 namespace {
@@ -24,14 +25,15 @@ void Controller::AdoptOpening(ProjectOpening opening) {
   ProjectDialogs& d = s_.dialogs;
   if (opening.kind == ProjectOpening::Kind::kMissingInputs) {
     // Nothing opens: the project that was open stays, the prompt asks where the inputs went.
-    std::vector<std::string> what;
-    for (const MissingInput& m : opening.missing) what.push_back(m.input + " " + m.path);
     d.locate = LocatePrompt{};
     d.locate.open = true;
     d.locate.project = opening.path;
     d.locate.missing = std::move(opening.missing);
     RememberRecent(opening.path);
-    s_.status = opening.path + ": not found: " + Joined(what) + "; Locate... it";
+    s_.status = std::filesystem::path(opening.path).filename().string() + ": " +
+                (d.locate.missing.size() == 1 ? "its " + d.locate.missing[0].input + " is"
+                                              : std::string("its inputs are")) +
+                " not where it says: Locate...";
     return;
   }
   // Measured or marked while it loaded: the open project stays, with its work.
@@ -46,6 +48,40 @@ void Controller::AdoptOpening(ProjectOpening opening) {
   s_.status = opening.path + " is not registered yet: click 4 corners of an entity on the model";
 }
 
+void Controller::AdoptSession(std::shared_ptr<const WizardSession> session, ModelMesh mesh,
+                              std::string out_path) {
+  WizardState& w = s_.wizard;
+  // The project that was open closes: its model and map are not the session's, and nothing that
+  // was running for it (an image, a texturing run, a registration) may land on the session.
+  CancelProjectJobs();
+  LeaveFlyThrough();
+  s_.texturing.ResetKeepingOptions();
+  s_.region = InspectionRegion{};
+  s_.pending = PendingMeasurement{};
+  s_.measurements_unsaved = false;
+  ++revision_;
+  s_.db.reset();
+  ++s_.db_generation;
+  s_.project_path.clear();
+  ClearSelection();
+  s_.shown = ShownKeyframe{};
+  s_.measurements.clear();
+  s_.keyframe_index_by_id.clear();
+  const std::string site_input = w.site_input;
+  w = WizardState{};
+  w.site_input = site_input;
+  w.session = std::move(session);
+  w.out_path = std::move(out_path);
+  w.clicks_path = DefaultClicksPath(w.out_path);
+  model_edges_ = mesh.edge_positions;
+  mesh_to_upload_ = std::move(mesh);
+  const Eigen::AlignedBox3d box = w.session->cad.Bounds();
+  s_.camera.SetUp(Glm(w.session->cad.up_axis));
+  if (!box.isEmpty()) s_.camera.Fit(Glm(box.min()), Glm(box.max()));
+  s_.mode = Mode::kRegister;
+  ShowKeyframe(w.keyframe_index);
+}
+
 void Controller::ShowNewProject() {
   s_.dialogs.new_project.open = true;
   for (RecentProject& r : s_.dialogs.recent) r.exists = Exists(r.path);
@@ -55,7 +91,8 @@ void Controller::CloseNewProject() {
   NewProjectDialog& n = s_.dialogs.new_project;
   if (n.creating) return CancelCreateProject();
   n.open = false;
-  if (s_.dialogs.browser.field != BrowseField::kLocateModel && s_.dialogs.browser.field != BrowseField::kLocateImages)
+  if (s_.dialogs.browser.field != BrowseField::kLocateModel &&
+      s_.dialogs.browser.field != BrowseField::kLocateImages)
     s_.dialogs.browser.open = false;
 }
 
@@ -74,6 +111,8 @@ void Controller::CreateProject() {
     n.error = why;
     return ReportError(why);
   }
+  // Pressing Create again answers the errors on show: the banner keeps to this attempt's.
+  s_.errors_dismissed = s_.errors.size();
   n.creating = true;
   n.cancelling = false;
   n.stage = "starting";
@@ -105,7 +144,8 @@ void Controller::LoadRecentProjects() {
 void Controller::RememberRecent(const std::string& path) {
   AddRecentProject(s_.dialogs.recent, path);
   if (Status saved = SaveRecentProjects(s_.dialogs.recent, s_.dialogs.recent_file); !saved.ok())
-    s_.status = "recent projects not kept: " + saved.error().message;  // a convenience, not an error
+    s_.status =
+        "recent projects not kept: " + saved.error().message;  // a convenience, not an error
 }
 
 void Controller::OpenRecent(std::size_t index) {
@@ -113,7 +153,8 @@ void Controller::OpenRecent(std::size_t index) {
   const RecentProject r = s_.dialogs.recent[index];
   if (!Exists(r.path)) {
     s_.dialogs.recent[index].exists = false;
-    return ReportError("open: " + r.path + ": file not found (a recent project that was moved or deleted)");
+    return ReportError("open: " + r.path +
+                       ": file not found (a recent project that was moved or deleted)");
   }
   s_.dialogs.new_project.open = false;
   s_.open_path_input = r.path;
@@ -124,7 +165,9 @@ void Controller::Browse(BrowseField field, const std::string& start) {
   OpenBrowser(s_.dialogs.browser, field, start);
 }
 
-void Controller::BrowserClick(const std::string& name) { app::BrowserClick(s_.dialogs.browser, name); }
+void Controller::BrowserClick(const std::string& name) {
+  app::BrowserClick(s_.dialogs.browser, name);
+}
 
 void Controller::BrowserDoubleClick(const std::string& name) {
   FileBrowser& b = s_.dialogs.browser;
@@ -144,12 +187,22 @@ void Controller::BrowserChoose() {
   }
   b.open = false;
   switch (b.field) {
-    case BrowseField::kModel: f.model = *picked; break;
-    case BrowseField::kImages: f.images = *picked; break;
-    case BrowseField::kMap: f.map = *picked; break;
-    case BrowseField::kProject: f.project = *picked; break;
-    case BrowseField::kLocateModel: return Relink("model", *picked);
-    case BrowseField::kLocateImages: return Relink("images", *picked);
+    case BrowseField::kModel:
+      f.model = *picked;
+      break;
+    case BrowseField::kImages:
+      f.images = *picked;
+      break;
+    case BrowseField::kMap:
+      f.map = *picked;
+      break;
+    case BrowseField::kProject:
+      f.project = *picked;
+      break;
+    case BrowseField::kLocateModel:
+      return Relink("model", *picked);
+    case BrowseField::kLocateImages:
+      return Relink("images", *picked);
   }
   s_.status = std::string(BrowseFieldName(b.field)) + ": " + *picked;
 }
@@ -159,10 +212,13 @@ void Controller::CloseBrowser() { s_.dialogs.browser.open = false; }
 void Controller::Relink(const std::string& input, const std::string& path) {
   LocatePrompt& l = s_.dialogs.locate;
   if (!l.open) return ReportError("relink: no project is waiting for its inputs");
-  if (input != "model" && input != "images") return ReportError("relink: '" + input + "' is not model or images");
-  if (path.empty()) return ReportError("relink: give the " + input + (input == "model" ? " file" : " folder"));
+  if (input != "model" && input != "images")
+    return ReportError("relink: '" + input + "' is not model or images");
+  if (path.empty())
+    return ReportError("relink: give the " + input + (input == "model" ? " file" : " folder"));
   if (l.relinking) return;
   if (std::string why = UnsavedWork("relink"); !why.empty()) return ReportError(why);
+  s_.errors_dismissed = s_.errors.size();  // as for Create: the banner keeps to this attempt's
   l.relinking = true;
   l.error.clear();
   RelinkInputs in;

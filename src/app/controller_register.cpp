@@ -10,13 +10,6 @@
 namespace plumbline::app {
 namespace {
 
-// Beside the project Accept saves: P.plumbline -> P.clicks.json.
-std::string DefaultClicksPath(const std::string& out_path) {
-  if (out_path.empty()) return "clicks.json";
-  std::filesystem::path p(out_path);
-  return (p.parent_path() / (p.stem().string() + ".clicks.json")).string();
-}
-
 std::string Fixed(const char* format, double value) {
   char text[64];
   std::snprintf(text, sizeof(text), format, value);
@@ -219,39 +212,6 @@ void Controller::WizardAccept(const std::string& path) {
     return OpenProjectFile(path);
   });
   w.out_path = path;
-}
-
-void Controller::AdoptSession(std::shared_ptr<const WizardSession> session, ModelMesh mesh, std::string out_path) {
-  WizardState& w = s_.wizard;
-  // The project that was open closes: its model and map are not the session's, and nothing that
-  // was running for it (an image, a texturing run, a registration) may land on the session.
-  CancelProjectJobs();
-  LeaveFlyThrough();
-  s_.texturing.ResetKeepingOptions();
-  s_.region = InspectionRegion{};
-  s_.pending = PendingMeasurement{};
-  s_.measurements_unsaved = false;
-  ++revision_;
-  s_.db.reset();
-  ++s_.db_generation;
-  s_.project_path.clear();
-  ClearSelection();
-  s_.shown = ShownKeyframe{};
-  s_.measurements.clear();
-  s_.keyframe_index_by_id.clear();
-  const std::string site_input = w.site_input;
-  w = WizardState{};
-  w.site_input = site_input;
-  w.session = std::move(session);
-  w.out_path = std::move(out_path);
-  w.clicks_path = DefaultClicksPath(w.out_path);
-  model_edges_ = mesh.edge_positions;
-  mesh_to_upload_ = std::move(mesh);
-  const Eigen::AlignedBox3d box = w.session->cad.Bounds();
-  s_.camera.SetUp(Glm(w.session->cad.up_axis));
-  if (!box.isEmpty()) s_.camera.Fit(Glm(box.min()), Glm(box.max()));
-  s_.mode = Mode::kRegister;
-  ShowKeyframe(w.keyframe_index);
 }
 
 void Controller::WizardSaveClicks(const std::string& path) {

@@ -18,7 +18,9 @@ bool Listed(BrowseField field, const fs::path& file) {
   return std::find(ext.begin(), ext.end(), Lower(file.extension().string())) != ext.end();
 }
 
-bool IsImagesField(BrowseField f) { return f == BrowseField::kImages || f == BrowseField::kLocateImages; }
+bool IsImagesField(BrowseField f) {
+  return f == BrowseField::kImages || f == BrowseField::kLocateImages;
+}
 
 bool Exists(const fs::path& p) {
   std::error_code ec;
@@ -26,17 +28,21 @@ bool Exists(const fs::path& p) {
 }
 
 // What a folder is to the field: a map's kind, or how many images it holds.
-std::string FolderNote(BrowseField field, const fs::path& folder, const std::vector<BrowserEntry>& entries) {
+std::string FolderNote(BrowseField field, const fs::path& folder,
+                       const std::vector<BrowserEntry>& entries) {
   if (field == BrowseField::kMap) {
     if (Exists(folder / "map.json")) return "a plumbline map folder (map.json): Choose takes it";
-    if (Exists(folder / "cameras.txt") && Exists(folder / "images.txt") && Exists(folder / "points3D.txt"))
+    if (Exists(folder / "cameras.txt") && Exists(folder / "images.txt") &&
+        Exists(folder / "points3D.txt"))
       return "a COLMAP model (text): Choose takes it";
-    if (Exists(folder / "cameras.bin") && Exists(folder / "images.bin") && Exists(folder / "points3D.bin"))
+    if (Exists(folder / "cameras.bin") && Exists(folder / "images.bin") &&
+        Exists(folder / "points3D.bin"))
       return "a COLMAP model (binary): Choose takes it";
     return {};
   }
   if (IsImagesField(field)) {
-    const auto n = std::count_if(entries.begin(), entries.end(), [](const BrowserEntry& e) { return !e.folder; });
+    const auto n = std::count_if(entries.begin(), entries.end(),
+                                 [](const BrowserEntry& e) { return !e.folder; });
     return std::to_string(n) + (n == 1 ? " image" : " images") + " here";
   }
   return {};
@@ -46,35 +52,47 @@ std::string FolderNote(BrowseField field, const fs::path& folder, const std::vec
 
 const char* BrowseFieldName(BrowseField f) {
   switch (f) {
-    case BrowseField::kModel: return "model";
-    case BrowseField::kImages: return "images";
-    case BrowseField::kMap: return "map";
-    case BrowseField::kProject: return "project";
-    case BrowseField::kLocateModel: return "locate_model";
-    case BrowseField::kLocateImages: return "locate_images";
+    case BrowseField::kModel:
+      return "model";
+    case BrowseField::kImages:
+      return "images";
+    case BrowseField::kMap:
+      return "map";
+    case BrowseField::kProject:
+      return "project";
+    case BrowseField::kLocateModel:
+      return "locate_model";
+    case BrowseField::kLocateImages:
+      return "locate_images";
   }
   return "?";
 }
 
 std::optional<BrowseField> BrowseFieldFromName(const std::string& name) {
-  for (BrowseField f : {BrowseField::kModel, BrowseField::kImages, BrowseField::kMap, BrowseField::kProject,
-                        BrowseField::kLocateModel, BrowseField::kLocateImages})
+  for (BrowseField f :
+       {BrowseField::kModel, BrowseField::kImages, BrowseField::kMap, BrowseField::kProject,
+        BrowseField::kLocateModel, BrowseField::kLocateImages})
     if (name == BrowseFieldName(f)) return f;
   return std::nullopt;
 }
 
 const std::vector<std::string>& FieldExtensions(BrowseField f) {
-  static const std::vector<std::string> kModels = {".ifc", ".glb", ".gltf", ".obj", ".fbx", ".dae", ".ply"};
+  static const std::vector<std::string> kModels = {".ifc", ".glb", ".gltf", ".obj",
+                                                   ".fbx", ".dae", ".ply"};
   static const std::vector<std::string> kMaps = {".msg", ".json"};
   static const std::vector<std::string> kImages = {".jpg", ".jpeg", ".png", ".tif", ".tiff"};
   static const std::vector<std::string> kProjects = {".plumbline"};
   switch (f) {
     case BrowseField::kModel:
-    case BrowseField::kLocateModel: return kModels;
-    case BrowseField::kMap: return kMaps;
+    case BrowseField::kLocateModel:
+      return kModels;
+    case BrowseField::kMap:
+      return kMaps;
     case BrowseField::kImages:
-    case BrowseField::kLocateImages: return kImages;
-    case BrowseField::kProject: return kProjects;
+    case BrowseField::kLocateImages:
+      return kImages;
+    case BrowseField::kProject:
+      return kProjects;
   }
   return kModels;
 }
@@ -146,7 +164,8 @@ void BrowseTo(FileBrowser& b, const fs::path& folder) {
 }
 
 bool BrowserClick(FileBrowser& b, const std::string& name) {
-  const auto it = std::find_if(b.entries.begin(), b.entries.end(), [&](const BrowserEntry& e) { return e.name == name; });
+  const auto it = std::find_if(b.entries.begin(), b.entries.end(),
+                               [&](const BrowserEntry& e) { return e.name == name; });
   if (it == b.entries.end()) return false;
   if (it->folder) {
     const fs::path here(b.folder);
@@ -158,7 +177,8 @@ bool BrowserClick(FileBrowser& b, const std::string& name) {
 }
 
 std::optional<std::string> BrowserDoubleClick(FileBrowser& b, const std::string& name) {
-  const auto it = std::find_if(b.entries.begin(), b.entries.end(), [&](const BrowserEntry& e) { return e.name == name; });
+  const auto it = std::find_if(b.entries.begin(), b.entries.end(),
+                               [&](const BrowserEntry& e) { return e.name == name; });
   if (it == b.entries.end()) return std::nullopt;
   if (it->folder || !it->pickable) {
     BrowserClick(b, name);

@@ -17,7 +17,8 @@ namespace plumbline::app {
 
 // The path field a browser fills.
 enum class BrowseField { kModel, kImages, kMap, kProject, kLocateModel, kLocateImages };
-const char* BrowseFieldName(BrowseField field);  // "model", "images", "map", "project", "locate_model", ...
+const char* BrowseFieldName(
+    BrowseField field);  // "model", "images", "map", "project", "locate_model", ...
 std::optional<BrowseField> BrowseFieldFromName(const std::string& name);
 
 // The file extensions listed for a field (lower case, with the dot): CAD models
@@ -28,7 +29,7 @@ const std::vector<std::string>& FieldExtensions(BrowseField field);
 bool FieldTakesFolder(BrowseField field);
 
 struct BrowserEntry {
-  std::string name;     // ".." for the parent
+  std::string name;  // ".." for the parent
   bool folder = false;
   bool pickable = false;  // a file the field takes (image files are listed, not picked)
 };
@@ -61,6 +62,7 @@ std::optional<std::string> BrowserDoubleClick(FileBrowser& browser, const std::s
 // Choose: the selected file; else, for a field that takes folders, the folder shown; for the
 // project field, the folder shown with `project_name` (the field's current file name, or
 // "project.plumbline"). nullopt when nothing can be picked (a model field with no file selected).
-std::optional<std::string> BrowserChoose(const FileBrowser& browser, const std::string& project_name = "");
+std::optional<std::string> BrowserChoose(const FileBrowser& browser,
+                                         const std::string& project_name = "");
 
 }  // namespace plumbline::app

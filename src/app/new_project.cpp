@@ -21,15 +21,20 @@ Status MapWithColmap(const NewProjectForm& form, const fs::path& out_dir, Colmap
     notes->push_back("reused the COLMAP map in " + out_dir.string() + " (delete it to map again)");
     return Ok{};
   }
-  if (Exists(out_dir)) return Error{out_dir.string() + ": exists but holds no map.json (remove it)"};
-  colmap.progress = [&progress](const ColmapProgress& p) { progress.Set("COLMAP " + p.stage, p.done, p.total); };
+  if (Exists(out_dir))
+    return Error{out_dir.string() + ": exists but holds no map.json (remove it)"};
+  colmap.progress = [&progress](const ColmapProgress& p) {
+    progress.Set("COLMAP " + p.stage, p.done, p.total);
+  };
   colmap.cancelled = [&progress] { return progress.cancelled(); };
   progress.Set("COLMAP starting", 0, 0);
   const ColmapReport r = RunColmapMapper(form.images, out_dir, colmap);
   if (r.cancelled || progress.cancelled()) return kCancelled;
   if (!r.success) return Error{r.message};
-  notes->push_back("COLMAP mapped " + std::to_string(r.images_in_folder - static_cast<int>(r.images_left_out.size())) +
-                   " of " + std::to_string(r.images_in_folder) + " images into " + out_dir.string());
+  notes->push_back("COLMAP mapped " +
+                   std::to_string(r.images_in_folder - static_cast<int>(r.images_left_out.size())) +
+                   " of " + std::to_string(r.images_in_folder) + " images into " +
+                   out_dir.string());
   return Ok{};
 }
 
@@ -43,13 +48,17 @@ Status CheckNewProjectForm(const NewProjectForm& f) {
   if (f.model.empty()) return Error{"give the CAD model file (IFC, glTF, OBJ, ...)"};
   if (f.images.empty()) return Error{"give the folder of the photos or keyframes"};
   if (!f.use_colmap && f.map.empty())
-    return Error{"give the map (a COLMAP folder, .msg, .json or plumbline map folder), or build it with COLMAP"};
+    return Error{
+        "give the map (a COLMAP folder, .msg, .json or plumbline map folder), or build it with "
+        "COLMAP"};
   if (f.project.empty()) return Error{"give where to save the project (a .plumbline file)"};
-  if (Exists(f.project)) return Error{f.project + ": already exists (choose another name; nothing is overwritten)"};
+  if (Exists(f.project))
+    return Error{f.project + ": already exists (choose another name; nothing is overwritten)"};
   return Ok{};
 }
 
-Result<CreatedProject> CreateNewProject(const NewProjectForm& form, ColmapOptions colmap, JobProgress& progress) {
+Result<CreatedProject> CreateNewProject(const NewProjectForm& form, ColmapOptions colmap,
+                                        JobProgress& progress) {
   if (Status s = CheckNewProjectForm(form); !s.ok()) return s.error();
   CreatedProject out;
   fs::path map = form.map;
@@ -61,13 +70,17 @@ Result<CreatedProject> CreateNewProject(const NewProjectForm& form, ColmapOption
     if (!fs::is_directory(form.images, ec)) return Error{form.images + ": images folder not found"};
     if (progress.cancelled()) return kCancelled;
     map = ColmapFolderFor(form.project);
-    if (Status s = MapWithColmap(form, map, colmap, progress, &out.notes); !s.ok()) return s.error();
+    if (Status s = MapWithColmap(form, map, colmap, progress, &out.notes); !s.ok())
+      return s.error();
   }
   if (progress.cancelled()) return kCancelled;
   InputCheckOptions check;
-  check.progress = [&progress](int done, int total) { progress.Set("checking images", done, total); };
+  check.progress = [&progress](int done, int total) {
+    progress.Set("checking images", done, total);
+  };
   progress.Set("checking the inputs", 0, 0);
-  Result<NewProjectReport> made = MakeNewProject({form.model, form.images, map}, form.project, check);
+  Result<NewProjectReport> made =
+      MakeNewProject({form.model, form.images, map}, form.project, check);
   if (!made.ok()) return made.error();
   out.notes.insert(out.notes.end(), made->notes.begin(), made->notes.end());
   if (progress.cancelled()) return kCancelled;

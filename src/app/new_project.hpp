@@ -41,6 +41,7 @@ struct CreatedProject {
 // "opening". Cancel (progress.Cancel) stops COLMAP at its next poll and anything before the save;
 // the Error is then "cancelled". On any error nothing is written but a finished COLMAP map
 // (reused next time, as the CLI does).
-Result<CreatedProject> CreateNewProject(const NewProjectForm& form, ColmapOptions colmap, JobProgress& progress);
+Result<CreatedProject> CreateNewProject(const NewProjectForm& form, ColmapOptions colmap,
+                                        JobProgress& progress);
 
 }  // namespace plumbline::app

@@ -1,10 +1,10 @@
 // The folder browser drawn inside the New project window or the Locate prompt (file_browser.hpp):
 // the folder shown, what it is, the entries (folders first, then the files the field takes),
 // Choose and Close. Every click goes to the Controller.
+#include <imgui.h>
+
 #include <optional>
 #include <string>
-
-#include <imgui.h>
 
 #include "panels.hpp"
 
@@ -17,11 +17,15 @@ const ImVec4 kRed(1.0f, 0.45f, 0.45f, 1.0f);
 const char* WhatItChooses(BrowseField f) {
   switch (f) {
     case BrowseField::kModel:
-    case BrowseField::kLocateModel: return "the CAD model (.ifc .glb .gltf .obj .fbx .dae .ply)";
+    case BrowseField::kLocateModel:
+      return "the CAD model (.ifc .glb .gltf .obj .fbx .dae .ply)";
     case BrowseField::kImages:
-    case BrowseField::kLocateImages: return "the images folder";
-    case BrowseField::kMap: return "the map (a COLMAP or plumbline map folder, .msg, .json)";
-    case BrowseField::kProject: return "where to save the project (.plumbline)";
+    case BrowseField::kLocateImages:
+      return "the images folder";
+    case BrowseField::kMap:
+      return "the map (a COLMAP or plumbline map folder, .msg, .json)";
+    case BrowseField::kProject:
+      return "where to save the project (.plumbline)";
   }
   return "";
 }
@@ -59,10 +63,12 @@ void DrawFileBrowser(AppState& s, Controller& c, float list_height) {
         ImGui::TextDisabled("   %s", e.name.c_str());
         continue;
       }
-      const std::string label = (e.folder ? (e.name == ".." ? std::string("..  (up)") : e.name + "/") : e.name) +
-                                "##" + std::to_string(i);
+      const std::string label =
+          (e.folder ? (e.name == ".." ? std::string("..  (up)") : e.name + "/") : e.name) + "##" +
+          std::to_string(i);
       if (e.folder) ImGui::PushStyleColor(ImGuiCol_Text, kFolder);
-      if (ImGui::Selectable(label.c_str(), !e.folder && b.selected == e.name, ImGuiSelectableFlags_AllowDoubleClick)) {
+      if (ImGui::Selectable(label.c_str(), !e.folder && b.selected == e.name,
+                            ImGuiSelectableFlags_AllowDoubleClick)) {
         if (ImGui::IsMouseDoubleClicked(0)) {
           if (e.name == b.last_clicked) double_click = e.name;
         } else {
@@ -81,12 +87,12 @@ void DrawFileBrowser(AppState& s, Controller& c, float list_height) {
     c.BrowserClick(*click);
   }
   const bool can_choose = b.error.empty() && (!b.selected.empty() || FieldTakesFolder(b.field) ||
-                                             b.field == BrowseField::kProject);
+                                              b.field == BrowseField::kProject);
   ImGui::BeginDisabled(!can_choose);
   if (ImGui::Button(ChooseLabel(b))) c.BrowserChoose();
   ImGui::EndDisabled();
   ImGui::SameLine();
-  if (ImGui::Button("Close")) c.CloseBrowser();
+  if (ImGui::Button("Close browser")) c.CloseBrowser();
   if (!b.selected.empty()) {
     ImGui::SameLine();
     ImGui::TextDisabled("%s", b.selected.c_str());

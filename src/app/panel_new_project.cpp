@@ -1,13 +1,15 @@
 // File > New project (issue 12 item 3): the CAD model, the images folder, the map or "build the
 // map with COLMAP", where to save; each field with its folder browser; Create (with progress and
 // Cancel while it runs); the recent projects. Every button calls the Controller.
-#include <algorithm>
-#include <cmath>
-#include <optional>
-#include <string>
-
 #include <imgui.h>
 #include <imgui_stdlib.h>
+
+#include <algorithm>
+#include <cfloat>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+#include <string>
 
 #include "panels.hpp"
 
@@ -55,6 +57,7 @@ void Progress(const NewProjectDialog& n) {
   ImGui::ProgressBar(fraction, ImVec2(-1, 0), overlay.c_str());
 }
 
+// The file name first (paths are long), its folder greyed after it; a missing one greyed whole.
 void RecentList(AppState& s, Controller& c) {
   const std::vector<RecentProject>& recent = s.dialogs.recent;
   if (recent.empty()) {
@@ -63,12 +66,18 @@ void RecentList(AppState& s, Controller& c) {
   }
   std::optional<std::size_t> open;
   for (std::size_t i = 0; i < recent.size(); ++i) {
+    const std::filesystem::path p(recent[i].path);
+    const std::string name = p.filename().string();
     ImGui::PushID(static_cast<int>(i));
     if (recent[i].exists) {
-      if (ImGui::Selectable(recent[i].path.c_str())) open = i;
+      if (ImGui::Selectable(name.c_str(), false, 0, ImVec2(ImGui::CalcTextSize(name.c_str()).x, 0)))
+        open = i;
     } else {
-      ImGui::TextDisabled("%s (missing)", recent[i].path.c_str());
+      ImGui::TextDisabled("%s (missing)", name.c_str());
     }
+    if (ImGui::IsItemHovered()) ImGui::SetTooltip("%s", recent[i].path.c_str());
+    ImGui::SameLine();
+    ImGui::TextDisabled("%s", p.parent_path().string().c_str());
     ImGui::PopID();
   }
   if (open) c.OpenRecent(*open);
@@ -83,33 +92,44 @@ void DrawNewProjectWindow(AppState& s, Controller& c, const Layout& layout) {
   const float width = std::clamp(v.width - 20, 560.0f, 760.0f);
   // Under the error banner's first lines, so that both are seen.
   const float top = v.y + 110;
-  ImGui::SetNextWindowPos(ImVec2(std::max(v.x + 0.5f * (v.width - width), 10.0f), top), ImGuiCond_Appearing);
-  ImGui::SetNextWindowSize(ImVec2(width, std::min(660.0f, std::max(v.height - 120, 300.0f))), ImGuiCond_Appearing);
+  ImGui::SetNextWindowPos(ImVec2(std::max(v.x + 0.5f * (v.width - width), 10.0f), top),
+                          ImGuiCond_Appearing);
+  // A fixed width, the height of what it shows (the browser, an error): long paths wrap or clip.
+  ImGui::SetNextWindowSizeConstraints(ImVec2(width, 0), ImVec2(width, FLT_MAX));
   bool open = true;
-  if (!ImGui::Begin("New project", &open, ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings)) {
+  if (!ImGui::Begin("New project", &open,
+                    ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
+                        ImGuiWindowFlags_AlwaysAutoResize)) {
     ImGui::End();
     if (!open) c.CloseNewProject();
     return;
   }
   NewProjectForm& f = n.form;
-  ImGui::TextWrapped("A project from your own files: the CAD model, the photos and their map. "
-                     "Everything is checked before the project is written; then the registration wizard opens.");
+  ImGui::TextWrapped(
+      "A project from your own files: the CAD model, the photos and their map. "
+      "Everything is checked before the project is written; then the registration wizard opens.");
   ImGui::Spacing();
   ImGui::BeginDisabled(n.creating);
-  PathField(s, c, "CAD model", "model file: .ifc .glb .gltf .obj .fbx .dae .ply", &f.model, BrowseField::kModel);
+  PathField(s, c, "CAD model", "model file: .ifc .glb .gltf .obj .fbx .dae .ply", &f.model,
+            BrowseField::kModel);
   PathField(s, c, "Images", "folder of the photos / keyframes", &f.images, BrowseField::kImages);
   ImGui::BeginDisabled(f.use_colmap);
-  PathField(s, c, "Map", "COLMAP folder, .msg, .json or plumbline map folder", &f.map, BrowseField::kMap);
+  PathField(s, c, "Map", "COLMAP folder, .msg, .json or plumbline map folder", &f.map,
+            BrowseField::kMap);
   ImGui::EndDisabled();
   ImGui::SetCursorPosX(kLabelWidth);
   ImGui::Checkbox("build the map with COLMAP", &f.use_colmap);
   if (f.use_colmap) {
     ImGui::SetCursorPosX(kLabelWidth);
-    const std::string folder = f.project.empty() ? std::string("<project name>.colmap/ beside the project")
-                                                 : ColmapFolderFor(f.project).string() + "/";
-    ImGui::TextDisabled("into %s (reused when its map.json is there)", folder.c_str());
+    const std::string folder = f.project.empty()
+                                   ? std::string("<project name>.colmap/ beside the project")
+                                   : ColmapFolderFor(f.project).string() + "/";
+    ImGui::PushStyleColor(ImGuiCol_Text, ImGui::GetStyle().Colors[ImGuiCol_TextDisabled]);
+    ImGui::TextWrapped("into %s (reused when its map.json is there)", folder.c_str());
+    ImGui::PopStyleColor();
   }
-  PathField(s, c, "Save as", "project file, e.g. site.plumbline", &f.project, BrowseField::kProject);
+  PathField(s, c, "Save as", "project file, e.g. site.plumbline", &f.project,
+            BrowseField::kProject);
   ImGui::EndDisabled();
   ImGui::Spacing();
   if (!n.error.empty()) {

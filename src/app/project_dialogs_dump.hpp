@@ -12,7 +12,8 @@ namespace plumbline::app {
 // {"open", "model", "images", "map", "use_colmap", "project", "colmap_folder", "creating",
 //  "cancelling", "stage", "done", "total", "seconds", "error"}
 nlohmann::json NewProjectJson(const AppState& state);
-// {"open", "field", "folder", "entries": [{"name", "folder", "pickable"}], "selected", "note", "error"}
+// {"open", "field", "folder", "entries": [{"name", "folder", "pickable"}], "selected", "note",
+// "error"}
 nlohmann::json BrowserJson(const AppState& state);
 // {"file", "projects": [{"path", "exists"}]}
 nlohmann::json RecentProjectsJson(const AppState& state);

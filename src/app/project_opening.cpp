@@ -26,7 +26,8 @@ Result<ProjectOpening> OpenAnyProjectFile(const std::string& path) {
   // MissingInputs says "model <path>" / "images <path>".
   for (const std::string& m : MissingInputs(*project, path)) {
     const std::size_t space = m.find(' ');
-    out.missing.push_back({m.substr(0, space), space == std::string::npos ? "" : m.substr(space + 1)});
+    out.missing.push_back(
+        {m.substr(0, space), space == std::string::npos ? "" : m.substr(space + 1)});
   }
   if (!out.missing.empty()) {
     out.kind = ProjectOpening::Kind::kMissingInputs;
@@ -38,7 +39,8 @@ Result<ProjectOpening> OpenAnyProjectFile(const std::string& path) {
     out.opened = std::move(*opened);
     return out;
   }
-  Result<std::shared_ptr<const WizardSession>> session = SessionFromUnregisteredProject(*project, path);
+  Result<std::shared_ptr<const WizardSession>> session =
+      SessionFromUnregisteredProject(*project, path);
   if (!session.ok()) return Error{path + ": " + session.error().message};
   out.kind = ProjectOpening::Kind::kUnregistered;
   out.session = std::move(*session);

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-
 #include <nlohmann/json.hpp>
 
 #include "plumbline/util/files.hpp"
@@ -39,7 +38,8 @@ std::vector<RecentProject> LoadRecentProjects(const fs::path& file) {
   for (const nlohmann::json& p : projects) {
     if (!p.is_string() || p.get<std::string>().empty()) continue;
     const std::string path = p.get<std::string>();
-    if (std::any_of(out.begin(), out.end(), [&](const RecentProject& r) { return r.path == path; })) continue;
+    if (std::any_of(out.begin(), out.end(), [&](const RecentProject& r) { return r.path == path; }))
+      continue;
     out.push_back({path, Exists(path)});
     if (static_cast<int>(out.size()) == kMaxRecentProjects) break;
   }
@@ -50,8 +50,9 @@ void AddRecentProject(std::vector<RecentProject>& list, const fs::path& path) {
   std::error_code ec;
   fs::path absolute = fs::absolute(path, ec);
   const std::string p = (ec ? path : absolute).lexically_normal().string();
-  list.erase(std::remove_if(list.begin(), list.end(), [&](const RecentProject& r) { return r.path == p; }),
-             list.end());
+  list.erase(
+      std::remove_if(list.begin(), list.end(), [&](const RecentProject& r) { return r.path == p; }),
+      list.end());
   list.insert(list.begin(), {p, true});
   if (static_cast<int>(list.size()) > kMaxRecentProjects) list.resize(kMaxRecentProjects);
   for (RecentProject& r : list) r.exists = Exists(r.path);
@@ -64,7 +65,8 @@ Status SaveRecentProjects(const std::vector<RecentProject>& list, const fs::path
   std::error_code ec;
   fs::create_directories(file.parent_path(), ec);
   if (ec) return Error{file.parent_path().string() + ": cannot create the folder: " + ec.message()};
-  return WriteFileAtomic(file, nlohmann::json{{"format", "plumbline-recent"}, {"projects", projects}}.dump(2) + "\n");
+  return WriteFileAtomic(
+      file, nlohmann::json{{"format", "plumbline-recent"}, {"projects", projects}}.dump(2) + "\n");
 }
 
 }  // namespace plumbline::app

@@ -32,6 +32,7 @@ std::vector<RecentProject> LoadRecentProjects(const std::filesystem::path& file)
 void AddRecentProject(std::vector<RecentProject>& list, const std::filesystem::path& path);
 
 // Writes the list atomically, creating the folder; the error names the file.
-Status SaveRecentProjects(const std::vector<RecentProject>& list, const std::filesystem::path& file);
+Status SaveRecentProjects(const std::vector<RecentProject>& list,
+                          const std::filesystem::path& file);
 
 }  // namespace plumbline::app

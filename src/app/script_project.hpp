@@ -8,10 +8,9 @@
 //   new_project_cancel            the window's Cancel while Create runs
 //   browse FIELD [PATH]           a field's "..." browser, at PATH (FIELD: model images map project
 //                                 locate_model locate_images)
-//   browse_click NAME             a click on an entry (".." goes up): enters a folder, selects a file
-//   browse_double NAME            a double-click on an entry: picks a file
-//   browse_choose                 the browser's Choose button
-//   relink model|images PATH      Locate...: the moved input is at PATH
+//   browse_click NAME             a click on an entry (".." goes up): enters a folder, selects a
+//   file browse_double NAME            a double-click on an entry: picks a file browse_choose the
+//   browser's Choose button relink model|images PATH      Locate...: the moved input is at PATH
 //   save_clicks [FILE]            the wizard's Save clicks... (default: beside the project)
 //   open_recent I                 the I-th recent project (0 = newest)
 #pragma once

@@ -96,6 +96,12 @@ Result<std::shared_ptr<const WizardSession>> SessionFromUnregisteredProject(cons
   return std::shared_ptr<const WizardSession>(std::move(session));
 }
 
+std::string DefaultClicksPath(const std::string& out_path) {
+  if (out_path.empty()) return "clicks.json";
+  const std::filesystem::path p(out_path);
+  return (p.parent_path() / (p.stem().string() + ".clicks.json")).string();
+}
+
 std::optional<SnappedVertex> SnapToVertex(const WizardSession& session, const Eigen::Vector3d& origin,
                                           const Eigen::Vector3d& direction) {
   const std::optional<RayHit> hit = session.scene->FirstHit(origin, direction);

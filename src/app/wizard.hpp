@@ -54,6 +54,10 @@ std::shared_ptr<const WizardSession> SessionFromProject(const ProjectData& proje
 Result<std::shared_ptr<const WizardSession>> SessionFromUnregisteredProject(const ProjectData& project,
                                                                             const std::filesystem::path& project_file);
 
+// Where the wizard's Save clicks writes by default: beside the project Accept saves,
+// P.plumbline -> P.clicks.json ("clicks.json" when there is none yet).
+std::string DefaultClicksPath(const std::string& out_path);
+
 // The vertex of the element under a pick ray nearest the hit point (the paper's clicks are corners
 // of an entity); nullopt when the ray misses the model.
 struct SnappedVertex {

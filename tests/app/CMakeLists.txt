@@ -48,3 +48,18 @@ target_compile_definitions(app_fly_gui_test PRIVATE
 add_dependencies(app_fly_gui_test plumbline-app)
 gtest_discover_tests(app_fly_gui_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
+
+# Issue 12 in the window (app_project_gui_test.cpp): File > New project, the folder browser,
+# Locate..., recent projects, the clicks file checked against `plumbline register`.
+add_executable(app_project_gui_test app_project_gui_test.cpp)
+target_link_libraries(app_project_gui_test PRIVATE plumbline_inputs plumbline_registration plumbline_project
+  nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs GTest::gtest_main)
+target_compile_definitions(app_project_gui_test PRIVATE
+  PLUMBLINE_APP="$<TARGET_FILE:plumbline-app>"
+  PLUMBLINE_CLI="$<TARGET_FILE:plumbline>"
+  TINY_SITE="${APP_TINY_SITE}"
+  TINY_PROJECT="${APP_TINY_PROJECT}"
+  SCRATCH_DIR="${CMAKE_BINARY_DIR}/test_tmp/app_project")
+add_dependencies(app_project_gui_test plumbline-app plumbline)
+gtest_discover_tests(app_project_gui_test DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)

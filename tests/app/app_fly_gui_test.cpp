@@ -62,7 +62,9 @@ class AppFlyGui : public ::testing::Test {
   int RunApp(const fs::path& project, const std::string& script, const std::string& tag) {
     const fs::path script_file = dir_ / (tag + ".script");
     std::ofstream(script_file) << script;
-    const std::string cmd = "xvfb-run -a -s '-screen 0 1600x1000x24' " +
+    // The recent-projects list goes to the test's folder, not the user's ~/.config.
+    const std::string cmd = "XDG_CONFIG_HOME='" + (dir_ / "config").string() +
+                            "' xvfb-run -a -s '-screen 0 1600x1000x24' " +
                             std::string(PLUMBLINE_APP) + " '" + project.string() + "' --script '" +
                             script_file.string() + "' > '" + (dir_ / (tag + ".log")).string() +
                             "' 2>&1";

@@ -58,7 +58,9 @@ class AppGui : public ::testing::Test {
   int RunApp(const std::string& args, const std::string& script, const std::string& tag) {
     const fs::path script_file = dir_ / (tag + ".script");
     std::ofstream(script_file) << script;
-    const std::string cmd = "xvfb-run -a -s '-screen 0 1600x1000x24' " + std::string(PLUMBLINE_APP) +
+    // The recent-projects list goes to the test's folder, not the user's ~/.config.
+    const std::string cmd = "XDG_CONFIG_HOME='" + (dir_ / "config").string() +
+                            "' xvfb-run -a -s '-screen 0 1600x1000x24' " + std::string(PLUMBLINE_APP) +
                             " " + args + " --script '" + script_file.string() + "' > '" +
                             (dir_ / (tag + ".log")).string() + "' 2>&1";
     const int status = std::system(cmd.c_str());

@@ -11,7 +11,8 @@
 
 namespace plumbline::testing {
 
-inline std::filesystem::path WriteFakeColmap(const std::filesystem::path& dir, const std::filesystem::path& colmap_text_model,
+inline std::filesystem::path WriteFakeColmap(const std::filesystem::path& dir,
+                                             const std::filesystem::path& colmap_text_model,
                                              const std::string& sleep_at = "") {
   std::filesystem::create_directories(dir);
   const std::filesystem::path script = dir / "colmap";

@@ -11,11 +11,10 @@
 
 #include <chrono>
 #include <fstream>
-#include <sstream>
-#include <thread>
-
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <sstream>
+#include <thread>
 
 #include "fake_colmap.hpp"
 #include "model_mesh.hpp"
@@ -34,14 +33,18 @@ std::string Slurp(const fs::path& p) {
   return s.str();
 }
 
-class NewProject : public ::testing::Test {
+class WizardNewProject : public ::testing::Test {
  protected:
   void SetUp() override {
     auto site = LoadSite(TINY_SITE);
     ASSERT_TRUE(site.ok()) << site.error().message;
     site_ = std::move(*site);
-    dir_ = fs::temp_directory_path() / ("plumbline-new-project-test-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::string name =
+        "plumbline-new-project-test-";  // appended piecewise: GCC 12 warns falsely (-Wrestrict)
+    name += std::to_string(::getpid());
+    name += "-";
+    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = fs::temp_directory_path() / name;
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -62,7 +65,8 @@ class NewProject : public ::testing::Test {
     const fs::path to = dir_ / name;
     fs::create_directories(to);
     for (const fs::directory_entry& e : fs::directory_iterator(site_.images_dir))
-      if (std::find(leave_out.begin(), leave_out.end(), e.path().filename().string()) == leave_out.end())
+      if (std::find(leave_out.begin(), leave_out.end(), e.path().filename().string()) ==
+          leave_out.end())
         fs::copy_file(e.path(), to / e.path().filename());
     return to;
   }
@@ -75,7 +79,7 @@ class NewProject : public ::testing::Test {
   fs::path dir_;
 };
 
-TEST_F(NewProject, FromTheSitesFilesIsAnUnregisteredProjectThatOpensInTheWizard) {
+TEST_F(WizardNewProject, FromTheSitesFilesIsAnUnregisteredProjectThatOpensInTheWizard) {
   const NewProjectForm form = SiteForm("tiny.plumbline");
   JobProgress progress;
   Result<CreatedProject> r = CreateNewProject(form, {}, progress);
@@ -99,7 +103,7 @@ TEST_F(NewProject, FromTheSitesFilesIsAnUnregisteredProjectThatOpensInTheWizard)
   const Result<ProjectData> saved = LoadProject(form.project);
   ASSERT_TRUE(saved.ok()) << saved.error().message;
   EXPECT_FALSE(saved->registered);
-  EXPECT_FALSE(fs::path(saved->cad_model).is_absolute()) << saved->cad_model;
+  EXPECT_EQ(saved->cad_model, PortableInputPath(site_.cad_model, form.project));
   EXPECT_EQ(fs::absolute(ResolveInputPath(saved->cad_model, form.project)).lexically_normal(),
             fs::absolute(site_.cad_model).lexically_normal());
   EXPECT_FALSE(saved->cad_fingerprint.empty());
@@ -113,10 +117,11 @@ TEST_F(NewProject, FromTheSitesFilesIsAnUnregisteredProjectThatOpensInTheWizard)
   Result<WizardResult> w = RunWizardRegistration(*o.session, clicks, o.mesh.edge_positions);
   ASSERT_TRUE(w.ok()) << w.error().message;
   ASSERT_TRUE(w->report.success) << w->report.message;
-  EXPECT_NEAR(w->report.cad_from_map.scale, site_.cad_from_map.scale, 0.005 * site_.cad_from_map.scale);
+  EXPECT_NEAR(w->report.cad_from_map.scale, site_.cad_from_map.scale,
+              0.005 * site_.cad_from_map.scale);
 }
 
-TEST_F(NewProject, EachBadInputIsAnErrorNamingTheFileAndWritesNothing) {
+TEST_F(WizardNewProject, EachBadInputIsAnErrorNamingTheFileAndWritesNothing) {
   struct Case {
     std::string name;
     NewProjectForm form;
@@ -129,11 +134,13 @@ TEST_F(NewProject, EachBadInputIsAnErrorNamingTheFileAndWritesNothing) {
 
   f = SiteForm("images-missing.plumbline");
   f.images = CopyImages("some-images", {"kf_0003.jpg", "kf_0007.jpg", "kf_0011.jpg"}).string();
-  cases.push_back({"map names images not there", f, {"some-images", "3 of the map's 20", "kf_0003.jpg"}});
+  cases.push_back(
+      {"map names images not there", f, {"some-images", "3 of the map's 20", "kf_0003.jpg"}});
 
   f = SiteForm("size.plumbline");
   f.images = CopyImages("resized").string();
-  cv::imwrite((fs::path(f.images) / "kf_0005.jpg").string(), cv::Mat(180, 320, CV_8UC3, cv::Scalar(90, 90, 90)));
+  cv::imwrite((fs::path(f.images) / "kf_0005.jpg").string(),
+              cv::Mat(180, 320, CV_8UC3, cv::Scalar(90, 90, 90)));
   cases.push_back({"image size mismatch", f, {"kf_0005.jpg", "320x180", "640x360"}});
 
   // A map of one keyframe: the site's first image and camera, no points.
@@ -171,13 +178,16 @@ TEST_F(NewProject, EachBadInputIsAnErrorNamingTheFileAndWritesNothing) {
   for (const Case& c : cases) {
     const bool existed = fs::exists(c.form.project);
     const std::string error = ErrorOf(c.form);
-    for (const std::string& e : c.expect) EXPECT_NE(error.find(e), std::string::npos) << c.name << ": " << error;
-    if (!existed) EXPECT_FALSE(fs::exists(c.form.project)) << c.name;
+    for (const std::string& e : c.expect)
+      EXPECT_NE(error.find(e), std::string::npos) << c.name << ": " << error;
+    if (!existed) {
+      EXPECT_FALSE(fs::exists(c.form.project)) << c.name;
+    }
   }
   EXPECT_EQ(Slurp(dir_ / "exists.plumbline"), "an engineer's file");
 }
 
-TEST_F(NewProject, BuildsTheMapWithColmapBesideTheProjectAndReusesIt) {
+TEST_F(WizardNewProject, BuildsTheMapWithColmapBesideTheProjectAndReusesIt) {
   ColmapOptions colmap;
   colmap.program = plumbline::testing::WriteFakeColmap(dir_ / "bin", site_.map_colmap).string();
   NewProjectForm form = SiteForm("mapped.plumbline");
@@ -192,9 +202,11 @@ TEST_F(NewProject, BuildsTheMapWithColmapBesideTheProjectAndReusesIt) {
   EXPECT_TRUE(fs::exists(map_dir / "map.json"));
   const Result<ProjectData> saved = LoadProject(form.project);
   ASSERT_TRUE(saved.ok()) << saved.error().message;
-  EXPECT_EQ(ResolveInputPath(saved->map_source, form.project).lexically_normal(), map_dir / "models" / "0");
+  EXPECT_EQ(ResolveInputPath(saved->map_source, form.project).lexically_normal(),
+            map_dir / "models" / "0");
   const std::string calls = Slurp(dir_ / "bin" / "calls.txt");
-  EXPECT_EQ(std::count(calls.begin(), calls.end(), '\n'), 4) << calls;  // extract, match, map, convert
+  EXPECT_EQ(std::count(calls.begin(), calls.end(), '\n'), 4)
+      << calls;  // extract, match, map, convert
 
   // Again with the same name (the project removed): the map is reused, COLMAP not run.
   fs::remove(form.project);
@@ -207,13 +219,16 @@ TEST_F(NewProject, BuildsTheMapWithColmapBesideTheProjectAndReusesIt) {
   // A folder of that name without a map is not overwritten.
   form.project = (dir_ / "other.plumbline").string();
   fs::create_directories(dir_ / "other.colmap");
-  EXPECT_NE(ErrorOf(form, colmap).find("other.colmap: exists but holds no map.json"), std::string::npos);
+  EXPECT_NE(ErrorOf(form, colmap).find("other.colmap: exists but holds no map.json"),
+            std::string::npos);
   EXPECT_FALSE(fs::exists(form.project));
 }
 
-TEST_F(NewProject, CancelStopsColmapAndWritesNothing) {
+TEST_F(WizardNewProject, CancelStopsColmapAndWritesNothing) {
   ColmapOptions colmap;
-  colmap.program = plumbline::testing::WriteFakeColmap(dir_ / "bin", site_.map_colmap, "feature_extractor").string();
+  colmap.program =
+      plumbline::testing::WriteFakeColmap(dir_ / "bin", site_.map_colmap, "feature_extractor")
+          .string();
   NewProjectForm form = SiteForm("cancelled.plumbline");
   form.use_colmap = true;
   JobProgress progress;
@@ -240,7 +255,7 @@ TEST_F(NewProject, CancelStopsColmapAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir_ / "cancelled.colmap"));
 }
 
-TEST_F(NewProject, AMovedModelOrImagesFolderIsFoundAgainOnlyWhenItIsTheSame) {
+TEST_F(WizardNewProject, AMovedModelOrImagesFolderIsFoundAgainOnlyWhenItIsTheSame) {
   fs::create_directories(dir_ / "cad");
   fs::copy_file(site_.cad_model, dir_ / "cad" / "model.glb");
   NewProjectForm form = SiteForm("moved.plumbline");
@@ -264,15 +279,19 @@ TEST_F(NewProject, AMovedModelOrImagesFolderIsFoundAgainOnlyWhenItIsTheSame) {
   std::vector<std::string> done;
   Result<ProjectOpening> wrong = RelinkAndOpen(form.project, {WrongModel(), ""}, &done);
   ASSERT_FALSE(wrong.ok());
-  EXPECT_NE(wrong.error().message.find("not the project's model"), std::string::npos) << wrong.error().message;
+  EXPECT_NE(wrong.error().message.find("not the project's model"), std::string::npos)
+      << wrong.error().message;
   fs::create_directories(dir_ / "empty-images");
-  Result<ProjectOpening> no_images = RelinkAndOpen(form.project, {"", dir_ / "empty-images"}, &done);
+  Result<ProjectOpening> no_images =
+      RelinkAndOpen(form.project, {"", dir_ / "empty-images"}, &done);
   ASSERT_FALSE(no_images.ok());
-  EXPECT_NE(no_images.error().message.find("20 of the map's 20 keyframe images are missing"), std::string::npos)
+  EXPECT_NE(no_images.error().message.find("20 of the map's 20 keyframe images are missing"),
+            std::string::npos)
       << no_images.error().message;
   EXPECT_EQ(Slurp(form.project), before);  // refused: the file is as it was
 
-  Result<ProjectOpening> model = RelinkAndOpen(form.project, {dir_ / "moved-cad" / "model.glb", ""}, &done);
+  Result<ProjectOpening> model =
+      RelinkAndOpen(form.project, {dir_ / "moved-cad" / "model.glb", ""}, &done);
   ASSERT_TRUE(model.ok()) << model.error().message;
   ASSERT_EQ(model->kind, ProjectOpening::Kind::kMissingInputs);  // the images are still away
   ASSERT_EQ(model->missing.size(), 1u);

@@ -22,8 +22,12 @@ namespace fs = std::filesystem;
 class TempFolder : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("plumbline-dialogs-test-" + std::to_string(::getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::string name =
+        "plumbline-dialogs-test-";  // appended piecewise: GCC 12 warns falsely (-Wrestrict)
+    name += std::to_string(::getpid());
+    name += "-";
+    name += ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ = fs::temp_directory_path() / name;
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -40,9 +44,9 @@ class TempFolder : public ::testing::Test {
   fs::path dir_;
 };
 
-using RecentProjects = TempFolder;
+using AppRecentProjects = TempFolder;
 
-TEST_F(RecentProjects, MissingOrBrokenFileIsAnEmptyList) {
+TEST_F(AppRecentProjects, MissingOrBrokenFileIsAnEmptyList) {
   EXPECT_TRUE(LoadRecentProjects(dir_ / "none.json").empty());
   std::ofstream(dir_ / "broken.json") << "{ not json";
   EXPECT_TRUE(LoadRecentProjects(dir_ / "broken.json").empty());
@@ -53,10 +57,13 @@ TEST_F(RecentProjects, MissingOrBrokenFileIsAnEmptyList) {
   EXPECT_TRUE(LoadRecentProjects("").empty());
 }
 
-TEST_F(RecentProjects, NewestFirstAtMostEightMissingFlaggedAndKeptAcrossLoads) {
+TEST_F(AppRecentProjects, NewestFirstAtMostEightMissingFlaggedAndKeptAcrossLoads) {
   std::vector<RecentProject> list;
   for (int i = 0; i < 10; ++i) {
-    const fs::path p = dir_ / ("p" + std::to_string(i) + ".plumbline");
+    std::string name = "p";  // appended piecewise: GCC 12 warns falsely (-Wrestrict)
+    name += std::to_string(i);
+    name += ".plumbline";
+    const fs::path p = dir_ / name;
     Touch(p);
     AddRecentProject(list, p);
   }
@@ -64,7 +71,7 @@ TEST_F(RecentProjects, NewestFirstAtMostEightMissingFlaggedAndKeptAcrossLoads) {
   ASSERT_EQ(list.size(), static_cast<std::size_t>(kMaxRecentProjects));
   EXPECT_EQ(list[0].path, (dir_ / "p5.plumbline").string());
   EXPECT_EQ(list[1].path, (dir_ / "p9.plumbline").string());
-  EXPECT_EQ(list[7].path, (dir_ / "p3.plumbline").string());
+  EXPECT_EQ(list[7].path, (dir_ / "p2.plumbline").string());  // p0 and p1 fell off
   fs::remove(dir_ / "p9.plumbline");
   const fs::path file = dir_ / "config" / "plumbline" / "recent.json";
   ASSERT_TRUE(SaveRecentProjects(list, file).ok());
@@ -80,50 +87,57 @@ TEST_F(RecentProjects, NewestFirstAtMostEightMissingFlaggedAndKeptAcrossLoads) {
   EXPECT_FALSE(rel[0].exists);
 }
 
-TEST_F(RecentProjects, FileFollowsXdgConfigHomeThenHome) {
+TEST_F(AppRecentProjects, FileFollowsXdgConfigHomeThenHome) {
   const char* xdg = std::getenv("XDG_CONFIG_HOME");
   const std::string saved = xdg ? xdg : "";
   ::setenv("XDG_CONFIG_HOME", "/tmp/xdg-test", 1);
   EXPECT_EQ(RecentProjectsFile(), fs::path("/tmp/xdg-test/plumbline/recent.json"));
   ::unsetenv("XDG_CONFIG_HOME");
   const char* home = std::getenv("HOME");
-  if (home) EXPECT_EQ(RecentProjectsFile(), fs::path(home) / ".config/plumbline/recent.json");
+  if (home) {
+    EXPECT_EQ(RecentProjectsFile(), fs::path(home) / ".config/plumbline/recent.json");
+  }
   if (xdg) ::setenv("XDG_CONFIG_HOME", saved.c_str(), 1);
 }
 
-using Browser = TempFolder;
+using AppBrowser = TempFolder;
 
-TEST_F(Browser, ListsParentThenFoldersThenTheFieldsFilesSorted) {
-  for (const char* f : {"b_dir", "A_dir", "colmap", ".hidden_dir"}) fs::create_directories(dir_ / f);
-  for (const char* f : {"z.glb", "a.IFC", "m.obj", "notes.txt", "map.msg", "x.json", ".hidden.glb", "photo.JPG",
-                        "site.plumbline", "B.ply"})
+TEST_F(AppBrowser, ListsParentThenFoldersThenTheFieldsFilesSorted) {
+  for (const char* f : {"b_dir", "A_dir", "colmap", ".hidden_dir"})
+    fs::create_directories(dir_ / f);
+  for (const char* f : {"z.glb", "a.IFC", "m.obj", "notes.txt", "map.msg", "x.json", ".hidden.glb",
+                        "photo.JPG", "site.plumbline", "B.ply"})
     Touch(dir_ / f);
   FileBrowser b;
   OpenBrowser(b, BrowseField::kModel, dir_.string());
   EXPECT_TRUE(b.open);
   EXPECT_EQ(b.folder, dir_.string());
   EXPECT_TRUE(b.error.empty()) << b.error;
-  EXPECT_EQ(Names(b), (std::vector<std::string>{"..", "A_dir", "b_dir", "colmap", "a.IFC", "B.ply", "m.obj", "z.glb"}));
+  EXPECT_EQ(Names(b), (std::vector<std::string>{"..", "A_dir", "b_dir", "colmap", "a.IFC", "B.ply",
+                                                "m.obj", "z.glb"}));
   EXPECT_TRUE(b.entries[1].folder);
   EXPECT_FALSE(b.entries[4].folder);
   EXPECT_TRUE(b.entries[4].pickable);
   OpenBrowser(b, BrowseField::kMap, dir_.string());
-  EXPECT_EQ(Names(b), (std::vector<std::string>{"..", "A_dir", "b_dir", "colmap", "map.msg", "x.json"}));
+  EXPECT_EQ(Names(b),
+            (std::vector<std::string>{"..", "A_dir", "b_dir", "colmap", "map.msg", "x.json"}));
   OpenBrowser(b, BrowseField::kImages, dir_.string());
   EXPECT_EQ(Names(b), (std::vector<std::string>{"..", "A_dir", "b_dir", "colmap", "photo.JPG"}));
   EXPECT_FALSE(b.entries.back().pickable);  // shown, not picked: the folder is
   EXPECT_EQ(b.note, "1 image here");
   OpenBrowser(b, BrowseField::kProject, dir_.string());
-  EXPECT_EQ(Names(b), (std::vector<std::string>{"..", "A_dir", "b_dir", "colmap", "site.plumbline"}));
+  EXPECT_EQ(Names(b),
+            (std::vector<std::string>{"..", "A_dir", "b_dir", "colmap", "site.plumbline"}));
   OpenBrowser(b, BrowseField::kModel, "/");
   ASSERT_FALSE(b.entries.empty());
   EXPECT_NE(b.entries[0].name, "..");  // nothing above the root
 }
 
-TEST_F(Browser, ClicksEnterFoldersSelectFilesAndChoosePicks) {
+TEST_F(AppBrowser, ClicksEnterFoldersSelectFilesAndChoosePicks) {
   fs::create_directories(dir_ / "cad");
   Touch(dir_ / "cad" / "model.glb");
-  for (const char* f : {"cameras.txt", "images.txt", "points3D.txt"}) Touch(dir_ / "map" / "colmap" / f);
+  for (const char* f : {"cameras.txt", "images.txt", "points3D.txt"})
+    Touch(dir_ / "map" / "colmap" / f);
   FileBrowser b;
   OpenBrowser(b, BrowseField::kModel, dir_.string());
   EXPECT_FALSE(BrowserChoose(b).has_value());  // a model field needs a file
@@ -156,11 +170,12 @@ TEST_F(Browser, ClicksEnterFoldersSelectFilesAndChoosePicks) {
   EXPECT_EQ(BrowserChoose(b), dir_.string());
   // The project field: the folder shown and the name the field has.
   OpenBrowser(b, BrowseField::kProject, (dir_ / "cad").string());
-  EXPECT_EQ(BrowserChoose(b, "/elsewhere/site.plumbline"), (dir_ / "cad" / "site.plumbline").string());
+  EXPECT_EQ(BrowserChoose(b, "/elsewhere/site.plumbline"),
+            (dir_ / "cad" / "site.plumbline").string());
   EXPECT_EQ(BrowserChoose(b, ""), (dir_ / "cad" / "project.plumbline").string());
 }
 
-TEST_F(Browser, AFolderThatCannotBeListedIsAMessage) {
+TEST_F(AppBrowser, AFolderThatCannotBeListedIsAMessage) {
   FileBrowser b;
   b.field = BrowseField::kModel;
   BrowseTo(b, dir_ / "not-there");
@@ -176,9 +191,10 @@ TEST_F(Browser, AFolderThatCannotBeListedIsAMessage) {
   EXPECT_EQ(b.folder, dir_.string());
 }
 
-TEST(BrowseFieldNames, RoundTrip) {
-  for (BrowseField f : {BrowseField::kModel, BrowseField::kImages, BrowseField::kMap, BrowseField::kProject,
-                        BrowseField::kLocateModel, BrowseField::kLocateImages})
+TEST(AppBrowseFieldNames, RoundTrip) {
+  for (BrowseField f :
+       {BrowseField::kModel, BrowseField::kImages, BrowseField::kMap, BrowseField::kProject,
+        BrowseField::kLocateModel, BrowseField::kLocateImages})
     EXPECT_EQ(BrowseFieldFromName(BrowseFieldName(f)), f);
   EXPECT_FALSE(BrowseFieldFromName("models").has_value());
 }
@@ -201,7 +217,8 @@ TEST(ScriptProject, ParsesTheCommands) {
       "s.txt");
   ASSERT_TRUE(r.ok()) << r.error().message;
   ASSERT_EQ(r->size(), 13u);
-  EXPECT_EQ((*r)[1].args, (std::vector<std::string>{"/a/model.glb", "/a/images", "/a/map/colmap", "/b/p.plumbline"}));
+  EXPECT_EQ((*r)[1].args, (std::vector<std::string>{"/a/model.glb", "/a/images", "/a/map/colmap",
+                                                    "/b/p.plumbline"}));
   EXPECT_EQ((*r)[2].args[3], "123.plumbline");
   EXPECT_EQ((*r)[4].args, (std::vector<std::string>{"model", "/a"}));
   EXPECT_EQ((*r)[6].args, std::vector<std::string>{"a folder with spaces"});
