@@ -38,6 +38,25 @@ void FileMenu(AppState& s, Controller& c) {
 
 void ProjectSection(AppState& s, Controller& c) {
   ImGui::TextWrapped("%s", s.project_path.empty() ? "(no project)" : s.project_path.c_str());
+  // The keyframe check against the model: what queries, inspection and texturing leave out.
+  if (s.db && !s.db->project().keyframe_checks.empty()) {
+    int agrees = 0, undecided = 0, excluded = 0, relocalised = 0;
+    for (const KeyframeCheck& k : s.db->project().keyframe_checks)
+      (k.state == "agrees" ? agrees : k.state == "excluded" ? excluded : k.state == "relocalised" ? relocalised : undecided)++;
+    ImGui::Text("keyframes: %d agree with the model, %d undecided", agrees, undecided);
+    if (excluded || relocalised) {
+      ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.3f, 1.0f), "%d excluded, %d relocalised (pose disagreed)", excluded, relocalised);
+      if (ImGui::IsItemHovered()) {
+        ImGui::BeginTooltip();
+        int shown = 0;
+        const auto& checks = s.db->project().keyframe_checks;
+        for (std::size_t i = 0; i < checks.size() && shown < 8; ++i)
+          if (checks[i].state == "excluded" || checks[i].state == "relocalised")
+            ImGui::Text("%s: %s", s.db->project().map.keyframes[i].image.c_str(), checks[i].reason.c_str()), ++shown;
+        ImGui::EndTooltip();
+      }
+    }
+  }
   ImGui::SetNextItemWidth(-60);
   const bool enter = ImGui::InputTextWithHint("##open", "project file (.plumbline)",
                                               &s.open_path_input,

@@ -67,6 +67,11 @@ void Result(AppState& s, Controller& c) {
   ImGui::Text("click residuals (px): %.2f %.2f %.2f %.2f", r.residuals_px[0], r.residuals_px[1], r.residuals_px[2],
               r.residuals_px[3]);
   ImGui::Text("RMS %.2f px; %zu map points, %zu planes", r.rms_px, r.project.point_in_cad.size(), r.project.planes.size());
+  if (!r.keyframe_counts.empty()) {
+    const auto count = [&](const char* state) { const auto it = r.keyframe_counts.find(state); return it == r.keyframe_counts.end() ? 0 : it->second; };
+    ImGui::Text("keyframes against the model: %d agree, %d undecided, %d excluded, %d relocalised", count("agrees"),
+                count("undecided"), count("excluded"), count("relocalised"));
+  }
   if (r.report.refine.success)
     ImGui::Text("map to model: median %.1f mm, %d inliers", 1000 * r.report.refine.median_surface_distance_m,
                 r.report.refine.inliers);

@@ -101,6 +101,15 @@ json Camera(const AppState& s) {
           {"clip_from_cad", Matrix(c.ClipFromCad(s.view3d))}};
 }
 
+// The open project's keyframe check (metric/keyframe_check.hpp): counts by state; null when the
+// project has none.
+json KeyframeCheckCounts(const AppState& s) {
+  if (!s.db || s.db->project().keyframe_checks.empty()) return nullptr;
+  json counts = {{"agrees", 0}, {"undecided", 0}, {"excluded", 0}, {"relocalised", 0}};
+  for (const KeyframeCheck& c : s.db->project().keyframe_checks) counts[c.state] = counts[c.state].get<int>() + 1;
+  return counts;
+}
+
 json Wizard(const AppState& s) {
   const WizardState& w = s.wizard;
   json cad = json::array(), px = json::array();
@@ -132,7 +141,8 @@ json Wizard(const AppState& s) {
                    {"residuals_px", residuals},
                    {"rms_px", r.rms_px},
                    {"edge_polylines", r.edges_px.size()},
-                   {"planes", r.project.planes.size()}};
+                   {"planes", r.project.planes.size()},
+                   {"keyframe_check", r.keyframe_counts}};
   }
   return j;
 }
@@ -146,6 +156,7 @@ std::string DumpStateJson(const AppState& s) {
       {"mode", ModeName(s.mode)},
       {"project", s.project_path},
       {"project_open", s.db != nullptr},
+      {"keyframe_check", KeyframeCheckCounts(s)},
       {"opening", s.opening},
       {"window", {s.window_width, s.window_height}},
       {"selection", Selection(s)},

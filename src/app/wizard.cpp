@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "plumbline/cad/cad_io.hpp"
+#include "plumbline/metric/keyframe_relocalise.hpp"
 #include "plumbline/metric/measure.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
 #include "plumbline/slam/map_io.hpp"
@@ -170,6 +171,13 @@ Result<WizardResult> RunWizardRegistration(const WizardSession& session, const R
   // The project the engineer will accept: as `plumbline register` then `plumbline planes` make it.
   w.project = MakeRegisteredProject(session.map, {w.report.method, w.report.cad_from_map, RegistrationReportJson(w.report)},
                                     session.site_dir, session.cad_model, session.images_dir);
+  // Every keyframe checked against the model, as `plumbline register` does, before the planes
+  // (a relocalised run moves its points). The session's images_dir is absolute.
+  KeyframeCheckOptions check;
+  check.trusted_keyframes = {w.report.keyframe0, w.report.keyframe1};
+  const ModelCheckReport checked = CheckAgainstModel(w.project, session.cad, check);
+  if (!checked.error.empty()) return Error{"keyframe check: " + checked.error};
+  w.keyframe_counts = checked.counts;
   FitProjectPlanes(&w.project);
   const Camera* camera = session.map.FindCamera(keyframe->camera_id);
   if (!camera) return Error{"keyframe " + std::to_string(clicks.keyframe) + " names a camera the map lacks"};

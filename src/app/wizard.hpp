@@ -8,6 +8,7 @@
 
 #include <array>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -70,7 +71,8 @@ std::optional<SnappedVertex> SnapToVertex(const WizardSession& session, const Ei
 
 struct WizardResult {
   RegistrationReport report;  // success false: message says why
-  ProjectData project;        // registered, planes fitted; only when report.success
+  ProjectData project;        // registered, keyframes checked, planes fitted; only when report.success
+  std::map<std::string, int> keyframe_counts;  // the keyframe check: agrees, undecided, excluded, relocalised
   int keyframe_index = 0;
   std::array<Eigen::Vector2d, 4> predicted_px{};  // each CAD corner through the new pose
   std::array<double, 4> residuals_px{};           // |predicted - clicked|

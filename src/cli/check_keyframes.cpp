@@ -6,7 +6,6 @@
 #include "plumbline/metric/keyframe_check.hpp"
 #include "plumbline/metric/keyframe_relocalise.hpp"
 #include "plumbline/project/project_paths.hpp"
-#include "plumbline/spatial/spatial_database.hpp"
 
 namespace plumbline::cli {
 
@@ -19,24 +18,16 @@ json CheckKeyframesInto(ProjectData& project, const CadModel& cad, const fs::pat
                         const RegistrationReport& registration) {
   ProjectData resolved = project;  // images as stored are relative to the project file
   resolved.images_dir = ResolveInputPath(project.images_dir, project_file).string();
-  auto db = SpatialDatabase::FromData(resolved, cad);
-  if (!db) return {{"error", db.error().message}};
   KeyframeCheckOptions options;
   // The clicked keyframe and its partner are right by construction: trust starts there.
   options.trusted_keyframes = {registration.keyframe0, registration.keyframe1};
   options.progress = [](int done, int total) {
     if (done == total || done % 25 == 0) std::fprintf(stderr, "plumbline: keyframes checked %d/%d\n", done, total);
   };
-  const KeyframeCheckReport r = CheckKeyframes(**db, options);
+  const ModelCheckReport r = CheckAgainstModel(resolved, cad, options);
   if (!r.error.empty()) return {{"error", r.error}};
-  resolved.keyframe_checks = r.keyframes;
-  // Excluded runs re-localised against the model by their windows, when one placement explains them.
-  RelocaliseOptions relocalise;
-  relocalise.check = options;
-  relocalise.check.progress = nullptr;
-  const RelocaliseReport moved = r.excluded > 0 ? RelocaliseExcludedRuns(**db, r, resolved, relocalise) : RelocaliseReport{};
   json runs = json::array();
-  for (const RunRelocalisation& run : moved.runs)
+  for (const RunRelocalisation& run : r.relocalise.runs)
     runs.push_back({{"keyframes", run.keyframes.size()},
                     {"first", run.keyframes.front()},
                     {"relocalised", run.relocalised},
@@ -47,20 +38,19 @@ json CheckKeyframesInto(ProjectData& project, const CadModel& cad, const fs::pat
   project.keyframe_checks = resolved.keyframe_checks;
   project.keyframe_cam_from_cad = resolved.keyframe_cam_from_cad;
   project.point_in_cad = resolved.point_in_cad;
-  std::map<std::string, int> counts = {{"agrees", 0}, {"undecided", 0}, {"excluded", 0}, {"relocalised", 0}};
-  json excluded = json::array();
+  json changed = json::array();
   for (std::size_t k = 0; k < project.keyframe_checks.size(); ++k) {
     const KeyframeCheck& c = project.keyframe_checks[k];
-    ++counts[c.state];
     if (c.state == "excluded" || c.state == "relocalised")
-      excluded.push_back({{"keyframe", c.keyframe_id}, {"image", project.map.keyframes[k].image},
-                          {"state", c.state}, {"reason", c.reason}});
+      changed.push_back({{"keyframe", c.keyframe_id}, {"image", project.map.keyframes[k].image},
+                         {"state", c.state}, {"reason", c.reason}});
   }
-  json out = counts;
-  out["changed_keyframes"] = excluded;
+  json out = r.counts;
+  out["changed_keyframes"] = changed;
   out["relocalised_runs"] = runs;
-  if (!moved.error.empty()) out["relocalise_error"] = moved.error;
-  out["view_pairs"] = {{"compared", r.pairs_compared}, {"agreeing", r.pairs_agreeing}, {"disagreeing", r.pairs_disagreeing}};
+  if (!r.relocalise.error.empty()) out["relocalise_error"] = r.relocalise.error;
+  out["view_pairs"] = {{"compared", r.check.pairs_compared}, {"agreeing", r.check.pairs_agreeing},
+                       {"disagreeing", r.check.pairs_disagreeing}};
   return out;
 }
 

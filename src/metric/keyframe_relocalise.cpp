@@ -354,4 +354,28 @@ RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const Keyfram
   return report;
 }
 
+ModelCheckReport CheckAgainstModel(ProjectData& project, const CadModel& cad, const KeyframeCheckOptions& check) {
+  ModelCheckReport out;
+  auto db = SpatialDatabase::FromData(project, cad);
+  if (!db) {
+    out.error = db.error().message;
+    return out;
+  }
+  out.check = CheckKeyframes(**db, check);
+  if (!out.check.error.empty()) {
+    out.error = out.check.error;
+    return out;
+  }
+  project.keyframe_checks = out.check.keyframes;
+  if (out.check.excluded > 0) {
+    RelocaliseOptions relocalise;
+    relocalise.check = check;
+    relocalise.check.progress = nullptr;
+    out.relocalise = RelocaliseExcludedRuns(**db, out.check, project, relocalise);
+  }
+  out.counts = {{"agrees", 0}, {"undecided", 0}, {"excluded", 0}, {"relocalised", 0}};
+  for (const KeyframeCheck& c : project.keyframe_checks) ++out.counts[c.state];
+  return out;
+}
+
 }  // namespace plumbline

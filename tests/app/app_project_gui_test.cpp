@@ -171,15 +171,20 @@ TEST_F(AppProjectGui, NewProjectFromTheSitesFilesIsRegisteredInTheWizardAndOpens
   const json r = ReadJson("result.json");
   ASSERT_TRUE(r["errors"].empty()) << r["errors"].dump();
   ASSERT_TRUE(r["wizard"]["result"]["success"].get<bool>()) << r["wizard"]["result"].dump();
+  // The wizard checks every keyframe against the model, as `plumbline register` does.
+  EXPECT_EQ(r["wizard"]["result"]["keyframe_check"]["agrees"], 20) << r["wizard"]["result"].dump();
 
   const json a = ReadJson("accepted.json");
   ASSERT_TRUE(a["errors"].empty()) << a["errors"].dump();
   EXPECT_TRUE(a["project_open"].get<bool>());
   EXPECT_EQ(a["mode"], "inspect");
   EXPECT_EQ(a["project"], project.string());
+  EXPECT_EQ(a["keyframe_check"]["agrees"], 20) << a["keyframe_check"].dump();
+  EXPECT_EQ(a["keyframe_check"]["excluded"], 0);
   const Result<ProjectData> p = LoadProject(project);
   ASSERT_TRUE(p.ok()) << p.error().message;
   EXPECT_TRUE(p->registered);
+  EXPECT_EQ(p->keyframe_checks.size(), p->map.keyframes.size());
   EXPECT_FALSE(p->planes.empty());
   EXPECT_EQ(p->cad_model, PortableInputPath(model_, project));  // relative to the project file
   EXPECT_FALSE(fs::path(p->cad_model).is_absolute());

@@ -72,6 +72,11 @@ TEST(CliNew, FromFilesThenRegisterPlanesAndInspect) {
   j = Json(r.out);
   EXPECT_EQ(j["keyframes"][0], 0);
   EXPECT_FALSE(j["second_keyframe_candidates"].empty());
+  EXPECT_EQ(j["keyframe_check"]["agrees"], 20) << j["keyframe_check"].dump();  // every keyframe checked
+  EXPECT_EQ(j["keyframe_check"]["excluded"], 0);
+  r = Plumbline("info " + Q(project));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(Json(r.out)["keyframe_check"]["agrees"], 20);
   r = Plumbline("planes " + Q(project));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_GE(Json(r.out)["planes"].size(), 1u);
