@@ -23,12 +23,7 @@ Result<ProjectOpening> OpenAnyProjectFile(const std::string& path) {
   if (!project.ok()) return project.error();
   ProjectOpening out;
   out.path = path;
-  // MissingInputs says "model <path>" / "images <path>".
-  for (const std::string& m : MissingInputs(*project, path)) {
-    const std::size_t space = m.find(' ');
-    out.missing.push_back(
-        {m.substr(0, space), space == std::string::npos ? "" : m.substr(space + 1)});
-  }
+  out.missing = MissingInputs(*project, path);
   if (!out.missing.empty()) {
     out.kind = ProjectOpening::Kind::kMissingInputs;
     return out;

@@ -27,11 +27,6 @@ struct OpenedProject {
 Result<OpenedProject> OpenProjectFile(const std::string& path);
 
 // An input of a project that is not where the project says.
-struct MissingInput {
-  std::string input;  // "model" or "images"
-  std::string path;   // where it was looked for (resolved against the project file)
-};
-
 struct ProjectOpening {
   enum class Kind { kRegistered, kUnregistered, kMissingInputs };
   Kind kind = Kind::kRegistered;

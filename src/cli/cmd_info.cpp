@@ -97,7 +97,7 @@ int RunInfo(int argc, char** argv) {
            {"cad_model", project->cad_model},
            {"images_dir", project->images_dir},
            {"map_source", project->map_source},
-           {"missing_inputs", MissingInputs(*project, path)},
+           {"missing_inputs", MissingJson(*project, path)},
            {"registered", project->registered},
            {"planes", project->planes.size()},
            {"map", MapInfo(project->map, path.string())}};

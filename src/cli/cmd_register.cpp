@@ -43,9 +43,9 @@ int RegisterProjectInPlace(const std::string& file, const Args& args, const Regi
   if (!clicks) return Fail("register", clicks.error().message);
   if (auto id = ResolveClickedKeyframe(*clicks, project->map); !id)
     return Fail("register", *clicks_file + ": " + id.error().message);
-  const std::vector<std::string> missing = MissingInputs(*project, file);
+  const std::vector<MissingInput> missing = MissingInputs(*project, file);
   if (!missing.empty())
-    return Fail("register", file + ": input not found: " + missing.front() +
+    return Fail("register", file + ": input not found: " + missing.front().Describe() +
                                 " (point the project to it: plumbline relink " + file + " --model FILE --images DIR)");
   const fs::path model = ResolveInputPath(project->cad_model, file);
   auto cad = LoadCadModel(model);

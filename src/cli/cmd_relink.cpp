@@ -6,6 +6,7 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "json_out.hpp"
 #include "plumbline/inputs/project_inputs.hpp"
 
 namespace plumbline::cli {
@@ -25,8 +26,7 @@ int RunRelink(int argc, char** argv) {
   if (!project) return Fail("relink", project.error().message);
   RelinkInputs in{args.Get("--model").value_or(""), args.Get("--images").value_or("")};
   if (in.model.empty() && in.images_dir.empty()) {
-    const std::vector<std::string> missing = MissingInputs(*project, file);
-    std::cout << nlohmann::json{{"project", file}, {"missing", missing}}.dump(2) << "\n";
+    std::cout << nlohmann::json{{"project", file}, {"missing", MissingJson(*project, file)}}.dump(2) << "\n";
     return 0;
   }
   auto done = RelinkProject(*project, file, in);
@@ -34,7 +34,7 @@ int RunRelink(int argc, char** argv) {
   if (auto s = SaveProject(*project, file); !s) return Fail("relink", s.error().message);
   std::cout << nlohmann::json{{"project", file},
                               {"relinked", *done},
-                              {"missing", MissingInputs(*project, file)}}
+                              {"missing", MissingJson(*project, file)}}
                    .dump(2)
             << "\n";
   return 0;

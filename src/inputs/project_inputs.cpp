@@ -163,12 +163,12 @@ Result<NewProjectReport> MakeNewProject(const ProjectInputs& in, const fs::path&
   return r;
 }
 
-std::vector<std::string> MissingInputs(const ProjectData& p, const fs::path& project_file) {
-  std::vector<std::string> missing;
+std::vector<MissingInput> MissingInputs(const ProjectData& p, const fs::path& project_file) {
+  std::vector<MissingInput> missing;
   const fs::path model = ResolveInputPath(p.cad_model, project_file);
   const fs::path images = ResolveInputPath(p.images_dir, project_file);
-  if (model.empty() || !Exists(model)) missing.push_back("model " + model.string());
-  if (images.empty() || !IsFolder(images)) missing.push_back("images " + images.string());
+  if (model.empty() || !Exists(model)) missing.push_back({"model", model.string()});
+  if (images.empty() || !IsFolder(images)) missing.push_back({"images", images.string()});
   return missing;
 }
 

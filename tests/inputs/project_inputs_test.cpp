@@ -168,7 +168,11 @@ TEST(Relink, TheSameModelAndImagesAreAcceptedOthersRefused) {
   const fs::path images = CopyImages(s);
   p.cad_model = "gone/model.glb";
   p.images_dir = "gone/images";
-  ASSERT_EQ(MissingInputs(p, file).size(), 2u);
+  const std::vector<MissingInput> missing = MissingInputs(p, file);
+  ASSERT_EQ(missing.size(), 2u);
+  EXPECT_EQ(missing[0].input, "model");
+  EXPECT_EQ(missing[0].path, (s.path() / "gone/model.glb").lexically_normal().string());
+  EXPECT_EQ(missing[1].input, "images");
   // Another model (the real duplex IFC) is not the project's.
   const ProjectData before = p;
   Result<std::vector<std::string>> r =
