@@ -212,14 +212,19 @@ KeyframeCheckReport CheckKeyframes(const SpatialDatabase& db, const KeyframeChec
               if (example.empty()) example = keyframes[k].image + " against " + keyframes[j].image;
             }
         }
-        if (disagree > 0) {
+        // A right run can disagree now and then (a pair seen at a grazing angle, a patch on an
+        // edge); a glued one disagrees wherever its walls end: on COLMAP's map of the sample preset
+        // the glued runs had 11 and 26 % of their pairs with trusted runs disagreeing, the right
+        // runs of the paper preset at most 0.8 %.
+        if (disagree >= o.min_disagreeing_pairs && disagree >= o.min_disagreeing_share * (agree + disagree)) {
           run_state[run] = -1;
           std::size_t first = n, last = 0;
           for (std::size_t k = 0; k < n; ++k)
             if (run_of[k] == run) first = std::min(first, k), last = std::max(last, k);
           run_reason[run] = "its run of the flight (" + keyframes[first].image + " to " + keyframes[last].image +
                             ") shows the walls otherwise than trusted keyframes do through the model (" +
-                            std::to_string(disagree) + " pairs disagree, e.g. " + example + ")";
+                            std::to_string(disagree) + " of " + std::to_string(agree + disagree) +
+                            " pairs disagree, e.g. " + example + ")";
           changed = true;
         } else if (agree > 0) {
           run_state[run] = 1;

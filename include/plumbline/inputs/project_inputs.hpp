@@ -63,9 +63,14 @@ struct NewProjectReport {
 Result<NewProjectReport> MakeNewProject(const ProjectInputs& inputs, const std::filesystem::path& project_file,
                                         const InputCheckOptions& options = {});
 
-// The inputs of a project that are not where it says (resolved against the project file), as
-// "model <path>" / "images <path>"; empty when all are there.
-std::vector<std::string> MissingInputs(const ProjectData& project, const std::filesystem::path& project_file);
+// An input of a project that is not where it says.
+struct MissingInput {
+  std::string input;  // "model" or "images"
+  std::string path;   // where it was looked for (resolved against the project file)
+  std::string Describe() const { return input + " " + path; }
+};
+// The inputs of a project that are not where it says; empty when all are there.
+std::vector<MissingInput> MissingInputs(const ProjectData& project, const std::filesystem::path& project_file);
 
 struct RelinkInputs {
   std::filesystem::path model;       // empty = keep

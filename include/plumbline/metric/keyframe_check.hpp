@@ -13,7 +13,8 @@
 //    where the model has windows — and identical wall textures fool the views in mid-facade, but
 //    not at the building's corners, where the glued images show the wall ending. Runs of the
 //    flight are judged whole: the run of the clicked keyframe is trusted, a run whose pairs with
-//    trusted runs agree is trusted, a run with a disagreeing pair is excluded.
+//    trusted runs agree is trusted, a run with enough disagreeing pairs (min_disagreeing_pairs
+//    and min_disagreeing_share of its pairs with trusted runs) is excluded.
 // A keyframe whose pose shows enough windows and whose image agrees with too few of them, or whose
 // points mostly float off the model, is excluded (SpatialDatabase::Excluded): no query, inspection
 // or texture uses it. Too little to tell (few windows, no detection at all) is "undecided" and
@@ -44,6 +45,10 @@ struct KeyframeCheckOptions {
   std::vector<std::int64_t> trusted_keyframes;
   int min_pair_samples = 4;
   double agree_ncc = 0.6, disagree_ncc = 0.3;
+  // A run is excluded when at least this many of its pairs with trusted runs disagree, and at
+  // least this share of them.
+  int min_disagreeing_pairs = 3;
+  double min_disagreeing_share = 0.05;
   double run_step_factor = 3;  // the views test judges runs of the flight split at such steps
   WindowDetectorOptions detector;
   int threads = 0;  // image decoding and detection; 0 = all cores

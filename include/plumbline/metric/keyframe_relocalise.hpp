@@ -13,6 +13,7 @@
 // is left excluded rather than put on a wall it may not show.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -55,5 +56,17 @@ struct RelocaliseReport {
 // checks replaced (state "relocalised"). `db` is the project as checked.
 RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const KeyframeCheckReport& checked,
                                         ProjectData& project, const RelocaliseOptions& options = {});
+
+// What follows every registration (the CLI's register, the window's wizard): `project` (registered,
+// images_dir usable as it is) checked with `check` (trusted: the clicked keyframe and its
+// partner), excluded runs re-localised; the verdicts and any corrected poses and points go into
+// `project`. Counts by state in `counts`.
+struct ModelCheckReport {
+  KeyframeCheckReport check;
+  RelocaliseReport relocalise;
+  std::map<std::string, int> counts;  // agrees, undecided, excluded, relocalised
+  std::string error;
+};
+ModelCheckReport CheckAgainstModel(ProjectData& project, const CadModel& cad, const KeyframeCheckOptions& check);
 
 }  // namespace plumbline
