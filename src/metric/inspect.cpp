@@ -16,30 +16,9 @@ namespace {
 
 using Quad = std::array<Eigen::Vector2d, 4>;
 
-Eigen::Vector2d Centre(const Quad& q) { return 0.25 * (q[0] + q[1] + q[2] + q[3]); }
-
-double Area(const Quad& q) {
-  double a = 0;
-  for (int i = 0; i < 4; ++i) a += q[i].x() * q[(i + 1) % 4].y() - q[(i + 1) % 4].x() * q[i].y();
-  return 0.5 * std::abs(a);
-}
-
-// The detection that is this element: near the reprojected design outline's centre and of a
-// similar area. The as-built window may differ from the design by ~10 % in width, which the
-// tolerances leave room for; a neighbouring window is a full bay away.
 const DetectedWindow* Match(const std::vector<DetectedWindow>& detections, const Quad& outline,
                             const InspectOptions& o) {
-  const Eigen::Vector2d c = Centre(outline);
-  const double diag = std::max((outline[0] - outline[2]).norm(), (outline[1] - outline[3]).norm());
-  const double area = Area(outline);
-  const DetectedWindow* best = nullptr;
-  double best_d = o.match_centre_fraction * diag;
-  for (const DetectedWindow& d : detections) {
-    const double dist = (Centre(d.corners) - c).norm();
-    const double ratio = Area(d.corners) / std::max(area, 1e-9);
-    if (dist < best_d && ratio < o.match_area_ratio && ratio > 1 / o.match_area_ratio) best_d = dist, best = &d;
-  }
-  return best;
+  return MatchOutline(detections, outline, o.match_centre_fraction, o.match_area_ratio);
 }
 
 struct ViewMeasure {

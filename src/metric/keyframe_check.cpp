@@ -17,28 +17,8 @@ namespace {
 
 using Quad = std::array<Eigen::Vector2d, 4>;
 
-Eigen::Vector2d Centre(const Quad& q) { return 0.25 * (q[0] + q[1] + q[2] + q[3]); }
-
-double Area(const Quad& q) {
-  double a = 0;
-  for (int i = 0; i < 4; ++i) {
-    const Eigen::Vector2d& p = q[i];
-    const Eigen::Vector2d& r = q[(i + 1) % 4];
-    a += p.x() * r.y() - r.x() * p.y();
-  }
-  return std::abs(a) / 2;
-}
-
 bool Matches(const std::vector<DetectedWindow>& detections, const Quad& outline, const KeyframeCheckOptions& o) {
-  const double diagonal = (outline[2] - outline[0]).norm();
-  const double area = Area(outline);
-  for (const DetectedWindow& d : detections) {
-    const double ratio = Area(d.corners) / std::max(area, 1e-9);
-    if ((Centre(d.corners) - Centre(outline)).norm() <= o.match_centre_fraction * diagonal &&
-        ratio <= o.match_area_ratio && ratio >= 1.0 / o.match_area_ratio)
-      return true;
-  }
-  return false;
+  return MatchOutline(detections, outline, o.match_centre_fraction, o.match_area_ratio) != nullptr;
 }
 
 std::string Percent(double fraction) {

@@ -15,16 +15,8 @@ using Quad = std::array<Eigen::Vector2d, 4>;
 
 Eigen::Vector2d Centre(const Quad& q) { return 0.25 * (q[0] + q[1] + q[2] + q[3]); }
 
-double Area(const Quad& q) {
-  double a = 0;
-  for (int i = 0; i < 4; ++i) a += q[i].x() * q[(i + 1) % 4].y() - q[(i + 1) % 4].x() * q[i].y();
-  return std::abs(a) / 2;
-}
-
-bool Same(const Quad& a, const Quad& b, const KeyframeCheckOptions& o) {
-  const double ratio = Area(a) / std::max(Area(b), 1e-9);
-  return (Centre(a) - Centre(b)).norm() <= o.match_centre_fraction * (b[2] - b[0]).norm() &&
-         ratio <= o.match_area_ratio && ratio >= 1 / o.match_area_ratio;
+bool Same(const Quad& detected, const Quad& outline, const KeyframeCheckOptions& o) {
+  return OutlineMatches(detected, outline, o.match_centre_fraction, o.match_area_ratio);
 }
 
 // How well a placement of the run explains its images: per keyframe, the CAD windows it would

@@ -51,4 +51,17 @@ struct DetectedWindow {
 
 std::vector<DetectedWindow> DetectWindows(const GrayImage& image, const WindowDetectorOptions& options = {});
 
+// The detection that is a CAD window whose outline (TL, TR, BR, BL, distorted pixels) was
+// reprojected into the image: the nearest whose centre is within centre_fraction of the outline's
+// diagonal from the outline's centre and whose area is within [1/area_ratio, area_ratio] of the
+// outline's; null when none is. As-built windows may differ from the design by ~10 % in width,
+// which the tolerances leave room for; a neighbouring window is a full bay away. Used by inspect,
+// the keyframe check and re-localisation alike.
+const DetectedWindow* MatchOutline(const std::vector<DetectedWindow>& detections,
+                                   const std::array<Eigen::Vector2d, 4>& outline, double centre_fraction,
+                                   double area_ratio);
+// Whether one detected quadrilateral matches the outline by that rule.
+bool OutlineMatches(const std::array<Eigen::Vector2d, 4>& detected, const std::array<Eigen::Vector2d, 4>& outline,
+                    double centre_fraction, double area_ratio);
+
 }  // namespace plumbline
