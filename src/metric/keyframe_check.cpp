@@ -76,7 +76,6 @@ KeyframeCheckReport CheckKeyframes(const SpatialDatabase& db, const KeyframeChec
 
   // Points on the model, once per point, then counted per observing keyframe.
   std::vector<int> points(n, 0), on_model(n, 0);
-  std::vector<std::vector<std::size_t>> on_model_points(n);
   for (std::size_t i = 0; i < p.map.points.size(); ++i) {
     const bool on = db.scene().Closest(p.point_in_cad[i], o.point_distance_m).has_value();
     for (const Observation& ob : p.map.points[i].observations) {
@@ -84,7 +83,6 @@ KeyframeCheckReport CheckKeyframes(const SpatialDatabase& db, const KeyframeChec
       if (it == index_of.end()) continue;
       ++points[it->second];
       on_model[it->second] += on;
-      if (on) on_model_points[it->second].push_back(i);
     }
   }
 
@@ -136,7 +134,7 @@ KeyframeCheckReport CheckKeyframes(const SpatialDatabase& db, const KeyframeChec
   // The views test: pairs that agree or disagree, and trust spread from the clicked keyframes.
   std::vector<std::vector<std::size_t>> agree_with(n), disagree_with(n);
   if (views_test) {
-    const view_consistency::PairScores scores = view_consistency::ComparePairs(db, half, on_model_points, {});
+    const view_consistency::PairScores scores = view_consistency::ComparePairs(db, half, {});
     half.clear();
     for (const auto& [pair, nccs] : scores) {
       if (static_cast<int>(nccs.size()) < o.min_pair_samples) continue;

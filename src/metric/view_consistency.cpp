@@ -54,8 +54,7 @@ GrayImage HalfResolution(const GrayImage& image) {
   return h;
 }
 
-PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images,
-                        const std::vector<std::vector<std::size_t>>& on_model, const Options& o) {
+PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images, const Options& o) {
   PairScores scores;
   const ProjectData& p = db.project();
   const std::size_t n = p.map.keyframes.size();
@@ -76,10 +75,8 @@ PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>&
       const Eigen::Vector3d ray_in_cad = gk.R.transpose() * cam_k.RayFromPixel(pixel);
       const auto hit = db.scene().FirstHit(gk.centre, ray_in_cad);
       if (!hit) continue;
-      struct { Eigen::Vector3d point, normal; } hit_surface{hit->point, hit->normal};
-      const auto* surface = &hit_surface;
-      const Eigen::Vector3d c = surface->point;
-      Eigen::Vector3d normal = surface->normal;
+      const Eigen::Vector3d c = hit->point;
+      Eigen::Vector3d normal = hit->normal;
       if (normal.dot(gk.centre - c) < 0) normal = -normal;  // the side keyframe k sees
       const Eigen::Vector3d ray_k = (c - gk.centre).normalized();
       // The surface grid: spacing from keyframe k's pixel footprint at the point.

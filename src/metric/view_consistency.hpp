@@ -28,10 +28,8 @@ struct Options {
 using PairScores = std::map<std::pair<std::size_t, std::size_t>, std::vector<double>>;
 
 // `images`: every keyframe's image at half resolution (index-aligned with the map's keyframes; an
-// empty image is skipped). `on_model[k]`: indices of map points keyframe k observes that lie on
-// the model. Pairs are keyed (smaller index, larger index).
-PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images,
-                        const std::vector<std::vector<std::size_t>>& on_model, const Options& options);
+// empty image is skipped). Pairs are keyed (smaller index, larger index).
+PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images, const Options& options);
 
 // Half resolution by 2x2 means (pixel (i, j) covers full-resolution pixels 2i..2i+1).
 GrayImage HalfResolution(const GrayImage& image);

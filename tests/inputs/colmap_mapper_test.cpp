@@ -1,5 +1,6 @@
 // RunColmapMapper against a fake `colmap` (a bash script printing lines captured from real
 // COLMAP 3.8 runs), and once against the real colmap on synthetic photos of a textured plane.
+#include "temp_dir.hpp"
 #include "plumbline/inputs/colmap_mapper.hpp"
 
 #include <gtest/gtest.h>
@@ -24,23 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // A fresh folder per test, removed at the end.
-class TempDir {
- public:
-  TempDir() {
-    std::string name =
-        "plumbline-colmap-test-";  // appended piecewise: GCC 12 warns falsely (-Wrestrict)
-    name += std::to_string(::getpid()) + "-" + std::to_string(next_++);
-    path_ = fs::temp_directory_path() / name;
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  static inline int next_ = 0;
-  fs::path path_;
-};
+using test::TempDir;
 
 std::string Slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -194,7 +179,7 @@ TEST(ColmapOptions, CheckNamesTheBadOption) {
 }
 
 TEST(RunColmapMapper, OneModelWithProgressIndexAndLeftOutImage) {
-  TempDir tmp;
+  TempDir tmp("colmap-test");
   const fs::path images = MakeImages(tmp.path(), kNine);
   ColmapOptions options;
   options.program = WriteFake(tmp.path(), {"8"}).string();
@@ -272,7 +257,7 @@ TEST(RunColmapMapper, OneModelWithProgressIndexAndLeftOutImage) {
 }
 
 TEST(RunColmapMapper, SplitModelsAreOrderedAndSmallOnesDropped) {
-  TempDir tmp;
+  TempDir tmp("colmap-test");
   std::vector<std::string> names;
   for (int i = 10; i < 21; ++i) names.push_back(std::to_string(i) + ".jpg");
   const fs::path images = MakeImages(tmp.path(), names);
@@ -326,7 +311,7 @@ void ExpectNothingLeft(const fs::path& out) {
 }
 
 TEST(RunColmapMapper, FailingStepIsNamedWithItsLastOutput) {
-  TempDir tmp;
+  TempDir tmp("colmap-test");
   const fs::path images = MakeImages(tmp.path(), kNine);
   ColmapOptions options;
   options.program = WriteFake(tmp.path(), {"8", "sequential_matcher"}).string();
@@ -349,7 +334,7 @@ TEST(RunColmapMapper, FailingStepIsNamedWithItsLastOutput) {
 }
 
 TEST(RunColmapMapper, KilledStepIsNamedWithItsSignal) {
-  TempDir tmp;
+  TempDir tmp("colmap-test");
   ColmapOptions options;
   options.program = WriteFake(tmp.path(), {"8", "", "", "mapper"}).string();
   const ColmapReport r =
@@ -364,7 +349,7 @@ TEST(RunColmapMapper, KilledStepIsNamedWithItsSignal) {
 }
 
 TEST(RunSubprocess, SplitsLinesTeesTheLogAndPassesTheEnvironment) {
-  TempDir tmp;
+  TempDir tmp("colmap-test");
   SubprocessOptions sub;
   // '\r' and "\r\n" end lines too; stderr joins stdout; a last line without '\n' is kept.
   sub.argv = {"bash", "-c",
@@ -391,7 +376,7 @@ TEST(RunSubprocess, SplitsLinesTeesTheLogAndPassesTheEnvironment) {
 }
 
 TEST(RunColmapMapper, NothingReconstructedSaysSo) {
-  TempDir tmp;
+  TempDir tmp("colmap-test");
   const fs::path images = MakeImages(tmp.path(), kNine);
   ColmapOptions options;
   options.program = WriteFake(tmp.path(), {""}).string();
@@ -414,7 +399,7 @@ TEST(RunColmapMapper, NothingReconstructedSaysSo) {
 }
 
 TEST(RunColmapMapper, CancelStopsASleepingColmapQuickly) {
-  TempDir tmp;
+  TempDir tmp("colmap-test");
   const fs::path images = MakeImages(tmp.path(), kNine);
   ColmapOptions options;
   options.program = WriteFake(tmp.path(), {"8", "", "feature_extractor"}).string();
@@ -434,7 +419,7 @@ TEST(RunColmapMapper, CancelStopsASleepingColmapQuickly) {
 }
 
 TEST(RunColmapMapper, ProgramLookedUpOnPath) {
-  TempDir tmp;
+  TempDir tmp("colmap-test");
   const fs::path bin = tmp.path() / "bin";
   fs::create_directories(bin);
   WriteFake(bin, {"8"}, "plumbline-fake-colmap");
@@ -451,7 +436,7 @@ TEST(RunColmapMapper, ProgramLookedUpOnPath) {
 }
 
 TEST(RunColmapMapper, MissingProgramOrImagesAreClearErrors) {
-  TempDir tmp;
+  TempDir tmp("colmap-test");
   const fs::path images = MakeImages(tmp.path(), kNine);
   ColmapOptions options;
   options.program = "plumbline-no-such-colmap";
@@ -539,7 +524,7 @@ TEST(RunColmapMapper, RealColmapMapsSyntheticPhotos) {
   ASSERT_TRUE(OnPath("colmap"))
       << "colmap is not installed: run scripts/install-deps.sh (it installs Debian's colmap "
          "package)";
-  TempDir tmp;
+  TempDir tmp("colmap-test");
   const fs::path images = tmp.path() / "photos";
   fs::create_directories(images);
   const PlaneShots truth = RenderPlaneShots(images, 8);

@@ -9,6 +9,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "temp_dir.hpp"
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/image/image_size.hpp"
 #include "plumbline/inputs/site.hpp"
@@ -22,19 +23,10 @@ namespace fs = std::filesystem;
 
 const fs::path kTiny = fs::path(PLUMBLINE_BINARY_DIR) / "test-sites/tiny";
 
-// A fresh folder per test, removed afterwards.
-class Scratch {
- public:
-  explicit Scratch(const std::string& name) : path_(fs::path(PLUMBLINE_BINARY_DIR) / "test-scratch/inputs" / name) {
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~Scratch() { fs::remove_all(path_); }
-  fs::path operator/(const std::string& rel) const { return path_ / rel; }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
+// In the build tree, beside the tiny site: the project stores its inputs relative to itself.
+struct Scratch : test::TempDir {
+  explicit Scratch(const std::string& name)
+      : test::TempDir(name, fs::path(PLUMBLINE_BINARY_DIR) / "test-scratch") {}
 };
 
 // A copy of the tiny site's images, so that a test may remove or change some.

@@ -1,4 +1,5 @@
 // ExtractVideoFrames on a short synthetic MJPG video with a few heavily blurred frames.
+#include "temp_dir.hpp"
 #include "plumbline/inputs/video_frames.hpp"
 
 #include <gtest/gtest.h>
@@ -16,23 +17,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class TempDir {
- public:
-  TempDir() {
-    std::string name =
-        "plumbline-video-test-";  // appended piecewise: GCC 12 warns falsely (-Wrestrict)
-    name += std::to_string(::getpid()) + "-" + std::to_string(next_++);
-    path_ = fs::temp_directory_path() / name;
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TempDir() { fs::remove_all(path_); }
-  const fs::path& path() const { return path_; }
-
- private:
-  static inline int next_ = 0;
-  fs::path path_;
-};
+using test::TempDir;
 
 constexpr int kFrames = 30;
 const std::set<int> kBlurred = {7, 10, 22};
@@ -76,7 +61,7 @@ std::vector<std::string> FilesIn(const fs::path& dir) {
 }
 
 TEST(ExtractVideoFrames, EveryFrameDropsTheBlurredOnes) {
-  TempDir tmp;
+  TempDir tmp("video-test");
   const fs::path video = WriteVideo(tmp.path());
   VideoFramesOptions options;
   options.every = 1;
@@ -108,7 +93,7 @@ TEST(ExtractVideoFrames, EveryFrameDropsTheBlurredOnes) {
 }
 
 TEST(ExtractVideoFrames, EveryNthAndMaxFramesSpreadEvenly) {
-  TempDir tmp;
+  TempDir tmp("video-test");
   const fs::path video = WriteVideo(tmp.path());
   VideoFramesOptions options;
   options.every = 5;  // candidates 0, 5, 10 (blurred), 15, 20, 25
@@ -137,7 +122,7 @@ TEST(ExtractVideoFrames, EveryNthAndMaxFramesSpreadEvenly) {
 }
 
 TEST(ExtractVideoFrames, NotAVideoIsAClearErrorAndWritesNothing) {
-  TempDir tmp;
+  TempDir tmp("video-test");
   const fs::path fake = tmp.path() / "holiday.mp4";
   std::ofstream(fake) << "this is a text file, not a video\n";
   const fs::path out = tmp.path() / "frames";
@@ -155,7 +140,7 @@ TEST(ExtractVideoFrames, NotAVideoIsAClearErrorAndWritesNothing) {
 }
 
 TEST(ExtractVideoFrames, RefusesAFullFolderAndBadOptions) {
-  TempDir tmp;
+  TempDir tmp("video-test");
   const fs::path video = WriteVideo(tmp.path());
   fs::create_directories(tmp.path() / "full");
   std::ofstream(tmp.path() / "full" / "keep.jpg") << "x";
@@ -177,7 +162,7 @@ TEST(ExtractVideoFrames, RefusesAFullFolderAndBadOptions) {
 }
 
 TEST(ExtractVideoFrames, CancelWritesNothing) {
-  TempDir tmp;
+  TempDir tmp("video-test");
   const fs::path video = WriteVideo(tmp.path());
   VideoFramesOptions options;
   options.every = 1;
