@@ -6,7 +6,8 @@ DEMO_OUT ?= $(BUILD)/demo
 # ccache (installed by install-deps.sh) makes a rebuild of an unchanged file free.
 # CCACHE_BASEDIR makes its hits independent of where the clone lies (CI clones elsewhere).
 export CCACHE_BASEDIR ?= $(CURDIR)
-LAUNCHER := $(shell command -v ccache >/dev/null 2>&1 && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
+# The launcher is decided in the recipe, after deps has installed ccache on a fresh machine.
+LAUNCHER = $$(command -v ccache >/dev/null 2>&1 && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
 .PHONY: all deps configure build test demo clean
 

@@ -175,8 +175,10 @@ Result<WizardResult> RunWizardRegistration(const WizardSession& session, const R
   // (a relocalised run moves its points). The session's images_dir is absolute.
   KeyframeCheckOptions check;
   check.trusted_keyframes = {w.report.keyframe0, w.report.keyframe1};
-  const ModelCheckReport checked = CheckAgainstModel(w.project, session.cad, check);
+  // Excluded keyframes' points pulled the refinement too: registered again without them.
+  const ModelCheckReport checked = CheckAgainstModel(w.project, session.cad, check, {&in, {}});
   if (!checked.error.empty()) return Error{"keyframe check: " + checked.error};
+  if (checked.registered_again) w.report = checked.registration;
   w.keyframe_counts = checked.counts;
   FitProjectPlanes(&w.project);
   const Camera* camera = session.map.FindCamera(keyframe->camera_id);

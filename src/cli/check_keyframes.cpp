@@ -15,7 +15,7 @@ using nlohmann::json;
 // Every keyframe checked against the model through its new pose (metric/keyframe_check.hpp);
 // the verdicts go into the project, a summary into the output.
 json CheckKeyframesInto(ProjectData& project, const CadModel& cad, const fs::path& project_file,
-                        const RegistrationReport& registration) {
+                        RegistrationReport& registration, const RegistrationAgain& again) {
   ProjectData resolved = project;  // images as stored are relative to the project file
   resolved.images_dir = ResolveInputPath(project.images_dir, project_file).string();
   KeyframeCheckOptions options;
@@ -24,8 +24,12 @@ json CheckKeyframesInto(ProjectData& project, const CadModel& cad, const fs::pat
   options.progress = [](int done, int total) {
     if (done == total || done % 25 == 0) std::fprintf(stderr, "plumbline: keyframes checked %d/%d\n", done, total);
   };
-  const ModelCheckReport r = CheckAgainstModel(resolved, cad, options);
+  const ModelCheckReport r = CheckAgainstModel(resolved, cad, options, again);
   if (!r.error.empty()) return {{"error", r.error}};
+  if (r.registered_again) {
+    registration = r.registration;
+    project.registration = resolved.registration;
+  }
   json runs = json::array();
   for (const RunRelocalisation& run : r.relocalise.runs)
     runs.push_back({{"keyframes", run.keyframes.size()},
@@ -49,6 +53,7 @@ json CheckKeyframesInto(ProjectData& project, const CadModel& cad, const fs::pat
   out["changed_keyframes"] = changed;
   out["relocalised_runs"] = runs;
   if (!r.relocalise.error.empty()) out["relocalise_error"] = r.relocalise.error;
+  if (r.registered_again) out["registered_again_without_excluded"] = r.registered_again_without;
   out["view_pairs"] = {{"compared", r.check.pairs_compared}, {"agreeing", r.check.pairs_agreeing},
                        {"disagreeing", r.check.pairs_disagreeing}};
   return out;

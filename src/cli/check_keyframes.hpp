@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "plumbline/cad/cad_model.hpp"
+#include "plumbline/metric/keyframe_relocalise.hpp"
 #include "plumbline/project/project.hpp"
 #include "plumbline/registration/register.hpp"
 
@@ -15,7 +16,9 @@ namespace plumbline::cli {
 
 // `project_file`: where the project is (or will be) saved, which its stored paths are relative to.
 // Returns the summary for the command's output ({"error": ...} when an image cannot be read).
+// With `again` (metric/keyframe_relocalise.hpp), a check that excludes keyframes is followed by a
+// registration without them; `registration` and project.registration are then the new one.
 nlohmann::json CheckKeyframesInto(ProjectData& project, const CadModel& cad, const std::filesystem::path& project_file,
-                                  const RegistrationReport& registration);
+                                  RegistrationReport& registration, const RegistrationAgain& again = {});
 
 }  // namespace plumbline::cli

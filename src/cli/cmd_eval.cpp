@@ -78,12 +78,9 @@ int RunEval(int argc, char** argv) {
       if (t.id == clicks->keyframe) clicks->image = std::filesystem::path(t.image).filename().string();
 
   // Register (refined) and fit planes, as an engineer would before measuring.
-  RegistrationReport reg;
-  {
-    const RayCaster scene(*cad);
-    RegistrationInput in{&*map, &scene, site->images_dir, *clicks};
-    reg = RegisterMap(in);
-  }
+  const RayCaster scene(*cad);
+  RegistrationInput in{&*map, &scene, site->images_dir, *clicks};
+  RegistrationReport reg = RegisterMap(in);
   if (!reg.success) return Fail("eval", "registration: " + reg.message);
   const std::string uncertainty =
       json{{"uncertainty", {{"scale_sigma_rel", reg.refine.scale_sigma_rel},
@@ -93,7 +90,10 @@ int RunEval(int argc, char** argv) {
                                               site->dir.string(), site->cad_model.string(), site->images_dir.string());
   json check;
   project.images_dir = std::filesystem::absolute(site->images_dir).string();
-  if (!own_map) check = CheckKeyframesInto(project, *cad, std::filesystem::absolute(site->dir) / "eval.plumbline", reg);
+  if (!own_map) {
+    in.map = &project.map;
+    check = CheckKeyframesInto(project, *cad, std::filesystem::absolute(site->dir) / "eval.plumbline", reg, {&in, {}});
+  }
   FitProjectPlanes(&project);
   auto db = SpatialDatabase::FromData(std::move(project), std::move(*cad));
   if (!db) return Fail("eval", db.error().message);

@@ -1,7 +1,9 @@
 // plumbline inspect: every window of the model measured in its best views and compared with the
 // design; inspection.json and inspection.csv. With --truth SITE_DIR (a synthetic site) the result
 // is also checked against the as-built ground truth.
+#include <algorithm>
 #include <cstdio>
+#include <map>
 #include <iostream>
 
 #include <nlohmann/json.hpp>
@@ -9,6 +11,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "plumbline/metric/inspect.hpp"
+#include "plumbline/spatial/query.hpp"
 #include "plumbline/synth/site.hpp"
 
 namespace plumbline::cli {
@@ -22,6 +25,48 @@ std::vector<InspectionTruth> SiteTruth(const Site& site, const std::vector<bool>
     out.push_back({site.windows[i].element, site.windows[i].asbuilt_width_m, site.windows[i].asbuilt_height_m,
                    seen_whole[i]});
   return out;
+}
+
+// Against the truth of which keyframe truly shows which window whole ([window][site keyframe]):
+// of the windows some keyframe shows whole, how many get a top-ranked view that truly shows them
+// whole, and how many views `inspect` measured that do not truly show their window whole.
+json ViewsAgainstTruth(const SpatialDatabase& db, const Site& site, const std::vector<std::vector<bool>>& whole,
+                       const InspectionReport& r) {
+  std::map<std::string, std::size_t> site_keyframe;  // by image file name
+  for (std::size_t k = 0; k < site.keyframes.size(); ++k)
+    site_keyframe[std::filesystem::path(site.keyframes[k].image).filename().string()] = k;
+  std::map<std::int64_t, std::string> image_of;
+  for (const Keyframe& k : db.project().map.keyframes) image_of[k.id] = std::filesystem::path(k.image).filename().string();
+  auto truly_whole = [&](std::size_t w, std::int64_t keyframe) {
+    const auto it = site_keyframe.find(image_of[keyframe]);
+    return it != site_keyframe.end() && whole[w][it->second];
+  };
+  QueryOptions top;
+  top.top_k = 1;
+  int seen = 0, top_whole = 0, measured_views = 0, wrong_views = 0;
+  json without = json::array();
+  for (std::size_t w = 0; w < site.windows.size(); ++w) {
+    int element = -1;
+    for (std::size_t e = 0; e < db.cad().elements.size(); ++e)
+      if (db.cad().elements[e].name == site.windows[w].element) element = static_cast<int>(e);
+    if (element < 0) continue;
+    if (std::any_of(whole[w].begin(), whole[w].end(), [](bool b) { return b; })) {
+      ++seen;
+      const std::vector<RankedView> views = RankViews(db, element, top);
+      if (!views.empty() && truly_whole(w, views[0].keyframe))
+        ++top_whole;
+      else
+        without.push_back(site.windows[w].element);
+    }
+    for (const WindowInspection& wi : r.windows)
+      if (wi.element == site.windows[w].element && wi.measured)
+        for (std::int64_t k : wi.keyframes) {
+          ++measured_views;
+          wrong_views += !truly_whole(w, k);
+        }
+  }
+  return {{"seen_whole", seen}, {"top_view_truly_whole", top_whole}, {"seen_whole_without_a_true_top_view", without},
+          {"views_measured", measured_views}, {"views_measured_not_truly_showing_it_whole", wrong_views}};
 }
 
 }  // namespace
@@ -83,8 +128,12 @@ int RunInspect(int argc, char** argv) {
                   {"inspection_json", (out / "inspection.json").string()},
                   {"inspection_csv", (out / "inspection.csv").string()}};
   if (site) {
-    auto seen = WindowsSeenWhole(*site);
-    if (!seen) return Fail("inspect", seen.error().message);
+    auto by_keyframe = WindowsSeenWholeBy(*site);
+    if (!by_keyframe) return Fail("inspect", by_keyframe.error().message);
+    std::vector<bool> seen_whole;
+    for (const std::vector<bool>& row : *by_keyframe)
+      seen_whole.push_back(std::any_of(row.begin(), row.end(), [](bool b) { return b; }));
+    const std::vector<bool>* seen = &seen_whole;
     const InspectionCheck c = CheckInspection(r, SiteTruth(*site, *seen));
     summary["truth"] = {{"seen_whole", c.seen_whole},
                         {"seen_whole_measured", c.seen_whole_measured},
@@ -97,6 +146,7 @@ int RunInspect(int argc, char** argv) {
                         {"max_abs_height_error_m", c.max_abs_height_error_m},
                         {"rms_width_error_m", c.rms_width_error_m},
                         {"rms_height_error_m", c.rms_height_error_m}};
+    summary["truth"]["views"] = ViewsAgainstTruth(**db, *site, *by_keyframe, r);
   }
   std::cout << summary.dump(2) << "\n";
   return 0;

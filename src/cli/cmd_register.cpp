@@ -52,7 +52,7 @@ int RegisterProjectInPlace(const std::string& file, const Args& args, const Regi
   if (!cad) return Fail("register", cad.error().message);
   const RayCaster scene(*cad);
   RegistrationInput input{&project->map, &scene, ResolveInputPath(project->images_dir, file), *clicks};
-  const RegistrationReport report = RegisterMap(input, base);
+  RegistrationReport report = RegisterMap(input, base);
   if (!report.success) return Fail("register", report.message);
 
   json j = json::parse(RegistrationReportJson(report));
@@ -62,7 +62,11 @@ int RegisterProjectInPlace(const std::string& file, const Args& args, const Regi
   const std::size_t old_planes = project->planes.size();
   project->planes.clear();
   project->point_plane.clear();
-  if (!args.Has("--no-check")) j["keyframe_check"] = CheckKeyframesInto(*project, *cad, file, report);
+  if (!args.Has("--no-check")) {
+    json check = CheckKeyframesInto(*project, *cad, file, report, {&input, base});
+    if (check.contains("registered_again_without_excluded")) j.update(json::parse(RegistrationReportJson(report)));
+    j["keyframe_check"] = check;
+  }
   if (auto s = SaveProject(*project, file); !s) return Fail("register", s.error().message);
   j["project"] = file;
   if (old_planes) j["notes"].push_back(std::to_string(old_planes) + " planes of the previous registration cleared: run plumbline planes");
@@ -130,26 +134,38 @@ int RunRegister(int argc, char** argv) {
   input.images_dir = site->images_dir;
   input.clicks = *clicks;
   options.compute_both = site->has_ground_truth;
-  const RegistrationReport report = RegisterMap(input, options);
+  RegistrationReport report = RegisterMap(input, options);
   if (!report.success) return Fail("register", report.message);
 
+  ProjectData project = MakeRegisteredProject(std::move(map), {report.method, report.cad_from_map, RegistrationReportJson(report)},
+                                              PortableInputPath(site->dir, *out), PortableInputPath(site->cad_model, *out),
+                                              PortableInputPath(site->images_dir, *out));
+  project.map_source = PortableInputPath(map_input->source, *out);
+  project.cad_fingerprint = CadFingerprint(*cad);
+  json check;
+  if (!args.Has("--no-check")) {
+    input.map = &project.map;
+    check = CheckKeyframesInto(project, *cad, *out, report, {&input, options});
+  }
   json j = json::parse(RegistrationReportJson(report));
+  if (!check.is_null()) j["keyframe_check"] = check;
+  const SlamMap& registered_map = project.map;
   if (site->has_ground_truth) {
     bool all_found = false;
-    const std::vector<Rigid3d> truth = TrueCamFromCadByImage(*site, map, &all_found);
+    const std::vector<Rigid3d> truth = TrueCamFromCadByImage(*site, registered_map, &all_found);
     if (all_found) {
       // The truth knows the simulator's map frame only: another map is judged by its keyframes.
       const bool own_map = !args.Get("--map");
       auto errors = [&](const Sim3d& est) {
-        return ErrorsJson(own_map ? CompareWithTruth(est, site->cad_from_map, map, truth)
-                                  : CompareKeyframesWithTruth(est, map, truth));
+        return ErrorsJson(own_map ? CompareWithTruth(est, site->cad_from_map, registered_map, truth)
+                                  : CompareKeyframesWithTruth(est, registered_map, truth));
       };
       // The best any registration could do with this map: the similarity that puts its camera
       // centres on the true ones (Horn), and what is left; it separates the map's own error from
       // the registration's.
       std::vector<Eigen::Vector3d> in_map, in_cad;
-      for (std::size_t k = 0; k < map.keyframes.size(); ++k) {
-        in_map.push_back(map.keyframes[k].cam_from_world.Center());
+      for (std::size_t k = 0; k < registered_map.keyframes.size(); ++k) {
+        in_map.push_back(registered_map.keyframes[k].cam_from_world.Center());
         in_cad.push_back(truth[k].Center());
       }
       if (const auto oracle = EstimateSimilarityHorn(in_map, in_cad)) {
@@ -162,13 +178,9 @@ int RunRegister(int argc, char** argv) {
       if (report.refine.success) j["ground_truth"]["refined"] = errors(report.refine.cad_from_map);
     }
   }
+  // The project keeps the report as printed (with the truth's errors, for a synthetic site).
+  project.registration.report_json = j.dump();
 
-  ProjectData project = MakeRegisteredProject(std::move(map), {report.method, report.cad_from_map, j.dump()},
-                                              PortableInputPath(site->dir, *out), PortableInputPath(site->cad_model, *out),
-                                              PortableInputPath(site->images_dir, *out));
-  project.map_source = PortableInputPath(map_input->source, *out);
-  project.cad_fingerprint = CadFingerprint(*cad);
-  if (!args.Has("--no-check")) j["keyframe_check"] = CheckKeyframesInto(project, *cad, *out, report);
   // Against the truth, the keyframes the check kept, at the poses the project now holds
   // (relocalised ones included): what queries, inspection and texturing use.
   if (site->has_ground_truth && !project.keyframe_checks.empty()) {
@@ -176,16 +188,28 @@ int RunRegister(int argc, char** argv) {
     const std::vector<Rigid3d> truth = TrueCamFromCadByImage(*site, project.map, &all_found);
     double angle = 0, centre = 0;
     int kept = 0;
+    std::vector<Eigen::Vector3d> kept_in_map, kept_true;
     for (std::size_t k = 0; all_found && k < project.map.keyframes.size(); ++k) {
       if (project.keyframe_checks[k].state == "excluded") continue;
       angle += RotationAngleDeg(project.keyframe_cam_from_cad[k].rotation, truth[k].rotation);
       centre += (project.keyframe_cam_from_cad[k].Center() - truth[k].Center()).norm();
       ++kept;
+      if (project.keyframe_checks[k].state != "relocalised") {
+        kept_in_map.push_back(project.map.keyframes[k].cam_from_world.Center());
+        kept_true.push_back(truth[k].Center());
+      }
     }
     if (kept > 0)
       j["ground_truth"]["kept_keyframes"] = {{"keyframes", kept},
                                              {"rotation_error_deg", angle / kept},
                                              {"center_error_m", centre / kept}};
+    // The best any registration could do with the kept part of the map (a similarity on its
+    // centres): separates a bent map from a misregistered one.
+    if (const auto fit = kept_in_map.size() >= 3 ? EstimateSimilarityHorn(kept_in_map, kept_true) : std::nullopt) {
+      double sum = 0;
+      for (std::size_t i = 0; i < kept_in_map.size(); ++i) sum += (*fit * kept_in_map[i] - kept_true[i]).squaredNorm();
+      j["ground_truth"]["kept_keyframes"]["map_best_fit_center_rms_m"] = std::sqrt(sum / kept_in_map.size());
+    }
   }
   if (auto s = SaveProject(project, *out); !s) return Fail("register", s.error().message);
   j["project"] = *out;

@@ -19,6 +19,8 @@ int RunInspect(int argc, char** argv);
 int RunNew(int argc, char** argv);
 int RunRelink(int argc, char** argv);
 int RunMap(int argc, char** argv);
+int RunPlace(int argc, char** argv);
+int RunEvalClicks(int argc, char** argv);  // plumbline eval clicks ...
 
 // Prints "plumbline <command>: error: <message>" on stderr and returns 2.
 int Fail(const char* command, const std::string& message);

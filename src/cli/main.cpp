@@ -27,6 +27,8 @@ commands:
                           align the project's map to its CAD model from four clicks, in place
   register SITE_DIR --out PROJECT [--clicks FILE] [--map PATH] [--method paper|refined]
                           the same for a synthetic site folder, saved as a new project
+  place PROJECT --clicks FILE [--clicks FILE ...]
+                          place keyframes the check excluded by clicks of their own
   relink PROJECT [--model FILE] [--images DIR]
                           point a project at moved inputs (checked to be the same)
   planes PROJECT [--threshold M]
@@ -39,6 +41,8 @@ commands:
                           every window measured in its best views against the design
   texture PROJECT --out FILE.glb|FILE.obj [--method ortho|paper] [--region ...] [--texel-size M]
                           the photo-textured as-built model of the region's facade planes
+  eval clicks SITE_DIR --image NAME --out FILE
+                          the clicks an engineer would make in that keyframe, from the truth
   eval texture SITE_DIR PROJECT [--views N]
                           both texturing methods against the site's ground truth (PSNR, SSIM, holes)
   query PROJECT (--ray ox,oy,oz,dx,dy,dz | --point X,Y,Z | --element NAME) [--top K]
@@ -62,6 +66,7 @@ int main(int argc, char** argv) {
     if (command == "synth") return plumbline::cli::RunSynth(argc, argv);
     if (command == "register") return plumbline::cli::RunRegister(argc, argv);
     if (command == "new") return plumbline::cli::RunNew(argc, argv);
+    if (command == "place") return plumbline::cli::RunPlace(argc, argv);
     if (command == "relink") return plumbline::cli::RunRelink(argc, argv);
     if (command == "map") return plumbline::cli::RunMap(argc, argv);
     if (command == "query") return plumbline::cli::RunQuery(argc, argv);
@@ -70,6 +75,8 @@ int main(int argc, char** argv) {
     if (command == "texture") return plumbline::cli::RunTexture(argc, argv);
     if (command == "eval" && argc > 2 && !std::strcmp(argv[2], "texture"))
       return plumbline::cli::RunEvalTexture(argc, argv);
+    if (command == "eval" && argc > 2 && !std::strcmp(argv[2], "clicks"))
+      return plumbline::cli::RunEvalClicks(argc, argv);
     if (command == "eval") return plumbline::cli::RunEval(argc, argv);
     if (command == "inspect") return plumbline::cli::RunInspect(argc, argv);
   } catch (const std::exception& e) {

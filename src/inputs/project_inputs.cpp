@@ -10,6 +10,7 @@
 #include "plumbline/image/image_size.hpp"
 #include "plumbline/project/project_paths.hpp"
 #include "plumbline/slam/map_io.hpp"
+#include "plumbline/slam/map_parts.hpp"
 #include "plumbline/util/files.hpp"
 
 namespace plumbline {
@@ -58,20 +59,36 @@ Result<MapInput> ReadMapInput(const fs::path& path) {
     if (!models.is_array() || models.empty() || !models[0].is_object() || !models[0].contains("folder") ||
         !models[0]["folder"].is_string())
       return Error{index.string() + ": lists no reconstructed model"};
-    in.source = path / models[0]["folder"].get<std::string>();
-    if (models.size() > 1) {
-      std::string others;
-      for (std::size_t m = 1; m < models.size(); ++m)
-        others += (m > 1 ? ", " : "") + models[m].value("folder", std::string("?")) + " (" +
-                  std::to_string(models[m].value("images", nlohmann::json::array()).size()) + " images)";
-      in.notes.push_back("the reconstruction split into " + std::to_string(models.size()) + " models; using " +
-                         models[0]["folder"].get<std::string>() + " (" +
-                         std::to_string(models[0].value("images", nlohmann::json::array()).size()) +
-                         " images), not yet registered: " + others);
+    // Every model is kept, in one map (map_parts.hpp): the clicks register the part they are in;
+    // the others are checked against the model, re-localised, or placed by clicks of their own.
+    std::vector<SlamMap> maps;
+    std::string sizes;
+    for (const auto& m : models) {
+      if (!m.is_object() || !m.contains("folder") || !m["folder"].is_string())
+        return Error{index.string() + ": a model entry without its folder"};
+      auto model = ReadSlamMap(path / m["folder"].get<std::string>());
+      if (!model) return model.error();
+      sizes += (sizes.empty() ? "" : ", ") + std::to_string(model->keyframes.size());
+      maps.push_back(std::move(*model));
     }
-    const auto& left = j.value("images_left_out", nlohmann::json::array());
-    if (left.is_array() && !left.empty())
-      in.notes.push_back(std::to_string(left.size()) + " images are in no reconstructed model");
+    const std::string left_note = [&] {
+      const auto& left = j.value("images_left_out", nlohmann::json::array());
+      return left.is_array() && !left.empty() ? std::to_string(left.size()) + " images are in no reconstructed model" : "";
+    }();
+    if (!left_note.empty()) in.notes.push_back(left_note);
+    if (maps.size() > 1) {
+      in.notes.push_back("the reconstruction split into " + std::to_string(maps.size()) + " models (" + sizes +
+                         " images), all kept: the clicks register the one they are in; each other is re-localised "
+                         "against the model or placed by clicks of its own (plumbline place)");
+      auto merged = MergeMaps(maps);
+      if (!merged) return Error{index.string() + ": " + merged.error().message};
+      in.map = std::move(*merged);
+    } else {
+      in.map = std::move(maps.front());
+      in.source = path / models[0]["folder"].get<std::string>();
+    }
+    SortKeyframesByCaptureOrder(in.map);
+    return in;
   }
   auto map = ReadSlamMap(in.source);
   if (!map) return map.error();

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <thread>
 
+#include "plumbline/slam/map_parts.hpp"
 #include "plumbline/spatial/query.hpp"
 #include "view_consistency.hpp"
 
@@ -212,6 +213,17 @@ KeyframeCheckReport CheckKeyframes(const SpatialDatabase& db, const KeyframeChec
     }
   }
 
+  // A split reconstruction's other parts share no point with the registered one: their poses are
+  // in frames of their own, which the clicks did not register.
+  const std::vector<int> part = KeyframeParts(p.map);
+  std::vector<bool> registered_part(PartCount(part), !views_test);
+  for (std::int64_t id : o.trusted_keyframes)
+    if (const auto it = index_of.find(id); it != index_of.end()) registered_part[part[it->second]] = true;
+  for (std::int64_t id : o.placed_keyframes)
+    if (const auto it = index_of.find(id); it != index_of.end()) registered_part[part[it->second]] = true;
+  std::vector<int> part_size(registered_part.size(), 0);
+  for (int q : part) ++part_size[q];
+
   r.run.assign(run_of.begin(), run_of.end());
   r.trusted_agreements.assign(n, 0);
   if (views_test)
@@ -229,7 +241,12 @@ KeyframeCheckReport CheckKeyframes(const SpatialDatabase& db, const KeyframeChec
     const bool point_test = c.points >= o.min_points;
     const double window_share = c.windows_expected ? double(c.windows_agreeing) / c.windows_expected : 0;
     const double point_share = c.points ? double(c.points_on_model) / c.points : 0;
-    if (views_test && run_state[run_of[k]] == -1) {
+    if (!registered_part[part[k]]) {
+      c.state = "excluded";
+      c.reason = "in another part of the map (" + std::to_string(part_size[part[k]]) +
+                 " keyframes sharing no map point with the registered ones: a split reconstruction), which the "
+                 "clicks did not register; re-localised, or placed by clicks of its own (plumbline place)";
+    } else if (views_test && run_state[run_of[k]] == -1) {
       c.state = "excluded";
       c.reason = run_reason[run_of[k]];
     } else if (window_test && window_share < o.min_window_agreement) {

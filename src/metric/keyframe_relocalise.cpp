@@ -6,6 +6,7 @@
 #include <map>
 
 #include "plumbline/registration/pose_from_four.hpp"
+#include "plumbline/slam/map_parts.hpp"
 #include "plumbline/spatial/query.hpp"
 
 namespace plumbline {
@@ -275,7 +276,9 @@ RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const Keyfram
         report.error = moved_db.error().message;
         return report;
       }
-      const KeyframeCheckReport again = CheckKeyframes(**moved_db, o.check);
+      KeyframeCheckOptions check_moved = o.check;
+      for (std::size_t k : run) check_moved.placed_keyframes.push_back(p.map.keyframes[k].id);
+      const KeyframeCheckReport again = CheckKeyframes(**moved_db, check_moved);
       ++tried;
       if (!again.error.empty()) {
         report.error = again.error;
@@ -346,7 +349,10 @@ RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const Keyfram
   return report;
 }
 
-ModelCheckReport CheckAgainstModel(ProjectData& project, const CadModel& cad, const KeyframeCheckOptions& check) {
+namespace {
+
+// The check and, where it excluded runs, their re-localisation.
+ModelCheckReport CheckOnce(ProjectData& project, const CadModel& cad, const KeyframeCheckOptions& check) {
   ModelCheckReport out;
   auto db = SpatialDatabase::FromData(project, cad);
   if (!db) {
@@ -368,6 +374,45 @@ ModelCheckReport CheckAgainstModel(ProjectData& project, const CadModel& cad, co
   out.counts = {{"agrees", 0}, {"undecided", 0}, {"excluded", 0}, {"relocalised", 0}};
   for (const KeyframeCheck& c : project.keyframe_checks) ++out.counts[c.state];
   return out;
+}
+
+}  // namespace
+
+ModelCheckReport CheckAgainstModel(ProjectData& project, const CadModel& cad, const KeyframeCheckOptions& check,
+                                   const RegistrationAgain& again) {
+  ModelCheckReport out = CheckOnce(project, cad, check);
+  if (!out.error.empty() || out.check.excluded == 0 || !again.input) return out;
+  // Registered again on the keyframes the check kept as they were (a relocalised one's map pose
+  // is as wrong as an excluded one's).
+  std::vector<bool> keep(project.map.keyframes.size());
+  int left_out = 0;
+  for (std::size_t k = 0; k < keep.size(); ++k) {
+    keep[k] = out.check.keyframes[k].state != "excluded";
+    left_out += !keep[k];
+  }
+  const SlamMap kept = SubMap(project.map, keep);
+  RegistrationInput input = *again.input;
+  input.map = &kept;
+  RegistrationReport report = RegisterMap(input, again.options);
+  if (!report.success) return out;  // the first registration stands, with its check
+  // Its parts are those of the whole map, as the first registration reported them.
+  const std::vector<int> parts = KeyframeParts(project.map);
+  report.map_parts = PartCount(parts);
+  for (std::size_t k = 0; k < parts.size(); ++k)
+    if (project.map.keyframes[k].id == report.keyframe0)
+      report.part_keyframes = static_cast<int>(std::count(parts.begin(), parts.end(), parts[k]));
+  ProjectData moved = project;
+  moved.registration = {report.method, report.cad_from_map, RegistrationReportJson(report)};
+  ApplyRegistration(moved);
+  KeyframeCheckOptions trusted = check;
+  trusted.trusted_keyframes = {report.keyframe0, report.keyframe1};
+  ModelCheckReport second = CheckOnce(moved, cad, trusted);
+  if (!second.error.empty()) return out;
+  project = std::move(moved);
+  second.registered_again = true;
+  second.registered_again_without = left_out;
+  second.registration = std::move(report);
+  return second;
 }
 
 }  // namespace plumbline

@@ -7,6 +7,7 @@
 
 #include "plumbline/image/gray_image.hpp"
 #include "plumbline/registration/horn.hpp"
+#include "plumbline/slam/map_parts.hpp"
 #include "plumbline/util/files.hpp"
 
 namespace plumbline {
@@ -127,11 +128,29 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
     return r;
   };
   if (o.method != "paper" && o.method != "refined") return fail("unknown method '" + o.method + "' (paper, refined)");
-  const SlamMap& map = *in.map;
-  if (map.keyframes.size() < 2) return fail("the map has fewer than 2 keyframes: registration needs two");
+  const SlamMap& whole = *in.map;
+  if (whole.keyframes.size() < 2) return fail("the map has fewer than 2 keyframes: registration needs two");
   // Keyframe 0 is the clicked one; the second is chosen by overlap below.
-  const Result<std::int64_t> clicked = ResolveClickedKeyframe(in.clicks, map);
+  const Result<std::int64_t> clicked = ResolveClickedKeyframe(in.clicks, whole);
   if (!clicked) return fail(clicked.error().message);
+  // A map of several parts (a split reconstruction) has one frame per part: the clicks register
+  // the clicked keyframe's part, and only its points may pull the refinement.
+  const std::vector<int> parts = KeyframeParts(whole);
+  r.map_parts = PartCount(parts);
+  SlamMap part_map;
+  const SlamMap* used = &whole;
+  if (r.map_parts > 1) {
+    std::size_t k0 = 0;
+    while (whole.keyframes[k0].id != *clicked) ++k0;
+    std::vector<bool> keep(parts.size());
+    for (std::size_t k = 0; k < parts.size(); ++k) keep[k] = parts[k] == parts[k0];
+    part_map = SubMap(whole, keep);
+    used = &part_map;
+    if (part_map.keyframes.size() < 2)
+      return fail("keyframe " + std::to_string(*clicked) + " shares no map point with any other keyframe: click in a keyframe of the map's main part");
+  }
+  const SlamMap& map = *used;
+  r.part_keyframes = static_cast<int>(map.keyframes.size());
   const auto it0 = std::find_if(map.keyframes.begin(), map.keyframes.end(),
                                 [&](const Keyframe& k) { return k.id == *clicked; });
   const Keyframe& kf0 = *it0;

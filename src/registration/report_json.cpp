@@ -45,6 +45,8 @@ std::string RegistrationReportJson(const RegistrationReport& r) {
             {"cad_from_map_paper", SimJson(r.cad_from_map_paper)},
             {"keyframes", {r.keyframe0, r.keyframe1}},
             {"second_keyframe_candidates", second},
+            {"map_parts", r.map_parts},
+            {"registered_part_keyframes", r.part_keyframes},
             {"timings_ms", r.timings_ms},
             {"residuals",
              {{"p3p_rms_px", r.first_keyframe_pose.rms_px},

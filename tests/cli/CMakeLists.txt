@@ -19,3 +19,14 @@ target_compile_definitions(cli_inputs_test PRIVATE
   SCRATCH_DIR="${CMAKE_BINARY_DIR}/test-scratch")
 add_dependencies(cli_inputs_test plumbline)
 gtest_discover_tests(cli_inputs_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
+
+# A split reconstruction: both models kept, the other placed by clicks of its own.
+add_executable(cli_place_test cli_place_test.cpp)
+target_link_libraries(cli_place_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json plumbline_slam)
+target_compile_definitions(cli_place_test PRIVATE
+  PLUMBLINE_SHARED_DIR="${PLUMBLINE_SHARED_DIR}"
+  PLUMBLINE_BIN="$<TARGET_FILE:plumbline>"
+  TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny"
+  SCRATCH_DIR="${CMAKE_BINARY_DIR}/test-scratch")
+add_dependencies(cli_place_test plumbline)
+gtest_discover_tests(cli_place_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)

@@ -12,6 +12,7 @@
 #include "temp_dir.hpp"
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/image/image_size.hpp"
+#include "plumbline/slam/map_parts.hpp"
 #include "plumbline/inputs/site.hpp"
 #include "plumbline/project/project_paths.hpp"
 #include "plumbline/slam/map_io.hpp"
@@ -132,20 +133,39 @@ TEST(NewProject, BadInputsNameWhatIsWrong) {
   EXPECT_NE(r.error().message.find("at least two"), std::string::npos) << r.error().message;
 }
 
-TEST(NewProject, APlumblineMapFolderGivesItsLargestModelAndSaysWhatElse) {
+TEST(NewProject, APlumblineMapFolderKeepsEveryModelOfASplitReconstruction) {
   Scratch s("map-folder");
-  fs::create_directories(s / "maps/models/0");
-  fs::copy(kTiny / "map/colmap", s / "maps/models/0", fs::copy_options::recursive);
+  // The tiny site's map as two models, as COLMAP splits a reconstruction (each model numbers its
+  // points from 1; ids of images are the database's).
+  auto whole = ReadColmapText(kTiny / "map/colmap");
+  ASSERT_TRUE(whole.ok()) << whole.error().message;
+  const std::size_t n = whole->keyframes.size();
+  std::vector<bool> first(n, false);
+  for (std::size_t k = 0; k < n / 2; ++k) first[k] = true;
+  std::vector<bool> second(first.size());
+  for (std::size_t k = 0; k < n; ++k) second[k] = !first[k];
+  SlamMap a = SubMap(*whole, first), b = SubMap(*whole, second);
+  for (SlamMap* m : {&a, &b})
+    for (std::size_t i = 0; i < m->points.size(); ++i) m->points[i].id = static_cast<std::int64_t>(i) + 1;
+  ASSERT_TRUE(WriteColmapText(a, s / "maps/models/0").ok());
+  ASSERT_TRUE(WriteColmapText(b, s / "maps/models/1").ok());
   std::ofstream(s / "maps/map.json")
-      << R"({"format":"plumbline-colmap-maps","models":[{"folder":"models/0","images":["a","b","c","d"],"points":9},)"
-      << R"({"folder":"models/1","images":["e","f","g"],"points":4}],"images_left_out":["h.jpg"]})";
+      << R"({"format":"plumbline-colmap-maps","models":[{"folder":"models/0","images":["a"]},)"
+      << R"({"folder":"models/1","images":["e"]}],"images_left_out":["h.jpg"]})";
   const Result<MapInput> in = ReadMapInput(s / "maps");
   ASSERT_TRUE(in.ok()) << in.error().message;
-  EXPECT_EQ(in->source, s / "maps/models/0");
+  EXPECT_EQ(in->source, s / "maps");
+  EXPECT_EQ(in->map.keyframes.size(), n);
+  EXPECT_EQ(in->map.points.size(), a.points.size() + b.points.size());
+  EXPECT_EQ(PartCount(KeyframeParts(in->map)), 2);
   ASSERT_EQ(in->notes.size(), 2u);
-  EXPECT_NE(in->notes[0].find("2 models"), std::string::npos) << in->notes[0];
-  EXPECT_NE(in->notes[0].find("models/1 (3 images)"), std::string::npos) << in->notes[0];
-  EXPECT_NE(in->notes[1].find("1 images are in no"), std::string::npos) << in->notes[1];
+  EXPECT_NE(in->notes[0].find("1 images are in no"), std::string::npos) << in->notes[0];
+  EXPECT_NE(in->notes[1].find("split into 2 models (10, 10 images), all kept"), std::string::npos) << in->notes[1];
+  // A model folder that is not there is named.
+  fs::remove_all(s / "maps/models/1");
+  const Result<MapInput> broken = ReadMapInput(s / "maps");
+  ASSERT_FALSE(broken.ok());
+  EXPECT_NE(broken.error().message.find("models/1"), std::string::npos) << broken.error().message;
 }
 
 TEST(Relink, TheSameModelAndImagesAreAcceptedOthersRefused) {

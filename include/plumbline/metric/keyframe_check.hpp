@@ -43,6 +43,10 @@ struct KeyframeCheckOptions {
   // NCC is at least agree_ncc and disagree below disagree_ncc. Trust starts at these keyframe
   // ids (the registration's clicked and second keyframes); none = no views test.
   std::vector<std::int64_t> trusted_keyframes;
+  // Keyframes of a split reconstruction's other parts that were placed (re-localised, or by clicks
+  // of their own): their parts are checked like the registered one. Any other part's keyframes
+  // are excluded (with trusted keyframes given).
+  std::vector<std::int64_t> placed_keyframes;
   int min_pair_samples = 4;
   double agree_ncc = 0.6, disagree_ncc = 0.3;
   // A run is excluded when at least this many of its pairs with trusted runs disagree, and at

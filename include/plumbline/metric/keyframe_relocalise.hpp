@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "plumbline/metric/keyframe_check.hpp"
+#include "plumbline/registration/register.hpp"
 
 namespace plumbline {
 
@@ -61,12 +62,28 @@ RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const Keyfram
 // images_dir usable as it is) checked with `check` (trusted: the clicked keyframe and its
 // partner), excluded runs re-localised; the verdicts and any corrected poses and points go into
 // `project`. Counts by state in `counts`.
+//
+// With `registration` (the input and options the project was registered with): when the check
+// excludes keyframes, their points pulled the refinement too (a glued facade's points lie on the
+// model, a little off: on COLMAP's map of the sample preset the kept keyframes came out 8.5 cm
+// from the truth, where their part of the map fits the truth to 1.1 cm). The map is then
+// registered again without them (the same clicks, on SubMap of the kept keyframes), and checked
+// again; project.registration becomes the new one (report_json: RegistrationReportJson).
+struct RegistrationAgain {
+  const RegistrationInput* input = nullptr;  // its map is the project's map
+  RegistrationOptions options;
+};
 struct ModelCheckReport {
   KeyframeCheckReport check;
   RelocaliseReport relocalise;
   std::map<std::string, int> counts;  // agrees, undecided, excluded, relocalised
+  // Registered again without the excluded keyframes (then `registration` is the new report).
+  bool registered_again = false;
+  int registered_again_without = 0;  // keyframes left out of it
+  RegistrationReport registration;
   std::string error;
 };
-ModelCheckReport CheckAgainstModel(ProjectData& project, const CadModel& cad, const KeyframeCheckOptions& check);
+ModelCheckReport CheckAgainstModel(ProjectData& project, const CadModel& cad, const KeyframeCheckOptions& check,
+                                   const RegistrationAgain& again = {});
 
 }  // namespace plumbline

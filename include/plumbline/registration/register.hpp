@@ -72,6 +72,8 @@ struct RegistrationReport {
   Sim3d cad_from_map_paper;  // Horn on the four triangulated points (always computed)
   PoseFromFourReport first_keyframe_pose;
   std::int64_t keyframe0 = 0, keyframe1 = 0;
+  // The map's parts (map_parts.hpp) and the keyframes of the clicked one, which was registered.
+  int map_parts = 1, part_keyframes = 0;
   std::array<NccMatch, 4> matches;  // in keyframe1
   std::array<int, 4> peak_used{};   // which of each corner's NCC peaks (0 = the best)
   // The second keyframes tried, best-ranked first (second_view.hpp); keyframe1 is among them.

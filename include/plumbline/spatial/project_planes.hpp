@@ -7,7 +7,8 @@
 
 namespace plumbline {
 
-// Fits planes to project->point_in_cad and replaces project->planes and project->point_plane.
+// Fits planes to project->point_in_cad (leaving out the points that only keyframes the check
+// excluded observe: point_plane -1) and replaces project->planes and project->point_plane.
 // The project must be registered (a programmer error otherwise).
 PlaneFitReport FitProjectPlanes(ProjectData* project, const PlaneFitOptions& options = {});
 
