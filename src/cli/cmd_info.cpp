@@ -105,6 +105,14 @@ int RunInfo(int argc, char** argv) {
       std::map<std::string, int> counts = {{"agrees", 0}, {"undecided", 0}, {"excluded", 0}, {"relocalised", 0}};
       for (const KeyframeCheck& c : project->keyframe_checks) ++counts[c.state];
       out["keyframe_check"] = counts;
+      // The ones to click in with `plumbline place`.
+      nlohmann::json excluded = nlohmann::json::array();
+      for (std::size_t k = 0; k < project->keyframe_checks.size() && k < project->map.keyframes.size(); ++k)
+        if (project->keyframe_checks[k].state == "excluded")
+          excluded.push_back({{"keyframe", project->keyframe_checks[k].keyframe_id},
+                              {"image", project->map.keyframes[k].image},
+                              {"reason", project->keyframe_checks[k].reason}});
+      out["keyframe_check"]["excluded_keyframes"] = excluded;
     }
     if (project->registered) {
       out["method"] = project->registration.method;

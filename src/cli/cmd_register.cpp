@@ -189,6 +189,7 @@ int RunRegister(int argc, char** argv) {
     double angle = 0, centre = 0;
     int kept = 0;
     std::vector<Eigen::Vector3d> kept_in_map, kept_true;
+    std::vector<std::size_t> kept_index;
     for (std::size_t k = 0; all_found && k < project.map.keyframes.size(); ++k) {
       if (project.keyframe_checks[k].state == "excluded") continue;
       angle += RotationAngleDeg(project.keyframe_cam_from_cad[k].rotation, truth[k].rotation);
@@ -197,6 +198,7 @@ int RunRegister(int argc, char** argv) {
       if (project.keyframe_checks[k].state != "relocalised") {
         kept_in_map.push_back(project.map.keyframes[k].cam_from_world.Center());
         kept_true.push_back(truth[k].Center());
+        kept_index.push_back(k);
       }
     }
     if (kept > 0)
@@ -209,6 +211,10 @@ int RunRegister(int argc, char** argv) {
       double sum = 0;
       for (std::size_t i = 0; i < kept_in_map.size(); ++i) sum += (*fit * kept_in_map[i] - kept_true[i]).squaredNorm();
       j["ground_truth"]["kept_keyframes"]["map_best_fit_center_rms_m"] = std::sqrt(sum / kept_in_map.size());
+      double rotation = 0;
+      for (std::size_t k : kept_index)
+        rotation += RotationAngleDeg(TransformPose(project.map.keyframes[k].cam_from_world, *fit).rotation, truth[k].rotation);
+      j["ground_truth"]["kept_keyframes"]["map_best_fit_rotation_deg"] = rotation / kept_index.size();
     }
   }
   if (auto s = SaveProject(project, *out); !s) return Fail("register", s.error().message);
