@@ -74,6 +74,17 @@ class Controller {
   // `plumbline register PROJECT --clicks FILE` does the same registration. Needs 4 + 4 clicks.
   void WizardSaveClicks(const std::string& path);
 
+  // Place excluded keyframes... (issue 12; wizard_place.hpp, controller_place.cpp): the wizard in
+  // its place mode on the open project, on its first excluded keyframe. Run is then PlaceByClicks
+  // on a Job, Accept saves the placed project in place (one SaveProject) and opens it again.
+  void PlaceExcludedKeyframes();
+  // The keyframe the image corners are clicked in (the place mode's chooser). Another keyframe
+  // drops the image corners clicked so far and the last result; the model corners stay.
+  void WizardChooseKeyframe(int keyframe_index);
+  // Leaves the wizard on the open project (registering it again, placing): nothing is saved, a
+  // run still going is dropped, back to Inspect.
+  void WizardCancel();
+
   // File > New project, Locate..., the folder browser, recent projects (issue 12 item 3;
   // controller_project.cpp).
   void ShowNewProject();
@@ -130,6 +141,8 @@ class Controller {
   void AdoptRegion();
   void PollTexturing();
   void PollWizardJobs();
+  // The place mode's Accept: the placed project saved over the open one's file, then opened.
+  void AcceptPlacement();
   void PollProjectJobs();
   // An opened project file of any kind (open, create, relink).
   void AdoptOpening(ProjectOpening opening);

@@ -6,6 +6,7 @@
 #include "plumbline/project/project_paths.hpp"
 #include "glm_eigen.hpp"
 #include "corner_snap_hook.hpp"
+#include "wizard_place.hpp"
 
 namespace plumbline::app {
 namespace {
@@ -161,10 +162,15 @@ void Controller::WizardRun() {
   clicks.keyframe = w.session->map.keyframes[w.keyframe_index].id;
   for (int i = 0; i < 4; ++i) clicks.cad_points[i] = w.cad_points[i], clicks.pixels[i] = w.pixels[i];
   w.running = true;
-  s_.status = "registering ...";
   auto session = w.session;
   wizard_job_session_ = session;
   auto edges = model_edges_;
+  if (session->kind == WizardKind::kPlace) {
+    s_.status = "placing ...";
+    wizard_job_.Start("placing", [session, clicks, edges]() { return RunWizardPlacement(*session, clicks, edges); });
+    return;
+  }
+  s_.status = "registering ...";
   wizard_job_.Start("registering", [session, clicks, edges]() { return RunWizardRegistration(*session, clicks, edges); });
 }
 
@@ -175,6 +181,11 @@ void Controller::WizardAccept(const std::string& path) {
   if (path.empty()) return ReportError("register: give the project file to save");
   if (!w.session) return ReportError("register: nothing is being registered");
   if (w.saving) return;
+  if (w.session->kind == WizardKind::kPlace) {
+    // Placing changes the open project, which is saved where it is.
+    if (path != s_.project_path) return ReportError("place: Accept saves the open project in place, not to " + path);
+    return AcceptPlacement();
+  }
   // The registered project replaces the open one when it opens.
   if (std::string why = UnsavedWork("register: accept"); !why.empty()) return ReportError(why);
   w.saving = true;
@@ -248,17 +259,21 @@ void Controller::PollWizardJobs() {
     wizard_job_session_.reset();
     if (!same_session) return;  // registered what is no longer being registered
     w.running = false;
-    if (!r->ok()) return ReportError("register: " + r->error().message);
+    const char* what = w.session->kind == WizardKind::kPlace ? "place: " : "register: ";
+    if (!r->ok()) return ReportError(what + r->error().message);
     w.result = std::make_shared<const WizardResult>(std::move(r->value()));
     w.has_result = true;
     const RegistrationReport& rep = w.result->report;
-    if (!rep.success) return ReportError("register: " + rep.message);
-    s_.status = "registered (" + rep.method + "): click residual RMS " + Fixed("%.2f", w.result->rms_px) +
+    if (!rep.success) return ReportError(what + rep.message);
+    s_.status = (w.result->is_placement ? "placed " + std::to_string(w.result->placed_keyframes.size()) + " keyframes"
+                                        : "registered (" + rep.method + ")") +
+                ": click residual RMS " + Fixed("%.2f", w.result->rms_px) +
                 " px; check the edges on the keyframe, then Accept";
   }
   if (std::optional<Result<OpenedProject>> r = accept_job_.Poll()) {
     w.saving = false;
-    if (!r->ok()) return ReportError("register: saving " + w.out_path + ": " + r->error().message);
+    const bool placing = w.session && w.session->kind == WizardKind::kPlace;
+    if (!r->ok()) return ReportError((placing ? "place: saving " : "register: saving ") + w.out_path + ": " + r->error().message);
     // Measured or marked while it saved: the registered project is on disk, the open one stays.
     if (std::string why = UnsavedWork("register: saved " + r->value().path + ", not opened"); !why.empty())
       return ReportError(why);
@@ -268,7 +283,10 @@ void Controller::PollWizardJobs() {
     s_.wizard.session.reset();
     s_.wizard.running = false;
     s_.mode = Mode::kInspect;
-    s_.status = "registered project saved to " + s_.project_path + " and opened";
+    s_.status = done.result && done.result->is_placement
+                    ? "placed " + std::to_string(done.result->placed_keyframes.size()) + " keyframes: " +
+                          s_.project_path + " saved and opened again"
+                    : "registered project saved to " + s_.project_path + " and opened";
   }
 }
 

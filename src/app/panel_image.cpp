@@ -30,11 +30,12 @@ void Header(const AppState& s) {
                 s.shown.height);
   }
   if (s.mode == Mode::kRegister) {
+    const char* what = s.wizard.session && s.wizard.session->kind == WizardKind::kPlace ? "Place" : "Register";
     if (s.wizard.pixels.size() < 4)
-      ImGui::TextColored(ImVec4(0.4f, 0.9f, 1, 1), "Register: click corner %zu of 4 in this keyframe",
+      ImGui::TextColored(ImVec4(0.4f, 0.9f, 1, 1), "%s: click corner %zu of 4 in this keyframe", what,
                          s.wizard.pixels.size() + 1);
     else
-      ImGui::TextColored(ImVec4(0.4f, 0.9f, 1, 1), "Register: 4 corners clicked (Undo changes the last)");
+      ImGui::TextColored(ImVec4(0.4f, 0.9f, 1, 1), "%s: 4 corners clicked (Undo changes the last)", what);
   } else if (s.mode == Mode::kMeasure) {
     ImGui::TextColored(ImVec4(1, 0.9f, 0.2f, 1),
                        s.pending.active ? "Measure: click the second point (Esc cancels)"

@@ -43,9 +43,11 @@ void ProjectSection(AppState& s, Controller& c) {
     int agrees = 0, undecided = 0, excluded = 0, relocalised = 0;
     for (const KeyframeCheck& k : s.db->project().keyframe_checks)
       (k.state == "agrees" ? agrees : k.state == "excluded" ? excluded : k.state == "relocalised" ? relocalised : undecided)++;
-    ImGui::Text("keyframes: %d agree with the model, %d undecided", agrees, undecided);
+    ImGui::TextWrapped("keyframes: %d agree with the model, %d undecided", agrees, undecided);
     if (excluded || relocalised) {
-      ImGui::TextColored(ImVec4(1.0f, 0.6f, 0.3f, 1.0f), "%d excluded, %d relocalised (pose disagreed)", excluded, relocalised);
+      ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.6f, 0.3f, 1.0f));
+      ImGui::TextWrapped("%d excluded, %d relocalised (pose disagreed)", excluded, relocalised);
+      ImGui::PopStyleColor();
       if (ImGui::IsItemHovered()) {
         ImGui::BeginTooltip();
         int shown = 0;
@@ -54,6 +56,15 @@ void ProjectSection(AppState& s, Controller& c) {
           if (checks[i].state == "excluded" || checks[i].state == "relocalised")
             ImGui::Text("%s: %s", s.db->project().map.keyframes[i].image.c_str(), checks[i].reason.c_str()), ++shown;
         ImGui::EndTooltip();
+      }
+      // Excluded keyframes are in no ranked view; clicks of their own can place them (issue 12).
+      const bool placing = s.wizard.session && s.wizard.session->kind == WizardKind::kPlace;
+      if (excluded && !placing) {
+        ImGui::BeginDisabled(s.wizard.saving || s.saving);
+        if (ImGui::Button("Place excluded keyframes...")) c.PlaceExcludedKeyframes();
+        ImGui::EndDisabled();
+        if (ImGui::IsItemHovered())
+          ImGui::SetTooltip("Four corners on the model and the same four in an excluded keyframe register its group on its own");
       }
     }
   }

@@ -74,7 +74,7 @@ void ScriptPlayer::Click(float x, float y, int button) {
 }
 
 void ScriptPlayer::Execute(const ScriptCommand& cmd, AppState& s, Controller& c) {
-  if (ExecuteRegionFly(cmd, s, c) || ExecuteProject(cmd, s, c)) return;
+  if (ExecuteRegionFly(cmd, s, c) || ExecuteProject(cmd, s, c) || ExecuteWizard(cmd, s, c)) return;
   const std::vector<double>& n = cmd.numbers;
   const std::string& name = cmd.name;
   if (name == "wait_frames") {
@@ -159,21 +159,6 @@ void ScriptPlayer::Execute(const ScriptCommand& cmd, AppState& s, Controller& c)
   } else if (name == "open_site") {
     s.wizard.site_input = cmd.args[0];
     c.OpenSite(cmd.args[0]);
-  } else if (name == "wizard") {
-    const std::string& what = cmd.args[0];
-    if (what == "run") {
-      c.WizardRun();
-    } else if (what == "accept") {
-      c.WizardAccept(cmd.args.size() > 1 ? cmd.args[1] : s.wizard.out_path);
-    } else if (what == "undo") {
-      c.WizardUndo();
-    } else if (what == "reset") {
-      c.WizardReset();
-    } else if (what == "again") {
-      c.RegisterOpenProject();
-    } else {
-      return Fail(cmd, "wizard takes run, accept [PATH], undo, reset or again", c);
-    }
   } else if (name == "look_at_element") {
     if (!c.FocusOnElement(cmd.args[0])) return Fail(cmd, "no element '" + cmd.args[0] + "'", c);
   } else if (name == "search") {

@@ -45,6 +45,9 @@ class ScriptPlayer {
   bool ExecuteRegionFly(const ScriptCommand& command, AppState& state, Controller& controller);
   // New project, the browser, Locate and the clicks file (script_project.hpp); false for others.
   bool ExecuteProject(const ScriptCommand& command, AppState& state, Controller& controller);
+  // wizard run|accept [PATH]|undo|reset|again|place|keyframe NAME|cancel (script_project.hpp);
+  // false for other commands.
+  bool ExecuteWizard(const ScriptCommand& command, AppState& state, Controller& controller);
   void Click(float x, float y, int button);
   void Fail(const ScriptCommand& command, const std::string& why, Controller& controller);
 

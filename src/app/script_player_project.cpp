@@ -2,6 +2,7 @@
 // calls the Controller action the window's widget calls.
 #include "file_browser.hpp"
 #include "script_player.hpp"
+#include "script_project.hpp"
 
 namespace plumbline::app {
 
@@ -54,6 +55,40 @@ bool ScriptPlayer::ExecuteProject(const ScriptCommand& cmd, AppState& s, Control
     c.OpenRecent(i);
   } else {
     return false;
+  }
+  return true;
+}
+
+bool ScriptPlayer::ExecuteWizard(const ScriptCommand& cmd, AppState& s, Controller& c) {
+  if (cmd.name != "wizard") return false;
+  const std::string& what = cmd.args[0];
+  if (what == "run") {
+    c.WizardRun();
+  } else if (what == "accept") {
+    c.WizardAccept(cmd.args.size() > 1 ? cmd.args[1] : s.wizard.out_path);
+  } else if (what == "undo") {
+    c.WizardUndo();
+  } else if (what == "reset") {
+    c.WizardReset();
+  } else if (what == "again") {
+    c.RegisterOpenProject();
+  } else if (what == "place") {
+    c.PlaceExcludedKeyframes();
+  } else if (what == "cancel") {
+    c.WizardCancel();
+  } else if (what == "keyframe") {
+    // The chooser's pick, by image (stored name or file name) or id; any keyframe of the map, so
+    // that a script can also try one the chooser does not offer.
+    if (!s.wizard.session) {
+      Fail(cmd, "nothing is being registered", c);
+      return true;
+    }
+    const Result<int> k = FindKeyframeIndex(s.wizard.session->map, cmd.args[1]);
+    if (!k.ok()) {
+      Fail(cmd, k.error().message, c);
+      return true;
+    }
+    c.WizardChooseKeyframe(*k);
   }
   return true;
 }

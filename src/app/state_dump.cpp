@@ -110,6 +110,30 @@ json KeyframeCheckCounts(const AppState& s) {
   return counts;
 }
 
+// The place mode (wizard_place.hpp): the keyframes its chooser offers, and what the last run
+// placed (or why it did not).
+json PlaceKeyframes(const WizardState& w) {
+  if (!w.session || w.session->kind != WizardKind::kPlace) return nullptr;
+  json out = json::array();
+  for (const int k : w.session->excluded_keyframes)
+    out.push_back({{"index", k},
+                   {"id", w.session->map.keyframes[k].id},
+                   {"image", w.session->map.keyframes[k].image},
+                   {"reason", w.session->placing.keyframe_checks[k].reason}});
+  return out;
+}
+
+json PlaceResult(const WizardState& w) {
+  if (!w.has_result || !w.result || !w.result->is_placement) return nullptr;
+  const WizardResult& r = *w.result;
+  return {{"success", r.report.success},
+          {"message", r.report.message},
+          {"keyframes", r.placed_keyframes},
+          {"placed", r.report.success ? r.placed_keyframes.size() : 0},
+          {"points_moved", r.points_moved},
+          {"keyframe_check", r.keyframe_counts}};
+}
+
 json Wizard(const AppState& s) {
   const WizardState& w = s.wizard;
   json cad = json::array(), px = json::array();
@@ -125,6 +149,8 @@ json Wizard(const AppState& s) {
             {"saving", w.saving},
             {"out_path", w.out_path},
             {"clicks_path", w.clicks_path},
+            {"place_keyframes", PlaceKeyframes(w)},
+            {"place_result", PlaceResult(w)},
             {"result", nullptr}};
   if (w.has_result && w.result) {
     const WizardResult& r = *w.result;

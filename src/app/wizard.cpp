@@ -20,6 +20,7 @@ const char* WizardKindName(WizardKind kind) {
     case WizardKind::kSite: return "site";
     case WizardKind::kProject: return "project";
     case WizardKind::kAgain: return "again";
+    case WizardKind::kPlace: return "place";
   }
   return "?";
 }
@@ -48,10 +49,10 @@ Result<std::shared_ptr<const WizardSession>> OpenSiteSession(const std::filesyst
   return std::shared_ptr<const WizardSession>(std::move(session));
 }
 
-std::shared_ptr<const WizardSession> SessionFromProject(const ProjectData& project, const CadModel& cad,
-                                                        const std::string& source) {
+std::shared_ptr<WizardSession> SessionFromProject(const ProjectData& project, const CadModel& cad,
+                                                  const std::string& source, WizardKind kind) {
   auto session = std::make_shared<WizardSession>();
-  session->kind = WizardKind::kAgain;
+  session->kind = kind;
   session->source = source;
   // Relative inputs are relative to the project file's folder (project.hpp); the new project is
   // saved where the engineer says, so they are made absolute here.
@@ -181,8 +182,16 @@ Result<WizardResult> RunWizardRegistration(const WizardSession& session, const R
   if (checked.registered_again) w.report = checked.registration;
   w.keyframe_counts = checked.counts;
   FitProjectPlanes(&w.project);
-  const Camera* camera = session.map.FindCamera(keyframe->camera_id);
-  if (!camera) return Error{"keyframe " + std::to_string(clicks.keyframe) + " names a camera the map lacks"};
+  if (Status checked_clicks = AddClickChecks(w, session, clicks, edge_positions); !checked_clicks.ok())
+    return checked_clicks.error();
+  return w;
+}
+
+Status AddClickChecks(WizardResult& w, const WizardSession& session, const RegistrationClicks& clicks,
+                      const std::vector<float>& edge_positions) {
+  const Keyframe& keyframe = session.map.keyframes[w.keyframe_index];
+  const Camera* camera = session.map.FindCamera(keyframe.camera_id);
+  if (!camera) return Error{"keyframe " + std::to_string(keyframe.id) + " names a camera the map lacks"};
   const Rigid3d& cam_from_cad = w.project.keyframe_cam_from_cad[w.keyframe_index];
   double sum_sq = 0;
   for (int i = 0; i < 4; ++i) {
@@ -193,7 +202,7 @@ Result<WizardResult> RunWizardRegistration(const WizardSession& session, const R
   }
   w.rms_px = std::sqrt(sum_sq / 4);
   w.edges_px = ReprojectEdges(*camera, cam_from_cad, *session.scene, edge_positions);
-  return w;
+  return Ok{};
 }
 
 Result<int> RemeasureUnderNewRegistration(ProjectData& project, const CadModel& cad) {

@@ -26,9 +26,10 @@
 namespace plumbline::app {
 
 // What the wizard registers: a site folder (saved as a new project), a project made from files
-// and not registered yet (registered into its own file), or the open project again.
-enum class WizardKind { kSite, kProject, kAgain };
-const char* WizardKindName(WizardKind kind);  // "site", "project", "again"
+// and not registered yet (registered into its own file), the open project again, or the open
+// project's excluded keyframes, placed by clicks of their own (wizard_place.hpp).
+enum class WizardKind { kSite, kProject, kAgain, kPlace };
+const char* WizardKindName(WizardKind kind);  // "site", "project", "again", "place"
 
 struct WizardSession {
   WizardKind kind = WizardKind::kSite;
@@ -42,13 +43,19 @@ struct WizardSession {
   SlamMap map;
   CadModel cad;
   std::unique_ptr<RayCaster> scene;  // refers to cad: the session never moves (shared_ptr)
+  // kPlace: the open project as it is (images_dir absolute, as PlaceByClicks needs it), and the
+  // keyframes its check excluded (indices into map.keyframes), which the keyframe chooser offers.
+  ProjectData placing;
+  std::vector<int> excluded_keyframes;
 };
 
 // A site folder (site.json: CAD model, SLAM map, images). Errors name the file.
 Result<std::shared_ptr<const WizardSession>> OpenSiteSession(const std::filesystem::path& site_dir);
-// The open project's map and model, to register it again.
-std::shared_ptr<const WizardSession> SessionFromProject(const ProjectData& project, const CadModel& cad,
-                                                        const std::string& source);
+// The open project's map and model, to register it again (or, with kPlace, to place its excluded
+// keyframes: SessionForPlacing fills in the rest). Its inputs are made absolute against `source`.
+std::shared_ptr<WizardSession> SessionFromProject(const ProjectData& project, const CadModel& cad,
+                                                  const std::string& source,
+                                                  WizardKind kind = WizardKind::kAgain);
 // An unregistered project (plumbline new, File > New project) read from `project_file`: its map,
 // and its model and images resolved against the project file (project_paths.hpp). Errors name the
 // model that does not load or the map that cannot be registered (fewer than two keyframes).
@@ -79,7 +86,18 @@ struct WizardResult {
   double rms_px = 0;
   // The model's edges on the keyframe (distorted pixels), visible stretches only.
   std::vector<std::vector<Eigen::Vector2d>> edges_px;
+  // A placement (kPlace): the group PlaceByClicks placed, or would have (report.success and
+  // report.message say whether, and why not), and how many of its points moved.
+  bool is_placement = false;
+  std::vector<std::int64_t> placed_keyframes;
+  int points_moved = 0;
 };
+
+// After a successful run: each CAD corner through the clicked keyframe's new pose in w.project
+// (predicted_px, residuals_px, rms_px) and the model's edges on that keyframe (edges_px).
+// w.keyframe_index must be set; errors when the keyframe names a camera the map lacks.
+Status AddClickChecks(WizardResult& w, const WizardSession& session, const RegistrationClicks& clicks,
+                      const std::vector<float>& edge_positions);
 
 // edge_positions: two CAD points per edge (x y z x y z), e.g. ModelMesh::edge_positions.
 // Fails (Error) only for a click set that cannot be read; a registration that does not converge is

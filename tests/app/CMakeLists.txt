@@ -63,3 +63,18 @@ target_compile_definitions(app_project_gui_test PRIVATE
 add_dependencies(app_project_gui_test plumbline-app plumbline)
 gtest_discover_tests(app_project_gui_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
+
+# Issue 12 "the same in the window" (app_place_gui_test.cpp): a split reconstruction's excluded
+# part placed by clicks of its own in the wizard's place mode, saved in place; a refusal and
+# Cancel leave the file untouched; `plumbline place` with the window's clicks gives the same poses.
+add_executable(app_place_gui_test app_place_gui_test.cpp)
+target_link_libraries(app_place_gui_test PRIVATE plumbline_inputs plumbline_slam plumbline_registration
+  plumbline_project nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(app_place_gui_test PRIVATE
+  PLUMBLINE_APP="$<TARGET_FILE:plumbline-app>"
+  PLUMBLINE_CLI="$<TARGET_FILE:plumbline>"
+  TINY_SITE="${APP_TINY_SITE}"
+  SCRATCH_DIR="${CMAKE_BINARY_DIR}/test_tmp/app_place")
+add_dependencies(app_place_gui_test plumbline-app plumbline)
+gtest_discover_tests(app_place_gui_test DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site RESOURCE_LOCK xvfb)

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "script.hpp"
+#include "script_project.hpp"
 
 namespace plumbline::app {
 namespace {
@@ -60,6 +61,50 @@ TEST(Script, AMissingFileIsAnErrorNamingIt) {
   const Result<std::vector<ScriptCommand>> r = LoadScript("/no/such/script.txt");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("/no/such/script.txt"), std::string::npos);
+}
+
+// The wizard's commands (script_project.hpp), place mode included: a typo fails before the window
+// opens, as other commands do.
+TEST(Script, WizardCommandsAreCheckedWhenParsed) {
+  const Result<std::vector<ScriptCommand>> r =
+      ParseScript("wizard place\nwizard keyframe kf_0013.jpg\nwizard run\nwizard accept /tmp/p.plumbline\n"
+                  "wizard cancel\n",
+                  "s.txt");
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  ASSERT_EQ(r->size(), 5u);
+  EXPECT_EQ((*r)[1].args, (std::vector<std::string>{"keyframe", "kf_0013.jpg"}));
+  struct Case {
+    const char* text;
+    const char* expect;
+  };
+  const Case cases[] = {
+      {"wizard plase\n", "s.txt:1: wizard: 'plase' is not run"},
+      {"wizard keyframe\n", "wizard keyframe: give the keyframe's image or id"},
+      {"wizard place now\n", "wizard place takes no argument"},
+  };
+  for (const Case& c : cases) {
+    const Result<std::vector<ScriptCommand>> bad = ParseScript(c.text, "s.txt");
+    ASSERT_FALSE(bad.ok()) << c.text;
+    EXPECT_NE(bad.error().message.find(c.expect), std::string::npos) << bad.error().message;
+  }
+}
+
+// `wizard keyframe NAME|ID`: digits are an id, anything else an image (stored name or file name).
+TEST(Script, WizardKeyframeFindsAKeyframeByImageOrId) {
+  SlamMap map;
+  for (int i = 0; i < 3; ++i) {
+    Keyframe k;
+    k.id = 10 + i;
+    k.image = "images/kf_000" + std::to_string(i) + ".jpg";
+    map.keyframes.push_back(k);
+  }
+  EXPECT_EQ(FindKeyframeIndex(map, "kf_0002.jpg").value(), 2);
+  EXPECT_EQ(FindKeyframeIndex(map, "images/kf_0001.jpg").value(), 1);
+  EXPECT_EQ(FindKeyframeIndex(map, "10").value(), 0);
+  const Result<int> missing = FindKeyframeIndex(map, "kf_0099.jpg");
+  ASSERT_FALSE(missing.ok());
+  EXPECT_NE(missing.error().message.find("kf_0099.jpg"), std::string::npos) << missing.error().message;
+  EXPECT_FALSE(FindKeyframeIndex(map, "7").ok());
 }
 
 }  // namespace

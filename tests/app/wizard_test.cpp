@@ -3,11 +3,13 @@
 // as `plumbline register` does (scale and pose against the truth), the residuals and the
 // reprojected edges are there to see, and bad clicks or a bad site are messages, not crashes.
 #include "wizard.hpp"
+#include "wizard_place.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "model_mesh.hpp"
 #include "plumbline/metric/measure.hpp"
@@ -144,6 +146,38 @@ TEST_F(Wizard, BadClicksAndBadSitesAreMessages) {
   auto none = OpenSiteSession("/nonexistent/site");
   ASSERT_FALSE(none.ok());
   EXPECT_NE(none.error().message.find("/nonexistent/site"), std::string::npos) << none.error().message;
+}
+
+// The place mode's session and run without a window (wizard_place.hpp): a project whose check
+// excluded nothing has nothing to place; the session offers exactly the excluded keyframes, with
+// the images folder absolute for PlaceByClicks; clicks in a keyframe that is not excluded are
+// PlaceByClicks's refusal, as a result with its message, not an error.
+TEST_F(Wizard, ThePlaceModeOffersTheExcludedKeyframesAndRefusesClicksInAKeptOne) {
+  const ModelMesh mesh = BuildModelMesh(session_->cad);
+  auto r = RunWizardRegistration(*session_, clicks_, mesh.edge_positions);
+  ASSERT_TRUE(r.ok() && r->report.success);
+  ProjectData project = r->project;
+  const std::string source = (std::filesystem::path(TINY_SITE) / "registered.plumbline").string();
+  const auto none = SessionForPlacing(project, session_->cad, source);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().message.find("nothing to place"), std::string::npos) << none.error().message;
+
+  ASSERT_EQ(project.keyframe_checks.size(), project.map.keyframes.size());
+  project.keyframe_checks[3].state = project.keyframe_checks[7].state = "excluded";
+  project.images_dir = "images";  // stored relative to the project, as `plumbline new` stores it
+  const auto placing = SessionForPlacing(project, session_->cad, source);
+  ASSERT_TRUE(placing.ok()) << placing.error().message;
+  const WizardSession& p = **placing;
+  EXPECT_EQ(p.kind, WizardKind::kPlace);
+  EXPECT_EQ(p.excluded_keyframes, (std::vector<int>{3, 7}));
+  EXPECT_TRUE(std::filesystem::path(p.placing.images_dir).is_absolute()) << p.placing.images_dir;
+  EXPECT_EQ(p.placing.images_dir, p.images_dir);
+
+  auto refused = RunWizardPlacement(p, clicks_, mesh.edge_positions);
+  ASSERT_TRUE(refused.ok()) << refused.error().message;
+  EXPECT_TRUE(refused->is_placement);
+  EXPECT_FALSE(refused->report.success);
+  EXPECT_NE(refused->report.message.find("is not excluded"), std::string::npos) << refused->report.message;
 }
 
 }  // namespace
