@@ -52,8 +52,16 @@ add_subdirectory(src/planes)
 add_subdirectory(src/spatial)
 add_subdirectory(src/texture)
 add_subdirectory(src/metric)
+add_subdirectory(src/eval)
 add_subdirectory(src/cli)
 add_subdirectory(src/app)
+
+# The layering, as built: docs/data-model.md, tests/style (module_graph.cmake).
+include(scripts/module_graph.cmake)
+plumbline_write_module_graph(
+  plumbline_util plumbline_geometry plumbline_image plumbline_cad plumbline_slam plumbline_inputs
+  plumbline_synth plumbline_registration plumbline_project plumbline_planes plumbline_spatial
+  plumbline_texture plumbline_metric plumbline_eval plumbline plumbline_app_core plumbline-app)
 
 if(PLUMBLINE_BUILD_TESTS)
   enable_testing()

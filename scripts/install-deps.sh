@@ -9,6 +9,7 @@ PACKAGES=(
   libboost-math-dev libimgui-dev libstb-dev libepoxy-dev
   xvfb xauth libgl1-mesa-dri
   colmap ccache
+  python3 clang-format
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

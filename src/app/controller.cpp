@@ -146,6 +146,16 @@ void Controller::SetWindowsOverlay(bool on) {
     StartWindowDetection();
 }
 
+void Controller::SetMode(Mode mode) {
+  s_.mode = mode;
+  CancelPendingMeasurement();
+}
+
+void Controller::SetLayer(bool Layers::*layer, bool on) {
+  if (layer == &Layers::windows) return SetWindowsOverlay(on);
+  s_.layers.*layer = on;
+}
+
 void Controller::StartWindowDetection() {
   s_.shown.windows_running = true;
   GrayImage gray = shown_gray_;

@@ -54,6 +54,11 @@ class Controller {
   void CancelPendingMeasurement();
   void DeleteMeasurement(std::size_t index);
   void SetWindowsOverlay(bool on);
+  // The mode buttons: what a click means from now on; a measurement's pending first point is
+  // dropped.
+  void SetMode(Mode mode);
+  // A layer's checkbox (a member of Layers); the windows layer through SetWindowsOverlay.
+  void SetLayer(bool Layers::*layer, bool on);
   // Ctrl+S: the project with the measurements, all or nothing (SaveProject).
   void Save();
 
@@ -123,6 +128,24 @@ class Controller {
   void ToggleFlyThrough();
   void EnterFlyThrough();
   void LeaveFlyThrough();
+
+  // The new project window's fields, as typed before Create (controller_project.cpp).
+  void SetNewProjectForm(NewProjectForm form);
+  // The Region panel's texel size (metres) and method, used by the next StartTexturing.
+  void SetTexturingOptions(double texel_size_m, bool paper_method);
+  // The fly-through's fixed time step per frame (0: the measured frame time), its speed, and its
+  // eye (CAD frame, metres) and direction (FlyCamera::SetPose, radians; controller_fly.cpp).
+  void SetFlyTimeStep(double seconds);
+  void SetFlySpeed(double m_per_s);
+  void SetFlyPose(const glm::dvec3& eye_in_cad, double yaw_rad, double pitch_rad);
+
+  // The text fields (File > Open's path, the element search, the wizard's site folder) as typed
+  // before their button is pressed.
+  void SetOpenPathInput(std::string path) { s_.open_path_input = std::move(path); }
+  void SetSearchInput(std::string text) { s_.search_input = std::move(text); }
+  void SetSiteInput(std::string site_dir) { s_.wizard.site_input = std::move(site_dir); }
+  // The frame-time statistics start again (the status bar's, and the state dump's).
+  void ResetFrameTimes() { s_.frames.Reset(); }
 
   void ReportError(std::string message);
   void SetStatus(std::string message) { s_.status = std::move(message); }

@@ -43,4 +43,12 @@ void Controller::LeaveFlyThrough() {
   s_.status = "back to inspection";
 }
 
+void Controller::SetFlyTimeStep(double seconds) { s_.fly.fixed_dt_s = seconds; }
+
+void Controller::SetFlySpeed(double m_per_s) { s_.fly.speed_m_per_s = m_per_s; }
+
+void Controller::SetFlyPose(const glm::dvec3& eye_in_cad, double yaw_rad, double pitch_rad) {
+  s_.fly.camera.SetPose(eye_in_cad, yaw_rad, pitch_rad);
+}
+
 }  // namespace plumbline::app

@@ -87,6 +87,10 @@ void Controller::ShowNewProject() {
   for (RecentProject& r : s_.dialogs.recent) r.exists = Exists(r.path);
 }
 
+void Controller::SetNewProjectForm(NewProjectForm form) {
+  s_.dialogs.new_project.form = std::move(form);
+}
+
 void Controller::CloseNewProject() {
   NewProjectDialog& n = s_.dialogs.new_project;
   if (n.creating) return CancelCreateProject();

@@ -3,10 +3,10 @@
 // result (issue 7 item 4).
 #include <algorithm>
 #include <cstdio>
-#include <thread>
 
 #include "controller.hpp"
 #include "glm_eigen.hpp"
+#include "plumbline/util/parallel.hpp"
 
 namespace plumbline::app {
 namespace {
@@ -65,15 +65,21 @@ void Controller::AdoptRegion() {
   }
 }
 
+void Controller::SetTexturingOptions(double texel_size_m, bool paper_method) {
+  s_.texturing.texel_size_m = texel_size_m;
+  s_.texturing.paper_method = paper_method;
+}
+
 void Controller::StartTexturing() {
   if (!s_.db) return ReportError("texture: no project is open");
   if (texture_job_.busy()) return;
   TextureOptions options;
   options.method = s_.texturing.paper_method ? TextureMethod::kPaper : TextureMethod::kOrtho;
-  options.texel_size_m = std::clamp(s_.texturing.texel_size_m, 0.001, 1.0);
+  options.texel_size_m = s_.texturing.texel_size_m;
   options.region.elements = RegionNames(s_.db->cad(), s_.region);
   // One core stays with the window, so that it keeps drawing while the texels are computed.
-  options.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
+  options.threads = std::max(1, ThreadCount(0) - 1);
+  if (Status s = options.Check(); !s) return ReportError("texture: " + s.error().message);
   texture_progress_ = std::make_shared<TextureProgress>();
   s_.texturing.running = true;
   s_.texturing.stage = "starting";

@@ -6,6 +6,7 @@
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/metric/keyframe_relocalise.hpp"
 #include "plumbline/metric/measure.hpp"
+#include "plumbline/metric/register_project.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/spatial/project_planes.hpp"
@@ -162,26 +163,23 @@ Result<WizardResult> RunWizardRegistration(const WizardSession& session, const R
   const Keyframe* keyframe = session.map.FindKeyframe(clicks.keyframe);
   if (!keyframe) return Error{"the map has no keyframe " + std::to_string(clicks.keyframe)};
   w.keyframe_index = static_cast<int>(keyframe - session.map.keyframes.data());
-  RegistrationInput in;
-  in.map = &session.map;
-  in.cad = session.scene.get();
-  in.images_dir = session.images_dir;
-  in.clicks = clicks;
-  w.report = RegisterMap(in);
+  // The project the engineer will accept: as `plumbline register` then `plumbline planes` make it
+  // (every keyframe checked against the model before the planes: a relocalised run moves its
+  // points). The session's images_dir is absolute.
+  ProjectData project;
+  project.site_dir = session.site_dir;
+  project.cad_model = session.cad_model;
+  project.images_dir = session.images_dir;
+  project.map = session.map;
+  RegisterProjectOptions options;
+  options.fit_planes = true;
+  const RegisterProjectReport r =
+      RegisterProject(project, session.cad, *session.scene, clicks, session.images_dir, options);
+  w.report = r.registration;
   if (!w.report.success) return w;
-  // The project the engineer will accept: as `plumbline register` then `plumbline planes` make it.
-  w.project = MakeRegisteredProject(session.map, {w.report.method, w.report.cad_from_map, RegistrationReportJson(w.report)},
-                                    session.site_dir, session.cad_model, session.images_dir);
-  // Every keyframe checked against the model, as `plumbline register` does, before the planes
-  // (a relocalised run moves its points). The session's images_dir is absolute.
-  KeyframeCheckOptions check;
-  check.trusted_keyframes = {w.report.keyframe0, w.report.keyframe1};
-  // Excluded keyframes' points pulled the refinement too: registered again without them.
-  const ModelCheckReport checked = CheckAgainstModel(w.project, session.cad, check, {&in, {}});
-  if (!checked.error.empty()) return Error{"keyframe check: " + checked.error};
-  if (checked.registered_again) w.report = checked.registration;
-  w.keyframe_counts = checked.counts;
-  FitProjectPlanes(&w.project);
+  if (!r.check.error.empty()) return Error{"keyframe check: " + r.check.error};
+  w.project = std::move(project);
+  w.keyframe_counts = r.check.counts;
   if (Status checked_clicks = AddClickChecks(w, session, clicks, edge_positions); !checked_clicks.ok())
     return checked_clicks.error();
   return w;

@@ -233,6 +233,8 @@ class SceneReader {
 }  // namespace
 
 Result<CadModel> LoadCadModel(const fs::path& path, const CadLoadOptions& options) {
+  const Status valid = options.Check();  // a precondition, as it was before Check()
+  PLUMBLINE_CHECK(valid.ok(), valid.error().message);
   PLUMBLINE_CHECK(options.metres_per_unit >= 0.0 && std::isfinite(options.metres_per_unit),
                   "metres_per_unit must be 0 (from the file) or positive");
   const std::string file = path.string();
@@ -312,11 +314,9 @@ std::optional<std::string> ExportFormatId(const fs::path& path) {
   return std::nullopt;
 }
 
-// One mesh per (element, material) so that per-triangle materials survive formats that give a
-// mesh a single material.
-std::unique_ptr<aiScene> BuildScene(const CadModel& model) {
-  auto scene = std::make_unique<aiScene>();  // 5.2's constructor allocates mPrivate for Exporter
-  // Exporters need at least one material.
+// The scene's materials, grey, named as the model's (or one "default": exporters need at least
+// one material). Returns their names.
+std::vector<std::string> AddMaterials(const CadModel& model, aiScene* scene) {
   std::vector<std::string> materials = model.materials;
   if (materials.empty()) materials.push_back("default");
   scene->mNumMaterials = static_cast<unsigned>(materials.size());
@@ -328,7 +328,73 @@ std::unique_ptr<aiScene> BuildScene(const CadModel& model) {
     const aiColor4D grey(0.8f, 0.8f, 0.8f, 1.0f);
     scene->mMaterials[m]->AddProperty(&grey, 1, AI_MATKEY_COLOR_DIFFUSE);
   }
+  return materials;
+}
 
+// The mesh of the element's `triangles` (all of material m), with only the vertices they use.
+aiMesh* MakeMesh(const CadElement& e, const std::vector<int>& triangles, unsigned m, const std::string& name) {
+  std::vector<int> local(e.vertices.size(), -1);
+  std::vector<int> used;
+  for (int t : triangles) {
+    for (int k = 0; k < 3; ++k) {
+      const int v = e.triangles[t][k];
+      if (local[v] < 0) {
+        local[v] = static_cast<int>(used.size());
+        used.push_back(v);
+      }
+    }
+  }
+  auto* mesh = new aiMesh();
+  mesh->mName = aiString(name);  // OBJ writes its "g" lines from mesh names
+  mesh->mMaterialIndex = m;
+  mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
+  mesh->mNumVertices = static_cast<unsigned>(used.size());
+  mesh->mVertices = new aiVector3D[used.size()];
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    const Eigen::Vector3d& p = e.vertices[used[i]];
+    mesh->mVertices[i] = aiVector3D(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                    static_cast<float>(p.z()));
+  }
+  mesh->mNumFaces = static_cast<unsigned>(triangles.size());
+  mesh->mFaces = new aiFace[triangles.size()];
+  for (std::size_t f = 0; f < triangles.size(); ++f) {
+    aiFace& face = mesh->mFaces[f];
+    face.mNumIndices = 3;
+    face.mIndices = new unsigned[3];
+    for (int k = 0; k < 3; ++k) {
+      face.mIndices[k] = static_cast<unsigned>(local[e.triangles[triangles[f]][k]]);
+    }
+  }
+  return mesh;
+}
+
+// The node of one element, with a mesh per material its triangles use (appended to `meshes`).
+aiNode* MakeElementNode(const CadElement& e, const std::string& name, std::size_t material_count,
+                        std::vector<aiMesh*>& meshes) {
+  std::vector<std::vector<int>> by_material(material_count);
+  for (std::size_t t = 0; t < e.triangles.size(); ++t) {
+    int m = t < e.triangle_material.size() ? e.triangle_material[t] : 0;
+    if (m < 0 || m >= static_cast<int>(material_count)) m = 0;
+    by_material[m].push_back(static_cast<int>(t));
+  }
+  auto* node = new aiNode(name);
+  std::vector<unsigned> node_meshes;
+  for (std::size_t m = 0; m < by_material.size(); ++m) {
+    if (by_material[m].empty()) continue;
+    node_meshes.push_back(static_cast<unsigned>(meshes.size()));
+    meshes.push_back(MakeMesh(e, by_material[m], static_cast<unsigned>(m), name));
+  }
+  node->mNumMeshes = static_cast<unsigned>(node_meshes.size());
+  node->mMeshes = new unsigned[node_meshes.size()];
+  std::copy(node_meshes.begin(), node_meshes.end(), node->mMeshes);
+  return node;
+}
+
+// One mesh per (element, material) so that per-triangle materials survive formats that give a
+// mesh a single material.
+std::unique_ptr<aiScene> BuildScene(const CadModel& model) {
+  auto scene = std::make_unique<aiScene>();  // 5.2's constructor allocates mPrivate for Exporter
+  const std::vector<std::string> materials = AddMaterials(model, scene.get());
   std::vector<aiMesh*> meshes;
   std::vector<aiNode*> nodes;
   for (std::size_t index = 0; index < model.elements.size(); ++index) {
@@ -337,56 +403,7 @@ std::unique_ptr<aiScene> BuildScene(const CadModel& model) {
     // An unnamed node would merge into the previous group in OBJ and be renamed "node" by the
     // glTF importer; a name made from the index at least keeps the element apart, the same way.
     const std::string name = e.name.empty() ? "element_" + std::to_string(index) : e.name;
-    std::vector<std::vector<int>> by_material(materials.size());
-    for (std::size_t t = 0; t < e.triangles.size(); ++t) {
-      int m = t < e.triangle_material.size() ? e.triangle_material[t] : 0;
-      if (m < 0 || m >= static_cast<int>(materials.size())) m = 0;
-      by_material[m].push_back(static_cast<int>(t));
-    }
-    auto* node = new aiNode(name);
-    std::vector<unsigned> node_meshes;
-    for (std::size_t m = 0; m < by_material.size(); ++m) {
-      if (by_material[m].empty()) continue;
-      // Each mesh gets only the vertices its triangles use.
-      std::vector<int> local(e.vertices.size(), -1);
-      std::vector<int> used;
-      for (int t : by_material[m]) {
-        for (int k = 0; k < 3; ++k) {
-          const int v = e.triangles[t][k];
-          if (local[v] < 0) {
-            local[v] = static_cast<int>(used.size());
-            used.push_back(v);
-          }
-        }
-      }
-      auto* mesh = new aiMesh();
-      mesh->mName = aiString(name);  // OBJ writes its "g" lines from mesh names
-      mesh->mMaterialIndex = static_cast<unsigned>(m);
-      mesh->mPrimitiveTypes = aiPrimitiveType_TRIANGLE;
-      mesh->mNumVertices = static_cast<unsigned>(used.size());
-      mesh->mVertices = new aiVector3D[used.size()];
-      for (std::size_t i = 0; i < used.size(); ++i) {
-        const Eigen::Vector3d& p = e.vertices[used[i]];
-        mesh->mVertices[i] = aiVector3D(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                        static_cast<float>(p.z()));
-      }
-      mesh->mNumFaces = static_cast<unsigned>(by_material[m].size());
-      mesh->mFaces = new aiFace[by_material[m].size()];
-      for (std::size_t f = 0; f < by_material[m].size(); ++f) {
-        aiFace& face = mesh->mFaces[f];
-        face.mNumIndices = 3;
-        face.mIndices = new unsigned[3];
-        for (int k = 0; k < 3; ++k) {
-          face.mIndices[k] = static_cast<unsigned>(local[e.triangles[by_material[m][f]][k]]);
-        }
-      }
-      node_meshes.push_back(static_cast<unsigned>(meshes.size()));
-      meshes.push_back(mesh);
-    }
-    node->mNumMeshes = static_cast<unsigned>(node_meshes.size());
-    node->mMeshes = new unsigned[node_meshes.size()];
-    std::copy(node_meshes.begin(), node_meshes.end(), node->mMeshes);
-    nodes.push_back(node);
+    nodes.push_back(MakeElementNode(e, name, materials.size(), meshes));
   }
 
   scene->mNumMeshes = static_cast<unsigned>(meshes.size());

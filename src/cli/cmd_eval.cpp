@@ -9,8 +9,8 @@
 #include "check_keyframes.hpp"
 #include "commands.hpp"
 #include "plumbline/cad/cad_io.hpp"
-#include "plumbline/metric/paper_experiment.hpp"
-#include "plumbline/spatial/project_planes.hpp"
+#include "plumbline/eval/paper_experiment.hpp"
+#include "plumbline/metric/register_project.hpp"
 #include "plumbline/registration/register.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/inputs/project_inputs.hpp"
@@ -49,7 +49,7 @@ int RunEval(int argc, char** argv) {
   ExperimentOptions options;
   long n = 0;
   if (auto c = args.Get("--click-noise"))
-    if (!ParseDouble(*c, &options.click_noise_px) || options.click_noise_px < 0)
+    if (!ParseDouble(*c, &options.click_noise_px))
       return Fail("eval", "--click-noise needs a number of pixels >= 0");
   if (auto w = args.Get("--windows")) {
     if (!ParseInt(*w, &n) || n < 1) return Fail("eval", "--windows needs a number >= 1");
@@ -60,6 +60,7 @@ int RunEval(int argc, char** argv) {
     options.seed = static_cast<std::uint64_t>(n);
   }
   options.snap_plane_clicks = args.Has("--snap");
+  if (auto s = options.Check(); !s) return Fail("eval", s.error().message);
   auto site = LoadSite(args.positional[1]);
   if (!site) return Fail("eval", site.error().message);
   if (!site->has_ground_truth) return Fail("eval", site->dir.string() + ": the site has no ground_truth.json");
@@ -68,7 +69,6 @@ int RunEval(int argc, char** argv) {
   const bool own_map = !args.Get("--map");
   auto map_input = ReadMapInput(args.Get("--map").value_or(site->map_colmap.string()));
   if (!map_input) return Fail("eval", map_input.error().message);
-  auto map = std::optional<SlamMap>(std::move(map_input->map));
   auto cad = LoadCadModel(site->cad_model);
   if (!cad) return Fail("eval", cad.error().message);
   auto clicks = ReadClicksJson(site->ground_truth);
@@ -79,22 +79,19 @@ int RunEval(int argc, char** argv) {
 
   // Register (refined) and fit planes, as an engineer would before measuring.
   const RayCaster scene(*cad);
-  RegistrationInput in{&*map, &scene, site->images_dir, *clicks};
-  RegistrationReport reg = RegisterMap(in);
-  if (!reg.success) return Fail("eval", "registration: " + reg.message);
-  const std::string uncertainty =
-      json{{"uncertainty", {{"scale_sigma_rel", reg.refine.scale_sigma_rel},
-                            {"translation_sigma_m", reg.refine.translation_sigma_m}}}}
-          .dump();
-  ProjectData project = MakeRegisteredProject(std::move(*map), {reg.method, reg.cad_from_map, uncertainty},
-                                              site->dir.string(), site->cad_model.string(), site->images_dir.string());
-  json check;
+  ProjectData project;
+  project.site_dir = site->dir.string();
+  project.cad_model = site->cad_model.string();
   project.images_dir = std::filesystem::absolute(site->images_dir).string();
-  if (!own_map) {
-    in.map = &project.map;
-    check = CheckKeyframesInto(project, *cad, std::filesystem::absolute(site->dir) / "eval.plumbline", reg, {&in, {}});
-  }
-  FitProjectPlanes(&project);
+  project.map = std::move(map_input->map);
+  RegisterProjectOptions registering;
+  registering.check_keyframes = !own_map;  // the simulator's map is right by construction
+  registering.check = CheckOptionsWithProgress();
+  registering.fit_planes = true;
+  const RegisterProjectReport registered =
+      RegisterProject(project, *cad, scene, *clicks, project.images_dir, registering);
+  if (!registered.success()) return Fail("eval", "registration: " + registered.registration.message);
+  const json check = registered.checked ? CheckSummaryJson(project, registered.check) : json();
   auto db = SpatialDatabase::FromData(std::move(project), std::move(*cad));
   if (!db) return Fail("eval", db.error().message);
 

@@ -1,5 +1,5 @@
 // plumbline eval clicks: the clicks an engineer would make in one keyframe of a synthetic site,
-// from its ground truth (synth/site.hpp, ClicksFromTruth), in the clicks-file format. For
+// from its ground truth (eval/site_truth.hpp, ClicksFromTruth), in the clicks-file format. For
 // measuring `place` and registration from any keyframe, not only the one the site's clicks use.
 #include <iostream>
 
@@ -8,7 +8,7 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "plumbline/registration/register.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/eval/site_truth.hpp"
 
 namespace plumbline::cli {
 

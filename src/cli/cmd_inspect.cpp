@@ -12,7 +12,7 @@
 #include "commands.hpp"
 #include "plumbline/metric/inspect.hpp"
 #include "plumbline/spatial/query.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/eval/site_truth.hpp"
 
 namespace plumbline::cli {
 namespace {
@@ -87,7 +87,7 @@ int RunInspect(int argc, char** argv) {
   }
   InspectOptions options;
   if (auto t = args.Get("--tolerance"))
-    if (!ParseDouble(*t, &options.tolerance_m) || options.tolerance_m < 0)
+    if (!ParseDouble(*t, &options.tolerance_m))
       return Fail("inspect", "--tolerance needs a length in metres >= 0");
   if (auto v = args.Get("--views")) {
     long n = 0;
@@ -95,6 +95,7 @@ int RunInspect(int argc, char** argv) {
     options.views = static_cast<int>(n);
     options.max_views_tried = std::max(options.max_views_tried, options.views + 5);
   }
+  if (auto s = options.Check(); !s) return Fail("inspect", s.error().message);
   const std::filesystem::path project = args.positional[0];
   std::optional<Site> site;
   if (auto t = args.Get("--truth")) {

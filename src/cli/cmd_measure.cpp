@@ -43,9 +43,10 @@ int RunMeasure(int argc, char** argv) {
     return Fail("measure", "--keyframe K (a keyframe id) is required");
   MeasureOptions options;
   if (auto s = args.Get("--click-sigma")) {
-    if (!ParseDouble(*s, &options.click_sigma_px) || options.click_sigma_px < 0)
+    if (!ParseDouble(*s, &options.click_sigma_px))
       return Fail("measure", "--click-sigma needs a number >= 0");
   }
+  if (auto s = options.Check(); !s) return Fail("measure", s.error().message);
   auto db = SpatialDatabase::Open(args.positional[0]);
   if (!db) return Fail("measure", db.error().message);
   const auto& kfs = (*db)->project().map.keyframes;

@@ -14,9 +14,11 @@
 #include "plumbline/inputs/site.hpp"
 #include "plumbline/metric/keyframe_check.hpp"
 #include "plumbline/metric/keyframe_relocalise.hpp"
+#include "plumbline/metric/register_project.hpp"
 #include "plumbline/project/project.hpp"
 #include "plumbline/project/project_paths.hpp"
 #include "plumbline/registration/horn.hpp"
+#include "plumbline/eval/registration_truth.hpp"
 #include "plumbline/registration/register.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
@@ -33,7 +35,7 @@ json ErrorsJson(const RegistrationErrors& e) {
           {"scale_error_rel", e.scale_error_rel}};
 }
 
-int RegisterProjectInPlace(const std::string& file, const Args& args, const RegistrationOptions& base) {
+int RegisterProjectInPlace(const std::string& file, const Args& args, const RegisterProjectOptions& options) {
   const auto clicks_file = args.Get("--clicks");
   if (!clicks_file) return Fail("register", "registering a project needs --clicks FILE (docs/registration.md)");
   if (args.Get("--out")) return Fail("register", "a project is registered in place: drop --out");
@@ -51,22 +53,12 @@ int RegisterProjectInPlace(const std::string& file, const Args& args, const Regi
   auto cad = LoadCadModel(model);
   if (!cad) return Fail("register", cad.error().message);
   const RayCaster scene(*cad);
-  RegistrationInput input{&project->map, &scene, ResolveInputPath(project->images_dir, file), *clicks};
-  RegistrationReport report = RegisterMap(input, base);
-  if (!report.success) return Fail("register", report.message);
-
-  json j = json::parse(RegistrationReportJson(report));
-  project->registration = {report.method, report.cad_from_map, j.dump()};
-  ApplyRegistration(*project);
-  // Planes were fitted in the old CAD frame; measurements stay (same keyframe and pixels).
   const std::size_t old_planes = project->planes.size();
-  project->planes.clear();
-  project->point_plane.clear();
-  if (!args.Has("--no-check")) {
-    json check = CheckKeyframesInto(*project, *cad, file, report, {&input, base});
-    if (check.contains("registered_again_without_excluded")) j.update(json::parse(RegistrationReportJson(report)));
-    j["keyframe_check"] = check;
-  }
+  const RegisterProjectReport r =
+      RegisterProject(*project, *cad, scene, *clicks, ResolveInputPath(project->images_dir, file), options);
+  if (!r.success()) return Fail("register", r.registration.message);
+  json j = json::parse(RegistrationReportJson(r.registration));
+  if (r.checked) j["keyframe_check"] = CheckSummaryJson(*project, r.check);
   if (auto s = SaveProject(*project, file); !s) return Fail("register", s.error().message);
   j["project"] = file;
   if (old_planes) j["notes"].push_back(std::to_string(old_planes) + " planes of the previous registration cleared: run plumbline planes");
@@ -94,10 +86,11 @@ int RunRegister(int argc, char** argv) {
                  "  from queries, inspection and texturing (--no-check: skip).\n";
     return args.Has("--help") ? 0 : 1;
   }
-  RegistrationOptions options;
-  options.method = args.Get("--method").value_or("refined");
-  if (options.method != "paper" && options.method != "refined")
-    return Fail("register", "--method must be paper or refined");
+  RegisterProjectOptions options;
+  options.registration.method = args.Get("--method").value_or("refined");
+  options.check_keyframes = !args.Has("--no-check");
+  options.check = CheckOptionsWithProgress();
+  if (auto s = options.Check(); !s) return Fail("register", s.error().message);
   const std::string target = args.positional[0];
   std::error_code ec;
   if (fs::is_regular_file(target, ec)) return RegisterProjectInPlace(target, args, options);
@@ -128,27 +121,19 @@ int RunRegister(int argc, char** argv) {
   if (auto s = CheckImagesAgainstMap(map, site->images_dir); !s) return Fail("register", s.error().message);
   const RayCaster scene(*cad);
 
-  RegistrationInput input;
-  input.map = &map;
-  input.cad = &scene;
-  input.images_dir = site->images_dir;
-  input.clicks = *clicks;
-  options.compute_both = site->has_ground_truth;
-  RegistrationReport report = RegisterMap(input, options);
-  if (!report.success) return Fail("register", report.message);
-
-  ProjectData project = MakeRegisteredProject(std::move(map), {report.method, report.cad_from_map, RegistrationReportJson(report)},
-                                              PortableInputPath(site->dir, *out), PortableInputPath(site->cad_model, *out),
-                                              PortableInputPath(site->images_dir, *out));
+  ProjectData project;
+  project.site_dir = PortableInputPath(site->dir, *out);
+  project.cad_model = PortableInputPath(site->cad_model, *out);
+  project.images_dir = PortableInputPath(site->images_dir, *out);
+  project.map = std::move(map);
   project.map_source = PortableInputPath(map_input->source, *out);
   project.cad_fingerprint = CadFingerprint(*cad);
-  json check;
-  if (!args.Has("--no-check")) {
-    input.map = &project.map;
-    check = CheckKeyframesInto(project, *cad, *out, report, {&input, options});
-  }
+  options.registration.compute_both = site->has_ground_truth;
+  const RegisterProjectReport registered = RegisterProject(project, *cad, scene, *clicks, site->images_dir, options);
+  const RegistrationReport& report = registered.registration;
+  if (!report.success) return Fail("register", report.message);
   json j = json::parse(RegistrationReportJson(report));
-  if (!check.is_null()) j["keyframe_check"] = check;
+  if (registered.checked) j["keyframe_check"] = CheckSummaryJson(project, registered.check);
   const SlamMap& registered_map = project.map;
   if (site->has_ground_truth) {
     bool all_found = false;

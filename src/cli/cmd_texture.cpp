@@ -11,10 +11,8 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "plumbline/cad/cad_io.hpp"
-#include "plumbline/synth/building.hpp"
-#include "plumbline/synth/site.hpp"
 #include "plumbline/texture/texture.hpp"
-#include "plumbline/texture/texture_eval.hpp"
+#include "plumbline/eval/texture_methods.hpp"
 #include "plumbline/texture/texture_io.hpp"
 
 namespace plumbline::cli {
@@ -214,33 +212,21 @@ int RunEvalTexture(int argc, char** argv) {
   }
   TextureOptions options;
   if (auto e = ParseTextureOptions(args, &options); !e.empty()) return Fail("eval", e);
-  TextureEvalOptions eval;
-  for (const std::string& e : {IntOption(args, "--views", 1, 1000, "1 .. 1000", &eval.views),
-                               IntOption(args, "--supersample", 1, 8, "1 .. 8", &eval.supersample)})
+  TextureMethodsOptions eval;
+  eval.texture = options;
+  for (const std::string& e : {IntOption(args, "--views", 1, 1000, "1 .. 1000", &eval.eval.views),
+                               IntOption(args, "--supersample", 1, 8, "1 .. 8", &eval.eval.supersample)})
     if (!e.empty()) return Fail("eval", e);
-  std::vector<std::string> methods = {"ortho", "paper"};
-  if (auto m = args.Get("--methods")) {
-    methods = CommaList({*m});
-    for (const std::string& entry : methods)
-      if (entry != "ortho" && entry != "paper" && entry != "reference-ortho" && entry != "reference-keyframe")
-        return Fail("eval", "--methods: unknown method '" + entry +
-                                "' (ortho, paper, reference-ortho, reference-keyframe)");
-    if (methods.empty()) return Fail("eval", "--methods names no method");
+  if (auto m = args.Get("--methods")) eval.methods = CommaList({*m});
+  if (auto s = eval.Check(); !s) return Fail("eval", s.error().message);
+  eval.eval.threads = options.threads;
+  if (auto dir = args.Get("--out")) eval.eval.views_dir = *dir, eval.models_dir = *dir;
+  if (!args.Has("--quiet")) {
+    eval.progress_for = [](const std::string& method) { return StderrProgress(method); };
+    eval.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
   }
-  eval.threads = options.threads;
-  if (auto dir = args.Get("--out")) eval.views_dir = *dir;
-  auto site = LoadSite(args.positional[0]);
-  if (!site) return Fail("eval", site.error().message);
-  if (!site->has_ground_truth) return Fail("eval", site->dir.string() + ": the site has no ground_truth.json");
-  auto asbuilt = LoadCadModel(site->asbuilt_model);
-  if (!asbuilt) return Fail("eval", asbuilt.error().message);
-  RemapToSynthMaterials(*asbuilt);  // the file's material order -> the renderer's materials
-  auto db = SpatialDatabase::Open(args.positional[1]);
-  if (!db) return Fail("eval", db.error().message);
-  const RayCaster asbuilt_scene(*asbuilt);
-  const bool quiet = args.Has("--quiet");
-  if (!quiet) std::fprintf(stderr, "eval texture: rendering %d as-built views\n", eval.views);
-  const TruthViews truth = RenderTruthViews(*site, asbuilt_scene, eval);
+  auto evaluations = EvaluateTextureMethods(args.positional[0], args.positional[1], eval);
+  if (!evaluations) return Fail("eval", evaluations.error().message);
 
   json results = json::array();
   std::ostringstream table, classes;
@@ -248,36 +234,10 @@ int RunEvalTexture(int argc, char** argv) {
            "texel coverage | edges (located / in truth) | edge max / p95 / median px | edge median RMS px | "
            "edges < 1 px | edge offset median / p95 px | as-built (floor) max / p95 / median px |\n"
            "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  std::optional<TexturedModel> ortho_model;  // the layout of the reference textures
-  for (const std::string& name : methods) {
-    TextureReport report;
-    std::optional<TexturedModel> model;
-    if (name == "ortho" || name == "paper" || !ortho_model) {
-      ParseTextureMethod(name == "paper" ? "paper" : "ortho", &options.method);
-      if (!quiet) options.progress = StderrProgress(TextureMethodName(options.method));
-      auto m = TextureRegion(**db, options, &report);
-      if (!m) return Fail("eval", args.positional[1] + ": " + m.error().message);
-      if (options.method == TextureMethod::kOrtho) ortho_model = *m;
-      model = std::move(*m);
-    }
-    if (name == "reference-ortho" || name == "reference-keyframe") {
-      if (!quiet) std::fprintf(stderr, "eval texture: %s texture from the as-built scene\n", name.c_str());
-      const auto start = std::chrono::steady_clock::now();
-      model = RenderReferenceTexture(*ortho_model, *site, asbuilt_scene,
-                                     name == "reference-ortho" ? ReferenceTexture::kOrthographic
-                                                               : ReferenceTexture::kBestKeyframe,
-                                     2, options.threads);
-      report = TextureReport{};
-      report.success = true;
-      report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      report.planes.resize(model->planes.size());
-    }
-    if (auto dir = args.Get("--out")) {
-      const auto file = std::filesystem::path(*dir) / (name + ".glb");
-      if (auto s = WriteGlb(*model, file); !s) return Fail("eval", s.error().message);
-    }
-    eval.views_prefix = name;
-    const TextureEvalReport q = EvaluateTexture(*site, *asbuilt, asbuilt_scene, truth, *model, eval);
+  for (const MethodEvaluation& e : *evaluations) {
+    const std::string& name = e.method;
+    const TextureReport& report = e.texture;
+    const TextureEvalReport& q = e.quality;
     json views = json::array();
     for (const auto& v : q.views)
       views.push_back({{"psnr_db", v.psnr_db},
@@ -335,7 +295,7 @@ int RunEvalTexture(int argc, char** argv) {
     classes << "\n";
   }
   if (args.Has("--json"))
-    std::cout << json{{"site", site->dir.string()}, {"project", args.positional[1]}, {"methods", results}}.dump(2)
+    std::cout << json{{"site", args.positional[0]}, {"project", args.positional[1]}, {"methods", results}}.dump(2)
               << "\n";
   else
     std::cout << table.str() << "\nPSNR by as-built surface (share of scored pixels):\n" << classes.str();

@@ -3,7 +3,7 @@
 # the workstation and the CLI read inputs without linking synth. OpenCV stays in these .cpp files.
 add_library(plumbline_inputs
   site_config.cpp site_reader.cpp project_inputs.cpp
-  colmap_mapper.cpp colmap_progress.cpp subprocess.cpp video_frames.cpp)
+  colmap_mapper.cpp colmap_progress.cpp subprocess.cpp video_frames.cpp options_check.cpp)
 target_link_libraries(plumbline_inputs
   PUBLIC plumbline_project plumbline_slam plumbline_cad plumbline_image plumbline_util
   PRIVATE nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio Threads::Threads)

@@ -100,6 +100,7 @@ Result<MapInput> ReadMapInput(const fs::path& path) {
 }
 
 Status CheckImagesAgainstMap(const SlamMap& map, const fs::path& images_dir, const InputCheckOptions& o) {
+  if (Status s = o.Check(); !s) return s;
   if (!Exists(images_dir)) return Error{images_dir.string() + ": images folder not found"};
   if (!IsFolder(images_dir)) return Error{images_dir.string() + ": is a file, expected the folder of images"};
   std::vector<std::string> missing;
@@ -152,6 +153,7 @@ Status CheckMapUsable(const SlamMap& map, const fs::path& source) {
 
 Result<NewProjectReport> MakeNewProject(const ProjectInputs& in, const fs::path& project_file,
                                         const InputCheckOptions& o) {
+  if (Status s = o.Check(); !s) return s.error();
   if (in.model.empty()) return Error{"no CAD model given"};
   if (in.images_dir.empty()) return Error{"no images folder given"};
   if (in.map.empty()) return Error{"no map given"};
@@ -191,6 +193,7 @@ std::vector<MissingInput> MissingInputs(const ProjectData& p, const fs::path& pr
 
 Result<std::vector<std::string>> RelinkProject(ProjectData& project, const fs::path& project_file,
                                                const RelinkInputs& in, const InputCheckOptions& o) {
+  if (Status s = o.Check(); !s) return s.error();
   if (in.model.empty() && in.images_dir.empty()) return Error{"nothing to relink: give --model FILE and/or --images DIR"};
   std::vector<std::string> done;
   std::string fingerprint = project.cad_fingerprint;

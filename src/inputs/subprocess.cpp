@@ -162,22 +162,10 @@ std::string SpawnError(const std::string& program, int error, SubprocessResult& 
   return program + ": cannot start: " + std::strerror(error);
 }
 
-}  // namespace
-
-SubprocessResult RunSubprocess(const SubprocessOptions& options) {
-  PLUMBLINE_CHECK(!options.argv.empty(), "RunSubprocess needs a program");
-  SubprocessResult result;
-
-  int pipe_fds[2];
-  if (::pipe2(pipe_fds, O_CLOEXEC) != 0) {
-    result.message = options.argv[0] + ": cannot create a pipe: " + std::strerror(errno);
-    return result;
-  }
-  Fd read_end(pipe_fds[0]), write_end(pipe_fds[1]);
-
-  SpawnSetup setup;
-  // Own process group (so cancel reaches grandchildren), default signal handling and no blocked
-  // signals whatever the calling thread has set up.
+// The child's process attributes and descriptors: its own process group (so cancel reaches
+// grandchildren), default signal handling and no blocked signals whatever the calling thread has
+// set up; stdin from /dev/null, stdout and stderr into the pipe's write end.
+void ConfigureSpawn(const SubprocessOptions& options, int write_fd, SpawnSetup& setup) {
   sigset_t none, defaults;
   sigemptyset(&none);
   sigemptyset(&defaults);
@@ -188,11 +176,65 @@ SubprocessResult RunSubprocess(const SubprocessOptions& options) {
   posix_spawnattr_setsigmask(&setup.attr, &none);
   posix_spawnattr_setsigdefault(&setup.attr, &defaults);
   posix_spawn_file_actions_addopen(&setup.actions, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&setup.actions, write_end.get(), 1);
-  posix_spawn_file_actions_adddup2(&setup.actions, write_end.get(), 2);
+  posix_spawn_file_actions_adddup2(&setup.actions, write_fd, 1);
+  posix_spawn_file_actions_adddup2(&setup.actions, write_fd, 2);
   if (!options.working_dir.empty())
     posix_spawn_file_actions_addchdir_np(&setup.actions, options.working_dir.c_str());
+}
 
+// Forwards the child's output line by line until it ends, cancelling it (SIGTERM to its group,
+// SIGKILL after kill_after_ms) when asked to; returns its wait status.
+int FollowChild(const SubprocessOptions& options, int read_fd, Child& child, SubprocessResult& result) {
+  LineSplitter lines(options);
+  bool open = true, term_sent = false, kill_sent = false;
+  Clock::time_point term_time;
+  int status = 0;
+  for (;;) {
+    if (open) {
+      pollfd p{read_fd, POLLIN, 0};
+      if (::poll(&p, 1, options.poll_ms) > 0) open = Drain(read_fd, lines);
+    } else {
+      // The child closed its output: it is about to exit (or runs on silently); look again soon.
+      ::poll(nullptr, 0, std::min(options.poll_ms, 10));
+    }
+    if (child.TryReap(status)) break;
+    if (!term_sent && options.cancelled && options.cancelled()) {
+      child.SignalGroup(SIGTERM);
+      term_sent = true;
+      term_time = Clock::now();
+      result.cancelled = true;
+    }
+    if (term_sent && !kill_sent &&
+        Clock::now() - term_time > std::chrono::milliseconds(options.kill_after_ms)) {
+      child.SignalGroup(SIGKILL);
+      kill_sent = true;
+    }
+  }
+  // What the child wrote before it ended is still in the pipe; a grandchild that keeps the pipe
+  // open must not make us wait, hence the non-blocking drain.
+  if (open) Drain(read_fd, lines);
+  if (result.cancelled) child.SignalGroup(SIGKILL);  // stragglers of the group
+  lines.Finish();
+  return status;
+}
+
+}  // namespace
+
+SubprocessResult RunSubprocess(const SubprocessOptions& options) {
+  PLUMBLINE_CHECK(!options.argv.empty(), "RunSubprocess needs a program");
+  const Status valid = options.Check();  // as an empty argv: bad options are the caller's error
+  PLUMBLINE_CHECK(valid.ok(), valid.error().message);
+  SubprocessResult result;
+
+  int pipe_fds[2];
+  if (::pipe2(pipe_fds, O_CLOEXEC) != 0) {
+    result.message = options.argv[0] + ": cannot create a pipe: " + std::strerror(errno);
+    return result;
+  }
+  Fd read_end(pipe_fds[0]), write_end(pipe_fds[1]);
+
+  SpawnSetup setup;
+  ConfigureSpawn(options, write_end.get(), setup);
   std::vector<std::string> env = MergedEnvironment(options);
   std::vector<char*> envp, argv;
   for (std::string& e : env) envp.push_back(e.data());
@@ -214,37 +256,7 @@ SubprocessResult RunSubprocess(const SubprocessOptions& options) {
   write_end.Close();  // the child holds the only write end now: EOF when it exits
   ::fcntl(read_end.get(), F_SETFL, ::fcntl(read_end.get(), F_GETFL) | O_NONBLOCK);
 
-  LineSplitter lines(options);
-  bool open = true, term_sent = false, kill_sent = false;
-  Clock::time_point term_time;
-  int status = 0;
-  for (;;) {
-    if (open) {
-      pollfd p{read_end.get(), POLLIN, 0};
-      if (::poll(&p, 1, options.poll_ms) > 0) open = Drain(read_end.get(), lines);
-    } else {
-      // The child closed its output: it is about to exit (or runs on silently); look again soon.
-      ::poll(nullptr, 0, std::min(options.poll_ms, 10));
-    }
-    if (child.TryReap(status)) break;
-    if (!term_sent && options.cancelled && options.cancelled()) {
-      child.SignalGroup(SIGTERM);
-      term_sent = true;
-      term_time = Clock::now();
-      result.cancelled = true;
-    }
-    if (term_sent && !kill_sent &&
-        Clock::now() - term_time > std::chrono::milliseconds(options.kill_after_ms)) {
-      child.SignalGroup(SIGKILL);
-      kill_sent = true;
-    }
-  }
-  // What the child wrote before it ended is still in the pipe; a grandchild that keeps the pipe
-  // open must not make us wait, hence the non-blocking drain.
-  if (open) Drain(read_end.get(), lines);
-  if (result.cancelled) child.SignalGroup(SIGKILL);  // stragglers of the group
-  lines.Finish();
-
+  const int status = FollowChild(options, read_end.get(), child, result);
   if (WIFEXITED(status)) result.exit_code = WEXITSTATUS(status);
   if (WIFSIGNALED(status)) result.signal = WTERMSIG(status);
   return result;

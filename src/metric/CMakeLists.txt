@@ -1,4 +1,5 @@
 # Metric data analysis (paper section 5.5). OpenCV stays in these .cpp files.
-add_library(plumbline_metric window_detector.cpp window_match.cpp measure.cpp paper_measure.cpp paper_experiment.cpp paper_stats.cpp
-  inspect.cpp corner_snap.cpp keyframe_check.cpp view_consistency.cpp keyframe_relocalise.cpp keyframe_place.cpp)
-target_link_libraries(plumbline_metric PUBLIC plumbline_image plumbline_spatial plumbline_registration PRIVATE opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json Boost::headers Threads::Threads)
+add_library(plumbline_metric window_detector.cpp window_match.cpp measure.cpp paper_measure.cpp
+  inspect.cpp corner_snap.cpp keyframe_check.cpp view_consistency.cpp keyframe_relocalise.cpp keyframe_place.cpp
+  register_project.cpp options_check.cpp)
+target_link_libraries(plumbline_metric PUBLIC plumbline_image plumbline_spatial plumbline_registration PRIVATE opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json Threads::Threads)

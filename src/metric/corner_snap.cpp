@@ -10,6 +10,10 @@ namespace plumbline {
 CornerSnap SnapCorner(const GrayImage& image, const Eigen::Vector2d& click, const CornerSnapOptions& o,
                       const std::vector<DetectedWindow>* windows) {
   CornerSnap s;
+  if (Status valid = o.Check(); !valid) {
+    s.error = valid.error().message;
+    return s;
+  }
   const int r = o.half_window_px;
   if (!click.allFinite() || !image.Contains(click.x(), click.y(), r + 2)) {
     s.error = "the click is outside the image or within " + std::to_string(r + 2) + " px of its border";

@@ -45,11 +45,108 @@ std::optional<ViewMeasure> MeasureQuad(const SpatialDatabase& db, std::size_t k,
   return v;
 }
 
+// Detections per keyframe, each image read once: neighbouring windows share their best views.
+class DetectionCache {
+ public:
+  DetectionCache(const SpatialDatabase& db, const WindowDetectorOptions& detector) : db_(db), detector_(detector) {}
+  // The windows detected in keyframe k's image; an error when it cannot be read.
+  Result<const std::vector<DetectedWindow>*> Of(std::size_t k) {
+    auto it = detections_.find(k);
+    if (it == detections_.end()) {
+      auto image = LoadGrayImage(db_.ImagePath(k));
+      if (!image) return image.error();
+      it = detections_.emplace(k, DetectWindows(*image, detector_)).first;
+    }
+    return &it->second;
+  }
+
+ private:
+  const SpatialDatabase& db_;
+  const WindowDetectorOptions& detector_;
+  std::map<std::size_t, std::vector<DetectedWindow>> detections_;
+};
+
+// The face's corners in keyframe k's image; nullopt when one does not project.
+std::optional<Quad> ProjectOutline(const SpatialDatabase& db, std::size_t k, const ElementFace& face) {
+  const Camera& cam = db.CameraOf(k);
+  const Rigid3d& cam_from_cad = db.project().keyframe_cam_from_cad[k];
+  Quad outline;
+  bool projects = true;
+  for (int i = 0; i < 4; ++i) {
+    const auto p = cam.Project(cam_from_cad * face.corners[i]);
+    projects = projects && p.has_value();
+    if (p) outline[i] = *p;
+  }
+  if (!projects) return std::nullopt;
+  return outline;
+}
+
+// One window's measurements in its best views that show it whole.
+struct WindowViews {
+  int whole = 0;                // views tried that show it whole
+  std::vector<ViewMeasure> got;  // at most InspectOptions::views
+  std::string last_error;       // why the last view tried gave no measurement
+};
+
+// Measures the window in `views` (best first), recording the first measured view's keyframe,
+// image and corners and every measured keyframe in `w`; an error when an image cannot be read.
+Result<WindowViews> MeasureViews(const SpatialDatabase& db, const ElementFace& face,
+                                 const std::vector<RankedView>& views,
+                                 const std::map<std::int64_t, std::size_t>& index_of, DetectionCache& detections,
+                                 const InspectOptions& o, const MeasureOptions& mo, WindowInspection& w) {
+  WindowViews out;
+  for (const RankedView& view : views) {
+    if (static_cast<int>(out.got.size()) >= o.views) break;
+    if (!view.whole) continue;
+    ++out.whole;
+    const std::size_t k = index_of.at(view.keyframe);
+    const Result<const std::vector<DetectedWindow>*> found = detections.Of(k);
+    if (!found) return found.error();
+    const std::optional<Quad> outline = ProjectOutline(db, k, face);
+    if (!outline) continue;
+    const DetectedWindow* d = Match(**found, *outline, o);
+    if (!d) {
+      out.last_error = "no detected window matches it in keyframe " + std::to_string(view.keyframe);
+      continue;
+    }
+    const auto v = MeasureQuad(db, k, d->corners, mo, &out.last_error);
+    if (!v) continue;
+    if (out.got.empty()) {
+      w.keyframe = view.keyframe;
+      w.image = view.image;
+      w.corners_px = d->corners;
+    }
+    w.keyframes.push_back(view.keyframe);
+    out.got.push_back(*v);
+  }
+  return out;
+}
+
+// The window's measurement, the mean of its views', and its deviation from the design.
+void Conclude(const std::vector<ViewMeasure>& got, double tolerance_m, WindowInspection& w) {
+  w.measured = true;
+  // The views' errors share the registration's, so the mean's sigma is the mean of theirs
+  // (conservative), not divided by sqrt(n).
+  for (const ViewMeasure& v : got) {
+    w.measured_width_m += v.width / got.size();
+    w.measured_height_m += v.height / got.size();
+    w.sigma_width_m += v.sigma_width / got.size();
+    w.sigma_height_m += v.sigma_height / got.size();
+  }
+  w.deviation_width_m = w.measured_width_m - w.design_width_m;
+  w.deviation_height_m = w.measured_height_m - w.design_height_m;
+  w.flagged = std::abs(w.deviation_width_m) > tolerance_m || std::abs(w.deviation_height_m) > tolerance_m;
+}
+
 }  // namespace
 
 InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions& o) {
   InspectionReport r;
   r.tolerance_m = o.tolerance_m;
+  if (Status s = o.Check(); !s) {
+    r.error = s.error().message;
+    return r;
+  }
   const CadModel& cad = db.cad();
   const auto& keyframes = db.project().map.keyframes;
   std::map<std::int64_t, std::size_t> index_of;
@@ -65,8 +162,7 @@ InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions&
   qo.top_k = o.max_views_tried;
   MeasureOptions mo;
   mo.click_sigma_px = o.corner_sigma_px;
-  // Detections per keyframe: neighbouring windows share their best views.
-  std::map<std::size_t, std::vector<DetectedWindow>> detections;
+  DetectionCache detections(db, o.detector);
   int done = 0;
   for (int e : window_elements) {
     WindowInspection w;
@@ -75,64 +171,15 @@ InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions&
     const ElementFace face = OutwardFace(db, e);
     w.design_width_m = (face.corners[1] - face.corners[0]).norm();
     w.design_height_m = (face.corners[3] - face.corners[0]).norm();
-    const std::vector<RankedView> views = RankViews(db, face, qo);
-    int whole = 0;
-    std::vector<ViewMeasure> got;
-    std::string last_error;
-    for (const RankedView& view : views) {
-      if (static_cast<int>(got.size()) >= o.views) break;
-      if (!view.whole) continue;
-      ++whole;
-      const std::size_t k = index_of.at(view.keyframe);
-      auto it = detections.find(k);
-      if (it == detections.end()) {
-        auto image = LoadGrayImage(db.ImagePath(k));
-        if (!image) {
-          r.error = image.error().message;
-          return r;
-        }
-        it = detections.emplace(k, DetectWindows(*image, o.detector)).first;
-      }
-      const Camera& cam = db.CameraOf(k);
-      const Rigid3d& cam_from_cad = db.project().keyframe_cam_from_cad[k];
-      Quad outline;
-      bool projects = true;
-      for (int i = 0; i < 4; ++i) {
-        const auto p = cam.Project(cam_from_cad * face.corners[i]);
-        projects = projects && p.has_value();
-        if (p) outline[i] = *p;
-      }
-      if (!projects) continue;
-      const DetectedWindow* d = Match(it->second, outline, o);
-      if (!d) {
-        last_error = "no detected window matches it in keyframe " + std::to_string(view.keyframe);
-        continue;
-      }
-      const auto v = MeasureQuad(db, k, d->corners, mo, &last_error);
-      if (!v) continue;
-      if (got.empty()) {
-        w.keyframe = view.keyframe;
-        w.image = view.image;
-        w.corners_px = d->corners;
-      }
-      w.keyframes.push_back(view.keyframe);
-      got.push_back(*v);
+    const Result<WindowViews> views = MeasureViews(db, face, RankViews(db, face, qo), index_of, detections, o, mo, w);
+    if (!views) {
+      r.error = views.error().message;
+      return r;
     }
-    if (got.empty()) {
-      w.reason = whole == 0 ? "no keyframe sees it whole" : last_error;
+    if (views->got.empty()) {
+      w.reason = views->whole == 0 ? "no keyframe sees it whole" : views->last_error;
     } else {
-      w.measured = true;
-      // The views' errors share the registration's, so the mean's sigma is the mean of theirs
-      // (conservative), not divided by sqrt(n).
-      for (const ViewMeasure& v : got) {
-        w.measured_width_m += v.width / got.size();
-        w.measured_height_m += v.height / got.size();
-        w.sigma_width_m += v.sigma_width / got.size();
-        w.sigma_height_m += v.sigma_height / got.size();
-      }
-      w.deviation_width_m = w.measured_width_m - w.design_width_m;
-      w.deviation_height_m = w.measured_height_m - w.design_height_m;
-      w.flagged = std::abs(w.deviation_width_m) > o.tolerance_m || std::abs(w.deviation_height_m) > o.tolerance_m;
+      Conclude(views->got, o.tolerance_m, w);
       ++r.measured;
       r.flagged += w.flagged;
       r.mean_deviation_width_m += w.deviation_width_m;

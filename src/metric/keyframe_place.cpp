@@ -4,7 +4,6 @@
 #include <map>
 #include <set>
 
-#include <nlohmann/json.hpp>
 
 #include "plumbline/slam/map_parts.hpp"
 
@@ -44,14 +43,45 @@ std::vector<std::size_t> ExcludedGroup(const ProjectData& p, std::size_t start) 
   return group;
 }
 
+// The project with the group moved by its own registration (cad_from_part), and the points only
+// the group observes with it; counts those points.
+ProjectData MovedGroup(const ProjectData& project, const std::vector<std::size_t>& group,
+                       const std::vector<std::int64_t>& group_keyframes, const Sim3d& cad_from_part,
+                       int* points_moved) {
+  ProjectData moved = project;
+  for (std::size_t k : group)
+    moved.keyframe_cam_from_cad[k] = TransformPose(project.map.keyframes[k].cam_from_world, cad_from_part);
+  std::set<std::int64_t> group_ids(group_keyframes.begin(), group_keyframes.end());
+  for (std::size_t i = 0; i < project.map.points.size(); ++i) {
+    const MapPoint& point = project.map.points[i];
+    bool own = !point.observations.empty();
+    for (const Observation& ob : point.observations) own &= group_ids.count(ob.keyframe_id) > 0;
+    if (!own) continue;
+    moved.point_in_cad[i] = cad_from_part * point.position;
+    ++*points_moved;
+  }
+  return moved;
+}
+
+// The check of the moved project: trusted, the project's registration keyframes and the group's;
+// placed, the keyframes relocalised before.
+KeyframeCheckOptions CheckAfterPlacing(const ProjectData& project, const RegistrationReport& group_registration,
+                                       const KeyframeCheckOptions& options) {
+  KeyframeCheckOptions check = options;
+  check.trusted_keyframes = RegistrationKeyframes(project.registration);
+  check.trusted_keyframes.push_back(group_registration.keyframe0);
+  check.trusted_keyframes.push_back(group_registration.keyframe1);
+  for (std::size_t k = 0; k < project.map.keyframes.size(); ++k)
+    if (project.keyframe_checks[k].state == "relocalised") check.placed_keyframes.push_back(project.map.keyframes[k].id);
+  return check;
+}
+
 }  // namespace
 
 std::vector<std::int64_t> RegistrationKeyframes(const RegistrationRecord& registration) {
-  const nlohmann::json j = nlohmann::json::parse(registration.report_json, nullptr, false);
   std::vector<std::int64_t> out;
-  if (j.is_object() && j.contains("keyframes") && j["keyframes"].is_array())
-    for (const auto& id : j["keyframes"])
-      if (id.is_number_integer()) out.push_back(id.get<std::int64_t>());
+  for (const std::int64_t id : {registration.keyframe0, registration.keyframe1})
+    if (id >= 0) out.push_back(id);
   return out;
 }
 
@@ -62,6 +92,7 @@ PlaceReport PlaceByClicks(ProjectData& project, const CadModel& cad, const RayCa
     r.message = std::move(message);
     return r;
   };
+  if (Status s = o.Check(); !s) return fail(s.error().message);
   const std::size_t n = project.map.keyframes.size();
   if (!project.registered) return fail("the project is not registered: register it first (plumbline register)");
   if (project.keyframe_checks.size() != n)
@@ -94,26 +125,8 @@ PlaceReport PlaceByClicks(ProjectData& project, const CadModel& cad, const RayCa
                                                   " keyframes: " + r.registration.message);
   const Sim3d& cad_from_part = r.registration.cad_from_map;
 
-  // The group moved by its own registration; its own points with it.
-  ProjectData moved = project;
-  for (std::size_t k : group)
-    moved.keyframe_cam_from_cad[k] = TransformPose(project.map.keyframes[k].cam_from_world, cad_from_part);
-  std::set<std::int64_t> group_ids(r.keyframes.begin(), r.keyframes.end());
-  for (std::size_t i = 0; i < project.map.points.size(); ++i) {
-    const MapPoint& point = project.map.points[i];
-    bool own = !point.observations.empty();
-    for (const Observation& ob : point.observations) own &= group_ids.count(ob.keyframe_id) > 0;
-    if (!own) continue;
-    moved.point_in_cad[i] = cad_from_part * point.position;
-    ++r.points_moved;
-  }
-
-  KeyframeCheckOptions check = o.check;
-  check.trusted_keyframes = RegistrationKeyframes(project.registration);
-  check.trusted_keyframes.push_back(r.registration.keyframe0);
-  check.trusted_keyframes.push_back(r.registration.keyframe1);
-  for (std::size_t k = 0; k < n; ++k)
-    if (project.keyframe_checks[k].state == "relocalised") check.placed_keyframes.push_back(project.map.keyframes[k].id);
+  ProjectData moved = MovedGroup(project, group, r.keyframes, cad_from_part, &r.points_moved);
+  const KeyframeCheckOptions check = CheckAfterPlacing(project, r.registration, o.check);
   auto db = SpatialDatabase::FromData(moved, cad);
   if (!db) return fail(db.error().message);
   const KeyframeCheckReport again = CheckKeyframes(**db, check);

@@ -1,10 +1,12 @@
 #include "plumbline/metric/keyframe_relocalise.hpp"
+#include "plumbline/metric/register_project.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
 
+#include "plumbline/cad/visibility.hpp"
 #include "plumbline/registration/pose_from_four.hpp"
 #include "plumbline/slam/map_parts.hpp"
 #include "plumbline/spatial/query.hpp"
@@ -31,6 +33,7 @@ double Score(const SpatialDatabase& db, const std::vector<ElementFace>& windows,
     const Camera& cam = db.CameraOf(run[i]);
     const Rigid3d& pose = poses[i];
     const Eigen::Vector3d centre = pose.Center();
+    const KeyframeView view(pose, cam);
     std::vector<Quad> whole, any;
     for (const ElementFace& w : windows) {
       if (w.normal.dot(centre - w.centre) <= 0) continue;  // seen from behind
@@ -44,8 +47,7 @@ double Score(const SpatialDatabase& db, const std::vector<ElementFace>& windows,
         if (px) q[c] = *px, inside += cam.IsInside(*px);
       }
       if (!in_front || inside == 0) continue;
-      const Eigen::Vector3d to = w.centre + 0.02 * w.normal - centre;
-      if (db.scene().Occluded(centre, to, 0.0, to.norm() - 0.02)) continue;
+      if (!Unoccluded(db.scene(), view, w.centre + 0.02 * w.normal, {.occlusion_margin_m = 0.02})) continue;
       any.push_back(q);
       if (inside == 4) whole.push_back(q);
     }
@@ -132,18 +134,10 @@ Rigid3d RefineCorrection(const SpatialDatabase& db, const std::vector<std::size_
   return correction;
 }
 
-}  // namespace
-
-RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const KeyframeCheckReport& checked,
-                                        ProjectData& project, const RelocaliseOptions& o) {
-  RelocaliseReport report;
-  const ProjectData& p = db.project();
+// The excluded keyframes by group, map order within each: excluded runs that share map points are
+// one SfM component placed wrong, and are moved together.
+std::map<int, std::vector<std::size_t>> ExcludedGroups(const ProjectData& p, const KeyframeCheckReport& checked) {
   const std::size_t n = p.map.keyframes.size();
-  if (checked.keyframes.size() != n || checked.run.size() != n) {
-    report.error = "re-localisation needs the keyframe check of this project";
-    return report;
-  }
-  // Excluded runs that share map points are one SfM component placed wrong: moved together.
   std::vector<int> group(n, -1);
   for (std::size_t k = 0; k < n; ++k)
     if (checked.keyframes[k].state == "excluded") group[k] = checked.run[k];
@@ -169,6 +163,253 @@ RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const Keyfram
   std::map<int, std::vector<std::size_t>> runs;
   for (std::size_t k = 0; k < n; ++k)
     if (group[k] >= 0) runs[group[k]].push_back(k);
+  return runs;
+}
+
+using Detections = std::vector<std::vector<DetectedWindow>>;  // per keyframe of a run
+
+// The windows detected in each image of the run; an error names an image that would not load.
+Result<Detections> DetectRunWindows(const SpatialDatabase& db, const std::vector<std::size_t>& run,
+                                    const WindowDetectorOptions& detector) {
+  Detections detections(run.size());
+  for (std::size_t i = 0; i < run.size(); ++i) {
+    Result<GrayImage> image = LoadGrayImage(db.ImagePath(run[i]));
+    if (!image) return image.error();
+    detections[i] = DetectWindows(*image, detector);
+  }
+  return detections;
+}
+
+// What re-localising one run works with.
+struct RunContext {
+  const SpatialDatabase& db;
+  const ProjectData& p;                 // db.project()
+  const std::vector<std::size_t>& run;  // map order
+  const std::vector<ElementFace>& windows;
+  const Detections& detections;
+  const RelocaliseOptions& o;
+};
+
+// The run's keyframe poses under a correction D: new cam_from_cad = old cam_from_cad * D.
+std::vector<Rigid3d> CorrectedPoses(const RunContext& c, const Rigid3d& correction) {
+  std::vector<Rigid3d> poses;
+  for (std::size_t j : c.run) poses.push_back(c.p.keyframe_cam_from_cad[j] * correction);
+  return poses;
+}
+
+struct Hypothesis {
+  Rigid3d correction;
+  double score = 0;
+  Eigen::Vector3d seed_centre;  // the run's first keyframe's centre under the correction
+};
+
+// Hypotheses, best score first: each detection of the seed keyframes (those with the most
+// detections) posed on each CAD window.
+std::vector<Hypothesis> Hypotheses(const RunContext& c) {
+  std::vector<std::size_t> seeds(c.run.size());
+  for (std::size_t i = 0; i < c.run.size(); ++i) seeds[i] = i;
+  std::stable_sort(seeds.begin(), seeds.end(),
+                   [&](std::size_t a, std::size_t b) { return c.detections[a].size() > c.detections[b].size(); });
+  seeds.resize(std::min<std::size_t>(seeds.size(), c.o.keyframes_per_run));
+  std::vector<Hypothesis> hypotheses;
+  for (std::size_t s : seeds) {
+    const std::size_t k = c.run[s];
+    const Rigid3d& old_pose = c.p.keyframe_cam_from_cad[k];
+    for (const DetectedWindow& d : c.detections[s])
+      for (const ElementFace& w : c.windows) {
+        const PoseFromFourReport pose = EstimatePoseFromFour(c.db.CameraOf(k), d.corners, w.corners);
+        if (!pose.success || pose.rms_px > c.o.max_pose_rms_px) continue;
+        Hypothesis h;
+        h.correction = old_pose.inverse() * pose.cam_from_cad;
+        h.score = Score(c.db, c.windows, c.run, c.detections, CorrectedPoses(c, h.correction), c.o.check);
+        h.seed_centre = (c.p.keyframe_cam_from_cad[c.run[0]] * h.correction).Center();
+        hypotheses.push_back(h);
+      }
+  }
+  std::sort(hypotheses.begin(), hypotheses.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+  return hypotheses;
+}
+
+// Distinct placements, best first: repeated windows tie several of them, and only the check (the
+// walls' views at the building's corners) tells them apart.
+std::vector<Hypothesis> DistinctPlacements(const std::vector<Hypothesis>& hypotheses, const RelocaliseOptions& o) {
+  std::vector<Hypothesis> distinct;
+  for (const Hypothesis& h : hypotheses) {
+    if (static_cast<int>(distinct.size()) >= o.candidates) break;
+    if (h.score < hypotheses[0].score - o.score_margin) break;
+    if (std::any_of(distinct.begin(), distinct.end(), [&](const Hypothesis& d) { return (d.seed_centre - h.seed_centre).norm() < 0.5; }))
+      continue;
+    distinct.push_back(h);
+  }
+  return distinct;
+}
+
+// The map points seen by keyframes of the run only: they move with it.
+std::vector<std::size_t> OwnPoints(const ProjectData& p, const std::vector<std::size_t>& run,
+                                   const std::map<std::int64_t, std::size_t>& index_of) {
+  std::vector<bool> in_run(p.map.keyframes.size(), false);
+  for (std::size_t k : run) in_run[k] = true;
+  std::vector<std::size_t> own_points;
+  for (std::size_t i = 0; i < p.map.points.size(); ++i) {
+    bool own = !p.map.points[i].observations.empty();
+    for (const Observation& ob : p.map.points[i].observations) {
+      const auto it = index_of.find(ob.keyframe_id);
+      own &= it != index_of.end() && in_run[it->second];
+    }
+    if (own) own_points.push_back(i);
+  }
+  return own_points;
+}
+
+// A placement that the check on the moved project confirmed.
+struct Passed {
+  ProjectData moved;
+  KeyframeCheckReport check;
+  double score;
+  int matches;
+  double on_model;
+  int confirmations;
+};
+
+// One placement tried: refined on the matched window centres, the run and its points moved, and
+// the whole project checked again.
+struct Trial {
+  std::string error;         // the check could not run
+  bool passed = false;       // every keyframe of the run kept and confirmed: `placement` is set
+  bool unconfirmed = false;  // kept, but too few agreements with trusted keyframes
+  Passed placement;
+};
+Trial TryPlacement(const RunContext& c, const Hypothesis& h, const std::vector<std::size_t>& own_points) {
+  const ProjectData& p = c.p;
+  Trial t;
+  const std::vector<CentreMatch> centres =
+      MatchedCentres(c.db, c.windows, c.run, c.detections, CorrectedPoses(c, h.correction), c.o.check);
+  const Rigid3d correction = RefineCorrection(c.db, c.run, p, h.correction, centres);
+  ProjectData moved = p;
+  moved.keyframe_checks.clear();
+  for (std::size_t k : c.run) moved.keyframe_cam_from_cad[k] = p.keyframe_cam_from_cad[k] * correction;
+  const Rigid3d points_moved = correction.inverse();
+  for (std::size_t i : own_points) moved.point_in_cad[i] = points_moved * p.point_in_cad[i];
+  auto moved_db = SpatialDatabase::FromData(moved, c.db.cad());
+  if (!moved_db) {
+    t.error = moved_db.error().message;
+    return t;
+  }
+  KeyframeCheckOptions check_moved = c.o.check;
+  for (std::size_t k : c.run) check_moved.placed_keyframes.push_back(p.map.keyframes[k].id);
+  KeyframeCheckReport again = CheckKeyframes(**moved_db, check_moved);
+  if (!again.error.empty()) {
+    t.error = again.error;
+    return t;
+  }
+  int still_excluded = 0;
+  for (std::size_t k : c.run) still_excluded += again.keyframes[k].state == "excluded";
+  // Confirmed only by keyframes that were right already: a placement on walls no trusted
+  // keyframe sees (the other side of a symmetric building) cannot be told from the truth.
+  int confirmations = 0;
+  for (std::size_t k : c.run) confirmations += again.trusted_agreements[k];
+  if (still_excluded > 0 || confirmations < c.o.min_confirmations) {
+    t.unconfirmed = still_excluded == 0;
+    return t;
+  }
+  // The run's own points on the model: a placement one bay along a facade of repeated windows
+  // explains the windows as well, but pushes the points next to the building's corner off it.
+  int on = 0;
+  for (std::size_t i : own_points) on += c.db.scene().Closest(moved.point_in_cad[i], c.o.check.point_distance_m).has_value();
+  const double on_fraction = own_points.empty() ? 0 : double(on) / own_points.size();
+  t.passed = true;
+  t.placement = {std::move(moved), std::move(again), h.score, static_cast<int>(centres.size()), on_fraction,
+                 confirmations};
+  return t;
+}
+
+// Every distinct placement tried; those that passed, most of the run's points on the model first.
+struct Placements {
+  std::string error;
+  std::vector<Passed> passed;
+  int tried = 0, unconfirmed = 0;
+};
+Placements TryPlacements(const RunContext& c, const std::vector<Hypothesis>& distinct,
+                         const std::vector<std::size_t>& own_points) {
+  Placements out;
+  for (const Hypothesis& h : distinct) {
+    Trial t = TryPlacement(c, h, own_points);
+    if (!t.error.empty()) {
+      out.error = t.error;
+      return out;
+    }
+    ++out.tried;
+    if (!t.passed) {
+      out.unconfirmed += t.unconfirmed;
+      continue;
+    }
+    // Different seeds often refine to the same placement: one entry each.
+    const Eigen::Vector3d centre = t.placement.moved.keyframe_cam_from_cad[c.run[0]].Center();
+    if (std::any_of(out.passed.begin(), out.passed.end(), [&](const Passed& q) {
+          return (q.moved.keyframe_cam_from_cad[c.run[0]].Center() - centre).norm() < 0.25;
+        }))
+      continue;
+    out.passed.push_back(std::move(t.placement));
+  }
+  std::sort(out.passed.begin(), out.passed.end(), [](const Passed& a, const Passed& b) { return a.on_model > b.on_model; });
+  return out;
+}
+
+// Why no placement won: none passed (none confirmed, or none kept), or the best two are too close.
+std::string NoPlacementReason(const Placements& placements) {
+  const std::vector<Passed>& passed = placements.passed;
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "ambiguous: %zu placements pass the keyframe check, the best two with %.1f %% and %.1f %% "
+                "of the run's points on the model", passed.size(), passed.empty() ? 0.0 : 100 * passed[0].on_model,
+                passed.size() > 1 ? 100 * passed[1].on_model : 0.0);
+  return !passed.empty() ? std::string(buf)
+         : placements.unconfirmed > 0
+             ? "none of the " + std::to_string(placements.tried) + " best placements is confirmed: " +
+                   std::to_string(placements.unconfirmed) +
+                   " explain its windows, but on walls no trusted keyframe sees (repeated facades), so the "
+                   "model cannot tell which is right"
+             : "none of the " + std::to_string(placements.tried) + " best placements passes the keyframe check";
+}
+
+// The winning placement into `project`: the run's poses, their verdicts (relocalised, with the
+// check's reason after the move) and the run's own points.
+void ApplyPlacement(const RunContext& c, const Placements& placements, const std::vector<std::size_t>& own_points,
+                    ProjectData& project) {
+  const ProjectData& moved = placements.passed[0].moved;
+  const KeyframeCheckReport& again = placements.passed[0].check;
+  for (std::size_t k : c.run) {
+    project.keyframe_cam_from_cad[k] = moved.keyframe_cam_from_cad[k];
+    if (k < project.keyframe_checks.size()) {
+      KeyframeCheck check = again.keyframes[k];
+      check.state = "relocalised";
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "moved %.1f m with its run by %d matched windows (the one of %d placements tried "
+                    "that passes the check); then: ",
+                    (c.p.keyframe_cam_from_cad[k].Center() - moved.keyframe_cam_from_cad[k].Center()).norm(),
+                    placements.passed[0].matches, placements.tried);
+      check.reason = buf + again.keyframes[k].reason;
+      project.keyframe_checks[k] = check;
+    }
+  }
+  for (std::size_t i : own_points) project.point_in_cad[i] = moved.point_in_cad[i];
+}
+
+}  // namespace
+
+RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const KeyframeCheckReport& checked,
+                                        ProjectData& project, const RelocaliseOptions& o) {
+  RelocaliseReport report;
+  if (Status s = o.Check(); !s) {
+    report.error = s.error().message;
+    return report;
+  }
+  const ProjectData& p = db.project();
+  const std::size_t n = p.map.keyframes.size();
+  if (checked.keyframes.size() != n || checked.run.size() != n) {
+    report.error = "re-localisation needs the keyframe check of this project";
+    return report;
+  }
+  const std::map<int, std::vector<std::size_t>> runs = ExcludedGroups(p, checked);
   std::vector<ElementFace> windows;
   for (std::size_t e = 0; e < db.cad().elements.size(); ++e)
     if (db.cad().elements[e].type == "IfcWindow") windows.push_back(OutwardFace(db, static_cast<int>(e)));
@@ -183,163 +424,35 @@ RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const Keyfram
       report.runs.push_back(out);
       continue;
     }
-    std::vector<std::vector<DetectedWindow>> detections(run.size());
-    for (std::size_t i = 0; i < run.size(); ++i) {
-      Result<GrayImage> image = LoadGrayImage(db.ImagePath(run[i]));
-      if (!image) {
-        report.error = image.error().message;
-        return report;
-      }
-      detections[i] = DetectWindows(*image, o.check.detector);
+    const Result<Detections> detections = DetectRunWindows(db, run, o.check.detector);
+    if (!detections) {
+      report.error = detections.error().message;
+      return report;
     }
-    std::vector<std::size_t> seeds(run.size());
-    for (std::size_t i = 0; i < run.size(); ++i) seeds[i] = i;
-    std::stable_sort(seeds.begin(), seeds.end(),
-                     [&](std::size_t a, std::size_t b) { return detections[a].size() > detections[b].size(); });
-    seeds.resize(std::min<std::size_t>(seeds.size(), o.keyframes_per_run));
-
-    // Hypotheses: D with new cam_from_cad = old cam_from_cad * D for every keyframe of the run.
-    struct Hypothesis {
-      Rigid3d correction;
-      double score = 0;
-      Eigen::Vector3d seed_centre;
-    };
-    std::vector<Hypothesis> hypotheses;
-    for (std::size_t s : seeds) {
-      const std::size_t k = run[s];
-      const Rigid3d& old_pose = p.keyframe_cam_from_cad[k];
-      for (const DetectedWindow& d : detections[s])
-        for (const ElementFace& w : windows) {
-          const PoseFromFourReport pose = EstimatePoseFromFour(db.CameraOf(k), d.corners, w.corners);
-          if (!pose.success || pose.rms_px > o.max_pose_rms_px) continue;
-          Hypothesis h;
-          h.correction = old_pose.inverse() * pose.cam_from_cad;
-          std::vector<Rigid3d> poses;
-          for (std::size_t j : run) poses.push_back(p.keyframe_cam_from_cad[j] * h.correction);
-          h.score = Score(db, windows, run, detections, poses, o.check);
-          h.seed_centre = (p.keyframe_cam_from_cad[run[0]] * h.correction).Center();
-          hypotheses.push_back(h);
-        }
-    }
+    const RunContext c{db, p, run, windows, *detections, o};
+    const std::vector<Hypothesis> hypotheses = Hypotheses(c);
     out.hypotheses = static_cast<int>(hypotheses.size());
-    std::sort(hypotheses.begin(), hypotheses.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
     if (hypotheses.empty() || hypotheses[0].score <= 0) {
       out.reason = "no placement of the run explains its windows";
       report.runs.push_back(out);
       continue;
     }
-    // Distinct placements, best first: repeated windows tie several of them, and only the check
-    // (the walls' views at the building's corners) tells them apart.
-    std::vector<Hypothesis> distinct;
-    for (const Hypothesis& h : hypotheses) {
-      if (static_cast<int>(distinct.size()) >= o.candidates) break;
-      if (h.score < hypotheses[0].score - o.score_margin) break;
-      if (std::any_of(distinct.begin(), distinct.end(), [&](const Hypothesis& d) { return (d.seed_centre - h.seed_centre).norm() < 0.5; }))
-        continue;
-      distinct.push_back(h);
-    }
+    const std::vector<Hypothesis> distinct = DistinctPlacements(hypotheses, o);
     out.score = distinct[0].score;
     out.runner_up = distinct.size() > 1 ? distinct[1].score : 0;
-    std::vector<bool> in_run(n, false);
-    for (std::size_t k : run) in_run[k] = true;
-    std::vector<std::size_t> own_points;
-    for (std::size_t i = 0; i < p.map.points.size(); ++i) {
-      bool own = !p.map.points[i].observations.empty();
-      for (const Observation& ob : p.map.points[i].observations) {
-        const auto it = index_of.find(ob.keyframe_id);
-        own &= it != index_of.end() && in_run[it->second];
-      }
-      if (own) own_points.push_back(i);
+    const std::vector<std::size_t> own_points = OwnPoints(p, run, index_of);
+    const Placements placements = TryPlacements(c, distinct, own_points);
+    if (!placements.error.empty()) {
+      report.error = placements.error;
+      return report;
     }
-    struct Passed {
-      ProjectData moved;
-      KeyframeCheckReport check;
-      double score;
-      int matches;
-      double on_model;
-      int confirmations;
-    };
-    std::vector<Passed> passed;
-    int tried = 0, unconfirmed = 0;
-    for (const Hypothesis& h : distinct) {
-      std::vector<Rigid3d> poses;
-      for (std::size_t j : run) poses.push_back(p.keyframe_cam_from_cad[j] * h.correction);
-      const std::vector<CentreMatch> centres = MatchedCentres(db, windows, run, detections, poses, o.check);
-      const Rigid3d correction = RefineCorrection(db, run, p, h.correction, centres);
-      ProjectData moved = p;
-      moved.keyframe_checks.clear();
-      for (std::size_t k : run) moved.keyframe_cam_from_cad[k] = p.keyframe_cam_from_cad[k] * correction;
-      const Rigid3d points_moved = correction.inverse();
-      for (std::size_t i : own_points) moved.point_in_cad[i] = points_moved * p.point_in_cad[i];
-      auto moved_db = SpatialDatabase::FromData(moved, db.cad());
-      if (!moved_db) {
-        report.error = moved_db.error().message;
-        return report;
-      }
-      KeyframeCheckOptions check_moved = o.check;
-      for (std::size_t k : run) check_moved.placed_keyframes.push_back(p.map.keyframes[k].id);
-      const KeyframeCheckReport again = CheckKeyframes(**moved_db, check_moved);
-      ++tried;
-      if (!again.error.empty()) {
-        report.error = again.error;
-        return report;
-      }
-      int still_excluded = 0;
-      for (std::size_t k : run) still_excluded += again.keyframes[k].state == "excluded";
-      // Confirmed only by keyframes that were right already: a placement on walls no trusted
-      // keyframe sees (the other side of a symmetric building) cannot be told from the truth.
-      int confirmations = 0;
-      for (std::size_t k : run) confirmations += again.trusted_agreements[k];
-      if (still_excluded > 0 || confirmations < o.min_confirmations) {
-        unconfirmed += still_excluded == 0;
-        continue;
-      }
-      // The run's own points on the model: a placement one bay along a facade of repeated windows
-      // explains the windows as well, but pushes the points next to the building's corner off it.
-      int on = 0;
-      for (std::size_t i : own_points) on += db.scene().Closest(moved.point_in_cad[i], o.check.point_distance_m).has_value();
-      const double on_fraction = own_points.empty() ? 0 : double(on) / own_points.size();
-      // Different seeds often refine to the same placement: one entry each.
-      const Eigen::Vector3d centre = moved.keyframe_cam_from_cad[run[0]].Center();
-      if (std::any_of(passed.begin(), passed.end(), [&](const Passed& q) {
-            return (q.moved.keyframe_cam_from_cad[run[0]].Center() - centre).norm() < 0.25;
-          }))
-        continue;
-      passed.push_back({std::move(moved), again, h.score, static_cast<int>(centres.size()), on_fraction, confirmations});
-    }
-    std::sort(passed.begin(), passed.end(), [](const Passed& a, const Passed& b) { return a.on_model > b.on_model; });
+    const std::vector<Passed>& passed = placements.passed;
     if (passed.empty() || (passed.size() > 1 && passed[0].on_model - passed[1].on_model < o.min_point_margin)) {
-      char buf[200];
-      std::snprintf(buf, sizeof buf, "ambiguous: %zu placements pass the keyframe check, the best two with %.1f %% and %.1f %% "
-                    "of the run's points on the model", passed.size(), passed.empty() ? 0.0 : 100 * passed[0].on_model,
-                    passed.size() > 1 ? 100 * passed[1].on_model : 0.0);
-      out.reason = !passed.empty() ? std::string(buf)
-                   : unconfirmed > 0
-                       ? "none of the " + std::to_string(tried) + " best placements is confirmed: " +
-                             std::to_string(unconfirmed) +
-                             " explain its windows, but on walls no trusted keyframe sees (repeated facades), so the "
-                             "model cannot tell which is right"
-                       : "none of the " + std::to_string(tried) + " best placements passes the keyframe check";
+      out.reason = NoPlacementReason(placements);
       report.runs.push_back(out);
       continue;
     }
-    const ProjectData& moved = passed[0].moved;
-    const KeyframeCheckReport& again = passed[0].check;
-    for (std::size_t k : run) {
-      project.keyframe_cam_from_cad[k] = moved.keyframe_cam_from_cad[k];
-      if (k < project.keyframe_checks.size()) {
-        KeyframeCheck c = again.keyframes[k];
-        c.state = "relocalised";
-        char buf[160];
-        std::snprintf(buf, sizeof buf, "moved %.1f m with its run by %d matched windows (the one of %d placements tried "
-                      "that passes the check); then: ",
-                      (p.keyframe_cam_from_cad[k].Center() - moved.keyframe_cam_from_cad[k].Center()).norm(),
-                      passed[0].matches, tried);
-        c.reason = buf + again.keyframes[k].reason;
-        project.keyframe_checks[k] = c;
-      }
-    }
-    for (std::size_t i : own_points) project.point_in_cad[i] = moved.point_in_cad[i];
+    ApplyPlacement(c, placements, own_points, project);
     out.relocalised = true;
     out.score = passed[0].score;
     out.reason = "relocalised: " + std::to_string(run.size()) + " keyframes moved together";
@@ -402,7 +515,7 @@ ModelCheckReport CheckAgainstModel(ProjectData& project, const CadModel& cad, co
     if (project.map.keyframes[k].id == report.keyframe0)
       report.part_keyframes = static_cast<int>(std::count(parts.begin(), parts.end(), parts[k]));
   ProjectData moved = project;
-  moved.registration = {report.method, report.cad_from_map, RegistrationReportJson(report)};
+  moved.registration = RecordOfRegistration(report);
   ApplyRegistration(moved);
   KeyframeCheckOptions trusted = check;
   trusted.trusted_keyframes = {report.keyframe0, report.keyframe1};

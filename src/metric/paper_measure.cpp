@@ -11,6 +11,11 @@ Measurement MeasurePaper(const SpatialDatabase& db, std::size_t k, const GrayIma
                          const MeasureOptions& o, const WindowDetectorOptions& detector) {
   Measurement m;
   m.method = "paper";
+  for (const Status& s : {o.Check(), detector.Check()}) {
+    if (s) continue;
+    m.error = s.error().message;
+    return m;
+  }
   if (k >= db.project().map.keyframes.size()) {
     m.error = "keyframe index " + std::to_string(k) + " is out of range";
     return m;

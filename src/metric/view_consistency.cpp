@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "plumbline/cad/visibility.hpp"
+
 namespace plumbline::view_consistency {
 namespace {
 
@@ -39,6 +41,20 @@ bool Normalise(std::vector<double>& v) {
   return true;
 }
 
+// Every keyframe's pose, as the visibility test takes it.
+std::vector<KeyframeView> KeyframeViews(const SpatialDatabase& db) {
+  std::vector<KeyframeView> views;
+  for (std::size_t k = 0; k < db.project().map.keyframes.size(); ++k) {
+    const auto& g = db.Geometry(k);
+    views.emplace_back(g.R, g.t, g.centre, db.CameraOf(k));
+  }
+  return views;
+}
+
+// A neighbour sees the point in its image (Camera::IsInside) and unoccluded; the occlusion is
+// tested 1 cm in front of the surface, the ray stopping 2 cm short of that.
+const VisibilityOptions kVisibility{.margin_px = 0, .occlusion_margin_m = 0.02, .guard_field_of_view = false};
+
 }  // namespace
 
 GrayImage HalfResolution(const GrayImage& image) {
@@ -55,11 +71,14 @@ GrayImage HalfResolution(const GrayImage& image) {
 }
 
 PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images, const Options& o) {
+  const Status valid = o.Check();  // no message channel: bad options are the caller's error
+  PLUMBLINE_CHECK(valid.ok(), valid.error().message);
   PairScores scores;
   const ProjectData& p = db.project();
   const std::size_t n = p.map.keyframes.size();
   const double cos_max = std::cos(o.max_view_angle_deg * M_PI / 180);
   const int r = o.patch_radius, s = o.search_radius;
+  const std::vector<KeyframeView> views = KeyframeViews(db);
   std::vector<double> a, b;
   for (std::size_t k = 0; k < n; ++k) {
     if (images[k].pixels.empty()) continue;
@@ -97,17 +116,14 @@ PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>&
         const auto& gj = db.Geometry(j);
         const Eigen::Vector3d to = c - gj.centre;
         if (normal.dot(-to) <= 0 || to.normalized().dot(ray_k) < cos_max) continue;
-        const auto px = db.CameraOf(j).Project(gj.R * c + gj.t);
-        if (!px || !db.CameraOf(j).IsInside(*px)) continue;
+        if (!ProjectIntoView(views[j], c, kVisibility).visible()) continue;
         near.push_back({(gj.centre - gk.centre).norm(), j});
       }
       std::sort(near.begin(), near.end());
       int compared = 0;
       for (const auto& [distance, j] : near) {
         if (compared >= o.neighbours) break;
-        const auto& gj = db.Geometry(j);
-        const Eigen::Vector3d to = c + 0.01 * normal - gj.centre;
-        if (db.scene().Occluded(gj.centre, to, 0.0, to.norm() - 0.02)) continue;
+        if (!Unoccluded(db.scene(), views[j], c + 0.01 * normal, kVisibility)) continue;
         // Flat in one and textured in the other is a disagreement (0); flat in both says nothing.
         if (!Sample(db, j, images[j], grid(0, 0), &b)) continue;
         const bool flat_j = !Normalise(b);

@@ -12,6 +12,7 @@
 
 #include "plumbline/image/gray_image.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline::view_consistency {
 
@@ -22,6 +23,9 @@ struct Options {
   int patch_radius = 5;            // 11 x 11 samples on the surface
   double sample_spacing_px = 4;    // in the first keyframe's full-resolution pixels
   int search_radius = 4;           // grid steps searched in each surface direction
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 // One keyframe pair's comparisons: the NCC of each compared point.

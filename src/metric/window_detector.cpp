@@ -138,6 +138,63 @@ Quad RefineCorners(const std::vector<cv::Point>& contour, const std::array<int, 
   return out;
 }
 
+// A frame is a ring: the largest hole of contour i must cover most of it (`area`), be about convex
+// and hold nothing bright and large.
+bool IsFrameRing(const std::vector<std::vector<cv::Point>>& contours, const std::vector<cv::Vec4i>& hierarchy,
+                 int i, double area, const WindowDetectorOptions& options) {
+  int best_hole = -1;
+  double hole_area = 0;
+  for (int h = hierarchy[i][2]; h >= 0; h = hierarchy[h][0]) {
+    const double a = std::abs(cv::contourArea(contours[h]));
+    if (a > hole_area) hole_area = a, best_hole = h;
+  }
+  if (best_hole < 0) return false;
+  const double hole_fraction = hole_area / area;
+  if (hole_fraction < options.min_hole_fraction || hole_fraction > options.max_hole_fraction) {
+    return false;
+  }
+  bool hole_has_island = false;
+  for (int k = hierarchy[best_hole][2]; k >= 0; k = hierarchy[k][0]) {
+    if (std::abs(cv::contourArea(contours[k])) > options.max_island_fraction * hole_area) {
+      hole_has_island = true;
+    }
+  }
+  if (hole_has_island) return false;
+  std::vector<cv::Point> hole_hull;
+  cv::convexHull(contours[best_hole], hole_hull);
+  return !(hole_area / std::max(1.0, cv::contourArea(hole_hull)) < options.min_convexity);
+}
+
+// The frame of an outline: its four corners (Douglas-Peucker, then refined on the sides when
+// asked), ordered; nullopt unless it is a convex quadrilateral with about right angles and an
+// aspect a frame can have.
+std::optional<Candidate> FrameCandidate(const std::vector<cv::Point>& c, const WindowDetectorOptions& options) {
+  std::vector<cv::Point> approx;
+  cv::approxPolyDP(c, approx, options.approx_epsilon_fraction * cv::arcLength(c, true), true);
+  if (approx.size() != 4 || !cv::isContourConvex(approx)) return std::nullopt;
+  Quad rough;
+  for (int k = 0; k < 4; ++k) rough[k] = cv::Point2d(approx[k].x, approx[k].y);
+  if (MaxAngleDeviationDeg(rough) > options.max_corner_angle_deviation_deg) return std::nullopt;
+
+  // Vertex indices into the contour (approxPolyDP returns contour points in contour order).
+  std::array<int, 4> idx{};
+  for (int k = 0; k < 4; ++k) {
+    idx[k] = static_cast<int>(std::find(c.begin(), c.end(), approx[k]) - c.begin());
+  }
+  Quad corners =
+      options.refine_corners ? RefineCorners(c, idx, rough, options.refine_side_fraction) : rough;
+  corners = OrderCorners(corners);
+  const double qa = QuadArea(corners);
+  if (qa <= 0) return std::nullopt;
+  // Frames are about square; long thin quads are slab edges or column faces.
+  const double w = std::hypot(corners[1].x - corners[0].x, corners[1].y - corners[0].y) +
+                   std::hypot(corners[2].x - corners[3].x, corners[2].y - corners[3].y);
+  const double hgt = std::hypot(corners[3].x - corners[0].x, corners[3].y - corners[0].y) +
+                     std::hypot(corners[2].x - corners[1].x, corners[2].y - corners[1].y);
+  if (std::max(w, hgt) > options.max_aspect_ratio * std::min(w, hgt)) return std::nullopt;
+  return Candidate{corners, qa, std::sqrt(qa)};
+}
+
 // The frame candidates among the bright components of one binarisation.
 void CandidatesAtLevel(const cv::Mat& gray, int level, const WindowDetectorOptions& options,
                        std::vector<Candidate>& out) {
@@ -173,54 +230,8 @@ void CandidatesAtLevel(const cv::Mat& gray, int level, const WindowDetectorOptio
     const double hull_area = cv::contourArea(hull);
     if (hull_area <= 0 || area / hull_area < options.min_convexity) continue;
 
-    // A frame is a ring: the largest hole must cover most of it and hold nothing bright and large.
-    int best_hole = -1;
-    double hole_area = 0;
-    for (int h = hierarchy[i][2]; h >= 0; h = hierarchy[h][0]) {
-      const double a = std::abs(cv::contourArea(contours[h]));
-      if (a > hole_area) hole_area = a, best_hole = h;
-    }
-    if (best_hole < 0) continue;
-    const double hole_fraction = hole_area / area;
-    if (hole_fraction < options.min_hole_fraction || hole_fraction > options.max_hole_fraction) {
-      continue;
-    }
-    bool hole_has_island = false;
-    for (int k = hierarchy[best_hole][2]; k >= 0; k = hierarchy[k][0]) {
-      if (std::abs(cv::contourArea(contours[k])) > options.max_island_fraction * hole_area) {
-        hole_has_island = true;
-      }
-    }
-    if (hole_has_island) continue;
-    std::vector<cv::Point> hole_hull;
-    cv::convexHull(contours[best_hole], hole_hull);
-    if (hole_area / std::max(1.0, cv::contourArea(hole_hull)) < options.min_convexity) continue;
-
-    // Douglas-Peucker on the outline to four vertices.
-    std::vector<cv::Point> approx;
-    cv::approxPolyDP(c, approx, options.approx_epsilon_fraction * cv::arcLength(c, true), true);
-    if (approx.size() != 4 || !cv::isContourConvex(approx)) continue;
-    Quad rough;
-    for (int k = 0; k < 4; ++k) rough[k] = cv::Point2d(approx[k].x, approx[k].y);
-    if (MaxAngleDeviationDeg(rough) > options.max_corner_angle_deviation_deg) continue;
-
-    // Vertex indices into the contour (approxPolyDP returns contour points in contour order).
-    std::array<int, 4> idx{};
-    for (int k = 0; k < 4; ++k) {
-      idx[k] = static_cast<int>(std::find(c.begin(), c.end(), approx[k]) - c.begin());
-    }
-    Quad corners =
-        options.refine_corners ? RefineCorners(c, idx, rough, options.refine_side_fraction) : rough;
-    corners = OrderCorners(corners);
-    const double qa = QuadArea(corners);
-    if (qa <= 0) continue;
-    // Frames are about square; long thin quads are slab edges or column faces.
-    const double w = std::hypot(corners[1].x - corners[0].x, corners[1].y - corners[0].y) +
-                     std::hypot(corners[2].x - corners[3].x, corners[2].y - corners[3].y);
-    const double hgt = std::hypot(corners[3].x - corners[0].x, corners[3].y - corners[0].y) +
-                       std::hypot(corners[2].x - corners[1].x, corners[2].y - corners[1].y);
-    if (std::max(w, hgt) > options.max_aspect_ratio * std::min(w, hgt)) continue;
-    out.push_back({corners, qa, std::sqrt(qa)});
+    if (!IsFrameRing(contours, hierarchy, i, area, options)) continue;
+    if (const std::optional<Candidate> frame = FrameCandidate(c, options)) out.push_back(*frame);
   }
 }
 
@@ -245,6 +256,8 @@ bool Inside(const Quad& q, const cv::Point2d& p) {
 
 std::vector<DetectedWindow> DetectWindows(const GrayImage& image,
                                           const WindowDetectorOptions& options) {
+  const Status valid = options.Check();  // no message channel: bad options are the caller's error
+  PLUMBLINE_CHECK(valid.ok(), valid.error().message);
   PLUMBLINE_CHECK(image.width > 0 && image.height > 0 &&
                       image.pixels.size() == static_cast<size_t>(image.width) * image.height,
                   "DetectWindows: image is empty or its pixel count does not match its size");

@@ -84,10 +84,63 @@ void CheckOptions(const PlaneFitOptions& o) {
   PLUMBLINE_CHECK(o.threads >= 0, "threads must not be negative (0 = all)");
 }
 
+// The original indices of each patch's points, patch by patch in voter order.
+std::vector<std::vector<int>> PatchMembers(const PointPool& pool, const std::vector<int>& voters,
+                                           const std::vector<int>& label, int patches) {
+  std::vector<int> patch_size(patches, 0);
+  for (const int l : label) ++patch_size[l];
+  std::vector<std::vector<int>> members(patches);
+  for (int c = 0; c < patches; ++c) members[c].reserve(patch_size[c]);
+  for (std::size_t k = 0; k < voters.size(); ++k)
+    members[label[k]].push_back(pool.index[voters[k]]);
+  return members;
+}
+
+// Points of one round's patches that became no plane, for the report's message.
+struct PatchCounts {
+  int scraps = 0;      // in patches below min_inliers (or past max_planes)
+  int degenerate = 0;  // in line-like patches
+};
+
+// Appends to `planes` the plane of each patch large enough (while max_planes allows), in patch
+// order; the other patches' points are counted.
+void KeepPatches(const std::vector<Eigen::Vector3d>& points, std::vector<std::vector<int>> members,
+                 const PlaneFitOptions& options, WorkerPool& workers, std::vector<Plane>* planes,
+                 PatchCounts* counts) {
+  for (std::vector<int>& m : members) {
+    const int size = static_cast<int>(m.size());
+    if (size < options.min_inliers || static_cast<int>(planes->size()) >= options.max_planes) {
+      counts->scraps += size;
+      continue;
+    }
+    std::optional<Plane> p = FinishPlane(points, std::move(m), options.distance_threshold_m, workers);
+    if (p) {
+      planes->push_back(std::move(*p));
+    } else {
+      counts->degenerate += size;
+    }
+  }
+}
+
+// The planes into the report, largest first (ties keep discovery order, so the order is as
+// deterministic as the search), with each point's plane and the outlier count.
+void AssignPoints(std::vector<Plane> planes, PlaneFitReport* report) {
+  std::stable_sort(planes.begin(), planes.end(), [](const Plane& a, const Plane& b) {
+    return a.inliers.size() > b.inliers.size();
+  });
+  for (std::size_t p = 0; p < planes.size(); ++p)
+    for (const int i : planes[p].inliers) report->point_plane[i] = static_cast<int>(p);
+  report->outliers =
+      static_cast<int>(std::count(report->point_plane.begin(), report->point_plane.end(), -1));
+  report->planes = std::move(planes);
+}
+
 }  // namespace
 
 PlaneFitReport FitPlanes(const std::vector<Eigen::Vector3d>& points,
                          const PlaneFitOptions& options) {
+  const Status valid = options.Check();
+  PLUMBLINE_CHECK(valid.ok(), valid.error().message);
   CheckOptions(options);
   const auto start = std::chrono::steady_clock::now();
   const float threshold = static_cast<float>(options.distance_threshold_m);
@@ -101,7 +154,8 @@ PlaneFitReport FitPlanes(const std::vector<Eigen::Vector3d>& points,
   // Buffers reused from round to round.
   std::vector<int> voters, label;
   planes_detail::ClusterScratch scratch;
-  int rounds = 0, scraps = 0, degenerate = 0;
+  int rounds = 0;
+  PatchCounts counts;
   std::string stop;
   for (;;) {
     if (static_cast<int>(planes.size()) >= options.max_planes) {
@@ -135,42 +189,15 @@ PlaneFitReport FitPlanes(const std::vector<Eigen::Vector3d>& points,
     int patches = 0;
     planes_detail::ClusterInPlane(pool, voters, plane, options.cluster_tolerance_m, workers,
                                   scratch, &label, &patches);
-    std::vector<int> patch_size(patches, 0);
-    for (const int l : label) ++patch_size[l];
-    std::vector<std::vector<int>> members(patches);
-    for (int c = 0; c < patches; ++c) members[c].reserve(patch_size[c]);
-    for (std::size_t k = 0; k < voters.size(); ++k)
-      members[label[k]].push_back(pool.index[voters[k]]);
-    for (std::vector<int>& m : members) {
-      const int size = static_cast<int>(m.size());
-      if (size < options.min_inliers || static_cast<int>(planes.size()) >= options.max_planes) {
-        scraps += size;
-        continue;
-      }
-      std::optional<Plane> p =
-          FinishPlane(points, std::move(m), options.distance_threshold_m, workers);
-      if (p) {
-        planes.push_back(std::move(*p));
-      } else {
-        degenerate += size;
-      }
-    }
+    KeepPatches(points, PatchMembers(pool, voters, label, patches), options, workers, &planes, &counts);
     pool.Remove(voters, workers);
   }
 
-  // Largest first; ties keep discovery order, so the order is as deterministic as the search.
-  std::stable_sort(planes.begin(), planes.end(), [](const Plane& a, const Plane& b) {
-    return a.inliers.size() > b.inliers.size();
-  });
-  for (std::size_t p = 0; p < planes.size(); ++p)
-    for (const int i : planes[p].inliers) report.point_plane[i] = static_cast<int>(p);
-  report.outliers =
-      static_cast<int>(std::count(report.point_plane.begin(), report.point_plane.end(), -1));
-  report.planes = std::move(planes);
+  AssignPoints(std::move(planes), &report);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::ostringstream msg;
   msg << report.planes.size() << " planes from " << points.size() << " points, " << report.outliers
-      << " outliers (" << scraps << " in patches below min_inliers, " << degenerate
+      << " outliers (" << counts.scraps << " in patches below min_inliers, " << counts.degenerate
       << " on line-like patches), " << rounds << " rounds; stopped: " << stop;
   report.message = msg.str();
   return report;

@@ -1,11 +1,11 @@
 #include "worker_pool.hpp"
 
-#include <algorithm>
+#include "plumbline/util/parallel.hpp"
 
 namespace plumbline::planes_detail {
 
 WorkerPool::WorkerPool(int threads) {
-  if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = ThreadCount(threads);
   for (int i = 1; i < threads; ++i) workers_.emplace_back([this] { WorkerLoop(); });
 }
 

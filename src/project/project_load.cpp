@@ -1,10 +1,13 @@
 // LoadProject: opens read-only, checks the format and schema version, reads every table of that
-// version (1: no planes; 2: planes and map_points.plane; 3: measurements; 4: the region) with typed, NULL-checked columns, then
+// version (1: no planes; 2: planes and map_points.plane; 3: measurements; 4: the region; 5: the
+// keyframe checks; 6: the registration details) with typed, NULL-checked columns, then
 // runs the same consistency rules as the save.
 #include <cmath>
 #include <string>
 #include <unordered_map>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 #include "plumbline/project/project.hpp"
 #include "project_schema.hpp"
@@ -122,38 +125,79 @@ void ReadPointPlane(Row& r, int c, std::size_t index, std::vector<int>& point_pl
   point_plane.push_back(r.SmallInt(c, "plane", INT32_MIN, INT32_MAX));
 }
 
-std::string ReadTables(Database& db, ProjectData& p) {
-  SlamMap& map = p.map;
-  std::string why =
-      ForEachRow(db, "registration",
-                 "SELECT method, scale, qw, qx, qy, qz, tx, ty, tz, report_json FROM registration",
-                 [&](Row& r) {
-                   if (p.registered) return r.Fail("more than one registration");
-                   p.registered = true;
-                   p.registration.method = r.Text(0, "method");
-                   p.registration.cad_from_map.scale = r.Real(1, "scale");
-                   const Rigid3d rt = r.Pose(2, "rotation and translation");
-                   p.registration.cad_from_map.rotation = rt.rotation;
-                   p.registration.cad_from_map.translation = rt.translation;
-                   p.registration.report_json = r.Text(9, "report_json");
-                 });
-  if (!why.empty()) return why;
-  why = ForEachRow(db, "cameras",
-                   "SELECT id, width, height, fx, fy, cx, cy, k1, k2, p1, p2, k3 FROM cameras "
-                   "ORDER BY ordinal",
-                   [&](Row& r) {
-                     Camera c;
-                     c.id = r.SmallInt(0, "id", INT32_MIN, INT32_MAX);
-                     c.width = r.SmallInt(1, "width", 0, INT32_MAX);
-                     c.height = r.SmallInt(2, "height", 0, INT32_MAX);
-                     double* params[] = {&c.fx, &c.fy, &c.cx, &c.cy, &c.k1,
-                                         &c.k2, &c.p1, &c.p2, &c.k3};
-                     const char* names[] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
-                     for (int k = 0; k < 9; ++k) *params[k] = r.Real(3 + k, names[k]);
-                     map.cameras.push_back(c);
-                   });
-  if (!why.empty()) return why;
-  why = ForEachRow(
+// Version 6 keeps the registration's uncertainty and keyframes in registration_details; older
+// files had them only inside report_json, which is read for them here, once, on load.
+std::string ReadRegistrationDetails(Database& db, ProjectData& p) {
+  if (!p.registered) return {};
+  RegistrationRecord& reg = p.registration;
+  if (p.schema_version < 6) {
+    const nlohmann::json j = nlohmann::json::parse(reg.report_json, nullptr, false);
+    if (!j.is_object()) return {};
+    if (const auto u = j.find("uncertainty"); u != j.end() && u->is_object()) {
+      reg.scale_sigma_rel = u->value("scale_sigma_rel", 0.0);
+      reg.rotation_sigma_deg = u->value("rotation_sigma_deg", 0.0);
+      reg.translation_sigma_m = u->value("translation_sigma_m", 0.0);
+    }
+    if (const auto k = j.find("keyframes"); k != j.end() && k->is_array() && k->size() == 2 &&
+                                            (*k)[0].is_number_integer() && (*k)[1].is_number_integer()) {
+      reg.keyframe0 = (*k)[0].get<std::int64_t>();
+      reg.keyframe1 = (*k)[1].get<std::int64_t>();
+    }
+    return {};
+  }
+  int rows = 0;
+  std::string why = ForEachRow(db, "registration_details",
+                               "SELECT scale_sigma_rel, rotation_sigma_deg, translation_sigma_m, keyframe0, keyframe1 "
+                               "FROM registration_details",
+                               [&](Row& r) {
+                                 ++rows;
+                                 reg.scale_sigma_rel = r.Real(0, "scale_sigma_rel");
+                                 reg.rotation_sigma_deg = r.Real(1, "rotation_sigma_deg");
+                                 reg.translation_sigma_m = r.Real(2, "translation_sigma_m");
+                                 reg.keyframe0 = r.Int(3, "keyframe0");
+                                 reg.keyframe1 = r.Int(4, "keyframe1");
+                               });
+  if (why.empty() && rows != 1)
+    why = "table registration_details: " + std::to_string(rows) + " rows for one registration";
+  return why;
+}
+
+// The registration table: at most one row.
+std::string ReadRegistration(Database& db, ProjectData& p) {
+  return ForEachRow(db, "registration",
+                    "SELECT method, scale, qw, qx, qy, qz, tx, ty, tz, report_json FROM registration",
+                    [&](Row& r) {
+                      if (p.registered) return r.Fail("more than one registration");
+                      p.registered = true;
+                      p.registration.method = r.Text(0, "method");
+                      p.registration.cad_from_map.scale = r.Real(1, "scale");
+                      const Rigid3d rt = r.Pose(2, "rotation and translation");
+                      p.registration.cad_from_map.rotation = rt.rotation;
+                      p.registration.cad_from_map.translation = rt.translation;
+                      p.registration.report_json = r.Text(9, "report_json");
+                    });
+}
+
+std::string ReadCameras(Database& db, ProjectData& p) {
+  return ForEachRow(db, "cameras",
+                    "SELECT id, width, height, fx, fy, cx, cy, k1, k2, p1, p2, k3 FROM cameras "
+                    "ORDER BY ordinal",
+                    [&](Row& r) {
+                      Camera c;
+                      c.id = r.SmallInt(0, "id", INT32_MIN, INT32_MAX);
+                      c.width = r.SmallInt(1, "width", 0, INT32_MAX);
+                      c.height = r.SmallInt(2, "height", 0, INT32_MAX);
+                      double* params[] = {&c.fx, &c.fy, &c.cx, &c.cy, &c.k1,
+                                          &c.k2, &c.p1, &c.p2, &c.k3};
+                      const char* names[] = {"fx", "fy", "cx", "cy", "k1", "k2", "p1", "p2", "k3"};
+                      for (int k = 0; k < 9; ++k) *params[k] = r.Real(3 + k, names[k]);
+                      p.map.cameras.push_back(c);
+                    });
+}
+
+// Keyframes with their map poses, and their CAD poses exactly when the project is registered.
+std::string ReadKeyframes(Database& db, ProjectData& p) {
+  return ForEachRow(
       db, "keyframes",
       "SELECT id, image, timestamp, camera_id, cam_from_map_qw, cam_from_map_qx, cam_from_map_qy,"
       " cam_from_map_qz, cam_from_map_tx, cam_from_map_ty, cam_from_map_tz, cam_from_cad_qw,"
@@ -170,18 +214,22 @@ std::string ReadTables(Database& db, ProjectData& p) {
         if (no_cad && p.registered) r.Fail("cam_from_cad is NULL in a registered project");
         if (!no_cad && !p.registered) r.Fail("cam_from_cad is set but there is no registration");
         if (!no_cad) p.keyframe_cam_from_cad.push_back(r.Pose(11, "cam_from_cad"));
-        map.keyframes.push_back(k);
+        p.map.keyframes.push_back(k);
       });
-  if (!why.empty()) return why;
-  // Version 1 has no plane column (a v1 project loads with no planes and no assignment); from
-  // version 2 on, its absence is a damaged file.
+}
+
+// Map points with their CAD positions exactly when the project is registered, and from version 2
+// their plane. Version 1 has no plane column (a v1 project loads with no planes and no
+// assignment); from version 2 on, its absence is a damaged file.
+std::string ReadMapPoints(Database& db, ProjectData& p) {
   const bool has_planes = p.schema_version >= 2;
   const char* const points_sql =
       has_planes ? "SELECT id, map_x, map_y, map_z, cad_x, cad_y, cad_z, reference_keyframe, r, g, "
                    "b, plane FROM map_points ORDER BY ordinal"
                  : "SELECT id, map_x, map_y, map_z, cad_x, cad_y, cad_z, reference_keyframe, r, g, "
                    "b FROM map_points ORDER BY ordinal";
-  why = ForEachRow(db, "map_points", points_sql, [&](Row& r) {
+  SlamMap& map = p.map;
+  return ForEachRow(db, "map_points", points_sql, [&](Row& r) {
     MapPoint m;
     m.id = r.Int(0, "id");
     m.position = r.Point(1, "map_xyz");
@@ -195,75 +243,81 @@ std::string ReadTables(Database& db, ProjectData& p) {
     if (has_planes) ReadPointPlane(r, 11, map.points.size(), p.point_plane);
     map.points.push_back(std::move(m));
   });
-  if (!why.empty()) return why;
-  if (has_planes) {
-    why = ForEachRow(db, "planes",
-                     "SELECT id, nx, ny, nz, offset, min_x, min_y, min_z, max_x, max_y, max_z, "
-                     "rms_m, inlier_count FROM planes ORDER BY id",
-                     [&](Row& r) {
-                       // map_points.plane holds indices into the vector: ids must be 0, 1, 2, ...
-                       const std::int64_t id = r.Int(0, "id");
-                       if (id != static_cast<std::int64_t>(p.planes.size()))
-                         return r.Fail("id " + std::to_string(id) + ", expected " +
-                                       std::to_string(p.planes.size()) +
-                                       " (plane ids are 0, 1, 2, ... without gaps)");
-                       ProjectPlane plane;
-                       plane.normal = r.Point(1, "normal");
-                       plane.offset = r.Real(4, "offset");
-                       plane.bounds =
-                           Eigen::AlignedBox3d(r.Point(5, "bounds_min"), r.Point(8, "bounds_max"));
-                       plane.rms_m = r.Real(11, "rms_m");
-                       plane.inlier_count = r.SmallInt(12, "inlier_count", 0, INT32_MAX);
-                       p.planes.push_back(plane);
-                     });
-    if (!why.empty()) return why;
-  }
+}
 
-  // Version 3 added the measurements; older files have none.
-  if (p.schema_version >= 3) {
-    why = ForEachRow(db, "measurements",
-                     "SELECT id, keyframe_id, from_u, from_v, to_u, to_v, distance_m, sigma_m, "
-                     "method, element, created FROM measurements ORDER BY ordinal",
-                     [&](Row& r) {
-                       ProjectMeasurement m;
-                       m.id = r.Int(0, "id");
-                       m.keyframe_id = r.Int(1, "keyframe_id");
-                       m.from_px = {r.Real(2, "from_u"), r.Real(3, "from_v")};
-                       m.to_px = {r.Real(4, "to_u"), r.Real(5, "to_v")};
-                       m.distance_m = r.Real(6, "distance_m");
-                       m.sigma_m = r.Real(7, "sigma_m");
-                       m.method = r.Text(8, "method");
-                       m.element = r.Text(9, "element");
-                       m.created = r.Text(10, "created");
-                       p.measurements.push_back(std::move(m));
-                     });
-    if (!why.empty()) return why;
-  }
-  // Version 4 added the region.
-  if (p.schema_version >= 4) {
-    why = ForEachRow(db, "region", "SELECT element FROM region ORDER BY ordinal",
-                     [&](Row& r) { p.region.push_back(r.Text(0, "element")); });
-    if (!why.empty()) return why;
-  }
+// Version 2 added the planes.
+std::string ReadPlanes(Database& db, ProjectData& p) {
+  if (p.schema_version < 2) return {};
+  return ForEachRow(db, "planes",
+                    "SELECT id, nx, ny, nz, offset, min_x, min_y, min_z, max_x, max_y, max_z, "
+                    "rms_m, inlier_count FROM planes ORDER BY id",
+                    [&](Row& r) {
+                      // map_points.plane holds indices into the vector: ids must be 0, 1, 2, ...
+                      const std::int64_t id = r.Int(0, "id");
+                      if (id != static_cast<std::int64_t>(p.planes.size()))
+                        return r.Fail("id " + std::to_string(id) + ", expected " +
+                                      std::to_string(p.planes.size()) +
+                                      " (plane ids are 0, 1, 2, ... without gaps)");
+                      ProjectPlane plane;
+                      plane.normal = r.Point(1, "normal");
+                      plane.offset = r.Real(4, "offset");
+                      plane.bounds =
+                          Eigen::AlignedBox3d(r.Point(5, "bounds_min"), r.Point(8, "bounds_max"));
+                      plane.rms_m = r.Real(11, "rms_m");
+                      plane.inlier_count = r.SmallInt(12, "inlier_count", 0, INT32_MAX);
+                      p.planes.push_back(plane);
+                    });
+}
 
-  // Version 5 added the keyframe checks.
-  if (p.schema_version >= 5) {
-    why = ForEachRow(db, "keyframe_checks",
-                     "SELECT keyframe_id, state, windows_expected, windows_agreeing, points, points_on_model, "
-                     "reason FROM keyframe_checks ORDER BY ordinal",
-                     [&](Row& r) {
-                       KeyframeCheck c;
-                       c.keyframe_id = r.Int(0, "keyframe_id");
-                       c.state = r.Text(1, "state");
-                       c.windows_expected = r.SmallInt(2, "windows_expected", 0, INT32_MAX);
-                       c.windows_agreeing = r.SmallInt(3, "windows_agreeing", 0, INT32_MAX);
-                       c.points = r.SmallInt(4, "points", 0, INT32_MAX);
-                       c.points_on_model = r.SmallInt(5, "points_on_model", 0, INT32_MAX);
-                       c.reason = r.Text(6, "reason");
-                       p.keyframe_checks.push_back(std::move(c));
-                     });
-    if (!why.empty()) return why;
-  }
+// Version 3 added the measurements; older files have none.
+std::string ReadMeasurements(Database& db, ProjectData& p) {
+  if (p.schema_version < 3) return {};
+  return ForEachRow(db, "measurements",
+                    "SELECT id, keyframe_id, from_u, from_v, to_u, to_v, distance_m, sigma_m, "
+                    "method, element, created FROM measurements ORDER BY ordinal",
+                    [&](Row& r) {
+                      ProjectMeasurement m;
+                      m.id = r.Int(0, "id");
+                      m.keyframe_id = r.Int(1, "keyframe_id");
+                      m.from_px = {r.Real(2, "from_u"), r.Real(3, "from_v")};
+                      m.to_px = {r.Real(4, "to_u"), r.Real(5, "to_v")};
+                      m.distance_m = r.Real(6, "distance_m");
+                      m.sigma_m = r.Real(7, "sigma_m");
+                      m.method = r.Text(8, "method");
+                      m.element = r.Text(9, "element");
+                      m.created = r.Text(10, "created");
+                      p.measurements.push_back(std::move(m));
+                    });
+}
+
+// Version 4 added the region.
+std::string ReadRegion(Database& db, ProjectData& p) {
+  if (p.schema_version < 4) return {};
+  return ForEachRow(db, "region", "SELECT element FROM region ORDER BY ordinal",
+                    [&](Row& r) { p.region.push_back(r.Text(0, "element")); });
+}
+
+// Version 5 added the keyframe checks.
+std::string ReadKeyframeChecks(Database& db, ProjectData& p) {
+  if (p.schema_version < 5) return {};
+  return ForEachRow(db, "keyframe_checks",
+                    "SELECT keyframe_id, state, windows_expected, windows_agreeing, points, points_on_model, "
+                    "reason FROM keyframe_checks ORDER BY ordinal",
+                    [&](Row& r) {
+                      KeyframeCheck c;
+                      c.keyframe_id = r.Int(0, "keyframe_id");
+                      c.state = r.Text(1, "state");
+                      c.windows_expected = r.SmallInt(2, "windows_expected", 0, INT32_MAX);
+                      c.windows_agreeing = r.SmallInt(3, "windows_agreeing", 0, INT32_MAX);
+                      c.points = r.SmallInt(4, "points", 0, INT32_MAX);
+                      c.points_on_model = r.SmallInt(5, "points_on_model", 0, INT32_MAX);
+                      c.reason = r.Text(6, "reason");
+                      p.keyframe_checks.push_back(std::move(c));
+                    });
+}
+
+// The observations, each attached to its map point (which must have been read).
+std::string ReadObservations(Database& db, SlamMap& map) {
   std::unordered_map<std::int64_t, std::size_t> point_index;
   point_index.reserve(map.points.size());
   for (std::size_t i = 0; i < map.points.size(); ++i) point_index.emplace(map.points[i].id, i);
@@ -281,6 +335,18 @@ std::string ReadTables(Database& db, ProjectData& p) {
                                       ", which is not in map_points");
                       map.points[it->second].observations.push_back(o);
                     });
+}
+
+// Every table of the file's version, in an order where each table's checks can rely on the
+// tables before it (the registration before the poses, the points before their observations);
+// the first problem found.
+std::string ReadTables(Database& db, ProjectData& p) {
+  using Reader = std::string (*)(Database&, ProjectData&);
+  const Reader readers[] = {ReadRegistration, ReadCameras, ReadKeyframes, ReadMapPoints, ReadPlanes,
+                            ReadMeasurements, ReadRegion, ReadKeyframeChecks, ReadRegistrationDetails};
+  for (const Reader read : readers)
+    if (std::string why = read(db, p); !why.empty()) return why;
+  return ReadObservations(db, p.map);
 }
 
 }  // namespace

@@ -77,7 +77,8 @@ std::string WriteDatabase(const fs::path& file, const ProjectData& project,
     sqlite::Transaction transaction(*db);
     if (!transaction.ok()) return "cannot start a transaction: " + db->Message();
     if (!db->Exec(project_schema::kTablesV2) || !db->Exec(project_schema::kMeasurementsTable) ||
-        !db->Exec(project_schema::kRegionTable) || !db->Exec(project_schema::kKeyframeChecksTable))
+        !db->Exec(project_schema::kRegionTable) || !db->Exec(project_schema::kKeyframeChecksTable) ||
+        !db->Exec(project_schema::kRegistrationDetailsTable))
       return "creating the tables: " + db->Message();
     const int fail_after = options.fail_after_tables_for_test;
     int written = 0;
@@ -131,6 +132,7 @@ void SyncFolder(const fs::path& folder) {
 
 Status SaveProject(const ProjectData& project, const fs::path& file,
                    const ProjectSaveOptions& options) {
+  if (Status s = options.Check(); !s) return s;
   PLUMBLINE_CHECK(!project.registered ||
                       (project.keyframe_cam_from_cad.size() == project.map.keyframes.size() &&
                        project.point_in_cad.size() == project.map.points.size()),

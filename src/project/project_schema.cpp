@@ -110,6 +110,19 @@ CREATE TABLE keyframe_checks (
 );
 )sql";
 
+// Version 6. The registration's typed fields beside its row (RegistrationRecord); one row when
+// registered.
+const char* const kRegistrationDetailsTable = R"sql(
+CREATE TABLE registration_details (
+  id                  INTEGER PRIMARY KEY CHECK (id = 1) REFERENCES registration(id),
+  scale_sigma_rel     REAL NOT NULL,
+  rotation_sigma_deg  REAL NOT NULL,
+  translation_sigma_m REAL NOT NULL,
+  keyframe0           INTEGER NOT NULL,
+  keyframe1           INTEGER NOT NULL
+);
+)sql";
+
 const char* const kIndexes = "CREATE INDEX observations_by_keyframe ON observations (keyframe_id);";
 
 std::string DescribeFailure(const sqlite::Database& db) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <string>
 #include <unordered_set>
+#include <utility>
 #include <vector>
 
 #include "project_schema.hpp"
@@ -155,6 +156,11 @@ std::string FindProblem(const ProjectData& project) {
     return "registration: scale " + std::to_string(sim.scale) + " is not positive and finite";
   if (!sim.rotation.coeffs().allFinite() || !sim.translation.allFinite())
     return "registration: cad_from_map is not finite";
+  for (const auto& [name, sigma] : {std::pair{"scale_sigma_rel", r.scale_sigma_rel},
+                                    std::pair{"rotation_sigma_deg", r.rotation_sigma_deg},
+                                    std::pair{"translation_sigma_m", r.translation_sigma_m}})
+    if (!std::isfinite(sigma) || sigma < 0)
+      return std::string("registration: ") + name + " " + std::to_string(sigma) + " is not finite and >= 0";
   if (project.keyframe_cam_from_cad.size() != project.map.keyframes.size() ||
       project.point_in_cad.size() != project.map.points.size())
     return "registered, but the CAD-frame poses and points are not one per keyframe and point";

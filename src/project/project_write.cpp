@@ -141,7 +141,15 @@ bool WriteRegistration(sqlite::Database& db, const ProjectData& project) {
                       r.cad_from_map.translation.z()};
   for (int i = 0; i < 7; ++i) s->Bind(3 + i, v[i]);
   s->Bind(10, r.report_json);
-  return s->Run();
+  if (!s->Run()) return false;
+  std::optional<Statement> details = db.Prepare("INSERT INTO registration_details VALUES (1, ?, ?, ?, ?, ?)");
+  if (!details) return false;
+  details->Bind(1, r.scale_sigma_rel);
+  details->Bind(2, r.rotation_sigma_deg);
+  details->Bind(3, r.translation_sigma_m);
+  details->Bind(4, r.keyframe0);
+  details->Bind(5, r.keyframe1);
+  return details->Run();
 }
 
 bool WritePlanes(sqlite::Database& db, const ProjectData& project) {

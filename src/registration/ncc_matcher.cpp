@@ -93,6 +93,126 @@ Eigen::Vector2d SubPixelPeak(const Template& tmpl, const GrayImage& image1, int 
   return Eigen::Vector2d(bx, by) + offset;
 }
 
+// The scores of the pixels searched, keyed by their packed integer position.
+using ScoreMap = std::unordered_map<long long, double>;
+
+long long PixelKey(int x, int y) { return (static_cast<long long>(x) << 32) ^ static_cast<unsigned>(y); }
+int KeyX(long long k) { return static_cast<int>(k >> 32); }
+int KeyY(long long k) { return static_cast<int>(static_cast<unsigned>(k & 0xffffffff)); }
+
+// The epipolar curve: the click's ray at sampled depths, projected into image 1 (through the
+// distortion, so the curve is exact, not a straight line of the undistorted geometry). Only the
+// samples whose patch fits in image 1 are kept.
+std::vector<Eigen::Vector2d> EpipolarCurve(const GrayImage& image1, const Camera& camera, const Camera& camera1,
+                                           const Rigid3d& cam1_from_cam0, const Eigen::Vector2d& pixel0,
+                                           const NccOptions& o) {
+  const Eigen::Vector3d ray0 = camera.RayFromPixel(pixel0);
+  const double baseline = std::max(1e-9, cam1_from_cam0.Center().norm());
+  const double d_min = o.min_depth > 0 ? o.min_depth : 1e-3 * baseline;
+  const double d_max = o.max_depth > d_min ? o.max_depth : 1e3 * baseline;
+  std::vector<Eigen::Vector2d> curve;
+  const int samples = 4000;
+  for (int i = 0; i <= samples; ++i) {
+    const double d = d_min * std::pow(d_max / d_min, static_cast<double>(i) / samples);
+    const auto px = camera1.Project(cam1_from_cam0 * (d * ray0));
+    if (px && image1.Contains(px->x(), px->y(), o.patch_radius)) curve.push_back(*px);
+  }
+  return curve;
+}
+
+// Every integer pixel within band_px of the curve, scored once.
+ScoreMap ScoreBand(const Template& tmpl, const GrayImage& image1, const std::vector<Eigen::Vector2d>& curve,
+                   const NccOptions& o) {
+  ScoreMap scores;
+  const int band = static_cast<int>(std::ceil(o.band_px));
+  Eigen::Vector2d last_kept(-1e9, -1e9);
+  for (size_t i = 0; i < curve.size(); ++i) {
+    if ((curve[i] - last_kept).norm() < 0.25) continue;  // dense samples: skip near-repeats
+    last_kept = curve[i];
+    const int cx = static_cast<int>(std::lround(curve[i].x())), cy = static_cast<int>(std::lround(curve[i].y()));
+    for (int dy = -band; dy <= band; ++dy)
+      for (int dx = -band; dx <= band; ++dx) {
+        if (std::hypot(cx + dx - curve[i].x(), cy + dy - curve[i].y()) > o.band_px) continue;
+        const long long k = PixelKey(cx + dx, cy + dy);
+        if (!scores.count(k)) scores[k] = NccAt(tmpl, image1, cx + dx, cy + dy, o.patch_radius);
+      }
+  }
+  return scores;
+}
+
+// The best-scoring pixel (ties: the smaller key, so that the hash order does not decide).
+struct BestPixel {
+  int x = 0, y = 0;
+  double score = -2;
+};
+BestPixel BestScore(const ScoreMap& scores) {
+  BestPixel b;
+  for (const auto& [k, s] : scores)
+    if (s > b.score || (s == b.score && k < PixelKey(b.x, b.y))) {
+      b.score = s;
+      b.x = KeyX(k);
+      b.y = KeyY(k);
+    }
+  return b;
+}
+
+// The strongest competitor: the best score outside the peak's neighbourhood that is itself a
+// local maximum (so the shoulders of the main peak do not count); -1 when there is none.
+double SecondScore(const ScoreMap& scores, const BestPixel& b, double min_separation_px) {
+  double second = -1;
+  for (const auto& [k, s] : scores) {
+    const int x = KeyX(k), y = KeyY(k);
+    if (std::hypot(x - b.x, y - b.y) < min_separation_px || s <= second) continue;
+    bool local_max = true;
+    for (int dy = -1; dy <= 1 && local_max; ++dy)
+      for (int dx = -1; dx <= 1 && local_max; ++dx) {
+        const auto it = scores.find(PixelKey(x + dx, y + dy));
+        if ((dx || dy) && it != scores.end() && it->second > s) local_max = false;
+      }
+    if (local_max) second = s;
+  }
+  return second;
+}
+
+// Every distinct peak good enough to be the match, best first (greedy, min_peak_separation_px
+// apart), for the geometric choice among them when the facade repeats. The best pixel's peak is
+// `best_subpixel`, already refined.
+std::vector<NccPeak> DistinctPeaks(const ScoreMap& scores, const Template& tmpl, const GrayImage& image1,
+                                   const BestPixel& b, const Eigen::Vector2d& best_subpixel, const NccOptions& o) {
+  std::vector<std::pair<double, std::pair<int, int>>> maxima;
+  for (const auto& [k, s] : scores) {
+    if (s < o.min_score) continue;
+    const int x = KeyX(k), y = KeyY(k);
+    bool local_max = true;
+    for (int dy = -1; dy <= 1 && local_max; ++dy)
+      for (int dx = -1; dx <= 1 && local_max; ++dx) {
+        const auto it = scores.find(PixelKey(x + dx, y + dy));
+        if ((dx || dy) && it != scores.end() && (it->second > s || (it->second == s && it->first < k)))
+          local_max = false;
+      }
+    if (local_max) maxima.push_back({s, {x, y}});
+  }
+  std::sort(maxima.begin(), maxima.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  std::vector<NccPeak> peaks;
+  for (const auto& [s, xy] : maxima) {
+    if (static_cast<int>(peaks.size()) >= o.max_peaks) break;
+    bool separate = true;
+    for (const NccPeak& q : peaks)
+      if (std::hypot(xy.first - q.pixel.x(), xy.second - q.pixel.y()) < o.min_peak_separation_px) separate = false;
+    if (!separate) continue;
+    const bool is_best = xy.first == b.x && xy.second == b.y;
+    peaks.push_back({is_best ? best_subpixel : SubPixelPeak(tmpl, image1, xy.first, xy.second, o.patch_radius, s), s});
+  }
+  // The best pixel is a local maximum scoring best: it comes first whenever it is good enough.
+  if (!peaks.empty() && peaks.front().pixel != best_subpixel) {
+    auto it = std::find_if(peaks.begin(), peaks.end(), [&](const NccPeak& q) { return q.pixel == best_subpixel; });
+    if (it != peaks.end()) std::rotate(peaks.begin(), it, it + 1);
+  }
+  return peaks;
+}
+
 }  // namespace
 
 double PatchNcc(const GrayImage& image0, const Eigen::Vector2d& p0, const GrayImage& image1,
@@ -114,6 +234,10 @@ NccMatch MatchAlongEpipolar(const GrayImage& image0, const GrayImage& image1, co
                             const Camera& camera1, const Rigid3d& cam1_from_cam0,
                             const Eigen::Vector2d& pixel0, const NccOptions& o) {
   NccMatch m;
+  if (Status s = o.Check(); !s) {
+    m.message = s.error().message;
+    return m;
+  }
   const int r = o.patch_radius;
   if (!camera.IsInside(pixel0) || !image0.Contains(pixel0.x(), pixel0.y(), r)) {
     m.message = "the click is outside keyframe 0 or too close to its border for an 11x11 patch";
@@ -124,100 +248,20 @@ NccMatch MatchAlongEpipolar(const GrayImage& image0, const GrayImage& image1, co
     m.message = "the patch around the click is flat: nothing to match";
     return m;
   }
-
-  // The epipolar curve: the click's ray at sampled depths, projected into image 1 (through the
-  // distortion, so the curve is exact, not a straight line of the undistorted geometry).
-  const Eigen::Vector3d ray0 = camera.RayFromPixel(pixel0);
-  const double baseline = std::max(1e-9, cam1_from_cam0.Center().norm());
-  const double d_min = o.min_depth > 0 ? o.min_depth : 1e-3 * baseline;
-  const double d_max = o.max_depth > d_min ? o.max_depth : 1e3 * baseline;
-  std::vector<Eigen::Vector2d> curve;
-  const int samples = 4000;
-  for (int i = 0; i <= samples; ++i) {
-    const double d = d_min * std::pow(d_max / d_min, static_cast<double>(i) / samples);
-    const auto px = camera1.Project(cam1_from_cam0 * (d * ray0));
-    if (px && image1.Contains(px->x(), px->y(), r)) curve.push_back(*px);
-  }
+  const std::vector<Eigen::Vector2d> curve = EpipolarCurve(image1, camera, camera1, cam1_from_cam0, pixel0, o);
   if (curve.empty()) {
     m.message = "the epipolar line of the click does not cross keyframe 1";
     return m;
   }
-
-  // Every integer pixel within band_px of the curve, scored once.
-  std::unordered_map<long long, double> scores;
-  auto key = [](int x, int y) { return (static_cast<long long>(x) << 32) ^ static_cast<unsigned>(y); };
-  const int band = static_cast<int>(std::ceil(o.band_px));
-  Eigen::Vector2d last_kept(-1e9, -1e9);
-  for (size_t i = 0; i < curve.size(); ++i) {
-    if ((curve[i] - last_kept).norm() < 0.25) continue;  // dense samples: skip near-repeats
-    last_kept = curve[i];
-    const int cx = static_cast<int>(std::lround(curve[i].x())), cy = static_cast<int>(std::lround(curve[i].y()));
-    for (int dy = -band; dy <= band; ++dy)
-      for (int dx = -band; dx <= band; ++dx) {
-        if (std::hypot(cx + dx - curve[i].x(), cy + dy - curve[i].y()) > o.band_px) continue;
-        const long long k = key(cx + dx, cy + dy);
-        if (!scores.count(k)) scores[k] = NccAt(tmpl, image1, cx + dx, cy + dy, r);
-      }
-  }
+  const ScoreMap scores = ScoreBand(tmpl, image1, curve, o);
   m.candidates = static_cast<int>(scores.size());
-  int bx = 0, by = 0;
-  double best = -2;
-  for (const auto& [k, s] : scores)
-    if (s > best || (s == best && k < key(bx, by))) {
-      best = s;
-      bx = static_cast<int>(k >> 32);
-      by = static_cast<int>(static_cast<unsigned>(k & 0xffffffff));
-    }
-  // The strongest competitor: the best score outside the peak's neighbourhood that is itself a
-  // local maximum (so the shoulders of the main peak do not count).
-  double second = -1;
-  for (const auto& [k, s] : scores) {
-    const int x = static_cast<int>(k >> 32), y = static_cast<int>(static_cast<unsigned>(k & 0xffffffff));
-    if (std::hypot(x - bx, y - by) < o.min_peak_separation_px || s <= second) continue;
-    bool local_max = true;
-    for (int dy = -1; dy <= 1 && local_max; ++dy)
-      for (int dx = -1; dx <= 1 && local_max; ++dx) {
-        const auto it = scores.find(key(x + dx, y + dy));
-        if ((dx || dy) && it != scores.end() && it->second > s) local_max = false;
-      }
-    if (local_max) second = s;
-  }
+  const BestPixel b = BestScore(scores);
+  const double best = b.score;
+  const double second = SecondScore(scores, b, o.min_peak_separation_px);
   m.score = best;
   m.second_score = second;
-
-  m.pixel = SubPixelPeak(tmpl, image1, bx, by, r, best);
-  // Every distinct peak good enough to be the match, best first (greedy, min_peak_separation_px
-  // apart), for the geometric choice among them when the facade repeats.
-  std::vector<std::pair<double, std::pair<int, int>>> maxima;
-  for (const auto& [k, s] : scores) {
-    if (s < o.min_score) continue;
-    const int x = static_cast<int>(k >> 32), y = static_cast<int>(static_cast<unsigned>(k & 0xffffffff));
-    bool local_max = true;
-    for (int dy = -1; dy <= 1 && local_max; ++dy)
-      for (int dx = -1; dx <= 1 && local_max; ++dx) {
-        const auto it = scores.find(key(x + dx, y + dy));
-        if ((dx || dy) && it != scores.end() && (it->second > s || (it->second == s && it->first < k)))
-          local_max = false;
-      }
-    if (local_max) maxima.push_back({s, {x, y}});
-  }
-  std::sort(maxima.begin(), maxima.end(), [](const auto& a, const auto& b) {
-    return a.first != b.first ? a.first > b.first : a.second < b.second;
-  });
-  for (const auto& [s, xy] : maxima) {
-    if (static_cast<int>(m.peaks.size()) >= o.max_peaks) break;
-    bool separate = true;
-    for (const NccPeak& q : m.peaks)
-      if (std::hypot(xy.first - q.pixel.x(), xy.second - q.pixel.y()) < o.min_peak_separation_px) separate = false;
-    if (!separate) continue;
-    const bool is_best = xy.first == bx && xy.second == by;
-    m.peaks.push_back({is_best ? m.pixel : SubPixelPeak(tmpl, image1, xy.first, xy.second, r, s), s});
-  }
-  // The best pixel is a local maximum scoring best: it comes first whenever it is good enough.
-  if (!m.peaks.empty() && m.peaks.front().pixel != m.pixel) {
-    auto it = std::find_if(m.peaks.begin(), m.peaks.end(), [&](const NccPeak& q) { return q.pixel == m.pixel; });
-    if (it != m.peaks.end()) std::rotate(m.peaks.begin(), it, it + 1);
-  }
+  m.pixel = SubPixelPeak(tmpl, image1, b.x, b.y, r, best);
+  m.peaks = DistinctPeaks(scores, tmpl, image1, b, m.pixel, o);
   if (best < o.min_score) {
     m.message = "no good match in keyframe 1 (best NCC " + std::to_string(best).substr(0, 5) +
                 " < " + std::to_string(o.min_score).substr(0, 4) + "): is the corner visible there?";

@@ -168,36 +168,48 @@ Matrix3d TriangleFrame(const Vector3d& p0, const Vector3d& p1, const Vector3d& p
   return F;
 }
 
-}  // namespace
+// Step [1]: the problem with distances normalised by the longest side (so that every threshold
+// is scale-free), its rigidity equations and their two conics D1, D2.
+struct NormalisedP3P {
+  Vector3d y[3];  // unit bearings
+  Rigidity eq{};
+  double a_max = 0;  // the longest side squared, which the a_ij were divided by
+  Matrix3d D1, D2;
+};
 
-int SolveP3P(const std::array<Eigen::Vector3d, 3>& bearings_in_cam,
-             const std::array<Eigen::Vector3d, 3>& points_in_world,
-             std::vector<Rigid3d>* solutions) {
-  const Vector3d y[3] = {bearings_in_cam[0].normalized(), bearings_in_cam[1].normalized(),
-                         bearings_in_cam[2].normalized()};
-  const auto& x = points_in_world;
-  for (const auto& v : y)
-    if (!v.allFinite()) return 0;
-
-  // Distances normalised by the longest side so that every threshold below is scale-free.
+// False when the input fixes no pose: non-finite bearings, coincident or collinear points,
+// parallel bearings.
+bool Normalise(const std::array<Eigen::Vector3d, 3>& bearings_in_cam, const std::array<Eigen::Vector3d, 3>& x,
+               NormalisedP3P* n) {
+  const Vector3d* y = n->y;
+  for (int i = 0; i < 3; ++i) n->y[i] = bearings_in_cam[i].normalized();
+  for (int i = 0; i < 3; ++i)
+    if (!y[i].allFinite()) return false;
   double a12 = (x[0] - x[1]).squaredNorm(), a13 = (x[0] - x[2]).squaredNorm(),
          a23 = (x[1] - x[2]).squaredNorm();
   const double a_max = std::max({a12, a13, a23});
-  if (!(a_max > 0) || !std::isfinite(a_max)) return 0;
+  if (!(a_max > 0) || !std::isfinite(a_max)) return false;
   a12 /= a_max, a13 /= a_max, a23 /= a_max;
-  if (std::min({a12, a13, a23}) < kCoincidentSq) return 0;
-  if ((x[1] - x[0]).cross(x[2] - x[0]).norm() / a_max < kCollinear) return 0;
+  if (std::min({a12, a13, a23}) < kCoincidentSq) return false;
+  if ((x[1] - x[0]).cross(x[2] - x[0]).norm() / a_max < kCollinear) return false;
   if (y[0].cross(y[1]).norm() < kParallelBearings || y[0].cross(y[2]).norm() < kParallelBearings ||
       y[1].cross(y[2]).norm() < kParallelBearings)
-    return 0;
+    return false;
+  n->a_max = a_max;
+  n->eq = Rigidity{a12, a13, a23, y[0].dot(y[1]), y[0].dot(y[2]), y[1].dot(y[2])};
+  const double b12 = n->eq.b12, b13 = n->eq.b13, b23 = n->eq.b23;
+  n->D1 << a23, -a23 * b12, 0, -a23 * b12, a23 - a12, a12 * b23, 0, a12 * b23, -a12;
+  n->D2 << a23, 0, -a23 * b13, 0, -a13, a13 * b23, -a23 * b13, a13 * b23, a23 - a13;
+  return true;
+}
 
-  const Rigidity eq{a12, a13, a23, y[0].dot(y[1]), y[0].dot(y[2]), y[1].dot(y[2])};
-  const double b12 = eq.b12, b13 = eq.b13, b23 = eq.b23;
-  Matrix3d D1, D2;
-  D1 << a23, -a23 * b12, 0, -a23 * b12, a23 - a12, a12 * b23, 0, a12 * b23, -a12;
-  D2 << a23, 0, -a23 * b13, 0, -a13, a13 * b23, -a23 * b13, a13 * b23, a23 - a13;
-
-  // det(D1 + γ D2) by multilinearity in the columns (step [2]).
+// Step [2]: the degenerate member D0 = μ1 D1 + μ2 D2 of the pencil. The paper takes one root. Any
+// real root whose degenerate conic is indefinite (a real plane pair) contains every real
+// solution, but a root can be semidefinite (a real conic with complex lines) or nearly so; we keep
+// the root whose pair of planes is best separated: score = −σ1σ2 / (σ1² + σ2²) from the
+// invariants trace = σ1 + σ2 and E2 = σ1σ2. False when no root gives a real plane pair.
+bool DegenerateMember(const Matrix3d& D1, const Matrix3d& D2, Matrix3d* D0, Vector2d* best_mu) {
+  // det(D1 + γ D2) by multilinearity in the columns.
   const auto d1 = [&](int k) -> Vector3d { return D1.col(k); };
   const auto d2 = [&](int k) -> Vector3d { return D2.col(k); };
   const double c3 = D2.determinant();
@@ -206,16 +218,10 @@ int SolveP3P(const std::array<Eigen::Vector3d, 3>& bearings_in_cam,
   const double c1 =
       d2(0).dot(d1(1).cross(d1(2))) + d2(1).dot(d1(2).cross(d1(0))) + d2(2).dot(d1(0).cross(d1(1)));
   const double c0 = D1.determinant();
-
-  // The paper takes one root. Any real root whose degenerate conic is indefinite (a real plane
-  // pair) contains every real solution, but a root can be semidefinite (a real conic with complex
-  // lines) or nearly so; we keep the root whose pair of planes is best separated:
-  // score = −σ1σ2 / (σ1² + σ2²) from the invariants trace = σ1 + σ2 and E2 = σ1σ2.
   Vector2d mu[3];
   const int num_roots = PencilRoots(c0, c1, c2, c3, mu);
   double best_score = 0;
-  Matrix3d D0;
-  Vector2d best_mu(0, 0);
+  *best_mu = Vector2d(0, 0);
   for (int i = 0; i < num_roots; ++i) {
     const Vector2d m = mu[i] / mu[i].cwiseAbs().maxCoeff();
     const Matrix3d D = m[0] * D1 + m[1] * D2;
@@ -223,10 +229,14 @@ int SolveP3P(const std::array<Eigen::Vector3d, 3>& bearings_in_cam,
     const double e2 = D(0, 0) * D(1, 1) - D(0, 1) * D(0, 1) + D(0, 0) * D(2, 2) -
                       D(0, 2) * D(0, 2) + D(1, 1) * D(2, 2) - D(1, 2) * D(1, 2);
     const double score = e2 < 0 ? -e2 / (tr * tr - 2 * e2) : 0;
-    if (score > best_score) best_score = score, D0 = D, best_mu = m;
+    if (score > best_score) best_score = score, *D0 = D, *best_mu = m;
   }
-  if (!(best_score > 1e-12)) return 0;
+  return best_score > 1e-12;
+}
 
+// Steps [3]-[5]: the distinct positive depth triples (at most four, normalised units) on the two
+// planes of D0, polished on the rigidity equations. Returns how many.
+int DepthsOnPlanes(const NormalisedP3P& n, const Matrix3d& D0, const Vector2d& best_mu, Vector3d lambdas[4]) {
   // Split D0 into its two planes (step [3]): in an orthonormal basis (f1, f2) of the complement of
   // the null vector e3, D0 is a 2x2 indefinite form whose two zero rays span the planes with e3.
   const Vector3d e3 = NullVector(D0);
@@ -237,11 +247,11 @@ int SolveP3P(const std::array<Eigen::Vector3d, 3>& bearings_in_cam,
       HomogeneousQuadraticRays(f1.dot(D0 * f1), f1.dot(D0 * f2), f2.dot(D0 * f2), plane_rays);
 
   // On each plane Λ = μ e3 + ν w, cut with a pencil member independent of D0 (step [4]).
-  const Matrix3d D_cut = -best_mu[1] * D1 + best_mu[0] * D2;
+  const Rigidity& eq = n.eq;
+  const Matrix3d D_cut = -best_mu[1] * n.D1 + best_mu[0] * n.D2;
   Matrix3d M_sum;
-  M_sum << 2, -b12, -b13, -b12, 2, -b23, -b13, -b23, 2;
-  const double a_sum = a12 + a13 + a23;
-  Vector3d lambdas[4];
+  M_sum << 2, -eq.b12, -eq.b13, -eq.b12, 2, -eq.b23, -eq.b13, -eq.b23, 2;
+  const double a_sum = eq.a12 + eq.a13 + eq.a23;
   int num_lambdas = 0;
   for (int p = 0; p < num_planes; ++p) {
     const Vector3d w = (plane_rays[p][0] * f1 + plane_rays[p][1] * f2).normalized();
@@ -255,18 +265,35 @@ int SolveP3P(const std::array<Eigen::Vector3d, 3>& bearings_in_cam,
       d *= std::sqrt(a_sum / d.dot(M_sum * d));
       if (d.sum() < 0) d = -d;
       if (!(d.minCoeff() > 0)) continue;
-      d = RefineLambdas(eq, d);
+      d = RefineLambdas(eq, d);  // step [5]
       if (!(d.minCoeff() > 0) || eq.F(d).norm() > 1e-6) continue;
       bool duplicate = false;
       for (int k = 0; k < num_lambdas; ++k) duplicate |= (lambdas[k] - d).norm() < 1e-9 * d.norm();
       if (!duplicate && num_lambdas < 4) lambdas[num_lambdas++] = d;
     }
   }
+  return num_lambdas;
+}
+
+}  // namespace
+
+int SolveP3P(const std::array<Eigen::Vector3d, 3>& bearings_in_cam,
+             const std::array<Eigen::Vector3d, 3>& points_in_world,
+             std::vector<Rigid3d>* solutions) {
+  const auto& x = points_in_world;
+  NormalisedP3P n;
+  if (!Normalise(bearings_in_cam, x, &n)) return 0;
+  Matrix3d D0;
+  Vector2d best_mu;
+  if (!DegenerateMember(n.D1, n.D2, &D0, &best_mu)) return 0;
+  Vector3d lambdas[4];
+  const int num_lambdas = DepthsOnPlanes(n, D0, best_mu, lambdas);
 
   // Pose from the three points in both frames (step [6]).
+  const Vector3d* y = n.y;
   const Matrix3d F_world = TriangleFrame(x[0], x[1], x[2]);
   const Vector3d x_mean = (x[0] + x[1] + x[2]) / 3.0;
-  const double s = std::sqrt(a_max);
+  const double s = std::sqrt(n.a_max);
   for (int k = 0; k < num_lambdas; ++k) {
     const Vector3d P[3] = {s * lambdas[k][0] * y[0], s * lambdas[k][1] * y[1],
                            s * lambdas[k][2] * y[2]};

@@ -143,6 +143,93 @@ Hypothesis Score(const Camera& cam, const Rigid3d& pose, int held_out,
   return h;
 }
 
+// Why four correspondences cannot fix a pose (not finite, coincident, or the CAD points on one
+// line), for the user; empty when they can.
+std::string CheckCorrespondences(const std::array<Vector2d, 4>& pixels, const std::array<Vector3d, 4>& points_in_cad) {
+  for (int i = 0; i < 4; ++i)
+    if (!pixels[i].allFinite() || !points_in_cad[i].allFinite())
+      return "correspondence " + std::to_string(i + 1) + " is not finite";
+  double extent = 0;
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) extent = std::max(extent, (points_in_cad[i] - points_in_cad[j]).norm());
+  if (extent == 0) return "coincident points: the four CAD points are one point";
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      const std::string pair = std::to_string(i + 1) + " and " + std::to_string(j + 1);
+      if ((points_in_cad[i] - points_in_cad[j]).norm() <= 1e-6 * extent)
+        return "coincident points: CAD points " + pair + " are the same point";
+      if ((pixels[i] - pixels[j]).norm() < 0.5) return "coincident points: clicks " + pair + " are on the same pixel";
+    }
+  if (Spread(points_in_cad) < 1e-6)
+    return "collinear points: the four CAD points lie on one line; pick corners that span an area";
+  return "";
+}
+
+// Every triplet's P3P solutions, scored by the point it left out (and all four).
+std::vector<Hypothesis> AllHypotheses(const Camera& camera, const std::array<Vector3d, 4>& bearings,
+                                      const std::array<Vector2d, 4>& pixels,
+                                      const std::array<Vector3d, 4>& points_in_cad) {
+  std::vector<Hypothesis> hypotheses;
+  std::vector<Rigid3d> solutions;
+  for (int held_out = 0; held_out < 4; ++held_out) {
+    std::array<Vector3d, 3> b, x;
+    for (int i = 0, k = 0; i < 4; ++i)
+      if (i != held_out) b[k] = bearings[i], x[k++] = points_in_cad[i];
+    solutions.clear();
+    SolveP3P(b, x, &solutions);
+    for (const Rigid3d& s : solutions) hypotheses.push_back(Score(camera, s, held_out, pixels, points_in_cad));
+  }
+  return hypotheses;
+}
+
+// The hypotheses worth refining, best predictor first. The paper's rule: those that predict their
+// held-out point within the limit. Refining each of them on all four points and keeping the
+// lowest cost (rather than refining only the best predictor) avoids ending in the mirrored local
+// minimum of a planar target.
+std::vector<const Hypothesis*> Candidates(const std::vector<Hypothesis>& in_front, double limit, bool* fallback) {
+  std::vector<const Hypothesis*> candidates;
+  for (const Hypothesis& h : in_front)
+    if (h.max_px <= limit) candidates.push_back(&h);
+  // Fallback: under click noise a small, nearly frontal window puts the true pose near a double
+  // root of P3P, and the noise can turn that pair of solutions complex for every triplet, so that
+  // no exact hypothesis predicts the fourth point. Refining every hypothesis on all four points
+  // recovers it; the limit then applies to the refined residuals instead.
+  *fallback = candidates.empty();
+  if (*fallback)
+    for (const Hypothesis& h : in_front) candidates.push_back(&h);
+  // Best predictor first: another candidate replaces it only at a clearly lower cost, so that
+  // when several converge to the same minimum the reported one is the paper's choice.
+  std::sort(candidates.begin(), candidates.end(),
+            [](const Hypothesis* a, const Hypothesis* b) { return a->max_px < b->max_px; });
+  return candidates;
+}
+
+// The candidate whose refinement on all four points has the lowest cost; chosen is null when no
+// refinement kept the points in front.
+struct Refined {
+  const Hypothesis* chosen = nullptr;
+  Rigid3d pose;
+  Residuals r;
+  double max_px = INFINITY;  // largest residual of the four
+};
+Refined RefineBest(const Camera& camera, const std::vector<const Hypothesis*>& candidates,
+                   const std::array<Vector2d, 4>& pixels, const std::array<Vector3d, 4>& points_in_cad,
+                   int iterations) {
+  Refined best;
+  double best_cost = INFINITY;
+  for (const Hypothesis* h : candidates) {
+    const Rigid3d pose = RefineLM(camera, h->pose, pixels, points_in_cad, iterations);
+    Residuals rh;
+    if (!Residual(camera, pose, pixels, points_in_cad, &rh)) continue;  // LM keeps points in front
+    if (rh.squaredNorm() < best_cost * (1 - 1e-6) - 1e-12) {
+      best_cost = rh.squaredNorm(), best.chosen = h, best.pose = pose, best.r = rh;
+      best.max_px = 0;
+      for (int i = 0; i < 4; ++i) best.max_px = std::max(best.max_px, best.r.segment<2>(2 * i).norm());
+    }
+  }
+  return best;
+}
+
 }  // namespace
 
 PoseFromFourReport EstimatePoseFromFour(const Camera& camera,
@@ -155,28 +242,10 @@ PoseFromFourReport EstimatePoseFromFour(const Camera& camera,
     report.message = message;
     return report;
   };
+  if (Status s = options.Check(); !s) return fail(s.error().message);
   if (const std::string bad = camera.Validate(); !bad.empty())
     return fail("invalid camera: " + bad);
-  for (int i = 0; i < 4; ++i)
-    if (!pixels[i].allFinite() || !points_in_cad[i].allFinite())
-      return fail("correspondence " + std::to_string(i + 1) + " is not finite");
-
-  double extent = 0;
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j)
-      extent = std::max(extent, (points_in_cad[i] - points_in_cad[j]).norm());
-  if (extent == 0) return fail("coincident points: the four CAD points are one point");
-  for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) {
-      const std::string pair = std::to_string(i + 1) + " and " + std::to_string(j + 1);
-      if ((points_in_cad[i] - points_in_cad[j]).norm() <= 1e-6 * extent)
-        return fail("coincident points: CAD points " + pair + " are the same point");
-      if ((pixels[i] - pixels[j]).norm() < 0.5)
-        return fail("coincident points: clicks " + pair + " are on the same pixel");
-    }
-  if (Spread(points_in_cad) < 1e-6)
-    return fail(
-        "collinear points: the four CAD points lie on one line; pick corners that span an area");
+  if (const std::string bad = CheckCorrespondences(pixels, points_in_cad); !bad.empty()) return fail(bad);
 
   std::array<Vector3d, 4> bearings;
   std::array<Vector2d, 4> normalized;
@@ -187,18 +256,7 @@ PoseFromFourReport EstimatePoseFromFour(const Camera& camera,
   if (Spread(normalized) < 1e-6)
     return fail("collinear points: the four clicks lie on one image line");
 
-  // Every triplet's P3P solutions, scored by the point it left out (and all four).
-  std::vector<Hypothesis> hypotheses;
-  std::vector<Rigid3d> solutions;
-  for (int held_out = 0; held_out < 4; ++held_out) {
-    std::array<Vector3d, 3> b, x;
-    for (int i = 0, k = 0; i < 4; ++i)
-      if (i != held_out) b[k] = bearings[i], x[k++] = points_in_cad[i];
-    solutions.clear();
-    SolveP3P(b, x, &solutions);
-    for (const Rigid3d& s : solutions)
-      hypotheses.push_back(Score(camera, s, held_out, pixels, points_in_cad));
-  }
+  const std::vector<Hypothesis> hypotheses = AllHypotheses(camera, bearings, pixels, points_in_cad);
   report.p3p_solutions = static_cast<int>(hypotheses.size());
   if (hypotheses.empty())
     return fail("no hypothesis explains the points: P3P found no pose for any three of them");
@@ -223,53 +281,24 @@ PoseFromFourReport EstimatePoseFromFour(const Camera& camera,
     return fail(
         "points behind the camera: every P3P hypothesis puts a CAD point behind the camera");
 
-  // The paper's rule: keep the hypotheses that predict their held-out point within the limit.
-  // Refining each of them on all four points and keeping the lowest cost (rather than refining
-  // only the best predictor) avoids ending in the mirrored local minimum of a planar target.
-  std::vector<const Hypothesis*> candidates;
-  for (const Hypothesis& h : in_front)
-    if (h.max_px <= limit) candidates.push_back(&h);
-  // Fallback: under click noise a small, nearly frontal window puts the true pose near a double
-  // root of P3P, and the noise can turn that pair of solutions complex for every triplet, so that
-  // no exact hypothesis predicts the fourth point. Refining every hypothesis on all four points
-  // recovers it; the limit then applies to the refined residuals instead.
-  const bool fallback = candidates.empty();
-  if (fallback)
-    for (const Hypothesis& h : in_front) candidates.push_back(&h);
-  // Best predictor first: another candidate replaces it only at a clearly lower cost, so that
-  // when several converge to the same minimum the reported one is the paper's choice.
-  std::sort(candidates.begin(), candidates.end(),
-            [](const Hypothesis* a, const Hypothesis* b) { return a->max_px < b->max_px; });
-  const Hypothesis* chosen = nullptr;
-  Rigid3d refined;
-  Residuals r;
-  double best_cost = INFINITY, best_max = INFINITY;
-  for (const Hypothesis* h : candidates) {
-    const Rigid3d pose =
-        RefineLM(camera, h->pose, pixels, points_in_cad, options.refine_iterations);
-    Residuals rh;
-    if (!Residual(camera, pose, pixels, points_in_cad, &rh)) continue;  // LM keeps points in front
-    if (rh.squaredNorm() < best_cost * (1 - 1e-6) - 1e-12) {
-      best_cost = rh.squaredNorm(), chosen = h, refined = pose, r = rh;
-      best_max = 0;
-      for (int i = 0; i < 4; ++i) best_max = std::max(best_max, r.segment<2>(2 * i).norm());
-    }
-  }
-  if (chosen == nullptr || (fallback && !(best_max <= limit))) {
+  bool fallback = false;
+  const std::vector<const Hypothesis*> candidates = Candidates(in_front, limit, &fallback);
+  const Refined best = RefineBest(camera, candidates, pixels, points_in_cad, options.refine_iterations);
+  if (best.chosen == nullptr || (fallback && !(best.max_px <= limit))) {
     const Hypothesis& h = *best_in_front;
     report.cam_from_cad = h.pose;
     report.fourth_point_error_px = h.held_out_px;
     std::ostringstream s;
     s << "no hypothesis explains the fourth point: the best of " << hypotheses.size()
       << " P3P poses reprojects point " << h.held_out + 1 << " " << h.held_out_px
-      << " px from its click, and " << best_max << " px after refining on all four (limit " << limit
+      << " px from its click, and " << best.max_px << " px after refining on all four (limit " << limit
       << " px); check the click order";
     return fail(s.str());
   }
-  report.fourth_point_error_px = chosen->held_out_px;
-  report.cam_from_cad = refined;
-  for (int i = 0; i < 4; ++i) report.residuals_px[i] = r.segment<2>(2 * i).norm();
-  report.rms_px = std::sqrt(r.squaredNorm() / 4);
+  report.fourth_point_error_px = best.chosen->held_out_px;
+  report.cam_from_cad = best.pose;
+  for (int i = 0; i < 4; ++i) report.residuals_px[i] = best.r.segment<2>(2 * i).norm();
+  report.rms_px = std::sqrt(best.r.squaredNorm() / 4);
   report.success = true;
   return report;
 }

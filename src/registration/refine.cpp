@@ -81,6 +81,116 @@ std::vector<int> Subset(size_t n, int max_points, std::uint64_t seed) {
   return order;
 }
 
+// Per-point inverse sigma: surface_sigma at the median reference depth, proportional to depth
+// (monocular points are uncertain in proportion to it); surface_sigma alone without depths.
+std::vector<double> InverseSigmas(const RefineInput& in, const RefineOptions& o, const std::vector<int>& order) {
+  std::vector<double> inv_sigma(order.size(), 1.0 / o.surface_sigma_m);
+  if (in.reference_depth.size() == in.points_in_map.size()) {
+    std::vector<double> depths;
+    for (int idx : order) depths.push_back(in.reference_depth[idx]);
+    std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
+    const double median = depths[depths.size() / 2];
+    for (size_t k = 0; k < order.size(); ++k) {
+      const double d = in.reference_depth[order[k]];
+      if (d > 0 && median > 0) inv_sigma[k] = median / (d * o.surface_sigma_m);
+    }
+  }
+  return inv_sigma;
+}
+
+// The CAD surface closest to each point of `order` under `current`, within `gate`. The queries
+// are independent and thread-safe: they are split over the threads.
+std::vector<std::optional<SurfacePoint>> ClosestSurfaces(const RefineInput& in, const std::vector<int>& order,
+                                                         const Sim3d& current, double gate, int threads) {
+  std::vector<std::optional<SurfacePoint>> closest(order.size());
+  std::vector<std::thread> pool;
+  for (int th = 0; th < threads; ++th)
+    pool.emplace_back([&, th]() {
+      for (size_t k = th; k < order.size(); k += threads)
+        closest[k] = in.scene->Closest(current * in.points_in_map[order[k]], gate);
+    });
+  for (auto& p : pool) p.join();
+  return closest;
+}
+
+// The parameter blocks of one refinement: log scale, quaternion coefficients, translation.
+struct SimParameters {
+  double* log_s;
+  double* q;
+  double* t;
+};
+
+// Adds a point-to-plane residual for every point that found a surface; returns how many.
+int AddSurfaceResiduals(ceres::Problem& problem, const RefineInput& in, const RefineOptions& o,
+                        const std::vector<int>& order, const std::vector<std::optional<SurfacePoint>>& closest,
+                        const std::vector<double>& inv_sigma, bool late, const SimParameters& x) {
+  int residuals = 0;
+  for (size_t k = 0; k < order.size(); ++k) {
+    const int idx = order[k];
+    const auto& s = closest[k];
+    if (!s || s->normal.isZero()) continue;
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<PointToPlane, 1, 1, 4, 3>(
+            new PointToPlane{in.points_in_map[idx], s->point, s->normal, inv_sigma[k]}),
+        // Cauchy while far; a redescending Tukey loss once close, so that systematic as-built
+        // deviations (reveals of windows built wider) stop pulling instead of pulling weakly.
+        late ? static_cast<ceres::LossFunction*>(new ceres::TukeyLoss(o.tukey_sigmas)) : new ceres::CauchyLoss(1.0),
+        x.log_s, x.q, x.t);
+    ++residuals;
+  }
+  return residuals;
+}
+
+// Adds the reprojections of the four clicked CAD points in keyframes 0 and 1.
+void AddClickResiduals(ceres::Problem& problem, const RefineInput& in, const RefineOptions& o, const SimParameters& x) {
+  for (int k = 0; k < 2; ++k)
+    for (int i = 0; i < 4; ++i)
+      problem.AddResidualBlock(
+          new ceres::AutoDiffCostFunction<ClickReprojection, 2, 1, 4, 3>(new ClickReprojection{
+              in.cad_points[i], k == 0 ? in.pixels0[i] : in.pixels1[i], k == 0 ? in.cam0_from_map : in.cam1_from_map,
+              k == 0 || !in.camera1 ? *in.camera : *in.camera1, 1.0 / o.click_sigma_px}),
+          new ceres::CauchyLoss(1.0), x.log_s, x.q, x.t);
+}
+
+// Uncertainty of the parameters at the solution (Gauss-Newton covariance of the robustified
+// problem, residuals in units of their sigma), into the report's sigmas when Ceres computes it.
+void EstimateUncertainty(ceres::Problem& problem, const SimParameters& x, RefineReport& report) {
+  ceres::Covariance::Options co;
+  ceres::Covariance covariance(co);
+  std::vector<std::pair<const double*, const double*>> blocks = {{x.log_s, x.log_s}, {x.q, x.q}, {x.t, x.t}};
+  if (covariance.Compute(blocks, &problem)) {
+    double var_log_s = 0;
+    covariance.GetCovarianceBlock(x.log_s, x.log_s, &var_log_s);
+    double cov_q[9], cov_t[9];
+    covariance.GetCovarianceBlockInTangentSpace(x.q, x.q, cov_q);
+    covariance.GetCovarianceBlock(x.t, x.t, cov_t);
+    report.scale_sigma_rel = std::sqrt(std::max(0.0, var_log_s));
+    // The quaternion manifold's tangent is half the rotation vector.
+    const Eigen::Map<const Eigen::Matrix3d> cq(cov_q), ct(cov_t);
+    report.rotation_sigma_deg = 2.0 * std::sqrt(std::max(0.0, cq.trace())) * 180 / M_PI;
+    report.translation_sigma_m = std::sqrt(std::max(0.0, ct.trace()));
+  }
+}
+
+// The report's fit statistics at report.cad_from_map: surface distances of the points of `order`
+// (median, inliers within 3 sigma and their RMS) and the clicks' reprojection RMS.
+void MeasureFit(const RefineInput& in, const RefineOptions& o, const std::vector<int>& order, RefineReport& report) {
+  std::vector<double> distances;
+  for (int idx : order) {
+    const auto s = in.scene->Closest(report.cad_from_map * in.points_in_map[idx], 1.0);
+    distances.push_back(s ? s->distance : 1.0);
+  }
+  std::vector<double> sorted = distances;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  report.median_surface_distance_m = sorted[sorted.size() / 2];
+  double sum_sq = 0;
+  for (double d : distances)
+    if (d < 3 * o.surface_sigma_m) sum_sq += d * d, ++report.inliers;
+  report.rms_inlier_distance_m = report.inliers ? std::sqrt(sum_sq / report.inliers) : 0;
+  report.click_rms_px_keyframe0 = ClickRms(in, report.cad_from_map, in.cam0_from_map, in.pixels0);
+  report.click_rms_px_keyframe1 = ClickRms(in, report.cad_from_map, in.cam1_from_map, in.pixels1);
+}
+
 // One coarse-to-fine ICP run from `initial` on the points `order`.
 RefineReport RefineOnce(const RefineInput& in, const Sim3d& initial, const RefineOptions& o,
                         const std::vector<int>& order, int n_outer, bool covariance_at_end,
@@ -96,19 +206,7 @@ RefineReport RefineOnce(const RefineInput& in, const Sim3d& initial, const Refin
   Eigen::Quaterniond q = initial.rotation.normalized();
   Eigen::Vector3d t = initial.translation;
   n_outer = std::max(1, n_outer);
-  // Per-point sigma: surface_sigma at the median depth, proportional to depth.
-  std::vector<double> inv_sigma(order.size(), 1.0 / o.surface_sigma_m);
-  if (in.reference_depth.size() == in.points_in_map.size()) {
-    std::vector<double> depths;
-    for (int idx : order) depths.push_back(in.reference_depth[idx]);
-    std::nth_element(depths.begin(), depths.begin() + depths.size() / 2, depths.end());
-    const double median = depths[depths.size() / 2];
-    for (size_t k = 0; k < order.size(); ++k) {
-      const double d = in.reference_depth[order[k]];
-      if (d > 0 && median > 0) inv_sigma[k] = median / (d * o.surface_sigma_m);
-    }
-  }
-  std::vector<double> distances;
+  const std::vector<double> inv_sigma = InverseSigmas(in, o, order);
   for (int outer = 0; outer < n_outer; ++outer) {
     const double gate = o.initial_gate_m *
                         std::pow(o.final_gate_m / o.initial_gate_m, n_outer > 1 ? double(outer) / (n_outer - 1) : 1.0);
@@ -120,48 +218,17 @@ RefineReport RefineOnce(const RefineInput& in, const Sim3d& initial, const Refin
     }
     const bool late = outer >= n_outer - o.tukey_iterations;
     ceres::Problem problem;
-    double* qd = q.coeffs().data();
-    int residuals = 0;
-    // Closest-surface queries are independent and thread-safe: split them over the threads.
-    std::vector<std::optional<SurfacePoint>> closest(order.size());
-    {
-      std::vector<std::thread> pool;
-      for (int th = 0; th < threads; ++th)
-        pool.emplace_back([&, th]() {
-          for (size_t k = th; k < order.size(); k += threads)
-            closest[k] = in.scene->Closest(current * in.points_in_map[order[k]], gate);
-        });
-      for (auto& p : pool) p.join();
-    }
-    for (size_t k = 0; k < order.size(); ++k) {
-      const int idx = order[k];
-      const auto& s = closest[k];
-      if (!s || s->normal.isZero()) continue;
-      problem.AddResidualBlock(
-          new ceres::AutoDiffCostFunction<PointToPlane, 1, 1, 4, 3>(
-              new PointToPlane{in.points_in_map[idx], s->point, s->normal, inv_sigma[k]}),
-          // Cauchy while far; a redescending Tukey loss once close, so that systematic as-built
-          // deviations (reveals of windows built wider) stop pulling instead of pulling weakly.
-          late ? static_cast<ceres::LossFunction*>(new ceres::TukeyLoss(o.tukey_sigmas))
-               : new ceres::CauchyLoss(1.0),
-          &log_s, qd, t.data());
-      ++residuals;
-    }
-    for (int k = 0; k < 2; ++k)
-      for (int i = 0; i < 4; ++i)
-        problem.AddResidualBlock(
-            new ceres::AutoDiffCostFunction<ClickReprojection, 2, 1, 4, 3>(new ClickReprojection{
-                in.cad_points[i], k == 0 ? in.pixels0[i] : in.pixels1[i],
-                k == 0 ? in.cam0_from_map : in.cam1_from_map,
-                k == 0 || !in.camera1 ? *in.camera : *in.camera1, 1.0 / o.click_sigma_px}),
-            new ceres::CauchyLoss(1.0), &log_s, qd, t.data());
+    const SimParameters x{&log_s, q.coeffs().data(), t.data()};
+    const std::vector<std::optional<SurfacePoint>> closest = ClosestSurfaces(in, order, current, gate, threads);
+    const int residuals = AddSurfaceResiduals(problem, in, o, order, closest, inv_sigma, late, x);
+    AddClickResiduals(problem, in, o, x);
     if (residuals < 10) {
       report.message = "the map points are not near the CAD model's surfaces (only " +
                        std::to_string(residuals) + " within " + std::to_string(gate).substr(0, 4) +
                        " m): is the initial alignment right?";
       return report;
     }
-    problem.SetManifold(qd, new ceres::EigenQuaternionManifold);
+    problem.SetManifold(x.q, new ceres::EigenQuaternionManifold);
     // Point-to-plane residuals alone are minimised by shrinking the whole map onto one surface;
     // the scale stays within the searched range of the clicked estimate.
     problem.SetParameterLowerBound(&log_s, 0, min_log_s);
@@ -178,43 +245,10 @@ RefineReport RefineOnce(const RefineInput& in, const Sim3d& initial, const Refin
       report.message = "the refinement did not converge: " + summary.message;
       return report;
     }
-    if (covariance_at_end && outer == n_outer - 1) {
-      // Uncertainty of the parameters at the solution (Gauss-Newton covariance of the robustified
-      // problem, residuals in units of their sigma).
-      ceres::Covariance::Options co;
-      ceres::Covariance covariance(co);
-      std::vector<std::pair<const double*, const double*>> blocks = {
-          {&log_s, &log_s}, {qd, qd}, {t.data(), t.data()}};
-      if (covariance.Compute(blocks, &problem)) {
-        double var_log_s = 0;
-        covariance.GetCovarianceBlock(&log_s, &log_s, &var_log_s);
-        double cov_q[9], cov_t[9];
-        covariance.GetCovarianceBlockInTangentSpace(qd, qd, cov_q);
-        covariance.GetCovarianceBlock(t.data(), t.data(), cov_t);
-        report.scale_sigma_rel = std::sqrt(std::max(0.0, var_log_s));
-        // The quaternion manifold's tangent is half the rotation vector.
-        const Eigen::Map<const Eigen::Matrix3d> cq(cov_q), ct(cov_t);
-        report.rotation_sigma_deg = 2.0 * std::sqrt(std::max(0.0, cq.trace())) * 180 / M_PI;
-        report.translation_sigma_m = std::sqrt(std::max(0.0, ct.trace()));
-      }
-    }
+    if (covariance_at_end && outer == n_outer - 1) EstimateUncertainty(problem, x, report);
   }
   report.cad_from_map = Sim3d(std::exp(log_s), q.normalized(), t);
-
-  distances.clear();
-  for (int idx : order) {
-    const auto s = in.scene->Closest(report.cad_from_map * in.points_in_map[idx], 1.0);
-    distances.push_back(s ? s->distance : 1.0);
-  }
-  std::vector<double> sorted = distances;
-  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-  report.median_surface_distance_m = sorted[sorted.size() / 2];
-  double sum_sq = 0;
-  for (double d : distances)
-    if (d < 3 * o.surface_sigma_m) sum_sq += d * d, ++report.inliers;
-  report.rms_inlier_distance_m = report.inliers ? std::sqrt(sum_sq / report.inliers) : 0;
-  report.click_rms_px_keyframe0 = ClickRms(in, report.cad_from_map, in.cam0_from_map, in.pixels0);
-  report.click_rms_px_keyframe1 = ClickRms(in, report.cad_from_map, in.cam1_from_map, in.pixels1);
+  MeasureFit(in, o, order, report);
   report.success = true;
   return report;
 }
@@ -222,6 +256,11 @@ RefineReport RefineOnce(const RefineInput& in, const Sim3d& initial, const Refin
 }  // namespace
 
 RefineReport RefineCadFromMap(const RefineInput& in, const Sim3d& initial, const RefineOptions& o) {
+  if (Status s = o.Check(); !s) {
+    RefineReport refused;
+    refused.message = s.error().message;
+    return refused;
+  }
   PLUMBLINE_CHECK(in.camera && in.scene, "RefineInput needs a camera and a scene");
   // Scale starts about the anchor: the anchor keeps its CAD position, scale varies.
   std::vector<double> factors = {1.0};

@@ -40,6 +40,129 @@ DepthRange DepthPrior(const SlamMap& map, const Keyframe& kf0, const Eigen::Vect
   return d;
 }
 
+// The keyframe the clicks register, in the part of the map it belongs to. A map of several parts
+// (a split reconstruction) has one frame per part: the clicks register the clicked keyframe's
+// part, and only its points may pull the refinement.
+struct ClickedView {
+  SlamMap part_map;              // the clicked part, when the map has several
+  const SlamMap* map = nullptr;  // &part_map or the whole map
+  const Keyframe* keyframe = nullptr;
+  const Camera* camera = nullptr;
+};
+
+// Fills `view`, and the report's part counts and keyframe0, for the clicked keyframe (which the
+// map has). An error when its part is a single keyframe or its camera is missing.
+Status SelectClickedView(const SlamMap& whole, std::int64_t clicked, RegistrationReport& r, ClickedView& view) {
+  const std::vector<int> parts = KeyframeParts(whole);
+  r.map_parts = PartCount(parts);
+  view.map = &whole;
+  if (r.map_parts > 1) {
+    std::size_t k0 = 0;
+    while (whole.keyframes[k0].id != clicked) ++k0;
+    std::vector<bool> keep(parts.size());
+    for (std::size_t k = 0; k < parts.size(); ++k) keep[k] = parts[k] == parts[k0];
+    view.part_map = SubMap(whole, keep);
+    view.map = &view.part_map;
+    if (view.part_map.keyframes.size() < 2)
+      return Error{"keyframe " + std::to_string(clicked) + " shares no map point with any other keyframe: click in a keyframe of the map's main part"};
+  }
+  const SlamMap& map = *view.map;
+  r.part_keyframes = static_cast<int>(map.keyframes.size());
+  const auto it0 = std::find_if(map.keyframes.begin(), map.keyframes.end(),
+                                [&](const Keyframe& k) { return k.id == clicked; });
+  const Keyframe& kf0 = *it0;
+  view.keyframe = &kf0;
+  r.keyframe0 = kf0.id;
+  view.camera = map.FindCamera(kf0.camera_id);
+  if (!view.camera)
+    return Error{"keyframe " + std::to_string(kf0.id) + ": its camera " + std::to_string(kf0.camera_id) +
+                 " is not in the map"};
+  return Ok{};
+}
+
+// An error when a click lies outside keyframe `kf0`, or two clicks (or two CAD points) coincide.
+Status CheckClicks(const RegistrationClicks& clicks, const Camera& cam, std::int64_t kf0) {
+  for (int i = 0; i < 4; ++i) {
+    if (!cam.IsInside(clicks.pixels[i]))
+      return Error{"click " + std::to_string(i + 1) + " (" + std::to_string(clicks.pixels[i].x()) + ", " +
+                   std::to_string(clicks.pixels[i].y()) + ") is outside keyframe " + std::to_string(kf0) + " (" +
+                   std::to_string(cam.width) + "x" + std::to_string(cam.height) + ")"};
+    for (int j = 0; j < i; ++j) {
+      if ((clicks.pixels[i] - clicks.pixels[j]).norm() < 2.0)
+        return Error{"clicks " + std::to_string(j + 1) + " and " + std::to_string(i + 1) + " are the same pixel"};
+      if ((clicks.cad_points[i] - clicks.cad_points[j]).norm() < 1e-3)
+        return Error{"CAD points " + std::to_string(j + 1) + " and " + std::to_string(i + 1) + " are the same point"};
+    }
+  }
+  return Ok{};
+}
+
+// The second-view search's input: the clicks, and per corner the NCC depth range and prior depth
+// from the map points seen near it in keyframe 0.
+SecondViewInput SecondViewInputFor(const RegistrationInput& in, const SlamMap& map, const Keyframe& kf0,
+                                   const GrayImage& image0, const RegistrationOptions& o) {
+  SecondViewInput sv;
+  sv.map = &map;
+  sv.keyframe0 = kf0.id;
+  sv.image0 = &image0;
+  sv.images_dir = in.images_dir;
+  sv.pixels0 = in.clicks.pixels;
+  sv.cad_points = in.clicks.cad_points;
+  for (int i = 0; i < 4; ++i) {
+    const DepthRange prior = DepthPrior(map, kf0, in.clicks.pixels[i], o.depth_prior_radius_px);
+    if (prior.hi > 0) {
+      sv.min_depth[i] = o.depth_prior_near_factor * prior.lo;
+      sv.max_depth[i] = o.depth_prior_far_factor * prior.hi;
+      sv.prior_depth[i] = prior.median;
+    }
+  }
+  return sv;
+}
+
+// Horn's similarity from the four triangulated corners to the CAD points: the paper's alignment,
+// which becomes the report's cad_from_map. False when the points are degenerate.
+bool AlignPaper(const RegistrationClicks& clicks, RegistrationReport& r) {
+  std::vector<Eigen::Vector3d> in_map, in_cad;
+  for (int i = 0; i < 4; ++i) {
+    in_map.push_back(r.triangulated[i].point_in_world);
+    in_cad.push_back(clicks.cad_points[i]);
+  }
+  const auto t = Clock::now();
+  const auto horn = EstimateSimilarityHorn(in_map, in_cad);
+  r.timings_ms["horn"] = Ms(t);
+  if (!horn) return false;
+  r.cad_from_map_paper = *horn;
+  double sum = 0;
+  for (int i = 0; i < 4; ++i) sum += (*horn * in_map[i] - in_cad[i]).squaredNorm();
+  r.horn_rms_m = std::sqrt(sum / 4);
+  r.cad_from_map = *horn;
+  return true;
+}
+
+// The refinement's input: every map point (with its reference-keyframe depth) and both
+// keyframes' clicks, anchored at the centre of the four triangulated corners.
+RefineInput RefineInputFor(const RegistrationInput& in, const SlamMap& map, const Keyframe& kf0, const Camera& cam,
+                           const Keyframe& kf1, const RegistrationReport& r) {
+  RefineInput ri;
+  ri.camera = &cam;
+  ri.scene = in.cad;
+  ri.points_in_map.reserve(map.points.size());
+  for (const MapPoint& p : map.points) {
+    ri.points_in_map.push_back(p.position);
+    const Keyframe* ref = map.FindKeyframe(p.reference_keyframe);
+    ri.reference_depth.push_back(ref ? (ref->cam_from_world * p.position).z() : 0.0);
+  }
+  ri.cad_points = in.clicks.cad_points;
+  ri.pixels0 = in.clicks.pixels;
+  for (int i = 0; i < 4; ++i) ri.pixels1[i] = r.matches[i].pixel;
+  ri.cam0_from_map = kf0.cam_from_world;
+  ri.cam1_from_map = kf1.cam_from_world;
+  ri.camera1 = map.FindCamera(kf1.camera_id);
+  const std::array<Triangulated, 4>& p = r.triangulated;
+  ri.anchor_in_map = 0.25 * (p[0].point_in_world + p[1].point_in_world + p[2].point_in_world + p[3].point_in_world);
+  return ri;
+}
+
 }  // namespace
 
 Result<RegistrationClicks> ReadClicksJson(const std::filesystem::path& file) {
@@ -127,49 +250,19 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
     r.message = message;
     return r;
   };
+  if (const Status s = o.Check(); !s) return fail(s.error().message);
   if (o.method != "paper" && o.method != "refined") return fail("unknown method '" + o.method + "' (paper, refined)");
   const SlamMap& whole = *in.map;
   if (whole.keyframes.size() < 2) return fail("the map has fewer than 2 keyframes: registration needs two");
   // Keyframe 0 is the clicked one; the second is chosen by overlap below.
   const Result<std::int64_t> clicked = ResolveClickedKeyframe(in.clicks, whole);
   if (!clicked) return fail(clicked.error().message);
-  // A map of several parts (a split reconstruction) has one frame per part: the clicks register
-  // the clicked keyframe's part, and only its points may pull the refinement.
-  const std::vector<int> parts = KeyframeParts(whole);
-  r.map_parts = PartCount(parts);
-  SlamMap part_map;
-  const SlamMap* used = &whole;
-  if (r.map_parts > 1) {
-    std::size_t k0 = 0;
-    while (whole.keyframes[k0].id != *clicked) ++k0;
-    std::vector<bool> keep(parts.size());
-    for (std::size_t k = 0; k < parts.size(); ++k) keep[k] = parts[k] == parts[k0];
-    part_map = SubMap(whole, keep);
-    used = &part_map;
-    if (part_map.keyframes.size() < 2)
-      return fail("keyframe " + std::to_string(*clicked) + " shares no map point with any other keyframe: click in a keyframe of the map's main part");
-  }
-  const SlamMap& map = *used;
-  r.part_keyframes = static_cast<int>(map.keyframes.size());
-  const auto it0 = std::find_if(map.keyframes.begin(), map.keyframes.end(),
-                                [&](const Keyframe& k) { return k.id == *clicked; });
-  const Keyframe& kf0 = *it0;
-  r.keyframe0 = kf0.id;
-  const Camera* cam = map.FindCamera(kf0.camera_id);
-  if (!cam) return fail("keyframe " + std::to_string(kf0.id) + ": its camera " + std::to_string(kf0.camera_id) +
-                        " is not in the map");
-  for (int i = 0; i < 4; ++i) {
-    if (!cam->IsInside(in.clicks.pixels[i]))
-      return fail("click " + std::to_string(i + 1) + " (" + std::to_string(in.clicks.pixels[i].x()) + ", " +
-                  std::to_string(in.clicks.pixels[i].y()) + ") is outside keyframe " + std::to_string(kf0.id) +
-                  " (" + std::to_string(cam->width) + "x" + std::to_string(cam->height) + ")");
-    for (int j = 0; j < i; ++j) {
-      if ((in.clicks.pixels[i] - in.clicks.pixels[j]).norm() < 2.0)
-        return fail("clicks " + std::to_string(j + 1) + " and " + std::to_string(i + 1) + " are the same pixel");
-      if ((in.clicks.cad_points[i] - in.clicks.cad_points[j]).norm() < 1e-3)
-        return fail("CAD points " + std::to_string(j + 1) + " and " + std::to_string(i + 1) + " are the same point");
-    }
-  }
+  ClickedView view;
+  if (const Status s = SelectClickedView(whole, *clicked, r, view); !s) return fail(s.error().message);
+  const SlamMap& map = *view.map;
+  const Keyframe& kf0 = *view.keyframe;
+  const Camera* cam = view.camera;
+  if (const Status s = CheckClicks(in.clicks, *cam, kf0.id); !s) return fail(s.error().message);
 
   // 1. The first keyframe's pose in the CAD frame (P3P + fourth point + refinement).
   auto t = Clock::now();
@@ -186,22 +279,8 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
     return fail((in.images_dir / kf0.image).string() + ": image size does not match the camera");
   r.timings_ms["load_images"] = Ms(t);
   t = Clock::now();
-  SecondViewInput sv;
-  sv.map = &map;
-  sv.keyframe0 = kf0.id;
-  sv.image0 = &*image0;
-  sv.images_dir = in.images_dir;
-  sv.pixels0 = in.clicks.pixels;
-  sv.cad_points = in.clicks.cad_points;
-  for (int i = 0; i < 4; ++i) {
-    const DepthRange prior = DepthPrior(map, kf0, in.clicks.pixels[i], o.depth_prior_radius_px);
-    if (prior.hi > 0) {
-      sv.min_depth[i] = o.depth_prior_near_factor * prior.lo;
-      sv.max_depth[i] = o.depth_prior_far_factor * prior.hi;
-      sv.prior_depth[i] = prior.median;
-    }
-  }
-  const SecondViewChoice choice = ChooseSecondView(sv, o.second_view, o.ncc, o.triangulation);
+  const SecondViewChoice choice =
+      ChooseSecondView(SecondViewInputFor(in, map, kf0, *image0, o), o.second_view, o.ncc, o.triangulation);
   r.second_view_candidates = choice.candidates;
   r.timings_ms["ncc"] = Ms(t);
   if (!choice.ok) return fail(choice.message);
@@ -211,44 +290,15 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
   r.triangulated = choice.triangulated;
   r.peak_used = choice.peak_used;
 
-  // 3. The four corners triangulated in the SLAM frame (by the choice above).
-  std::vector<Eigen::Vector3d> in_map, in_cad;
-  for (int i = 0; i < 4; ++i) {
-    in_map.push_back(r.triangulated[i].point_in_world);
-    in_cad.push_back(in.clicks.cad_points[i]);
-  }
-
-  // 4. Horn's similarity: the paper's alignment.
-  t = Clock::now();
-  const auto horn = EstimateSimilarityHorn(in_map, in_cad);
-  r.timings_ms["horn"] = Ms(t);
-  if (!horn) return fail("the four points are degenerate (collinear or coincident): click four corners of one face");
-  r.cad_from_map_paper = *horn;
-  double sum = 0;
-  for (int i = 0; i < 4; ++i) sum += (*horn * in_map[i] - in_cad[i]).squaredNorm();
-  r.horn_rms_m = std::sqrt(sum / 4);
-  r.cad_from_map = *horn;
+  // 3. The four corners triangulated in the SLAM frame (by the choice above), and 4. Horn's
+  // similarity on them: the paper's alignment.
+  if (!AlignPaper(in.clicks, r))
+    return fail("the four points are degenerate (collinear or coincident): click four corners of one face");
 
   // 5. Beyond the paper: refine against every map point and both keyframes' clicks.
   if (o.method == "refined" || o.compute_both) {
     t = Clock::now();
-    RefineInput ri;
-    ri.camera = cam;
-    ri.scene = in.cad;
-    ri.points_in_map.reserve(map.points.size());
-    for (const MapPoint& p : map.points) {
-      ri.points_in_map.push_back(p.position);
-      const Keyframe* ref = map.FindKeyframe(p.reference_keyframe);
-      ri.reference_depth.push_back(ref ? (ref->cam_from_world * p.position).z() : 0.0);
-    }
-    ri.cad_points = in.clicks.cad_points;
-    ri.pixels0 = in.clicks.pixels;
-    for (int i = 0; i < 4; ++i) ri.pixels1[i] = r.matches[i].pixel;
-    ri.cam0_from_map = kf0.cam_from_world;
-    ri.cam1_from_map = kf1.cam_from_world;
-    ri.camera1 = map.FindCamera(kf1.camera_id);
-    ri.anchor_in_map = 0.25 * (in_map[0] + in_map[1] + in_map[2] + in_map[3]);
-    r.refine = RefineCadFromMap(ri, *horn, o.refine);
+    r.refine = RefineCadFromMap(RefineInputFor(in, map, kf0, *cam, kf1, r), r.cad_from_map_paper, o.refine);
     r.timings_ms["refine"] = Ms(t);
     if (o.method == "refined") {
       if (!r.refine.success) return fail("refinement: " + r.refine.message);
@@ -258,43 +308,6 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
   r.timings_ms["total"] = Ms(t_total);
   r.success = true;
   return r;
-}
-
-RegistrationErrors CompareWithTruth(const Sim3d& est, const Sim3d& truth, const SlamMap& map,
-                                    const std::vector<Rigid3d>& true_cam_from_cad) {
-  RegistrationErrors e;
-  e.rotation_error_deg = RotationAngleDeg(est.rotation, truth.rotation);
-  e.scale_error_rel = std::abs(est.scale / truth.scale - 1.0);
-  double sum = 0;
-  const size_t n = std::min(map.keyframes.size(), true_cam_from_cad.size());
-  for (size_t k = 0; k < n; ++k)
-    sum += (est * map.keyframes[k].cam_from_world.Center() - true_cam_from_cad[k].Center()).norm();
-  e.center_error_m = n ? sum / n : 0;
-  return e;
-}
-
-}  // namespace plumbline
-
-namespace plumbline {
-
-RegistrationErrors CompareKeyframesWithTruth(const Sim3d& est, const SlamMap& map,
-                                             const std::vector<Rigid3d>& true_cam_from_cad) {
-  RegistrationErrors e;
-  const size_t n = std::min(map.keyframes.size(), true_cam_from_cad.size());
-  if (n == 0) return e;
-  std::vector<Eigen::Vector3d> estimated, truth;
-  double angle = 0, centre = 0;
-  for (size_t k = 0; k < n; ++k) {
-    const Rigid3d cam_from_cad = TransformPose(map.keyframes[k].cam_from_world, est);
-    angle += RotationAngleDeg(cam_from_cad.rotation, true_cam_from_cad[k].rotation);
-    estimated.push_back(cam_from_cad.Center());
-    truth.push_back(true_cam_from_cad[k].Center());
-    centre += (estimated.back() - truth.back()).norm();
-  }
-  e.rotation_error_deg = angle / n;
-  e.center_error_m = centre / n;
-  if (const auto fit = EstimateSimilarityHorn(estimated, truth)) e.scale_error_rel = std::abs(fit->scale - 1.0);
-  return e;
 }
 
 }  // namespace plumbline

@@ -40,6 +40,164 @@ struct Solution {
   int support = 0;
 };
 
+// What one candidate keyframe saw of the four clicks: the matches, and per corner a
+// triangulation for each of its peaks.
+struct CandidateMatches {
+  std::array<NccMatch, 4> matches;
+  std::array<std::vector<Triangulated>, 4> points;
+};
+
+// The clicked keyframe and its camera, which every candidate is matched against.
+struct ClickedView {
+  const Keyframe* keyframe = nullptr;
+  const Camera* camera = nullptr;
+};
+
+// Loads the candidate's image and matches the four clicks into it, triangulating every peak.
+// False, with the candidate's message set, when the image is unusable or a corner has no
+// triangulable peak; `found` keeps whatever was matched up to then.
+bool MatchCorners(const SecondViewInput& in, const ClickedView& view0, const NccOptions& ncc_options,
+                  const TriangulationOptions& triangulation, SecondViewCandidate& cand, CandidateMatches& found) {
+  const SlamMap& map = *in.map;
+  const Keyframe* kf0 = view0.keyframe;
+  const Keyframe* kf1 = map.FindKeyframe(cand.keyframe);
+  const Camera* cam1 = map.FindCamera(kf1->camera_id);
+  if (!cam1) {
+    cand.message = "keyframe " + std::to_string(cand.keyframe) + ": its camera is not in the map";
+    return false;
+  }
+  const std::filesystem::path path = in.images_dir / kf1->image;
+  Result<GrayImage> image1 = LoadGrayImage(path);
+  if (!image1) {
+    cand.message = image1.error().message;
+    return false;
+  }
+  if (image1->width != cam1->width || image1->height != cam1->height) {
+    cand.message = path.string() + ": image is " + std::to_string(image1->width) + "x" +
+                   std::to_string(image1->height) + ", its camera " + std::to_string(cam1->width) + "x" +
+                   std::to_string(cam1->height);
+    return false;
+  }
+  const Rigid3d cam1_from_cam0 = kf1->cam_from_world * kf0->cam_from_world.inverse();
+  for (int i = 0; i < 4; ++i) {
+    NccOptions ncc = ncc_options;
+    if (in.max_depth[i] > 0) ncc.min_depth = in.min_depth[i], ncc.max_depth = in.max_depth[i];
+    found.matches[i] = MatchAlongEpipolar(*in.image0, *image1, *view0.camera, *cam1, cam1_from_cam0, in.pixels0[i], ncc);
+    std::string why = found.matches[i].peaks.empty() ? NameKeyframe(found.matches[i].message, cand.keyframe) : "";
+    for (const NccPeak& peak : found.matches[i].peaks) {
+      Triangulated t = TriangulateTwoView(*view0.camera, kf0->cam_from_world, in.pixels0[i], *cam1,
+                                          kf1->cam_from_world, peak.pixel, triangulation);
+      if (!t.ok && why.empty()) why = t.message;
+      found.points[i].push_back(t);
+    }
+    if (std::none_of(found.points[i].begin(), found.points[i].end(), [](const Triangulated& t) { return t.ok; })) {
+      cand.message = "corner " + std::to_string(i + 1) + ": " + why;
+      return false;
+    }
+  }
+  return true;
+}
+
+// Mean |log| ratio of the points' keyframe-0 depths to the map's prior depths, over the corners
+// that have a prior (0 when none has).
+double DepthError(const Keyframe& kf0, const std::array<Eigen::Vector3d, 4>& p, const std::array<double, 4>& prior) {
+  double error = 0;
+  int priors = 0;
+  for (int i = 0; i < 4; ++i)
+    if (prior[i] > 0) {
+      const double z = (kf0.cam_from_world * p[i]).z();
+      error += std::abs(std::log(z / prior[i]));
+      ++priors;
+    }
+  if (priors) error /= priors;
+  return error;
+}
+
+// Tries every combination of the corners' peaks in candidate c (at most max_peaks^4) and keeps,
+// in `solutions`, those whose four points form the CAD quadrilateral up to a similarity.
+void CombinePeaks(const SecondViewInput& in, const Keyframe& kf0, std::size_t c, const CandidateMatches& found,
+                  const SecondViewOptions& o, SecondViewCandidate& cand, std::vector<Solution>& solutions) {
+  const double cad_size = MaxPairwiseDistance(in.cad_points);
+  const std::array<std::vector<Triangulated>, 4>& points = found.points;
+  std::array<int, 4> pick{};
+  double best_rel = 1e300;
+  while (true) {
+    bool usable = true;
+    std::array<Eigen::Vector3d, 4> p;
+    for (int i = 0; i < 4; ++i) {
+      usable &= points[i][pick[i]].ok;
+      p[i] = points[i][pick[i]].point_in_world;
+    }
+    if (usable) {
+      ++cand.combinations;
+      const std::vector<Eigen::Vector3d> a(p.begin(), p.end()), b(in.cad_points.begin(), in.cad_points.end());
+      if (const auto horn = EstimateSimilarityHorn(a, b)) {
+        double sum = 0;
+        for (int i = 0; i < 4; ++i) sum += (*horn * p[i] - in.cad_points[i]).squaredNorm();
+        const double rel = std::sqrt(sum / 4) / cad_size;
+        best_rel = std::min(best_rel, rel);
+        if (rel <= o.max_quad_residual_rel) solutions.push_back({c, pick, p, rel, DepthError(kf0, p, in.prior_depth), 0});
+      }
+    }
+    int i = 0;
+    while (i < 4 && ++pick[i] >= static_cast<int>(points[i].size())) pick[i++] = 0;
+    if (i == 4) break;
+  }
+  if (best_rel > o.max_quad_residual_rel)
+    cand.message = "no combination of the corners' matches forms the clicked quadrilateral (best residual " +
+                   Fixed(100 * best_rel, 1) + " % of its size, at most " + Fixed(100 * o.max_quad_residual_rel, 1) +
+                   " %)";
+}
+
+// Votes: a solution is supported by every other candidate with a solution that puts the four
+// corners at the same place.
+void CountSupport(std::vector<Solution>& solutions, double agreement_rel) {
+  for (Solution& s : solutions) {
+    const double tol = agreement_rel * MaxPairwiseDistance(s.points);
+    std::vector<std::size_t> agreeing;
+    for (const Solution& t : solutions) {
+      if (t.candidate == s.candidate) continue;
+      bool same = true;
+      for (int i = 0; i < 4; ++i) same &= (s.points[i] - t.points[i]).norm() <= tol;
+      if (same && std::find(agreeing.begin(), agreeing.end(), t.candidate) == agreeing.end())
+        agreeing.push_back(t.candidate);
+    }
+    s.support = static_cast<int>(agreeing.size());
+  }
+}
+
+// Ranks the solutions (most support, better-ranked candidate, depth agreement, residual), marks
+// each candidate with its best one, and reports the winner's matches and points.
+void ReportBest(std::vector<Solution>& solutions, const std::vector<CandidateMatches>& found, SecondViewChoice& out) {
+  const auto better = [](const Solution& a, const Solution& b) {
+    if (a.support != b.support) return a.support > b.support;
+    if (a.candidate != b.candidate) return a.candidate < b.candidate;
+    if (a.depth_error != b.depth_error) return a.depth_error < b.depth_error;
+    return a.residual_rel < b.residual_rel;
+  };
+  std::sort(solutions.begin(), solutions.end(), better);
+  for (auto it = solutions.rbegin(); it != solutions.rend(); ++it) {  // best last: it wins
+    SecondViewCandidate& c = out.candidates[it->candidate];
+    c.consistent = true;
+    c.quad_residual_rel = it->residual_rel;
+    c.support = it->support;
+  }
+  const Solution& best = solutions.front();
+  out.chosen = best.candidate;
+  out.peak_used = best.peak;
+  for (int i = 0; i < 4; ++i) {
+    NccMatch m = found[best.candidate].matches[i];
+    const NccPeak& peak = m.peaks[best.peak[i]];
+    m.pixel = peak.pixel;
+    m.score = peak.score;
+    m.ok = true;
+    m.message.clear();
+    out.matches[i] = m;
+    out.triangulated[i] = found[best.candidate].points[i][best.peak[i]];
+  }
+  out.ok = true;
+}
+
 }  // namespace
 
 Status SecondViewOptions::Check() const {
@@ -54,6 +212,8 @@ Status SecondViewOptions::Check() const {
 
 std::vector<SecondViewCandidate> RankSecondViews(const SlamMap& map, std::int64_t kf0_id,
                                                  const SecondViewOptions& o) {
+  const Status valid = o.Check();  // no message channel: bad options are the caller's error
+  PLUMBLINE_CHECK(valid.ok(), valid.error().message);
   std::unordered_map<std::int64_t, std::size_t> index;
   for (std::size_t k = 0; k < map.keyframes.size(); ++k) index[map.keyframes[k].id] = k;
   const auto it0 = index.find(kf0_id);
@@ -118,6 +278,11 @@ std::vector<SecondViewCandidate> RankSecondViews(const SlamMap& map, std::int64_
 SecondViewChoice ChooseSecondView(const SecondViewInput& in, const SecondViewOptions& o, const NccOptions& ncc_options,
                                   const TriangulationOptions& triangulation) {
   SecondViewChoice out;
+  for (const Status& s : {o.Check(), ncc_options.Check(), triangulation.Check()}) {
+    if (s) continue;
+    out.message = s.error().message;
+    return out;
+  }
   const SlamMap& map = *in.map;
   const Keyframe* kf0 = map.FindKeyframe(in.keyframe0);
   const Camera* cam0 = kf0 ? map.FindCamera(kf0->camera_id) : nullptr;
@@ -130,91 +295,12 @@ SecondViewChoice ChooseSecondView(const SecondViewInput& in, const SecondViewOpt
     out.message = "the map has no other keyframe to match the clicks into";
     return out;
   }
-  const double cad_size = MaxPairwiseDistance(in.cad_points);
   std::vector<Solution> solutions;
   // Per candidate: its matches and triangulations, kept for the one chosen.
-  std::vector<std::array<NccMatch, 4>> matches(out.candidates.size());
-  std::vector<std::array<std::vector<Triangulated>, 4>> points(out.candidates.size());
-  for (std::size_t c = 0; c < out.candidates.size(); ++c) {
-    SecondViewCandidate& cand = out.candidates[c];
-    const Keyframe* kf1 = map.FindKeyframe(cand.keyframe);
-    const Camera* cam1 = map.FindCamera(kf1->camera_id);
-    if (!cam1) {
-      cand.message = "keyframe " + std::to_string(cand.keyframe) + ": its camera is not in the map";
-      continue;
-    }
-    const std::filesystem::path path = in.images_dir / kf1->image;
-    Result<GrayImage> image1 = LoadGrayImage(path);
-    if (!image1) {
-      cand.message = image1.error().message;
-      continue;
-    }
-    if (image1->width != cam1->width || image1->height != cam1->height) {
-      cand.message = path.string() + ": image is " + std::to_string(image1->width) + "x" +
-                     std::to_string(image1->height) + ", its camera " + std::to_string(cam1->width) + "x" +
-                     std::to_string(cam1->height);
-      continue;
-    }
-    const Rigid3d cam1_from_cam0 = kf1->cam_from_world * kf0->cam_from_world.inverse();
-    bool all_corners = true;
-    for (int i = 0; i < 4 && all_corners; ++i) {
-      NccOptions ncc = ncc_options;
-      if (in.max_depth[i] > 0) ncc.min_depth = in.min_depth[i], ncc.max_depth = in.max_depth[i];
-      matches[c][i] = MatchAlongEpipolar(*in.image0, *image1, *cam0, *cam1, cam1_from_cam0, in.pixels0[i], ncc);
-      std::string why = matches[c][i].peaks.empty() ? NameKeyframe(matches[c][i].message, cand.keyframe) : "";
-      for (const NccPeak& peak : matches[c][i].peaks) {
-        Triangulated t = TriangulateTwoView(*cam0, kf0->cam_from_world, in.pixels0[i], *cam1, kf1->cam_from_world,
-                                            peak.pixel, triangulation);
-        if (!t.ok && why.empty()) why = t.message;
-        points[c][i].push_back(t);
-      }
-      if (std::none_of(points[c][i].begin(), points[c][i].end(), [](const Triangulated& t) { return t.ok; })) {
-        cand.message = "corner " + std::to_string(i + 1) + ": " + why;
-        all_corners = false;
-      }
-    }
-    if (!all_corners) continue;
-    // Every combination of the corners' peaks: at most max_peaks^4.
-    std::array<int, 4> pick{};
-    double best_rel = 1e300;
-    while (true) {
-      bool usable = true;
-      std::array<Eigen::Vector3d, 4> p;
-      for (int i = 0; i < 4; ++i) {
-        usable &= points[c][i][pick[i]].ok;
-        p[i] = points[c][i][pick[i]].point_in_world;
-      }
-      if (usable) {
-        ++cand.combinations;
-        const std::vector<Eigen::Vector3d> a(p.begin(), p.end()), b(in.cad_points.begin(), in.cad_points.end());
-        if (const auto horn = EstimateSimilarityHorn(a, b)) {
-          double sum = 0;
-          for (int i = 0; i < 4; ++i) sum += (*horn * p[i] - in.cad_points[i]).squaredNorm();
-          const double rel = std::sqrt(sum / 4) / cad_size;
-          best_rel = std::min(best_rel, rel);
-          if (rel <= o.max_quad_residual_rel) {
-            Solution s{c, pick, p, rel, 0, 0};
-            int priors = 0;
-            for (int i = 0; i < 4; ++i)
-              if (in.prior_depth[i] > 0) {
-                const double z = (kf0->cam_from_world * p[i]).z();
-                s.depth_error += std::abs(std::log(z / in.prior_depth[i]));
-                ++priors;
-              }
-            if (priors) s.depth_error /= priors;
-            solutions.push_back(s);
-          }
-        }
-      }
-      int i = 0;
-      while (i < 4 && ++pick[i] >= static_cast<int>(points[c][i].size())) pick[i++] = 0;
-      if (i == 4) break;
-    }
-    if (best_rel > o.max_quad_residual_rel)
-      cand.message = "no combination of the corners' matches forms the clicked quadrilateral (best residual " +
-                     Fixed(100 * best_rel, 1) + " % of its size, at most " + Fixed(100 * o.max_quad_residual_rel, 1) +
-                     " %)";
-  }
+  std::vector<CandidateMatches> found(out.candidates.size());
+  for (std::size_t c = 0; c < out.candidates.size(); ++c)
+    if (MatchCorners(in, {kf0, cam0}, ncc_options, triangulation, out.candidates[c], found[c]))
+      CombinePeaks(in, *kf0, c, found[c], o, out.candidates[c], solutions);
   if (solutions.empty()) {
     out.message = "no second keyframe gave four matches that form the clicked CAD corners:";
     for (const SecondViewCandidate& c : out.candidates)
@@ -222,46 +308,8 @@ SecondViewChoice ChooseSecondView(const SecondViewInput& in, const SecondViewOpt
     out.message.pop_back();
     return out;
   }
-  // Votes: solutions of different candidates that put the four corners at the same place.
-  for (Solution& s : solutions) {
-    const double tol = o.agreement_rel * MaxPairwiseDistance(s.points);
-    std::vector<std::size_t> agreeing;
-    for (const Solution& t : solutions) {
-      if (t.candidate == s.candidate) continue;
-      bool same = true;
-      for (int i = 0; i < 4; ++i) same &= (s.points[i] - t.points[i]).norm() <= tol;
-      if (same && std::find(agreeing.begin(), agreeing.end(), t.candidate) == agreeing.end())
-        agreeing.push_back(t.candidate);
-    }
-    s.support = static_cast<int>(agreeing.size());
-  }
-  const auto better = [](const Solution& a, const Solution& b) {
-    if (a.support != b.support) return a.support > b.support;
-    if (a.candidate != b.candidate) return a.candidate < b.candidate;
-    if (a.depth_error != b.depth_error) return a.depth_error < b.depth_error;
-    return a.residual_rel < b.residual_rel;
-  };
-  std::sort(solutions.begin(), solutions.end(), better);
-  for (auto it = solutions.rbegin(); it != solutions.rend(); ++it) {  // best last: it wins
-    SecondViewCandidate& c = out.candidates[it->candidate];
-    c.consistent = true;
-    c.quad_residual_rel = it->residual_rel;
-    c.support = it->support;
-  }
-  const Solution& best = solutions.front();
-  out.chosen = best.candidate;
-  out.peak_used = best.peak;
-  for (int i = 0; i < 4; ++i) {
-    NccMatch m = matches[best.candidate][i];
-    const NccPeak& peak = m.peaks[best.peak[i]];
-    m.pixel = peak.pixel;
-    m.score = peak.score;
-    m.ok = true;
-    m.message.clear();
-    out.matches[i] = m;
-    out.triangulated[i] = points[best.candidate][i][best.peak[i]];
-  }
-  out.ok = true;
+  CountSupport(solutions, o.agreement_rel);
+  ReportBest(solutions, found, out);
   return out;
 }
 

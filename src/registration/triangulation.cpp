@@ -17,6 +17,10 @@ Triangulated TriangulateTwoView(const Camera& camera0, const Rigid3d& cam0_from_
                                 const Rigid3d& cam1_from_world, const Eigen::Vector2d& pixel1,
                                 const TriangulationOptions& options) {
   Triangulated t;
+  if (Status s = options.Check(); !s) {
+    t.message = s.error().message;
+    return t;
+  }
   const Eigen::Vector2d x0 = camera0.NormalizedFromPixel(pixel0), x1 = camera1.NormalizedFromPixel(pixel1);
   const Eigen::Matrix<double, 3, 4> P0 = cam0_from_world.matrix(), P1 = cam1_from_world.matrix();
   // Hartley & Zisserman 12.2: x P.row(2) - P.row(0) = 0 and y P.row(2) - P.row(1) = 0 per view.

@@ -5,7 +5,17 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "plumbline/cad/visibility.hpp"
+
 namespace plumbline {
+namespace {
+
+// RankViews' face samples stand 1 cm in front of the face; their rays stop 2 cm short of them.
+// Its image test stays its own: its far edge, width - 1 - margin, counts as inside, where the
+// visibility test's (Camera::IsInside's) does not.
+const VisibilityOptions kSampleOcclusion{.occlusion_margin_m = 0.02};
+
+}  // namespace
 
 ElementFace OutwardFace(const CadModel& cad, int element) {
   return OutwardFace(cad, element, cad.Bounds().center());
@@ -56,6 +66,8 @@ std::vector<RankedView> RankViews(const SpatialDatabase& db, int element, const 
 
 std::vector<RankedView> RankViews(const SpatialDatabase& db, const ElementFace& face, const QueryOptions& o,
                                  bool* exhaustive) {
+  const Status valid = o.Check();  // no message channel: bad options are the caller's error
+  PLUMBLINE_CHECK(valid.ok(), valid.error().message);
   if (exhaustive) *exhaustive = true;
   const int n = std::max(2, o.samples_per_side);
   // Face samples (corners included), a centimetre in front of the face so that the element's own
@@ -135,7 +147,7 @@ std::vector<RankedView> RankViews(const SpatialDatabase& db, const ElementFace& 
       break;
     const auto& g = db.Geometry(c.k);
     const Camera& cam = db.CameraOf(c.k);
-    const Eigen::Vector3d& centre = g.centre;
+    const KeyframeView view(g.R, g.t, g.centre, cam);
     int visible = 0;
     bool corners_ok = true;
     for (size_t s = 0; s < samples.size(); ++s) {
@@ -146,8 +158,7 @@ std::vector<RankedView> RankViews(const SpatialDatabase& db, const ElementFace& 
         if (is_corner(s)) corners_ok = false;
         continue;
       }
-      const Eigen::Vector3d ray = samples[s] - centre;
-      if (!db.scene().Occluded(centre, ray, 0.0, ray.norm() - 0.02)) ++visible;
+      if (Unoccluded(db.scene(), view, samples[s], kSampleOcclusion)) ++visible;
       else if (is_corner(s)) corners_ok = false;
     }
     if (visible == 0) continue;
@@ -204,6 +215,10 @@ QueryResult Complete(const SpatialDatabase& db, QueryResult r, const Eigen::Vect
 QueryResult QueryRay(const SpatialDatabase& db, const Eigen::Vector3d& origin,
                      const Eigen::Vector3d& direction, const QueryOptions& o) {
   QueryResult r;
+  if (Status s = o.Check(); !s) {
+    r.error = s.error().message;
+    return r;
+  }
   if (!origin.allFinite() || !direction.allFinite() || direction.norm() < 1e-12) {
     r.error = "the ray needs a finite origin and a non-zero direction";
     return r;
@@ -221,6 +236,10 @@ QueryResult QueryRay(const SpatialDatabase& db, const Eigen::Vector3d& origin,
 
 QueryResult QueryPoint(const SpatialDatabase& db, const Eigen::Vector3d& point, const QueryOptions& o) {
   QueryResult r;
+  if (Status s = o.Check(); !s) {
+    r.error = s.error().message;
+    return r;
+  }
   if (!point.allFinite()) {
     r.error = "the point is not finite";
     return r;
@@ -242,6 +261,10 @@ QueryResult QueryPoint(const SpatialDatabase& db, const Eigen::Vector3d& point, 
 
 QueryResult QueryElement(const SpatialDatabase& db, const std::string& name_or_guid, const QueryOptions& o) {
   QueryResult r;
+  if (Status s = o.Check(); !s) {
+    r.error = s.error().message;
+    return r;
+  }
   const auto e = db.cad().FindElement(name_or_guid);
   if (!e) {
     r.error = "no element named '" + name_or_guid + "' (by name or GlobalId) in the model";

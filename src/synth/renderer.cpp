@@ -1,11 +1,10 @@
 #include "plumbline/synth/renderer.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
-#include <thread>
 
 #include "plumbline/synth/shading.hpp"
+#include "plumbline/util/parallel.hpp"
 
 namespace plumbline {
 
@@ -27,6 +26,8 @@ std::optional<RayHit> CastPixel(const RayCaster& scene, const Camera& camera,
 
 RenderedView RenderView(const RayCaster& scene, const Camera& camera, const Rigid3d& cam_from_cad,
                         const RenderOptions& options) {
+  const Status valid = options.Check();  // no message channel: bad options are the caller's error
+  PLUMBLINE_CHECK(valid.ok(), valid.error().message);
   RenderedView out;
   out.width = camera.width;
   out.height = camera.height;
@@ -39,40 +40,33 @@ RenderedView RenderView(const RayCaster& scene, const Camera& camera, const Rigi
   const Eigen::Quaterniond cad_from_cam = cam_from_cad.rotation.conjugate();
   const Eigen::Vector3d forward = cad_from_cam * Eigen::Vector3d::UnitZ();
 
-  std::atomic<int> next_row{0};
-  auto worker = [&]() {
-    for (int v; (v = next_row.fetch_add(1)) < camera.height;) {
-      for (int u = 0; u < camera.width; ++u) {
-        const size_t idx = static_cast<size_t>(v) * camera.width + u;
-        Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-        for (int sy = 0; sy < ss; ++sy)
-          for (int sx = 0; sx < ss; ++sx) {
-            // Sub-pixel grid; with ss odd the middle sample is the pixel centre.
-            const Eigen::Vector2d px(u + (sx + 0.5) / ss - 0.5, v + (sy + 0.5) / ss - 0.5);
-            const Eigen::Vector3d dir = cad_from_cam * camera.RayFromPixel(px);
-            const auto hit = scene.FirstHit(centre, dir);
-            sum += hit ? ShadeSurface(MaterialOfHit(scene.model(), *hit), hit->point, hit->normal, dir)
-                       : ShadeSky(dir);
-          }
-        sum /= static_cast<float>(ss * ss);
-        for (int c = 0; c < 3; ++c) {
-          const float value = std::clamp(sum[2 - c], 0.f, 1.f);  // RGB -> BGR
-          out.bgr[idx * 3 + c] = static_cast<std::uint8_t>(std::lround(value * 255.f));
+  // Rows one at a time (ParallelFor): each pixel is written by one row only, so the image does not
+  // depend on the thread count.
+  ParallelFor(camera.height, options.threads, [&](int v) {
+    for (int u = 0; u < camera.width; ++u) {
+      const size_t idx = static_cast<size_t>(v) * camera.width + u;
+      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+      for (int sy = 0; sy < ss; ++sy)
+        for (int sx = 0; sx < ss; ++sx) {
+          // Sub-pixel grid; with ss odd the middle sample is the pixel centre.
+          const Eigen::Vector2d px(u + (sx + 0.5) / ss - 0.5, v + (sy + 0.5) / ss - 0.5);
+          const Eigen::Vector3d dir = cad_from_cam * camera.RayFromPixel(px);
+          const auto hit = scene.FirstHit(centre, dir);
+          sum += hit ? ShadeSurface(MaterialOfHit(scene.model(), *hit), hit->point, hit->normal, dir)
+                     : ShadeSky(dir);
         }
-        const auto hit = scene.FirstHit(centre, cad_from_cam * camera.RayFromPixel({u, v}));
-        if (hit) {
-          out.labels[idx] = hit->element;
-          out.depth[idx] = static_cast<float>((hit->point - centre).dot(forward));
-        }
+      sum /= static_cast<float>(ss * ss);
+      for (int c = 0; c < 3; ++c) {
+        const float value = std::clamp(sum[2 - c], 0.f, 1.f);  // RGB -> BGR
+        out.bgr[idx * 3 + c] = static_cast<std::uint8_t>(std::lround(value * 255.f));
+      }
+      const auto hit = scene.FirstHit(centre, cad_from_cam * camera.RayFromPixel({u, v}));
+      if (hit) {
+        out.labels[idx] = hit->element;
+        out.depth[idx] = static_cast<float>((hit->point - centre).dot(forward));
       }
     }
-  };
-  const int threads = options.threads > 0 ? options.threads
-                                          : std::max(1u, std::thread::hardware_concurrency());
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
-  worker();
-  for (auto& t : pool) t.join();
+  });
   return out;
 }
 

@@ -8,6 +8,7 @@
 
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/cad/ray_caster.hpp"
+#include "plumbline/cad/visibility.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/synth/building.hpp"
 #include "plumbline/synth/flight.hpp"
@@ -45,9 +46,9 @@ std::optional<Eigen::Vector2d> VisibleCorner(const RayCaster& scene, const Camer
   if (!px || px->x() < margin || px->y() < margin || px->x() > cam.width - 1 - margin ||
       px->y() > cam.height - 1 - margin)
     return std::nullopt;
-  const Eigen::Vector3d centre = cam_from_cad.Center();
-  const double dist = (p - centre).norm();
-  if (scene.Occluded(centre, p - centre, 0.0, dist - 0.01)) return std::nullopt;
+  // The image test above stays its own: its far edge, width - 1 - margin, counts as inside, where
+  // the visibility test's (Camera::IsInside's) does not.
+  if (!Unoccluded(scene, KeyframeView(cam_from_cad, cam), p, {.occlusion_margin_m = 0.01})) return std::nullopt;
   return px;
 }
 
@@ -90,6 +91,7 @@ Status WriteJpeg(const fs::path& path, const RenderedView& view, int quality) {
 
 Result<SynthReport> GenerateSite(const SiteConfig& config, const fs::path& out_dir,
                                  const SynthOptions& options) {
+  if (Status s = options.Check(); !s) return s.error();
   const auto t_start = std::chrono::steady_clock::now();
   if (const std::string why = ValidateSiteConfig(config); !why.empty())
     return Error{"config: " + why};

@@ -9,8 +9,9 @@
 #include <cstdint>
 #include <numbers>
 
-#include "image_projector.hpp"
-#include "parallel.hpp"
+#include "plumbline/cad/visibility.hpp"
+#include "plumbline/geometry/image_projector.hpp"
+#include "plumbline/util/parallel.hpp"
 
 namespace plumbline::texture_detail {
 namespace {
@@ -137,6 +138,16 @@ std::vector<CellRect> SplitSeenCells(const std::vector<std::uint8_t>& seen, int 
   return out;
 }
 
+// Every keyframe's pose as the visibility test takes it, through its camera's projector.
+std::vector<KeyframeView> KeyframeViews(const SpatialDatabase& db, const std::vector<ImageProjector>& projectors) {
+  std::vector<KeyframeView> views;
+  for (std::size_t k = 0; k < projectors.size(); ++k) {
+    const auto& g = db.Geometry(k);
+    views.emplace_back(g.R, g.t, g.centre, db.CameraOf(k), &projectors[k]);
+  }
+  return views;
+}
+
 }  // namespace
 
 Rigid3d CadFromPlane(const Eigen::Vector3d& right, const Eigen::Vector3d& down, const Eigen::Vector3d& outward,
@@ -154,14 +165,16 @@ std::vector<int> FrustumKeyframes(const SpatialDatabase& db, const TexturePlane&
       samples.push_back(tp.cad_from_plane *
                         Eigen::Vector3d(tp.width_m * i / (n_side - 1), tp.height_m * j / (n_side - 1), 0));
   const Eigen::Vector3d origin = tp.cad_from_plane.translation;
+  const VisibilityOptions in_image{.margin_px = 0};
   std::vector<int> keyframes;
   for (size_t k = 0; k < db.project().keyframe_cam_from_cad.size(); ++k) {
     if (db.Excluded(k)) continue;  // its pose disagrees with the model (keyframe_check.hpp)
     const auto& g = db.Geometry(k);
     if (tp.outward_normal.dot(g.centre - origin) <= 0) continue;  // behind the face
     const ImageProjector projector(db.CameraOf(k));
+    const KeyframeView view(g.R, g.t, g.centre, db.CameraOf(k), &projector);
     for (const auto& s : samples)
-      if (projector.Project(g.R * s + g.t, 0)) {
+      if (ProjectIntoView(view, s, in_image).visible()) {
         keyframes.push_back(static_cast<int>(k));
         break;
       }
@@ -180,6 +193,9 @@ std::vector<TexturePlane> FindCadFaceCharts(const SpatialDatabase& db, const Reg
   std::vector<ImageProjector> projectors;
   projectors.reserve(keyframe_count);
   for (int k = 0; k < keyframe_count; ++k) projectors.emplace_back(db.CameraOf(k));
+  const std::vector<KeyframeView> views = KeyframeViews(db, projectors);
+  const VisibilityOptions visibility{
+      .margin_px = 1.0, .occlusion_margin_m = options.cad_face_occlusion_margin_m, .min_cos_grazing = cos_min};
   std::vector<Rigid3d> plane_from_cad;
   for (const auto& p : planes) plane_from_cad.push_back(p.cad_from_plane.inverse());
 
@@ -196,14 +212,8 @@ std::vector<TexturePlane> FindCadFaceCharts(const SpatialDatabase& db, const Reg
     return false;
   };
   auto seen = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
-    for (int k = 0; k < keyframe_count; ++k) {
-      const auto& g = db.Geometry(k);
-      const Eigen::Vector3d to_camera = g.centre - p;
-      const double distance = to_camera.norm();
-      if (to_camera.dot(n) < cos_min * distance) continue;
-      if (!projectors[k].Project(g.R * p + g.t, 1.0)) continue;
-      if (!db.scene().Occluded(g.centre, -to_camera, 0, distance - options.cad_face_occlusion_margin_m)) return true;
-    }
+    for (int k = 0; k < keyframe_count; ++k)
+      if (Visibility(db.scene(), views[k], p, n, visibility).visible()) return true;
     return false;
   };
 

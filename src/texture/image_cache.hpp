@@ -10,6 +10,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "plumbline/image/bilinear.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
 #include "plumbline/util/result.hpp"
 
@@ -35,18 +36,11 @@ class KeyframeImageCache {
 // Bilinear sample of a BGR 8-bit image at a pixel position (pixel centres at integers), clamped
 // at the border.
 inline cv::Vec3f SampleBilinear(const cv::Mat& image, double u, double v) {
-  const int w = image.cols, h = image.rows;
-  u = std::min(std::max(u, 0.0), w - 1.0);
-  v = std::min(std::max(v, 0.0), h - 1.0);
-  const int x0 = std::min(static_cast<int>(u), w - 2 < 0 ? 0 : w - 2);
-  const int y0 = std::min(static_cast<int>(v), h - 2 < 0 ? 0 : h - 2);
-  const int x1 = std::min(x0 + 1, w - 1), y1 = std::min(y0 + 1, h - 1);
-  const float a = static_cast<float>(u - x0), b = static_cast<float>(v - y0);
-  const cv::Vec3b* r0 = image.ptr<cv::Vec3b>(y0);
-  const cv::Vec3b* r1 = image.ptr<cv::Vec3b>(y1);
+  const BilinearTaps<float> t = ClampedBilinearTaps<float>(u, v, image.cols, image.rows);
+  const cv::Vec3b* r0 = image.ptr<cv::Vec3b>(t.y0);
+  const cv::Vec3b* r1 = image.ptr<cv::Vec3b>(t.y1);
   cv::Vec3f out;
-  for (int c = 0; c < 3; ++c)
-    out[c] = (1 - b) * ((1 - a) * r0[x0][c] + a * r0[x1][c]) + b * ((1 - a) * r1[x0][c] + a * r1[x1][c]);
+  for (int c = 0; c < 3; ++c) out[c] = t.Mix(r0[t.x0][c], r0[t.x1][c], r1[t.x0][c], r1[t.x1][c]);
   return out;
 }
 

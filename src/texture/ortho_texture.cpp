@@ -17,8 +17,9 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/stitching/detail/blenders.hpp>
 
-#include "image_projector.hpp"
-#include "parallel.hpp"
+#include "plumbline/cad/visibility.hpp"
+#include "plumbline/geometry/image_projector.hpp"
+#include "plumbline/util/parallel.hpp"
 #include "plane_texture.hpp"
 #include "view_alignment.hpp"
 #include "window_openings.hpp"
@@ -28,10 +29,8 @@ namespace {
 
 struct View {
   int keyframe = -1;
-  Eigen::Matrix3d R;  // cam_from_cad
-  Eigen::Vector3d t, centre;
+  KeyframeView view;  // the spatial database's pose, through the camera's guarded projector
   double focal = 0;
-  const ImageProjector* projector = nullptr;
   const ViewCorrection* correction = nullptr;  // AlignViews' image-space correction, if any
 
   // Where the texture samples a point that projects to px (view_alignment.hpp).
@@ -48,30 +47,31 @@ struct TexelGrid {
   }
 };
 
-// Whether view v sees texel point p, and how well (score > 0), ignoring occlusion.
+// Whether view v sees texel point p, and how well (score > 0), ignoring occlusion. The obliqueness
+// is tested here, not by the visibility test: its cosine is the score's.
 double ViewScore(const View& v, const TexelGrid& grid, const Eigen::Vector3d& p, double cos_min, double margin,
                  Eigen::Vector2d* pixel) {
-  const Eigen::Vector3d to_camera = v.centre - p;
+  const Eigen::Vector3d to_camera = v.view.centre - p;
   const double distance = to_camera.norm();
   const double cos_angle = to_camera.dot(grid.outward) / distance;
   if (cos_angle < cos_min) return 0;
-  const auto px = v.projector->Project(v.R * p + v.t, margin);
-  if (!px) return 0;
+  const VisibilityResult px = ProjectIntoView(v.view, p, {.margin_px = margin});
+  if (!px.visible()) return 0;
   if (v.correction) {
-    // Colour is sampled at the corrected pixel: that one must be inside the image too.
-    const Eigen::Vector2d at = v.Corrected(*px);
-    const Camera& camera = v.projector->camera();
+    // Colour is sampled at the corrected pixel: that one must be inside the image too (the
+    // projector's rule, far edge included).
+    const Eigen::Vector2d at = v.Corrected(px.pixel);
+    const Camera& camera = *v.view.camera;
     if (at.x() < margin - 0.5 || at.y() < margin - 0.5 || at.x() > camera.width - 0.5 - margin ||
         at.y() > camera.height - 0.5 - margin)
       return 0;
   }
-  *pixel = *px;
+  *pixel = px.pixel;
   return v.focal * cos_angle * cos_angle / distance;
 }
 
 bool Unoccluded(const RayCaster& scene, const View& v, const Eigen::Vector3d& p, double margin_m) {
-  const Eigen::Vector3d d = p - v.centre;
-  return !scene.Occluded(v.centre, d, 0, d.norm() - margin_m);
+  return plumbline::Unoccluded(scene, v.view, p, {.occlusion_margin_m = margin_m});
 }
 
 // The texel's colour in a view: the mean of samples_per_axis^2 bilinear samples spread over the
@@ -89,8 +89,8 @@ cv::Vec3f SampleTexel(const cv::Mat& img, const View& v, const TexelGrid& grid, 
     for (int sx = 0; sx < samples_per_axis; ++sx) {
       const Eigen::Vector3d q = p + (((sx + 0.5) / samples_per_axis - 0.5) * grid.texel) * grid.right +
                                 (((sy + 0.5) / samples_per_axis - 0.5) * grid.texel) * grid.down;
-      const auto px = v.projector->Project(v.R * q + v.t, 0);
-      const Eigen::Vector2d at = v.Corrected(px ? *px : centre_px);
+      const VisibilityResult px = ProjectIntoView(v.view, q, {.margin_px = 0});
+      const Eigen::Vector2d at = v.Corrected(px.visible() ? px.pixel : centre_px);
       sum += SampleBilinear(img, at.x(), at.y());
       ++n;
     }
@@ -118,7 +118,8 @@ std::vector<View> ViewsOf(const SpatialDatabase& db, const TexturePlane& plane, 
   for (int k : plane.keyframes) {
     projectors->emplace_back(db.CameraOf(k));
     const auto& g = db.Geometry(k);
-    views.push_back({k, g.R, g.t, g.centre, 0.5 * (db.CameraOf(k).fx + db.CameraOf(k).fy), &projectors->back()});
+    views.push_back({k, KeyframeView(g.R, g.t, g.centre, db.CameraOf(k), &projectors->back()),
+                     0.5 * (db.CameraOf(k).fx + db.CameraOf(k).fy)});
     if (corrections && k < static_cast<int>(corrections->keyframes.size()))
       views.back().correction = &corrections->keyframes[k];
   }
@@ -189,7 +190,7 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
   constexpr double kOpeningSlackM = 0.005;
   auto visible = [&](const View& v, const Eigen::Vector3d& p, double margin_m) {
     if (!host_from_cad) return Unoccluded(scene, v, p, margin_m);
-    const auto entry = EntryThroughOpening(*plane.through, *host_from_cad, v.centre, p, kOpeningSlackM);
+    const auto entry = EntryThroughOpening(*plane.through, *host_from_cad, v.view.centre, p, kOpeningSlackM);
     if (!entry) return false;
     return Unoccluded(scene, v, plane.through->host_cad_from_plane * Eigen::Vector3d(entry->x(), entry->y(), 0),
                       options.occlusion_margin_m);
@@ -284,7 +285,7 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
       for (int i = r.x; i < r.x + r.width; ++i) {
         if (row[i] != v) continue;
         const Eigen::Vector3d p = sample_point(i, j);
-        Eigen::Vector2d px = *views[v].projector->Project(views[v].R * p + views[v].t, margin_px);
+        Eigen::Vector2d px = ProjectIntoView(views[v].view, p, {.margin_px = margin_px}).pixel;
         const cv::Vec3f c = SampleTexel(img, views[v], grid, p, px, options.texel_samples);
         dst[i] = cv::Vec3b(cv::saturate_cast<uchar>(c[0]), cv::saturate_cast<uchar>(c[1]),
                            cv::saturate_cast<uchar>(c[2]));

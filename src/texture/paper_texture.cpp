@@ -16,7 +16,8 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/stitching.hpp>
 
-#include "image_projector.hpp"
+#include "plumbline/cad/visibility.hpp"
+#include "plumbline/geometry/image_projector.hpp"
 #include "plane_texture.hpp"
 
 namespace plumbline::texture_detail {
@@ -36,15 +37,15 @@ const char* StitcherStatusName(cv::Stitcher::Status s) {
 double VisibleFraction(const SpatialDatabase& db, const TexturePlane& plane, int k) {
   const ImageProjector projector(db.CameraOf(k));
   const auto& g = db.Geometry(k);
+  const KeyframeView view(g.R, g.t, g.centre, db.CameraOf(k), &projector);
+  const VisibilityOptions visibility{.margin_px = 0, .occlusion_margin_m = 0.03};
   constexpr int kSide = 8;
   int seen = 0;
   for (int a = 0; a < kSide; ++a)
     for (int b = 0; b < kSide; ++b) {
       const Eigen::Vector3d p = plane.cad_from_plane * Eigen::Vector3d(plane.width_m * (a + 0.5) / kSide,
                                                                         plane.height_m * (b + 0.5) / kSide, 0);
-      if (!projector.Project(g.R * p + g.t, 0)) continue;
-      const Eigen::Vector3d d = p - g.centre;
-      if (!db.scene().Occluded(g.centre, d, 0, d.norm() - 0.03)) ++seen;
+      if (Visibility(db.scene(), view, p, std::nullopt, visibility).visible()) ++seen;
     }
   return seen / double(kSide * kSide);
 }

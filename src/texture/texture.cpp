@@ -42,6 +42,10 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
   TextureReport& r = report ? *report : local;
   r = TextureReport{};
   r.method = options.method;
+  if (Status s = options.Check(); !s) {
+    r.message = s.error().message;
+    return s.error();
+  }
   PLUMBLINE_CHECK(options.texel_size_m > 0 && std::isfinite(options.texel_size_m), "texel size must be positive");
   auto progress = [&](const char* stage, int done, int total) {
     if (options.progress) options.progress(stage, done, total);

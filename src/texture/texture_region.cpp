@@ -70,6 +70,7 @@ std::string TexturePlane::ChartName() const {
 }
 
 Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, const RegionOptions& options) {
+  if (Status s = options.Check(); !s) return s.error();
   const ProjectData& project = db.project();
   const CadModel& cad = db.cad();
   if (!project.registered) return Error{"the project is not registered (run plumbline register first)"};

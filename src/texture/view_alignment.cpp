@@ -22,9 +22,11 @@
 #include <Eigen/SparseCholesky>
 #include <opencv2/imgproc.hpp>
 
-#include "image_projector.hpp"
+#include "plumbline/cad/visibility.hpp"
+#include "plumbline/geometry/image_projector.hpp"
+#include "plumbline/image/bilinear.hpp"
 #include "plane_texture.hpp"
-#include "parallel.hpp"
+#include "plumbline/util/parallel.hpp"
 
 namespace plumbline::texture_detail {
 namespace {
@@ -44,13 +46,6 @@ constexpr double kLkStepSamples = 0.005;  // converged when a step is below this
 // deviates from the design by centimetres (its window openings are wider than the CAD's).
 constexpr double kClearanceM = 0.2;
 
-struct AlignView {
-  int keyframe = -1;
-  Eigen::Matrix3d R;
-  Eigen::Vector3d t, centre;
-  const ImageProjector* projector = nullptr;
-};
-
 struct PlaneFrame {
   Eigen::Vector3d origin, right, down, outward;
   Eigen::Vector3d At(double x, double y) const { return origin + x * right + y * down; }
@@ -59,19 +54,28 @@ struct PlaneFrame {
 // Whether view v sees the facade surface at plane point p: on the outer side within cos_min, inside
 // the image by margin_px, and the first CAD hit on its ray near p (neither occluded nor looking
 // into an opening, whose glass and reveals lie off the plane and move with parallax).
-bool SeesSurface(const RayCaster& scene, const AlignView& v, const PlaneFrame& f, const Eigen::Vector3d& p,
+bool SeesSurface(const RayCaster& scene, const KeyframeView& v, const PlaneFrame& f, const Eigen::Vector3d& p,
                  double cos_min, double margin_px) {
+  const VisibilityOptions in_view{.margin_px = margin_px, .min_cos_grazing = cos_min};
+  if (!FacesView(v, p, f.outward, in_view) || !ProjectIntoView(v, p, in_view).visible()) return false;
+  // Not an occlusion test (Unoccluded): the first hit must be the surface itself, not the glass or
+  // the reveals behind an opening.
   const Eigen::Vector3d to_camera = v.centre - p;
   const double d = to_camera.norm();
-  if (to_camera.dot(f.outward) < cos_min * d) return false;
-  if (!v.projector->Project(v.R * p + v.t, margin_px)) return false;
   const auto hit = scene.FirstHit(v.centre, -to_camera / d, 0, d + kSurfaceMarginM);
   return hit && hit->distance > d - kSurfaceMarginM;
 }
 
+// The pixel of p through the field-of-view guard alone: the linearisation at a patch centre may
+// reach past the image border.
+std::optional<Eigen::Vector2d> ProjectGuarded(const KeyframeView& v, const Eigen::Vector3d& p) {
+  const VisibilityResult r = ProjectIntoView(v, p, {.margin_px = -1e6});
+  return r.visible() ? std::optional<Eigen::Vector2d>(r.pixel) : std::nullopt;
+}
+
 // The n x n patch with top-left (x0, y0) (plane metres) of view v's image, grey (CV_32F), and the
 // samples v sees on the surface (CV_8U, 255).
-void RenderPatch(const cv::Mat& bgr, const AlignView& v, const ViewCorrection& correction, const PlaneFrame& f,
+void RenderPatch(const cv::Mat& bgr, const KeyframeView& v, const ViewCorrection& correction, const PlaneFrame& f,
                  const RayCaster& scene, double x0, double y0, double sample, int n, double cos_min, cv::Mat* grey,
                  cv::Mat* mask) {
   grey->create(n, n, CV_32F);
@@ -81,12 +85,12 @@ void RenderPatch(const cv::Mat& bgr, const AlignView& v, const ViewCorrection& c
     std::uint8_t* m = mask->ptr<std::uint8_t>(j);
     for (int i = 0; i < n; ++i) {
       const Eigen::Vector3d p = f.At(x0 + (i + 0.5) * sample, y0 + (j + 0.5) * sample);
-      const auto px = v.projector->Project(v.R * p + v.t, 1);
-      if (!px) {
+      const VisibilityResult px = ProjectIntoView(v, p, {.margin_px = 1});
+      if (!px.visible()) {
         g[i] = 0;
         continue;
       }
-      const Eigen::Vector2d q = *px + correction.At(*px);
+      const Eigen::Vector2d q = px.pixel + correction.At(px.pixel);
       const cv::Vec3f c = SampleBilinear(bgr, q.x(), q.y());
       g[i] = 0.114f * c[0] + 0.587f * c[1] + 0.299f * c[2];
       m[i] = 255;
@@ -112,12 +116,10 @@ void RenderPatch(const cv::Mat& bgr, const AlignView& v, const ViewCorrection& c
                 cv::Rect(0, 0, n, n)) = 0;
 }
 
+// A grey patch's bilinear value; MeasureShift samples at least 4 samples inside the patch (its
+// mask's border exceeds the largest shift), where the sampler's clamping never acts.
 inline float Bilinear(const cv::Mat& img, double x, double y) {
-  const int x0 = static_cast<int>(std::floor(x)), y0 = static_cast<int>(std::floor(y));
-  const float a = static_cast<float>(x - x0), b = static_cast<float>(y - y0);
-  const float* r0 = img.ptr<float>(y0);
-  const float* r1 = img.ptr<float>(y0 + 1);
-  return (1 - b) * ((1 - a) * r0[x0] + a * r0[x0 + 1]) + b * ((1 - a) * r1[x0] + a * r1[x0 + 1]);
+  return InterpolateBilinear<float>(x, y, img.cols, img.rows, [&](int i, int j) { return img.ptr<float>(j)[i]; });
 }
 
 // The shift t (samples) with a(x) ~ gain * b(x + t) + bias over the mask, and the normalised
@@ -222,12 +224,12 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
   corrections.keyframes.resize(keyframe_count);
   std::vector<ImageProjector> projectors;
   projectors.reserve(keyframe_count);
-  std::vector<AlignView> views(keyframe_count);
+  std::vector<KeyframeView> views;
   for (int k = 0; k < keyframe_count; ++k) {
     const Camera& camera = db.CameraOf(k);
     projectors.emplace_back(camera);
     const auto& g = db.Geometry(k);
-    views[k] = {k, g.R, g.t, g.centre, &projectors.back()};
+    views.emplace_back(g.R, g.t, g.centre, camera, &projectors.back());
     corrections.keyframes[k].principal_px = Eigen::Vector2d(camera.cx, camera.cy);
     corrections.keyframes[k].focal_px = 0.5 * (camera.fx + camera.fy);
   }
@@ -253,7 +255,7 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
     const int m = static_cast<int>(plane.keyframes.size());
     std::vector<std::vector<std::uint8_t>> seen(m, std::vector<std::uint8_t>(nx * ny, 0));
     ParallelFor(m, options.threads, [&](int a) {
-      const AlignView& v = views[plane.keyframes[a]];
+      const KeyframeView& v = views[plane.keyframes[a]];
       for (int cy = 0; cy < ny; ++cy)
         for (int cx = 0; cx < nx; ++cx)
           seen[a][cy * nx + cx] =
@@ -390,8 +392,8 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
         const double cx = job.x0 + 0.5 * patch_m, cy = job.y0 + 0.5 * patch_m, h = 0.01;
         double scale_sum = 0;
         for (int side = 0; side < 2; ++side) {
-          const AlignView& v = views[side == 0 ? job.u : job.v];
-          auto project = [&](double x, double y) { return v.projector->Project(v.R * f.At(x, y) + v.t, -1e6); };
+          const KeyframeView& v = views[side == 0 ? job.u : job.v];
+          auto project = [&](double x, double y) { return ProjectGuarded(v, f.At(x, y)); };
           const auto c = project(cx, cy), xp = project(cx + h, cy), xm = project(cx - h, cy),
                      yp = project(cx, cy + h), ym = project(cx, cy - h);
           if (!c || !xp || !xm || !yp || !ym) return;

@@ -31,14 +31,14 @@ gtest_discover_tests(app_gui_test DISCOVERY_TIMEOUT 60
 # The registration wizard's work, without a window, on the tiny site; File > New project and
 # Locate without a window (new_project_test.cpp, with a fake colmap).
 add_executable(wizard_test wizard_test.cpp new_project_test.cpp)
-target_link_libraries(wizard_test PRIVATE plumbline_app_core opencv_core opencv_imgcodecs GTest::gtest_main)
+target_link_libraries(wizard_test PRIVATE plumbline_eval plumbline_app_core opencv_core opencv_imgcodecs GTest::gtest_main)
 target_compile_definitions(wizard_test PRIVATE TINY_SITE="${APP_TINY_SITE}")
 gtest_discover_tests(wizard_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
 
 # Issue 7 in the window (app_fly_gui_test.cpp): the inspection region, texturing, the
 # fly-through checked frame by frame against the texture module's CPU ray tracer.
 add_executable(app_fly_gui_test app_fly_gui_test.cpp)
-target_link_libraries(app_fly_gui_test PRIVATE plumbline_texture plumbline_synth plumbline_project
+target_link_libraries(app_fly_gui_test PRIVATE plumbline_eval plumbline_texture plumbline_synth plumbline_project
   nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs GTest::gtest_main)
 target_compile_definitions(app_fly_gui_test PRIVATE
   PLUMBLINE_APP="$<TARGET_FILE:plumbline-app>"

@@ -21,7 +21,7 @@
 #include "plumbline/spatial/spatial_database.hpp"
 #include "plumbline/inputs/site.hpp"
 #include "plumbline/texture/texture.hpp"
-#include "plumbline/texture/texture_eval.hpp"
+#include "plumbline/eval/texture_eval.hpp"
 
 namespace plumbline {
 namespace {

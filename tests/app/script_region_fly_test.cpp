@@ -1,11 +1,13 @@
-// The region, texturing and fly-through script commands (src/app/script_region_fly.hpp) parse
-// with their numbers and words, and nonsense fails before the window opens, naming the line.
+// The region, texturing and fly-through script commands (src/app/script_region_fly.hpp) and the
+// hold of the fly-through's keys (script_input.hpp) parse with their numbers and words, and
+// nonsense fails before the window opens, naming the line.
 #include "script_region_fly.hpp"
 
 #include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
 
 #include "script.hpp"
+#include "script_input.hpp"
 
 namespace plumbline::app {
 namespace {

@@ -1,9 +1,12 @@
 // Script parsing (src/app/script.hpp): every command of the documented set parses with its
 // numbers and words; typos fail with the source and line.
+#include <GLFW/glfw3.h>
 #include <gtest/gtest.h>
 
 #include "script.hpp"
-#include "script_project.hpp"
+#include "script_input.hpp"
+#include "script_view.hpp"
+#include "script_wizard.hpp"
 
 namespace plumbline::app {
 namespace {
@@ -63,7 +66,7 @@ TEST(Script, AMissingFileIsAnErrorNamingIt) {
   EXPECT_NE(r.error().message.find("/no/such/script.txt"), std::string::npos);
 }
 
-// The wizard's commands (script_project.hpp), place mode included: a typo fails before the window
+// The wizard's commands (script_wizard.hpp), place mode included: a typo fails before the window
 // opens, as other commands do.
 TEST(Script, WizardCommandsAreCheckedWhenParsed) {
   const Result<std::vector<ScriptCommand>> r =
@@ -78,7 +81,9 @@ TEST(Script, WizardCommandsAreCheckedWhenParsed) {
     const char* expect;
   };
   const Case cases[] = {
-      {"wizard plase\n", "s.txt:1: wizard: 'plase' is not run"},
+      {"wizard plase\n",
+       "s.txt:1: wizard: 'plase' is not run, accept [PATH], undo, reset, again, place, "
+       "keyframe NAME or cancel"},
       {"wizard keyframe\n", "wizard keyframe: give the keyframe's image or id"},
       {"wizard place now\n", "wizard place takes no argument"},
   };
@@ -87,6 +92,50 @@ TEST(Script, WizardCommandsAreCheckedWhenParsed) {
     ASSERT_FALSE(bad.ok()) << c.text;
     EXPECT_NE(bad.error().message.find(c.expect), std::string::npos) << bad.error().message;
   }
+}
+
+// The messages a script's author reads, word for word.
+TEST(Script, ErrorMessagesInFull) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"quit now\n",
+       "s.txt:1: 'quit now': wrong arguments for quit (see docs/workstation.md, \"Scripts\")"},
+      {"open  \n", "s.txt:1: open needs an argument"},
+      {"drag 1 2 3 4 5 up\n", "s.txt:1: button 'up' is not left, right or middle"},
+      {"toggle edges 1\n", "s.txt:1: toggle edges '1': expected on or off"},
+      {"mode fly\n", "s.txt:1: mode 'fly' is not inspect, measure or register"},
+      {"wizard undo 2\n", "s.txt:1: wizard undo takes no argument"},
+      {"wizard accept\nwizard keyframe 1 2\n",
+       "s.txt:2: 'wizard keyframe 1 2': wrong arguments for wizard (see docs/workstation.md, "
+       "\"Scripts\")"},
+  };
+  for (const auto& [text, expect] : cases) {
+    const Result<std::vector<ScriptCommand>> r = ParseScript(text, "s.txt");
+    ASSERT_FALSE(r.ok()) << text;
+    EXPECT_EQ(r.error().message, expect);
+  }
+  EXPECT_TRUE(ParseScript("wizard accept\nwizard accept /p.plumbline\n", "s.txt").ok());
+}
+
+// What the player reads from a command's words: keys, buttons, modes and layers.
+TEST(Script, WordsBecomeKeysButtonsModesAndLayers) {
+  bool ctrl = false, shift = false, alt = false;
+  EXPECT_EQ(ParseKey("ctrl+s", &ctrl, &shift, &alt), GLFW_KEY_S);
+  EXPECT_TRUE(ctrl);
+  EXPECT_FALSE(shift || alt);
+  EXPECT_EQ(ParseKey("escape", &ctrl, &shift, &alt), GLFW_KEY_ESCAPE);
+  EXPECT_EQ(ParseKey("shift+alt+7", &ctrl, &shift, &alt), GLFW_KEY_7);
+  EXPECT_TRUE(shift && alt);
+  EXPECT_EQ(ParseKey("hyper+s", &ctrl, &shift, &alt), -1);
+  EXPECT_EQ(ParseKey("f13", &ctrl, &shift, &alt), -1);
+  EXPECT_EQ(MouseButton({}), 0);
+  EXPECT_EQ(MouseButton({"right"}), 1);
+  EXPECT_EQ(MouseButton({"middle"}), 2);
+  EXPECT_EQ(ModeFromName("measure"), Mode::kMeasure);
+  EXPECT_EQ(ModeFromName("register"), Mode::kRegister);
+  EXPECT_EQ(ModeFromName("inspect"), Mode::kInspect);
+  EXPECT_EQ(LayerByName("snap"), &Layers::corner_snap);
+  EXPECT_EQ(LayerByName("windows"), &Layers::windows);
+  EXPECT_EQ(LayerByName("roof"), nullptr);
 }
 
 // `wizard keyframe NAME|ID`: digits are an id, anything else an image (stored name or file name).

@@ -14,6 +14,7 @@
 #include "model_mesh.hpp"
 #include "plumbline/metric/measure.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
+#include "plumbline/eval/registration_truth.hpp"
 #include "plumbline/inputs/site.hpp"
 
 namespace plumbline::app {

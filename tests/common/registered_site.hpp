@@ -8,8 +8,7 @@
 #include <string>
 
 #include "plumbline/cad/cad_io.hpp"
-#include "plumbline/spatial/project_planes.hpp"
-#include "plumbline/registration/register.hpp"
+#include "plumbline/metric/register_project.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
 #include "plumbline/inputs/site.hpp"
@@ -32,20 +31,18 @@ inline std::unique_ptr<RegisteredSite> RegisterSite(const std::string& dir, bool
   auto cad = LoadCadModel(site->cad_model);
   EXPECT_TRUE(map.ok() && cad.ok());
   const RayCaster scene(*cad);
-  RegistrationInput in;
-  in.map = &*map;
-  in.cad = &scene;
-  in.images_dir = site->images_dir;
-  in.clicks = *ReadClicksJson(site->ground_truth);
-  const RegistrationReport r = RegisterMap(in);
-  EXPECT_TRUE(r.success) << r.message;
-  // The uncertainty keys the measurement reads, as `plumbline register` writes them.
-  const std::string uncertainty =
-      "{\"uncertainty\": {\"scale_sigma_rel\": " + std::to_string(r.refine.scale_sigma_rel) +
-      ", \"translation_sigma_m\": " + std::to_string(r.refine.translation_sigma_m) + "}}";
-  ProjectData p = MakeRegisteredProject(*map, {r.method, r.cad_from_map, uncertainty}, site->dir.string(),
-                                        site->cad_model.string(), site->images_dir.string());
-  if (fit_planes) FitProjectPlanes(&p);
+  ProjectData p;
+  p.site_dir = site->dir.string();
+  p.cad_model = site->cad_model.string();
+  p.images_dir = site->images_dir.string();
+  p.map = *map;
+  // The simulator's map is right by construction: no keyframe check, as `eval paper` does.
+  RegisterProjectOptions options;
+  options.check_keyframes = false;
+  options.fit_planes = fit_planes;
+  const RegisterProjectReport r =
+      RegisterProject(p, *cad, scene, *ReadClicksJson(site->ground_truth), site->images_dir, options);
+  EXPECT_TRUE(r.success()) << r.registration.message;
   auto db = SpatialDatabase::FromData(std::move(p), std::move(*cad));
   EXPECT_TRUE(db.ok()) << db.error().message;
   out->db = std::move(*db);

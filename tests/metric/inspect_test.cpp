@@ -12,7 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../common/registered_site.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/eval/site_truth.hpp"
 
 namespace plumbline {
 namespace {

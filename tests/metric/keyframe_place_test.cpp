@@ -12,10 +12,11 @@
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/inputs/site.hpp"
 #include "plumbline/metric/keyframe_relocalise.hpp"
+#include "plumbline/metric/register_project.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/slam/map_parts.hpp"
 #include "plumbline/spatial/query.hpp"
-#include "plumbline/synth/site.hpp"
+#include "plumbline/eval/site_truth.hpp"
 
 namespace plumbline {
 namespace {
@@ -74,7 +75,7 @@ ProjectData RegisterAndCheck(const SplitSite& s, RegistrationReport* report) {
   RegistrationInput in{&s.map, &scene, s.site.images_dir, *ReadClicksJson(s.site.ground_truth)};
   *report = RegisterMap(in);
   EXPECT_TRUE(report->success) << report->message;
-  ProjectData p = MakeRegisteredProject(s.map, {report->method, report->cad_from_map, RegistrationReportJson(*report)},
+  ProjectData p = MakeRegisteredProject(s.map, RecordOfRegistration(*report),
                                         s.site.dir.string(), s.site.cad_model.string(), s.site.images_dir.string());
   auto db = SpatialDatabase::FromData(p, s.cad);
   EXPECT_TRUE(db.ok());

@@ -1,4 +1,4 @@
-plumbline_test(planes_test SOURCES plane_fit_test.cpp plane_fit_edge_test.cpp LIBS plumbline_planes)
+plumbline_test(planes_test SOURCES plane_fit_test.cpp plane_fit_edge_test.cpp options_check_test.cpp LIBS plumbline_planes)
 
 # Facade planes of a generated paper site (minutes to generate, so not in CI): skipped unless
 # PLUMBLINE_PAPER_SITE names the site folder. See docs/planes.md.

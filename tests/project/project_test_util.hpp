@@ -112,6 +112,12 @@ inline ProjectData MakeSyntheticProject(int num_points = 40, bool registered = t
     p.registration.cad_from_map =
         Sim3d(2.718281828459045, Eigen::Quaterniond(0.9, 0.1, -0.3, 0.2), {12.5, -3.25, 1e-7});
     p.registration.report_json = R"({"method": "refined", "residuals": {"rms_px": 0.31}})";
+    // Typed fields (schema version 6): not derivable from report_json, so a round trip shows them.
+    p.registration.scale_sigma_rel = 1.0 / 3e4;
+    p.registration.rotation_sigma_deg = 0.0123456789;
+    p.registration.translation_sigma_m = 4.2e-3;
+    p.registration.keyframe0 = p.map.keyframes[1].id;
+    p.registration.keyframe1 = p.map.keyframes[2].id;
     ApplyRegistration(p);
     AddSyntheticPlanes(p, rng);
   }
@@ -190,6 +196,11 @@ inline void ExpectProjectsEqual(const ProjectData& want, const ProjectData& got)
   ASSERT_EQ(want.registered, got.registered);
   EXPECT_EQ(want.registration.method, got.registration.method);
   EXPECT_EQ(want.registration.report_json, got.registration.report_json);
+  ExpectSameBits(want.registration.scale_sigma_rel, got.registration.scale_sigma_rel, "scale_sigma_rel");
+  ExpectSameBits(want.registration.rotation_sigma_deg, got.registration.rotation_sigma_deg, "rotation_sigma_deg");
+  ExpectSameBits(want.registration.translation_sigma_m, got.registration.translation_sigma_m, "translation_sigma_m");
+  EXPECT_EQ(want.registration.keyframe0, got.registration.keyframe0);
+  EXPECT_EQ(want.registration.keyframe1, got.registration.keyframe1);
   const Sim3d &ws = want.registration.cad_from_map, &gs = got.registration.cad_from_map;
   ExpectSameBits(ws.scale, gs.scale, "scale");
   ExpectSamePose(Rigid3d(ws.rotation, ws.translation), Rigid3d(gs.rotation, gs.translation),

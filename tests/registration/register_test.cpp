@@ -1,4 +1,5 @@
 // The registration pipeline on the tiny site (ctest fixture synth_generate_tiny).
+#include "plumbline/eval/registration_truth.hpp"
 #include "plumbline/registration/register.hpp"
 
 #include <gtest/gtest.h>

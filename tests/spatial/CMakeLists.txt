@@ -1,7 +1,7 @@
-plumbline_test(spatial_test SOURCES kd_tree_test.cpp LIBS plumbline_spatial)
+plumbline_test(spatial_test SOURCES kd_tree_test.cpp options_check_test.cpp LIBS plumbline_spatial)
 
 add_executable(query_test query_test.cpp)
-target_link_libraries(query_test PRIVATE plumbline_spatial plumbline_registration plumbline_synth plumbline_planes GTest::gtest_main)
+target_link_libraries(query_test PRIVATE plumbline_metric plumbline_spatial plumbline_registration plumbline_synth plumbline_planes GTest::gtest_main)
 target_compile_definitions(query_test PRIVATE TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny")
 gtest_discover_tests(query_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
 

@@ -14,7 +14,7 @@ add_test(NAME synth_generate_tiny_asdesigned
           --set window_asbuilt_width_m=1.8288 --set window_deviation_m=0)
 set_tests_properties(synth_generate_tiny_asdesigned PROPERTIES FIXTURES_SETUP tiny_site TIMEOUT 600)
 
-add_executable(synth_test site_test.cpp building_test.cpp)
+add_executable(synth_test site_test.cpp building_test.cpp options_check_test.cpp)
 target_link_libraries(synth_test PRIVATE plumbline_synth GTest::gtest_main opencv_core opencv_imgcodecs)
 target_compile_definitions(synth_test PRIVATE
   PLUMBLINE_SHARED_DIR="${PLUMBLINE_SHARED_DIR}"

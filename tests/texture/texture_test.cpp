@@ -6,7 +6,7 @@
 
 #include "../common/registered_site.hpp"
 #include "plumbline/synth/building.hpp"
-#include "plumbline/texture/texture_eval.hpp"
+#include "plumbline/eval/texture_eval.hpp"
 
 namespace plumbline {
 namespace {

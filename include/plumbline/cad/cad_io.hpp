@@ -16,6 +16,9 @@ struct CadLoadOptions {
   double metres_per_unit = 0.0;
   // Drop elements of these IFC types (spaces are volumes, not surfaces a camera sees).
   std::vector<std::string> skip_types = {"IfcSpace", "IfcOpeningElement"};
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 // Loads a model; one element per meaningful node (IFC: each typed product node, owning the meshes

@@ -34,6 +34,9 @@ struct InputCheckOptions {
   int list_missing = 5;  // missing image names listed in the message (the count is always given)
   // Called per image checked: done, total.
   std::function<void(int, int)> progress;
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 // Every keyframe's image exists in images_dir and has its camera's size. The error names the

@@ -12,6 +12,8 @@
 #include <utility>
 #include <vector>
 
+#include "plumbline/util/result.hpp"
+
 namespace plumbline {
 
 struct SubprocessOptions {
@@ -30,6 +32,9 @@ struct SubprocessOptions {
   std::filesystem::path log_file;
   int poll_ms = 100;
   int kill_after_ms = 2000;
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct SubprocessResult {

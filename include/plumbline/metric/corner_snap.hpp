@@ -15,6 +15,7 @@
 
 #include "plumbline/image/gray_image.hpp"
 #include "plumbline/metric/window_detector.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline {
 
@@ -25,6 +26,9 @@ struct CornerSnapOptions {
   // The structure tensor's smaller eigenvalue, per pixel of the window, over (grey level)^2: below
   // this the window holds an edge or nothing, not a corner.
   double min_corner_strength = 20;
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct CornerSnap {

@@ -18,6 +18,7 @@
 #include "plumbline/metric/measure.hpp"
 #include "plumbline/metric/window_detector.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline {
 
@@ -35,6 +36,9 @@ struct InspectOptions {
   WindowDetectorOptions detector;
   // Called after each window: windows done, windows in all.
   std::function<void(int done, int total)> progress;
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct WindowInspection {

@@ -15,12 +15,16 @@
 
 #include "plumbline/metric/keyframe_check.hpp"
 #include "plumbline/registration/register.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline {
 
 struct PlaceOptions {
   RegistrationOptions registration;  // method "refined" by default, as for the first registration
   KeyframeCheckOptions check;        // trusted keyframes are filled in from the project
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct PlaceReport {

@@ -19,6 +19,7 @@
 
 #include "plumbline/metric/keyframe_check.hpp"
 #include "plumbline/registration/register.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline {
 
@@ -36,6 +37,9 @@ struct RelocaliseOptions {
   int min_confirmations = 3;
   int min_run_keyframes = 2;   // shorter runs are left excluded (one image proves little)
   KeyframeCheckOptions check;  // for detection, matching and the final check
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct RunRelocalisation {

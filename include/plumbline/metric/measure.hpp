@@ -13,6 +13,7 @@
 #include <Eigen/Core>
 
 #include "plumbline/spatial/spatial_database.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline {
 
@@ -21,6 +22,9 @@ struct MeasureOptions {
   // Registration one-sigma uncertainties; 0 = read them from the project's registration report.
   double scale_sigma_rel = 0, translation_sigma_m = 0;
   double min_cos_incidence = 0.1;  // rays flatter than this to the plane are refused
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct Measurement {

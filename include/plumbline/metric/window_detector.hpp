@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "plumbline/image/gray_image.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline {
 
@@ -39,6 +40,9 @@ struct WindowDetectorOptions {
   // Corner refinement: intersect lines fitted to this fraction of each side next to the corner.
   bool refine_corners = true;
   double refine_side_fraction = 0.3;
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct DetectedWindow {

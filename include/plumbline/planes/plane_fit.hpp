@@ -12,6 +12,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "plumbline/util/result.hpp"
+
 namespace plumbline {
 
 struct Plane {
@@ -32,6 +34,9 @@ struct PlaneFitOptions {
   double cluster_tolerance_m = 0.5;    // Euclidean clustering of a plane's inliers
   int threads = 0;                     // 0 = all hardware threads
   std::uint64_t seed = 1;
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct PlaneFitReport {

@@ -21,11 +21,12 @@ namespace plumbline {
 // The schema this build writes, and the oldest it still reads. Version 2 added the planes and the
 // point-plane assignment; version 3 the engineer's measurements (the workstation's list, paper
 // section 5.5); version 4 the inspection region (paper Figure 2a); version 5 the keyframe checks
-// against the model (issue 12). Older files load with what they lack empty, and saving one writes
-// version 5.
+// against the model (issue 12); version 6 the registration's uncertainty and keyframes as typed
+// columns (issue 13; older files: read once from their report_json). Older files load with what
+// they lack empty, and saving one writes version 6.
 // Files outside [kOldestReadableProjectSchema, kProjectSchemaVersion] are refused with a message
 // saying which.
-inline constexpr int kProjectSchemaVersion = 5;
+inline constexpr int kProjectSchemaVersion = 6;
 inline constexpr int kOldestReadableProjectSchema = 1;
 
 // A plane fitted to the aligned map (paper section 5.3), CAD frame: normal . x + offset = 0, with
@@ -69,7 +70,14 @@ struct KeyframeCheck {
 struct RegistrationRecord {
   std::string method;  // "paper" or "refined"
   Sim3d cad_from_map;
-  std::string report_json;  // the full `plumbline register` report
+  // The refinement's one-sigma uncertainties of cad_from_map (0: not estimated, as after the
+  // paper method); the plane measurement propagates them (metric/measure.hpp).
+  double scale_sigma_rel = 0, rotation_sigma_deg = 0, translation_sigma_m = 0;
+  // The clicked keyframe and its NCC partner (map ids); -1: not known.
+  std::int64_t keyframe0 = -1, keyframe1 = -1;
+  // The full `plumbline register` report as it printed it, for the engineer; written from the
+  // report, never read back by the algorithms.
+  std::string report_json;
 };
 
 struct ProjectData {
@@ -128,6 +136,9 @@ struct ProjectSaveOptions {
   // For tests only: fail after writing this many tables inside the transaction (-1 = never), to
   // prove that a failed save leaves the previous file intact.
   int fail_after_tables_for_test = -1;
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 // Writes the whole project in one transaction (replacing what the file held). Missing folders are

@@ -11,6 +11,7 @@
 #include "plumbline/geometry/camera.hpp"
 #include "plumbline/geometry/rigid3.hpp"
 #include "plumbline/image/gray_image.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline {
 
@@ -27,6 +28,9 @@ struct NccOptions {
   // keep in NccMatch::peaks, best first: on a repetitive facade the right one is not always the
   // best, and registration chooses among them by geometry (register.hpp).
   int max_peaks = 3;
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 // One peak of the NCC score along the epipolar curve, sub-pixel.

@@ -11,6 +11,7 @@
 
 #include "plumbline/geometry/camera.hpp"
 #include "plumbline/geometry/rigid3.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline {
 
@@ -18,6 +19,9 @@ struct PoseFromFourOptions {
   // The best P3P hypothesis must reproject the held-out point within this (pixels) to be accepted.
   double max_fourth_point_error_px = 25.0;
   int refine_iterations = 20;  // Gauss-Newton / Levenberg-Marquardt steps on all four points
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct PoseFromFourReport {

@@ -17,6 +17,7 @@
 #include "plumbline/cad/ray_caster.hpp"
 #include "plumbline/geometry/camera.hpp"
 #include "plumbline/geometry/rigid3.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline {
 
@@ -41,6 +42,9 @@ struct RefineOptions {
   int search_points = 800;
   int search_iterations = 5;
   int threads = 2;
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct RefineInput {

@@ -17,6 +17,7 @@
 #include "plumbline/registration/second_view.hpp"
 #include "plumbline/registration/triangulation.hpp"
 #include "plumbline/slam/slam_map.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline {
 
@@ -55,6 +56,9 @@ struct RegistrationOptions {
   // each click: [near_factor * min depth, far_factor * max depth].
   double depth_prior_radius_px = 60;
   double depth_prior_near_factor = 0.5, depth_prior_far_factor = 2.0;
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct RegistrationInput {
@@ -92,20 +96,5 @@ RegistrationReport RegisterMap(const RegistrationInput& input, const Registratio
 // (RegistrationRecord::report_json): method, cad_from_map(s), keyframes, timings, residuals and,
 // after a refinement, its "uncertainty" (which the plane measurement reads). docs/registration.md.
 std::string RegistrationReportJson(const RegistrationReport& report);
-
-// Errors of an estimated cad_from_map against the truth, as the issue defines them: absolute
-// rotation error (deg), mean camera-centre error over all keyframes (m, CAD frame), relative
-// scale error |s/s_true - 1|.
-struct RegistrationErrors {
-  double rotation_error_deg = 0, center_error_m = 0, scale_error_rel = 0;
-};
-// The same errors measured on the keyframes alone, for a map whose own frame the truth does not
-// know (another SfM/SLAM map of the site's images): rotation = mean angle between each estimated
-// and true camera orientation; centre = mean camera-centre error; scale = |s - 1| of the
-// similarity that best maps the estimated centres onto the true ones (Horn).
-RegistrationErrors CompareKeyframesWithTruth(const Sim3d& estimate, const SlamMap& map,
-                                             const std::vector<Rigid3d>& true_cam_from_cad);
-RegistrationErrors CompareWithTruth(const Sim3d& estimate, const Sim3d& truth, const SlamMap& map,
-                                    const std::vector<Rigid3d>& true_cam_from_cad);
 
 }  // namespace plumbline

@@ -9,11 +9,15 @@
 
 #include "plumbline/geometry/camera.hpp"
 #include "plumbline/geometry/rigid3.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline {
 
 struct TriangulationOptions {
   double min_parallax_deg = 1.0;  // rays closer to parallel than this fix depth poorly
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct Triangulated {

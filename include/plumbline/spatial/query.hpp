@@ -16,6 +16,7 @@
 #include <Eigen/Core>
 
 #include "plumbline/spatial/spatial_database.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline {
 
@@ -27,6 +28,9 @@ struct QueryOptions {
   // a slab or a 300 m wall is partly in hundreds of views, and past this many the ranking of its
   // partial views stops (QueryResult::views_exhaustive = false).
   int max_evaluations = 64;
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct RankedView {

@@ -11,12 +11,16 @@
 #include "plumbline/geometry/camera.hpp"
 #include "plumbline/geometry/rigid3.hpp"
 #include "plumbline/synth/building.hpp"
+#include "plumbline/util/result.hpp"
 
 namespace plumbline {
 
 struct RenderOptions {
   int supersample = 2;  // rays per pixel = supersample^2, on a regular sub-pixel grid
   int threads = 0;      // 0 = all hardware threads
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 struct RenderedView {

@@ -106,6 +106,9 @@ struct TextureOptions {
   // bilinear filtering and mip-maps do not bleed), and neither side may exceed max_atlas_px.
   int atlas_padding_px = 4;
   int max_atlas_px = 16384;
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 // One plane's outcome.

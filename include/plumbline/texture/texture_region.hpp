@@ -86,6 +86,9 @@ struct RegionOptions {
   double cad_face_occlusion_margin_m = 0.01;
   double cad_face_min_width_m = 0.05;
   int cad_face_max_grid_cells = 40000;  // coarser grid for bigger faces (a roof slab's top)
+
+  // Ok, or an Error naming the field that is out of range and its value.
+  Status Check() const;
 };
 
 // The planes of the region, largest face area first, then (cad_face_charts) the CAD face charts,

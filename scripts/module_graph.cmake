@@ -1,0 +1,26 @@
+# Writes the link graph of plumbline's own targets to ${CMAKE_BINARY_DIR}/module-graph.txt at
+# configure time ("TARGET -> DEPENDENCY" per direct link, our targets only), for the layering test
+# (tests/style) and scripts/module-graph.sh, which draws docs/module-graph.svg from `cmake --graphviz`.
+function(plumbline_write_module_graph)
+  set(targets ${ARGN})
+  set(lines "")
+  foreach(t IN LISTS targets)
+    foreach(property LINK_LIBRARIES INTERFACE_LINK_LIBRARIES)
+      get_target_property(deps ${t} ${property})
+      if(NOT deps)
+        continue()
+      endif()
+      foreach(d IN LISTS deps)
+        # $<LINK_ONLY:x> wraps a PRIVATE dependency of a static library in its interface.
+        string(REGEX REPLACE "^\\$<LINK_ONLY:(.*)>$" "\\1" d "${d}")
+        if(d IN_LIST targets)
+          list(APPEND lines "${t} -> ${d}")
+        endif()
+      endforeach()
+    endforeach()
+  endforeach()
+  list(REMOVE_DUPLICATES lines)
+  list(SORT lines)
+  list(JOIN lines "\n" text)
+  file(WRITE ${CMAKE_BINARY_DIR}/module-graph.txt "${text}\n")
+endfunction()
