@@ -2,6 +2,7 @@
 
 // libepoxy first: it must see every GL declaration before GLFW and ImGui's backend do.
 #include <epoxy/gl.h>
+
 #include <GLFW/glfw3.h>
 #include <imgui.h>
 #include <imgui_impl_glfw.h>
@@ -28,7 +29,9 @@
 namespace plumbline::app {
 namespace {
 
-void GlfwError(int code, const char* what) { std::fprintf(stderr, "plumbline-app: GLFW error %d: %s\n", code, what); }
+void GlfwError(int code, const char* what) {
+  std::fprintf(stderr, "plumbline-app: GLFW error %d: %s\n", code, what);
+}
 
 // GPU resources that follow the state: the model when a project opens, the shown image and the
 // thumbnails when their loads finish.
@@ -41,7 +44,8 @@ struct Gpu {
   std::vector<std::unique_ptr<GlTexture>> thumbnails;
 
   void Sync(AppState& s, Controller& c) {
-    if (std::optional<ModelMesh> mesh = c.TakeModelMesh(); mesh && model_ok && (s.db || s.wizard.session))
+    if (std::optional<ModelMesh> mesh = c.TakeModelMesh();
+        mesh && model_ok && (s.db || s.wizard.session))
       model.Upload(*mesh, s.db.get());
     if (std::shared_ptr<const TexturedModel> m = c.TakeTexturedModel(); m && textured_ok) {
       if (const std::string note = textured.Upload(*m); !note.empty()) c.SetStatus(note);
@@ -88,7 +92,8 @@ int RunApp(const AppOptions& options) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  GLFWwindow* window = glfwCreateWindow(options.width, options.height, "plumbline", nullptr, nullptr);
+  GLFWwindow* window =
+      glfwCreateWindow(options.width, options.height, "plumbline", nullptr, nullptr);
   if (!window) {
     std::fprintf(stderr, "plumbline-app: cannot open an OpenGL 3.3 core window\n");
     glfwTerminate();
@@ -139,7 +144,8 @@ int RunApp(const AppOptions& options) {
     }
     ViewInput view_input;
     // Without a script, --screenshot/--dump-state mean "when everything is shown, save and exit".
-    const bool save_when_idle = !player && (!options.screenshot.empty() || !options.dump_state.empty());
+    const bool save_when_idle =
+        !player && (!options.screenshot.empty() || !options.dump_state.empty());
     int idle_frames = 0;
     const auto started = std::chrono::steady_clock::now();
 
@@ -208,12 +214,13 @@ int RunApp(const AppOptions& options) {
         if (!options.dump_state.empty()) dumps.push_back(options.dump_state);
       }
       for (const std::string& path : screenshots)
-        if (Status ok = SaveFramebufferPng(fb_w, fb_h, path); !ok.ok()) controller.ReportError(ok.error().message);
+        if (Status ok = SaveFramebufferPng(fb_w, fb_h, path); !ok.ok())
+          controller.ReportError(ok.error().message);
       for (const std::string& path : dumps) WriteText(path, DumpStateJson(state), controller);
       glfwSwapBuffers(window);
     }
     controller.CancelTexturing();  // quitting need not wait for a texturing run to finish
-    gpu.reset();  // GL objects go before the context
+    gpu.reset();                   // GL objects go before the context
   }
 
   ImGui_ImplOpenGL3_Shutdown();

@@ -7,8 +7,10 @@ namespace plumbline::app {
 const char* AppUsage() {
   return "usage: plumbline-app [PROJECT] [--script FILE] [--screenshot PATH] [--dump-state PATH]\n"
          "                     [--size WxH] [--no-vsync] [--register SITE_DIR]\n"
-         "  PROJECT          a project: registered, it opens for inspection; made by plumbline new\n"
-         "                   (or File > New project) and not registered, in the registration wizard\n"
+         "  PROJECT          a project: registered, it opens for inspection; made by plumbline "
+         "new\n"
+         "                   (or File > New project) and not registered, in the registration "
+         "wizard\n"
          "  --register SITE  open a site folder in the registration wizard instead\n"
          "  --script FILE    play input events from FILE (docs/workstation.md)\n"
          "  --screenshot P   save the last frame as a PNG at the end\n"

@@ -11,11 +11,11 @@
 namespace plumbline::app {
 
 struct AppOptions {
-  std::string project;     // opened at start when not empty
-  std::string register_site;  // a site folder opened in the registration wizard at start
-  std::string script;      // input events to play (docs/workstation.md, "Scripts")
-  std::string screenshot;  // PNG of the last frame, written at the end
-  std::string dump_state;  // JSON of the app state, written at the end
+  std::string project;              // opened at start when not empty
+  std::string register_site;        // a site folder opened in the registration wizard at start
+  std::string script;               // input events to play (docs/workstation.md, "Scripts")
+  std::string screenshot;           // PNG of the last frame, written at the end
+  std::string dump_state;           // JSON of the app state, written at the end
   int width = 1600, height = 1000;  // window size, screen pixels
   bool vsync = true;
   bool help = false;

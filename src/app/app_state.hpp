@@ -35,11 +35,11 @@ enum class Mode { kInspect, kMeasure, kRegister };
 const char* ModeName(Mode mode);
 
 struct Layers {
-  bool points = true;     // project().point_in_cad
-  bool frustums = true;   // keyframe cameras
-  bool edges = true;      // element edges on the model
-  bool outline = true;    // the selected element's outline on the image
-  bool windows = false;   // detected windows on the image (metric/window_detector.hpp)
+  bool points = true;        // project().point_in_cad
+  bool frustums = true;      // keyframe cameras
+  bool edges = true;         // element edges on the model
+  bool outline = true;       // the selected element's outline on the image
+  bool windows = false;      // detected windows on the image (metric/window_detector.hpp)
   bool corner_snap = false;  // snap image clicks to a corner (corner_snap_hook.hpp)
 };
 
@@ -59,12 +59,12 @@ struct ShownKeyframe {
 // The mapping between the image panel and image pixels, set by the panel each frame.
 // screen = origin + (pixel + 0.5) * zoom  (pixel centres at integers, camera.hpp).
 struct ImageView {
-  float zoom = 0;                              // screen px per image px; 0 = fit next frame
-  Eigen::Vector2d centre_px{0, 0};             // image point at the area's centre
-  ScreenRect area;                             // where the image is drawn
-  Eigen::Vector2d origin{0, 0};                // screen position of the image's top-left edge
+  float zoom = 0;                   // screen px per image px; 0 = fit next frame
+  Eigen::Vector2d centre_px{0, 0};  // image point at the area's centre
+  ScreenRect area;                  // where the image is drawn
+  Eigen::Vector2d origin{0, 0};     // screen position of the image's top-left edge
   bool hovered = false;
-  Eigen::Vector2d hover_px{0, 0};              // image point under the mouse
+  Eigen::Vector2d hover_px{0, 0};  // image point under the mouse
   // The magnifier shows the last hovered point; it stays put while the mouse moves into it, so
   // that a click inside it lands with magnification-fold precision.
   bool magnifier_valid = false;

@@ -3,8 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 
 #include "corner_snap_hook.hpp"
 #include "plumbline/metric/measure.hpp"
@@ -57,7 +57,8 @@ void Controller::QueryAtScreen(double x, double y) {
   if (!result.ok || !result.has_hit || result.element < 0) {
     // Empty space is not an error: the click clears the selection, as in any 3D viewer.
     ClearSelection();
-    s_.status = "nothing under the cursor" + (result.error.empty() ? "" : " (" + result.error + ")");
+    s_.status =
+        "nothing under the cursor" + (result.error.empty() ? "" : " (" + result.error + ")");
     return;
   }
   Select(std::move(result));
@@ -74,7 +75,9 @@ void Controller::QueryByName(const std::string& name_or_guid) {
 
 bool Controller::FocusOnElement(const std::string& name_or_guid) {
   // The open project's model, or the one the registration wizard shows.
-  const CadModel* cad = s_.db ? &s_.db->cad() : s_.wizard.session ? &s_.wizard.session->cad : nullptr;
+  const CadModel* cad = s_.db               ? &s_.db->cad()
+                        : s_.wizard.session ? &s_.wizard.session->cad
+                                            : nullptr;
   if (!cad) return false;
   const std::optional<std::size_t> element = cad->FindElement(name_or_guid);
   if (!element) return false;
@@ -108,14 +111,15 @@ void Controller::Select(QueryResult result) {
       for (const std::filesystem::path& p : paths) {
         Result<RgbaImage> image = LoadThumbnail(p, 160);
         out.errors.push_back(image.ok() ? "" : image.error().message);
-        out.images.push_back(image.ok() ? std::optional<RgbaImage>(std::move(*image)) : std::nullopt);
+        out.images.push_back(image.ok() ? std::optional<RgbaImage>(std::move(*image))
+                                        : std::nullopt);
       }
       return out;
     });
   }
   // The best ranked view; without any, the paper's answer (the nearest map point's source).
-  int best = q.views.empty() ? s_.KeyframeIndex(q.source_keyframe)
-                             : s_.thumbnails.front().keyframe_index;
+  int best =
+      q.views.empty() ? s_.KeyframeIndex(q.source_keyframe) : s_.thumbnails.front().keyframe_index;
   if (best >= 0) {
     ShowKeyframe(best);
   } else {
@@ -208,7 +212,8 @@ void Controller::ClickImage(const Eigen::Vector2d& clicked_px) {
   s_.measurements_unsaved = true;
   ++revision_;
   s_.status = Format("measured %.4f m +- %.1f mm", m.distance_m, 1000 * m.sigma_m) + " on " +
-              (m.element.empty() ? std::string("a plane") : m.element) + " (" + m.plane_source + ")" + snap_note;
+              (m.element.empty() ? std::string("a plane") : m.element) + " (" + m.plane_source +
+              ")" + snap_note;
 }
 
 void Controller::CancelPendingMeasurement() { s_.pending = PendingMeasurement{}; }

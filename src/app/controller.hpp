@@ -68,9 +68,9 @@ class Controller {
   void OpenSite(const std::string& site_dir);
   void RegisterOpenProject();
   void WizardClickModel(double screen_x, double screen_y);  // a corner on the model, snapped
-  void WizardClickImage(const Eigen::Vector2d& pixel);        // the same corner in the keyframe
-  void WizardUndo();   // the last click
-  void WizardReset();  // every click and the result
+  void WizardClickImage(const Eigen::Vector2d& pixel);      // the same corner in the keyframe
+  void WizardUndo();                                        // the last click
+  void WizardReset();                                       // every click and the result
   void WizardRun();
   // Saves the registered project to `project_path` (all or nothing) and opens it.
   void WizardAccept(const std::string& project_path);
@@ -170,9 +170,11 @@ class Controller {
   // An opened project file of any kind (open, create, relink).
   void AdoptOpening(ProjectOpening opening);
   // The wizard on `session`: the open project closes, Register mode (site, unregistered project).
-  void AdoptSession(std::shared_ptr<const WizardSession> session, ModelMesh mesh, std::string out_path);
+  void AdoptSession(std::shared_ptr<const WizardSession> session, ModelMesh mesh,
+                    std::string out_path);
   void RememberRecent(const std::string& path);
-  std::filesystem::path ImagePathOf(int keyframe_index) const;  // the open project's or the wizard's
+  std::filesystem::path ImagePathOf(
+      int keyframe_index) const;  // the open project's or the wizard's
   int KeyframeCount() const;
 
   AppState& s_;
@@ -188,7 +190,8 @@ class Controller {
   int saving_generation_ = 0;  // the db_generation the running save was started for
   // Work that belongs to the shown project or site: dropped when another one is adopted.
   void CancelProjectJobs();
-  // Unsaved measurements or region: the message why `what` is refused (nothing is lost); empty if none.
+  // Unsaved measurements or region: the message why `what` is refused (nothing is lost); empty if
+  // none.
   std::string UnsavedWork(const std::string& what) const;
   struct OpenedSite {
     std::shared_ptr<const WizardSession> session;
@@ -196,7 +199,8 @@ class Controller {
   };
   Job<OpenedSite> site_job_;
   Job<WizardResult> wizard_job_;
-  std::shared_ptr<const WizardSession> wizard_job_session_;  // what the running registration registers
+  std::shared_ptr<const WizardSession>
+      wizard_job_session_;  // what the running registration registers
   Job<OpenedProject> accept_job_;
   Job<CreatedProject> create_job_;
   std::shared_ptr<JobProgress> create_progress_;

@@ -26,7 +26,9 @@ std::string Controller::UnsavedWork(const std::string& what) const {
   const bool m = s_.measurements_unsaved, r = s_.region.unsaved();
   if (!m && !r) return {};
   return what + ": the open project has unsaved " +
-         (m && r ? "measurements and region" : m ? "measurements" : "region") +
+         (m && r ? "measurements and region"
+          : m    ? "measurements"
+                 : "region") +
          "; save them first (Ctrl+S)";
 }
 
@@ -144,8 +146,9 @@ void Controller::PollJobs() {
 bool Controller::Idle() const {
   return !open_job_.busy() && !image_job_.busy() && !thumbnail_job_.busy() &&
          !windows_job_.busy() && !save_job_.busy() && !site_job_.busy() && !wizard_job_.busy() &&
-         !accept_job_.busy() && !create_job_.busy() && !relink_job_.busy() && !mesh_to_upload_ && !image_to_upload_ &&
-         thumbnails_to_upload_.empty() && !texture_job_.busy() && !textured_to_upload_;
+         !accept_job_.busy() && !create_job_.busy() && !relink_job_.busy() && !mesh_to_upload_ &&
+         !image_to_upload_ && thumbnails_to_upload_.empty() && !texture_job_.busy() &&
+         !textured_to_upload_;
 }
 
 std::vector<std::string> Controller::BusyLabels() const {

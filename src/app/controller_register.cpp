@@ -3,9 +3,9 @@
 #include <cstdio>
 
 #include "controller.hpp"
-#include "plumbline/project/project_paths.hpp"
-#include "glm_eigen.hpp"
 #include "corner_snap_hook.hpp"
+#include "glm_eigen.hpp"
+#include "plumbline/project/project_paths.hpp"
 #include "wizard_place.hpp"
 
 namespace plumbline::app {
@@ -22,7 +22,8 @@ std::string Fixed(const char* format, double value) {
 std::filesystem::path Controller::ImagePathOf(int k) const {
   if (s_.db) return s_.db->ImagePath(static_cast<std::size_t>(k));
   if (!s_.wizard.session) return {};
-  return std::filesystem::path(s_.wizard.session->images_dir) / s_.wizard.session->map.keyframes[k].image;
+  return std::filesystem::path(s_.wizard.session->images_dir) /
+         s_.wizard.session->map.keyframes[k].image;
 }
 
 int Controller::KeyframeCount() const {
@@ -46,7 +47,8 @@ void Controller::OpenSite(const std::string& site_dir) {
     OpenedSite opened{std::move(*session), {}};
     opened.mesh = BuildModelMesh(opened.session->cad);
     if (opened.mesh.triangle_count() == 0)
-      return Error{site_dir + ": the CAD model " + opened.session->cad_model + " has no triangles to show"};
+      return Error{site_dir + ": the CAD model " + opened.session->cad_model +
+                   " has no triangles to show"};
     return opened;
   });
 }
@@ -83,8 +85,8 @@ void Controller::WizardClickModel(double x, double y) {
     return;
   }
   const PickRay ray = s_.camera.RayThrough(x, y, s_.view3d);
-  const std::optional<SnappedVertex> v = SnapToVertex(
-      *w.session, Eig(ray.origin_in_cad), Eig(ray.direction_in_cad));
+  const std::optional<SnappedVertex> v =
+      SnapToVertex(*w.session, Eig(ray.origin_in_cad), Eig(ray.direction_in_cad));
   if (!v) {
     s_.status = "no model under the cursor";
     return;
@@ -92,8 +94,9 @@ void Controller::WizardClickModel(double x, double y) {
   w.cad_points.push_back(v->vertex_in_cad);
   w.cad_elements.push_back(v->element);
   w.has_result = false;
-  s_.status = "model corner " + std::to_string(w.cad_points.size()) + " on " + w.session->cad.elements[v->element].name +
-              " (snapped " + Fixed("%.3f", v->snap_distance_m) + " m to its vertex)";
+  s_.status = "model corner " + std::to_string(w.cad_points.size()) + " on " +
+              w.session->cad.elements[v->element].name + " (snapped " +
+              Fixed("%.3f", v->snap_distance_m) + " m to its vertex)";
 }
 
 void Controller::WizardClickImage(const Eigen::Vector2d& clicked_px) {
@@ -115,14 +118,15 @@ void Controller::WizardClickImage(const Eigen::Vector2d& clicked_px) {
   Eigen::Vector2d px = clicked_px;
   std::string note;
   if (s_.layers.corner_snap) {
-    const SnappedClick snapped = SnapClickToCorner(shown_gray_, px, s_.shown.windows_done ? &s_.shown.windows : nullptr);
+    const SnappedClick snapped =
+        SnapClickToCorner(shown_gray_, px, s_.shown.windows_done ? &s_.shown.windows : nullptr);
     px = snapped.pixel;
     note = "; " + snapped.note;
   }
   w.pixels.push_back(px);
   w.has_result = false;
-  s_.status = "image corner " + std::to_string(w.pixels.size()) + " at (" + Fixed("%.2f", px.x()) + ", " +
-              Fixed("%.2f", px.y()) + ")" + note;
+  s_.status = "image corner " + std::to_string(w.pixels.size()) + " at (" + Fixed("%.2f", px.x()) +
+              ", " + Fixed("%.2f", px.y()) + ")" + note;
 }
 
 void Controller::WizardUndo() {
@@ -157,21 +161,28 @@ void Controller::WizardReset() {
 
 void Controller::WizardRun() {
   WizardState& w = s_.wizard;
-  if (!w.ready()) return ReportError("register: click 4 corners on the model and the same 4 in the keyframe first");
+  if (!w.ready())
+    return ReportError(
+        "register: click 4 corners on the model and the same 4 in the keyframe first");
   RegistrationClicks clicks;
   clicks.keyframe = w.session->map.keyframes[w.keyframe_index].id;
-  for (int i = 0; i < 4; ++i) clicks.cad_points[i] = w.cad_points[i], clicks.pixels[i] = w.pixels[i];
+  for (int i = 0; i < 4; ++i)
+    clicks.cad_points[i] = w.cad_points[i], clicks.pixels[i] = w.pixels[i];
   w.running = true;
   auto session = w.session;
   wizard_job_session_ = session;
   auto edges = model_edges_;
   if (session->kind == WizardKind::kPlace) {
     s_.status = "placing ...";
-    wizard_job_.Start("placing", [session, clicks, edges]() { return RunWizardPlacement(*session, clicks, edges); });
+    wizard_job_.Start("placing", [session, clicks, edges]() {
+      return RunWizardPlacement(*session, clicks, edges);
+    });
     return;
   }
   s_.status = "registering ...";
-  wizard_job_.Start("registering", [session, clicks, edges]() { return RunWizardRegistration(*session, clicks, edges); });
+  wizard_job_.Start("registering", [session, clicks, edges]() {
+    return RunWizardRegistration(*session, clicks, edges);
+  });
 }
 
 void Controller::WizardAccept(const std::string& path) {
@@ -183,7 +194,8 @@ void Controller::WizardAccept(const std::string& path) {
   if (w.saving) return;
   if (w.session->kind == WizardKind::kPlace) {
     // Placing changes the open project, which is saved where it is.
-    if (path != s_.project_path) return ReportError("place: Accept saves the open project in place, not to " + path);
+    if (path != s_.project_path)
+      return ReportError("place: Accept saves the open project in place, not to " + path);
     return AcceptPlacement();
   }
   // The registered project replaces the open one when it opens.
@@ -204,24 +216,26 @@ void Controller::WizardAccept(const std::string& path) {
     measurements = session->kept_measurements;
     region = session->kept_region;
   }
-  accept_job_.Start("saving " + path, [result, session, path, measurements, region]() -> Result<OpenedProject> {
-    ProjectData project = result->project;
-    if (measurements) {
-      // Measured under the old poses: measured again under the new ones before they are saved.
-      project.measurements = *measurements;
-      if (auto failed = RemeasureUnderNewRegistration(project, session->cad); !failed.ok()) return failed.error();
-    }
-    if (region) project.region = *region;
-    // Stored relative to where the project is saved, so that it survives being moved with them.
-    project.site_dir = PortableInputPath(session->site_dir, path);
-    project.cad_model = PortableInputPath(session->cad_model, path);
-    project.images_dir = PortableInputPath(session->images_dir, path);
-    project.map_source = PortableInputPath(session->map_source, path);
-    project.cad_fingerprint = session->cad_fingerprint;
-    if (Status saved = SaveProject(project, path); !saved.ok()) return saved.error();
-    // What was saved is what opens: the file, read back, as File > Open reads it.
-    return OpenProjectFile(path);
-  });
+  accept_job_.Start(
+      "saving " + path, [result, session, path, measurements, region]() -> Result<OpenedProject> {
+        ProjectData project = result->project;
+        if (measurements) {
+          // Measured under the old poses: measured again under the new ones before they are saved.
+          project.measurements = *measurements;
+          if (auto failed = RemeasureUnderNewRegistration(project, session->cad); !failed.ok())
+            return failed.error();
+        }
+        if (region) project.region = *region;
+        // Stored relative to where the project is saved, so that it survives being moved with them.
+        project.site_dir = PortableInputPath(session->site_dir, path);
+        project.cad_model = PortableInputPath(session->cad_model, path);
+        project.images_dir = PortableInputPath(session->images_dir, path);
+        project.map_source = PortableInputPath(session->map_source, path);
+        project.cad_fingerprint = session->cad_fingerprint;
+        if (Status saved = SaveProject(project, path); !saved.ok()) return saved.error();
+        // What was saved is what opens: the file, read back, as File > Open reads it.
+        return OpenProjectFile(path);
+      });
   w.out_path = path;
 }
 
@@ -229,17 +243,20 @@ void Controller::WizardSaveClicks(const std::string& path) {
   WizardState& w = s_.wizard;
   if (!w.session) return ReportError("save clicks: nothing is being registered");
   if (w.cad_points.size() != 4 || w.pixels.size() != 4)
-    return ReportError("save clicks: click 4 corners on the model and the same 4 in the keyframe first");
+    return ReportError(
+        "save clicks: click 4 corners on the model and the same 4 in the keyframe first");
   if (path.empty()) return ReportError("save clicks: give the file to write");
   const Keyframe& k = w.session->map.keyframes[w.keyframe_index];
   RegistrationClicks clicks;
   clicks.keyframe = k.id;
   clicks.image = k.image;
-  for (int i = 0; i < 4; ++i) clicks.cad_points[i] = w.cad_points[i], clicks.pixels[i] = w.pixels[i];
+  for (int i = 0; i < 4; ++i)
+    clicks.cad_points[i] = w.cad_points[i], clicks.pixels[i] = w.pixels[i];
   if (Status written = WriteClicksJson(clicks, path); !written.ok())
     return ReportError("save clicks: " + written.error().message);
   w.clicks_path = path;
-  s_.status = "clicks saved to " + path + " (keyframe " + std::to_string(k.id) + ", " + k.image + ")";
+  s_.status =
+      "clicks saved to " + path + " (keyframe " + std::to_string(k.id) + ", " + k.image + ")";
 }
 
 void Controller::PollWizardJobs() {
@@ -265,17 +282,21 @@ void Controller::PollWizardJobs() {
     w.has_result = true;
     const RegistrationReport& rep = w.result->report;
     if (!rep.success) return ReportError(what + rep.message);
-    s_.status = (w.result->is_placement ? "placed " + std::to_string(w.result->placed_keyframes.size()) + " keyframes"
-                                        : "registered (" + rep.method + ")") +
+    s_.status = (w.result->is_placement
+                     ? "placed " + std::to_string(w.result->placed_keyframes.size()) + " keyframes"
+                     : "registered (" + rep.method + ")") +
                 ": click residual RMS " + Fixed("%.2f", w.result->rms_px) +
                 " px; check the edges on the keyframe, then Accept";
   }
   if (std::optional<Result<OpenedProject>> r = accept_job_.Poll()) {
     w.saving = false;
     const bool placing = w.session && w.session->kind == WizardKind::kPlace;
-    if (!r->ok()) return ReportError((placing ? "place: saving " : "register: saving ") + w.out_path + ": " + r->error().message);
+    if (!r->ok())
+      return ReportError((placing ? "place: saving " : "register: saving ") + w.out_path + ": " +
+                         r->error().message);
     // Measured or marked while it saved: the registered project is on disk, the open one stays.
-    if (std::string why = UnsavedWork("register: saved " + r->value().path + ", not opened"); !why.empty())
+    if (std::string why = UnsavedWork("register: saved " + r->value().path + ", not opened");
+        !why.empty())
       return ReportError(why);
     const WizardState done = w;
     Adopt(std::move(r->value()));
@@ -284,8 +305,8 @@ void Controller::PollWizardJobs() {
     s_.wizard.running = false;
     s_.mode = Mode::kInspect;
     s_.status = done.result && done.result->is_placement
-                    ? "placed " + std::to_string(done.result->placed_keyframes.size()) + " keyframes: " +
-                          s_.project_path + " saved and opened again"
+                    ? "placed " + std::to_string(done.result->placed_keyframes.size()) +
+                          " keyframes: " + s_.project_path + " saved and opened again"
                     : "registered project saved to " + s_.project_path + " and opened";
   }
 }

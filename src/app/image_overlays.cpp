@@ -22,7 +22,8 @@ void Outline(ImDrawList* draw, const AppState& s, const ScreenFromPixelFn& to_sc
   points.reserve(outline.size());
   for (const Eigen::Vector2d& p : outline) points.push_back(to_screen(p));
   if (points.size() > 2)
-    draw->AddPolyline(points.data(), static_cast<int>(points.size()), kOutline, ImDrawFlags_Closed, 2.0f);
+    draw->AddPolyline(points.data(), static_cast<int>(points.size()), kOutline, ImDrawFlags_Closed,
+                      2.0f);
 }
 
 void Windows(ImDrawList* draw, const AppState& s, const ScreenFromPixelFn& to_screen) {
@@ -53,8 +54,9 @@ void Measurements(ImDrawList* draw, const AppState& s, const ScreenFromPixelFn& 
     std::snprintf(label, sizeof(label), "%.3f m +- %.1f mm", m.distance_m, 1000 * m.sigma_m);
     const ImVec2 mid(0.5f * (a.x + b.x) + 6, 0.5f * (a.y + b.y) - 18);
     const ImVec2 size = ImGui::CalcTextSize(label);
-    draw->AddRectFilled(ImVec2(mid.x - 3, mid.y - 1), ImVec2(mid.x + size.x + 3, mid.y + size.y + 1),
-                        IM_COL32(0, 0, 0, 170), 3.0f);
+    draw->AddRectFilled(ImVec2(mid.x - 3, mid.y - 1),
+                        ImVec2(mid.x + size.x + 3, mid.y + size.y + 1), IM_COL32(0, 0, 0, 170),
+                        3.0f);
     draw->AddText(mid, IM_COL32(255, 255, 255, 255), label);
   }
   if (s.pending.active && s.pending.keyframe_index == s.shown.index) {

@@ -18,7 +18,7 @@ void DrawImageOverlays(ImDrawList* draw, const AppState& state, const ScreenFrom
                        bool with_labels);
 // The registration wizard's (panel_register.cpp): the clicked corners, numbered, and after a run
 // the model's edges and each corner's reprojection through the new pose.
-void DrawWizardImageOverlay(ImDrawList* draw, const AppState& state, const ScreenFromPixelFn& to_screen,
-                            bool with_labels);
+void DrawWizardImageOverlay(ImDrawList* draw, const AppState& state,
+                            const ScreenFromPixelFn& to_screen, bool with_labels);
 
 }  // namespace plumbline::app

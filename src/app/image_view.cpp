@@ -4,9 +4,12 @@ namespace plumbline::app {
 
 const char* ModeName(Mode mode) {
   switch (mode) {
-    case Mode::kInspect: return "inspect";
-    case Mode::kMeasure: return "measure";
-    case Mode::kRegister: return "register";
+    case Mode::kInspect:
+      return "inspect";
+    case Mode::kMeasure:
+      return "measure";
+    case Mode::kRegister:
+      return "register";
   }
   return "unknown";
 }

@@ -12,7 +12,8 @@ namespace {
 constexpr GLuint kPosition = 0, kNormal = 1, kColor = 2, kElement = 3;
 
 void Push(std::vector<float>& v, const Eigen::Vector3d& p) {
-  v.insert(v.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
+  v.insert(v.end(),
+           {static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z())});
 }
 
 void PushColor(std::vector<float>& v, float r, float g, float b, std::size_t times) {
@@ -22,7 +23,8 @@ void PushColor(std::vector<float>& v, float r, float g, float b, std::size_t tim
 }  // namespace
 
 Status ModelPainter::Setup(const std::filesystem::path& dir) {
-  Result<std::unique_ptr<GlProgram>> mesh = GlProgram::FromFiles(dir / "mesh.vert", dir / "mesh.frag");
+  Result<std::unique_ptr<GlProgram>> mesh =
+      GlProgram::FromFiles(dir / "mesh.vert", dir / "mesh.frag");
   if (!mesh.ok()) return mesh.error();
   Result<std::unique_ptr<GlProgram>> color =
       GlProgram::FromFiles(dir / "color.vert", dir / "color.frag");
@@ -69,9 +71,10 @@ void ModelPainter::UploadFrustums(const SpatialDatabase& db, int shown_index) {
     const Camera& camera = db.CameraOf(k);
     const Rigid3d cad_from_cam = cam_from_cad[k].inverse();
     const Eigen::Vector3d centre = cad_from_cam.translation;
-    const Eigen::Vector2d image_corners[4] = {
-        {-0.5, -0.5}, {camera.width - 0.5, -0.5}, {camera.width - 0.5, camera.height - 0.5},
-        {-0.5, camera.height - 0.5}};
+    const Eigen::Vector2d image_corners[4] = {{-0.5, -0.5},
+                                              {camera.width - 0.5, -0.5},
+                                              {camera.width - 0.5, camera.height - 0.5},
+                                              {-0.5, camera.height - 0.5}};
     Eigen::Vector3d corner_in_cad[4];
     for (int c = 0; c < 4; ++c) {
       const Eigen::Vector3d ray_in_cam = camera.RayFromPixel(image_corners[c]);
@@ -114,7 +117,8 @@ void ModelPainter::Render(const AppState& s, int framebuffer_height, float scale
   const ScreenRect& v = s.view3d;
   const GLint x = static_cast<GLint>(v.x * scale);
   const GLint y = static_cast<GLint>(framebuffer_height - (v.y + v.height) * scale);
-  const GLsizei w = static_cast<GLsizei>(v.width * scale), h = static_cast<GLsizei>(v.height * scale);
+  const GLsizei w = static_cast<GLsizei>(v.width * scale),
+                h = static_cast<GLsizei>(v.height * scale);
   glViewport(x, y, w, h);
   glEnable(GL_SCISSOR_TEST);
   glScissor(x, y, w, h);
@@ -144,15 +148,16 @@ void ModelPainter::Render(const AppState& s, int framebuffer_height, float scale
   const glm::dvec3 up = Glm(cad->up_axis);
   mesh_program_->Set("u_light_dir_in_cad", glm::vec3(glm::normalize(eye_dir + 0.6 * up)));
   mesh_program_->Set("u_highlight_element", s.has_selection ? s.selection.element : -1);
-  mesh_program_->Set("u_highlight_color",
-                     glm::vec3(kHighlightRgb[0] / 255.0f, kHighlightRgb[1] / 255.0f,
-                               kHighlightRgb[2] / 255.0f));
+  mesh_program_->Set(
+      "u_highlight_color",
+      glm::vec3(kHighlightRgb[0] / 255.0f, kHighlightRgb[1] / 255.0f, kHighlightRgb[2] / 255.0f));
   // The inspection region, tinted (region_mask.hpp; texture unit 1, ImGui keeps unit 0).
   region_mask_.Sync(s);
   region_mask_.Bind(1);
   mesh_program_->Set("u_region_mask", 1);
   mesh_program_->Set("u_region_elements", region_mask_.element_count());
-  mesh_program_->Set("u_region_tint", glm::vec3(kRegionTintRgb[0], kRegionTintRgb[1], kRegionTintRgb[2]));
+  mesh_program_->Set("u_region_tint",
+                     glm::vec3(kRegionTintRgb[0], kRegionTintRgb[1], kRegionTintRgb[2]));
   triangles_->Draw(GL_TRIANGLES);
   glDisable(GL_POLYGON_OFFSET_FILL);
 

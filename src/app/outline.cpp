@@ -11,7 +11,8 @@ std::vector<Eigen::Vector2d> ProjectFaceOutline(const Camera& camera, const Rigi
     const Eigen::Vector3d& b = face.corners[(side + 1) % 4];
     for (int i = 0; i < samples_per_side; ++i) {
       const double t = static_cast<double>(i) / samples_per_side;
-      const std::optional<Eigen::Vector2d> px = camera.Project(cam_from_cad * ((1 - t) * a + t * b));
+      const std::optional<Eigen::Vector2d> px =
+          camera.Project(cam_from_cad * ((1 - t) * a + t * b));
       if (!px) return {};
       out.push_back(*px);
     }

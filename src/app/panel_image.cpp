@@ -12,7 +12,9 @@ namespace {
 
 constexpr float kClickSlopPxSqr = 9.0f;  // a press that moves further is a drag, not a click
 
-ImVec2 Im(const Eigen::Vector2d& v) { return ImVec2(static_cast<float>(v.x()), static_cast<float>(v.y())); }
+ImVec2 Im(const Eigen::Vector2d& v) {
+  return ImVec2(static_cast<float>(v.x()), static_cast<float>(v.y()));
+}
 Eigen::Vector2d Eig(const ImVec2& v) { return Eigen::Vector2d(v.x, v.y); }
 
 bool ClickedWithLeft(bool button_pressed) {
@@ -30,12 +32,14 @@ void Header(const AppState& s) {
                 s.shown.height);
   }
   if (s.mode == Mode::kRegister) {
-    const char* what = s.wizard.session && s.wizard.session->kind == WizardKind::kPlace ? "Place" : "Register";
+    const char* what =
+        s.wizard.session && s.wizard.session->kind == WizardKind::kPlace ? "Place" : "Register";
     if (s.wizard.pixels.size() < 4)
-      ImGui::TextColored(ImVec4(0.4f, 0.9f, 1, 1), "%s: click corner %zu of 4 in this keyframe", what,
-                         s.wizard.pixels.size() + 1);
+      ImGui::TextColored(ImVec4(0.4f, 0.9f, 1, 1), "%s: click corner %zu of 4 in this keyframe",
+                         what, s.wizard.pixels.size() + 1);
     else
-      ImGui::TextColored(ImVec4(0.4f, 0.9f, 1, 1), "%s: 4 corners clicked (Undo changes the last)", what);
+      ImGui::TextColored(ImVec4(0.4f, 0.9f, 1, 1), "%s: 4 corners clicked (Undo changes the last)",
+                         what);
   } else if (s.mode == Mode::kMeasure) {
     ImGui::TextColored(ImVec4(1, 0.9f, 0.2f, 1),
                        s.pending.active ? "Measure: click the second point (Esc cancels)"
@@ -88,12 +92,14 @@ void Magnifier(AppState& s, Controller& c, const GlTexture* tex, float size) {
     const double half = 0.5 * size / iv.magnification;
     const Eigen::Vector2d lo = iv.magnifier_px + Eigen::Vector2d(0.5 - half, 0.5 - half);
     const Eigen::Vector2d hi = iv.magnifier_px + Eigen::Vector2d(0.5 + half, 0.5 + half);
-    const ImVec2 uv0(static_cast<float>(lo.x() / tex->width()), static_cast<float>(lo.y() / tex->height()));
-    const ImVec2 uv1(static_cast<float>(hi.x() / tex->width()), static_cast<float>(hi.y() / tex->height()));
+    const ImVec2 uv0(static_cast<float>(lo.x() / tex->width()),
+                     static_cast<float>(lo.y() / tex->height()));
+    const ImVec2 uv1(static_cast<float>(hi.x() / tex->width()),
+                     static_cast<float>(hi.y() / tex->height()));
     draw->PushClipRect(p0, p1, true);
     draw->AddImage(tex->imgui_id(), p0, p1, uv0, uv1);
-    DrawImageOverlays(draw, s, [&iv](const Eigen::Vector2d& px) { return Im(iv.MagnifierFromPixel(px)); },
-                      false);
+    DrawImageOverlays(
+        draw, s, [&iv](const Eigen::Vector2d& px) { return Im(iv.MagnifierFromPixel(px)); }, false);
     const ImVec2 mid(p0.x + 0.5f * size, p0.y + 0.5f * size);
     const ImU32 cross = IM_COL32(255, 255, 0, 220);
     draw->AddLine(ImVec2(p0.x, mid.y), ImVec2(mid.x - 4, mid.y), cross);
@@ -125,18 +131,22 @@ void MagnifierInfo(const AppState& s) {
 void DrawImagePanel(AppState& s, Controller& c, const Layout& layout, const GlTexture* tex) {
   ImGui::SetNextWindowPos(ImVec2(layout.right.x, layout.right.y));
   ImGui::SetNextWindowSize(ImVec2(layout.right.width, layout.right.height));
-  ImGui::Begin("Image", nullptr,
-               FixedPanelFlags() | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
+  ImGui::Begin(
+      "Image", nullptr,
+      FixedPanelFlags() | ImGuiWindowFlags_NoScrollbar | ImGuiWindowFlags_NoScrollWithMouse);
   Header(s);
   ImageView& iv = s.image_view;
   const ImVec2 avail = ImGui::GetContentRegionAvail();
-  const float magnifier_size = std::clamp(std::min(0.45f * avail.x, 0.35f * avail.y), 80.0f, 220.0f);
-  const ImVec2 area_size(std::max(avail.x, 1.0f),
-                         std::max(avail.y - magnifier_size - ImGui::GetStyle().ItemSpacing.y, 1.0f));
+  const float magnifier_size =
+      std::clamp(std::min(0.45f * avail.x, 0.35f * avail.y), 80.0f, 220.0f);
+  const ImVec2 area_size(
+      std::max(avail.x, 1.0f),
+      std::max(avail.y - magnifier_size - ImGui::GetStyle().ItemSpacing.y, 1.0f));
   const ImVec2 p0 = ImGui::GetCursorScreenPos();
-  const bool pressed = ImGui::InvisibleButton(
-      "##image", area_size,
-      ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight | ImGuiButtonFlags_MouseButtonMiddle);
+  const bool pressed =
+      ImGui::InvisibleButton("##image", area_size,
+                             ImGuiButtonFlags_MouseButtonLeft | ImGuiButtonFlags_MouseButtonRight |
+                                 ImGuiButtonFlags_MouseButtonMiddle);
   iv.area = {p0.x, p0.y, area_size.x, area_size.y};
   const Eigen::Vector2d area_centre(p0.x + 0.5 * area_size.x, p0.y + 0.5 * area_size.y);
   ImDrawList* draw = ImGui::GetWindowDrawList();
@@ -153,20 +163,21 @@ void DrawImagePanel(AppState& s, Controller& c, const Layout& layout, const GlTe
     iv.origin = area_centre - (iv.centre_px + Eigen::Vector2d(0.5, 0.5)) * iv.zoom;
     ImageInput(s, c, pressed, area_centre);
     iv.origin = area_centre - (iv.centre_px + Eigen::Vector2d(0.5, 0.5)) * iv.zoom;
-    const Eigen::Vector2d image_end = iv.origin + Eigen::Vector2d(s.shown.width, s.shown.height) * iv.zoom;
+    const Eigen::Vector2d image_end =
+        iv.origin + Eigen::Vector2d(s.shown.width, s.shown.height) * iv.zoom;
     draw->PushClipRect(p0, p1, true);
     draw->AddImage(tex->imgui_id(), Im(iv.origin), Im(image_end));
-    DrawImageOverlays(draw, s, [&iv](const Eigen::Vector2d& px) { return Im(iv.ScreenFromPixel(px)); },
-                      true);
+    DrawImageOverlays(
+        draw, s, [&iv](const Eigen::Vector2d& px) { return Im(iv.ScreenFromPixel(px)); }, true);
     draw->PopClipRect();
   } else {
     iv.hovered = false;
-    const char* text = s.shown.loading ? "loading ..."
+    const char* text = s.shown.loading          ? "loading ..."
                        : !s.shown.error.empty() ? s.shown.error.c_str()
-                                               : "";
+                                                : "";
     draw->PushClipRect(p0, p1, true);
-    draw->AddText(nullptr, 0, ImVec2(p0.x + 10, p0.y + 10), IM_COL32(230, 120, 120, 255), text, nullptr,
-                  area_size.x - 20);
+    draw->AddText(nullptr, 0, ImVec2(p0.x + 10, p0.y + 10), IM_COL32(230, 120, 120, 255), text,
+                  nullptr, area_size.x - 20);
     draw->PopClipRect();
   }
   Magnifier(s, c, have_image ? tex : nullptr, magnifier_size);

@@ -24,7 +24,8 @@ void FileMenu(AppState& s, Controller& c) {
       std::optional<std::size_t> open;
       for (std::size_t i = 0; i < s.dialogs.recent.size(); ++i) {
         const RecentProject& r = s.dialogs.recent[i];
-        const std::string label = r.path + (r.exists ? "" : " (missing)") + "##" + std::to_string(i);
+        const std::string label =
+            r.path + (r.exists ? "" : " (missing)") + "##" + std::to_string(i);
         if (ImGui::MenuItem(label.c_str(), nullptr, false, r.exists)) open = i;
       }
       ImGui::EndMenu();
@@ -42,7 +43,10 @@ void ProjectSection(AppState& s, Controller& c) {
   if (s.db && !s.db->project().keyframe_checks.empty()) {
     int agrees = 0, undecided = 0, excluded = 0, relocalised = 0;
     for (const KeyframeCheck& k : s.db->project().keyframe_checks)
-      (k.state == "agrees" ? agrees : k.state == "excluded" ? excluded : k.state == "relocalised" ? relocalised : undecided)++;
+      (k.state == "agrees"        ? agrees
+       : k.state == "excluded"    ? excluded
+       : k.state == "relocalised" ? relocalised
+                                  : undecided)++;
     ImGui::TextWrapped("keyframes: %d agree with the model, %d undecided", agrees, undecided);
     if (excluded || relocalised) {
       ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1.0f, 0.6f, 0.3f, 1.0f));
@@ -54,7 +58,9 @@ void ProjectSection(AppState& s, Controller& c) {
         const auto& checks = s.db->project().keyframe_checks;
         for (std::size_t i = 0; i < checks.size() && shown < 8; ++i)
           if (checks[i].state == "excluded" || checks[i].state == "relocalised")
-            ImGui::Text("%s: %s", s.db->project().map.keyframes[i].image.c_str(), checks[i].reason.c_str()), ++shown;
+            ImGui::Text("%s: %s", s.db->project().map.keyframes[i].image.c_str(),
+                        checks[i].reason.c_str()),
+                ++shown;
         ImGui::EndTooltip();
       }
       // Excluded keyframes are in no ranked view; clicks of their own can place them (issue 12).
@@ -64,20 +70,23 @@ void ProjectSection(AppState& s, Controller& c) {
         if (ImGui::Button("Place excluded keyframes...")) c.PlaceExcludedKeyframes();
         ImGui::EndDisabled();
         if (ImGui::IsItemHovered())
-          ImGui::SetTooltip("Four corners on the model and the same four in an excluded keyframe register its group on its own");
+          ImGui::SetTooltip(
+              "Four corners on the model and the same four in an excluded keyframe register its "
+              "group on its own");
       }
     }
   }
   ImGui::SetNextItemWidth(-60);
-  const bool enter = ImGui::InputTextWithHint("##open", "project file (.plumbline)",
-                                              &s.open_path_input,
-                                              ImGuiInputTextFlags_EnterReturnsTrue);
+  const bool enter =
+      ImGui::InputTextWithHint("##open", "project file (.plumbline)", &s.open_path_input,
+                               ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
   if (ImGui::Button("Open") || enter) c.OpenProject(s.open_path_input);
   if (ImGui::Button("New project...")) c.ShowNewProject();
   ImGui::SameLine();
   ImGui::BeginDisabled(!s.db || s.saving);
-  const std::string save = s.measurements_unsaved || s.region.unsaved() ? "Save *  (Ctrl+S)" : "Save  (Ctrl+S)";
+  const std::string save =
+      s.measurements_unsaved || s.region.unsaved() ? "Save *  (Ctrl+S)" : "Save  (Ctrl+S)";
   if (ImGui::Button(save.c_str())) c.Save();
   ImGui::EndDisabled();
 }
@@ -105,8 +114,9 @@ void ModeAndLayers(AppState& s, Controller& c) {
   ImGui::SameLine();
   ImGui::Checkbox("corner snap", &s.layers.corner_snap);
   if (ImGui::IsItemHovered())
-    ImGui::SetTooltip("Snap measurement clicks to a corner within a few pixels: a detected "
-                      "window's corner first (turn on 'windows'), else cv::cornerSubPix");
+    ImGui::SetTooltip(
+        "Snap measurement clicks to a corner within a few pixels: a detected "
+        "window's corner first (turn on 'windows'), else cv::cornerSubPix");
   if (ImGui::Button("Fit view (F)")) c.FitView();
   ImGui::SameLine();
   ImGui::BeginDisabled(!s.has_selection);
@@ -116,9 +126,9 @@ void ModeAndLayers(AppState& s, Controller& c) {
 
 void SearchAndSelection(AppState& s, Controller& c) {
   ImGui::SetNextItemWidth(-60);
-  const bool enter = ImGui::InputTextWithHint("##search", "element name or GlobalId",
-                                              &s.search_input,
-                                              ImGuiInputTextFlags_EnterReturnsTrue);
+  const bool enter =
+      ImGui::InputTextWithHint("##search", "element name or GlobalId", &s.search_input,
+                               ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
   if (ImGui::Button("Find") || enter) c.QueryByName(s.search_input);
   if (!s.has_selection) {
@@ -158,8 +168,9 @@ void MeasurementList(AppState& s, Controller& c) {
     ImGui::TableNextRow();
     ImGui::TableNextColumn();
     // Selecting the row shows the keyframe the measurement was taken on.
-    if (ImGui::Selectable(std::to_string(m.keyframe_id).c_str(), false,
-                         ImGuiSelectableFlags_SpanAllColumns | ImGuiSelectableFlags_AllowItemOverlap))
+    if (ImGui::Selectable(
+            std::to_string(m.keyframe_id).c_str(), false,
+            ImGuiSelectableFlags_SpanAllColumns | ImGuiSelectableFlags_AllowItemOverlap))
       c.ShowKeyframe(s.KeyframeIndex(m.keyframe_id));
     ImGui::TableNextColumn();
     ImGui::Text("%.3f m +- %.1f mm", m.distance_m, 1000 * m.sigma_m);

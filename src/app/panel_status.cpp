@@ -31,12 +31,15 @@ void DrawStatusBar(const AppState& s, const Controller& c, const Layout& layout)
   DrawProjectStatus(s);
   DrawRegionStatus(s);
   char right[128];
-  std::snprintf(right, sizeof(right), "%s%s  %.1f ms/frame", s.measurements_unsaved || s.region.unsaved() ? "unsaved  " : "",
-                ModeName(s.mode), 1000.0f / std::max(ImGui::GetIO().Framerate, 1e-3f));
+  std::snprintf(right, sizeof(right), "%s%s  %.1f ms/frame",
+                s.measurements_unsaved || s.region.unsaved() ? "unsaved  " : "", ModeName(s.mode),
+                1000.0f / std::max(ImGui::GetIO().Framerate, 1e-3f));
   const float w = ImGui::CalcTextSize(right).x;
   // A long status (paths) is cut before the mode and frame time, not drawn over them.
   const ImVec2 at = ImGui::GetCursorScreenPos();
-  ImGui::PushClipRect(at, ImVec2(layout.status.x + layout.status.width - w - 24, at.y + layout.status.height), true);
+  ImGui::PushClipRect(
+      at, ImVec2(layout.status.x + layout.status.width - w - 24, at.y + layout.status.height),
+      true);
   ImGui::TextUnformatted(s.status.c_str());
   ImGui::PopClipRect();
   ImGui::SameLine(std::max(layout.status.width - w - 12, ImGui::GetCursorPosX() + 20));
@@ -56,8 +59,10 @@ void DrawErrorBanner(AppState& s, const Layout& layout) {
   // Over the New project window and the Locate prompt, whichever was clicked last.
   ImGui::BringWindowToDisplayFront(ImGui::GetCurrentWindow());
   // The latest few; the rest are in --dump-state and were on the status bar.
-  const std::size_t first = std::max(s.errors_dismissed, s.errors.size() - std::min<std::size_t>(s.errors.size(), 4));
-  for (std::size_t i = first; i < s.errors.size(); ++i) ImGui::TextWrapped("%s", s.errors[i].c_str());
+  const std::size_t first =
+      std::max(s.errors_dismissed, s.errors.size() - std::min<std::size_t>(s.errors.size(), 4));
+  for (std::size_t i = first; i < s.errors.size(); ++i)
+    ImGui::TextWrapped("%s", s.errors[i].c_str());
   if (ImGui::Button("Dismiss")) s.errors_dismissed = s.errors.size();
   ImGui::End();
   ImGui::PopStyleColor();

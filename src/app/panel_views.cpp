@@ -11,15 +11,15 @@ void DrawViewStrip(AppState& s, Controller& c, const Layout& layout,
                    const std::vector<std::unique_ptr<GlTexture>>& textures) {
   ImGui::SetNextWindowPos(ImVec2(layout.strip.x, layout.strip.y));
   ImGui::SetNextWindowSize(ImVec2(layout.strip.width, layout.strip.height));
-  ImGui::Begin("Ranked views", nullptr,
-               FixedPanelFlags() | ImGuiWindowFlags_HorizontalScrollbar);
+  ImGui::Begin("Ranked views", nullptr, FixedPanelFlags() | ImGuiWindowFlags_HorizontalScrollbar);
   if (!s.has_selection) {
     ImGui::TextDisabled("The views of the selected element appear here, best first.");
     ImGui::End();
     return;
   }
   if (s.selection.views.empty()) {
-    ImGui::TextDisabled("No keyframe shows the whole or part of %s.", s.selection.element_name.c_str());
+    ImGui::TextDisabled("No keyframe shows the whole or part of %s.",
+                        s.selection.element_name.c_str());
   }
   const float text_h = ImGui::GetTextLineHeightWithSpacing();
   const float thumb_h = std::max(ImGui::GetContentRegionAvail().y - 2 * text_h - 8, 24.0f);
@@ -27,7 +27,8 @@ void DrawViewStrip(AppState& s, Controller& c, const Layout& layout,
     const RankedView& v = s.selection.views[i];
     const Thumbnail& t = s.thumbnails[i];
     const bool shown = t.keyframe_index == s.shown.index;
-    const float aspect = t.ready && t.height > 0 ? static_cast<float>(t.width) / t.height : 16.0f / 9.0f;
+    const float aspect =
+        t.ready && t.height > 0 ? static_cast<float>(t.width) / t.height : 16.0f / 9.0f;
     const ImVec2 size(thumb_h * aspect, thumb_h);
     if (i > 0) ImGui::SameLine();
     ImGui::BeginGroup();
@@ -44,7 +45,8 @@ void DrawViewStrip(AppState& s, Controller& c, const Layout& layout,
       if (!t.error.empty() && ImGui::IsItemHovered()) ImGui::SetTooltip("%s", t.error.c_str());
     }
     if (clicked) c.ShowKeyframe(t.keyframe_index);
-    ImGui::Text("#%zu kf %lld%s", i + 1, static_cast<long long>(v.keyframe), v.whole ? " whole" : "");
+    ImGui::Text("#%zu kf %lld%s", i + 1, static_cast<long long>(v.keyframe),
+                v.whole ? " whole" : "");
     ImGui::Text("%.0f px/m %.0f deg %.0f%%", v.pixels_per_metre, v.viewing_angle_deg,
                 100 * v.visible_fraction);
     ImGui::PopID();

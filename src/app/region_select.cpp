@@ -71,7 +71,8 @@ std::vector<int> ElementsInScreenBox(const SpatialDatabase& db, const ViewCamera
 int ElementAtScreen(const SpatialDatabase& db, const ViewCamera& camera, const ScreenRect& viewport,
                     double screen_x, double screen_y) {
   const PickRay ray = camera.RayThrough(screen_x, screen_y, viewport);
-  const std::optional<RayHit> hit = db.scene().FirstHit(Eig(ray.origin_in_cad), Eig(ray.direction_in_cad));
+  const std::optional<RayHit> hit =
+      db.scene().FirstHit(Eig(ray.origin_in_cad), Eig(ray.direction_in_cad));
   return hit ? hit->element : -1;
 }
 

@@ -23,7 +23,7 @@ struct CommandSyntax {
 const std::map<std::string, CommandSyntax>& Commands() {
   static const std::map<std::string, CommandSyntax> kCommands = [] {
     std::map<std::string, CommandSyntax> commands;
-#define PLUMBLINE_SCRIPT_SYNTAX(command_name, arguments, check, run)                \
+#define PLUMBLINE_SCRIPT_SYNTAX(command_name, arguments, check, run)                      \
   PLUMBLINE_CHECK(commands.emplace(command_name, CommandSyntax{arguments, check}).second, \
                   "script command '" command_name "' is declared twice");
     PLUMBLINE_SCRIPT_COMMANDS(PLUMBLINE_SCRIPT_SYNTAX)

@@ -19,10 +19,14 @@ int ParseKey(std::string name, bool* ctrl, bool* shift, bool* alt) {
     const auto plus = name.find('+');
     if (plus == std::string::npos || plus + 1 == name.size()) break;
     const std::string mod = name.substr(0, plus);
-    if (mod == "ctrl") *ctrl = true;
-    else if (mod == "shift") *shift = true;
-    else if (mod == "alt") *alt = true;
-    else return -1;
+    if (mod == "ctrl")
+      *ctrl = true;
+    else if (mod == "shift")
+      *shift = true;
+    else if (mod == "alt")
+      *alt = true;
+    else
+      return -1;
     name = name.substr(plus + 1);
   }
   if (name.size() == 1 && name[0] >= 'a' && name[0] <= 'z') return GLFW_KEY_A + (name[0] - 'a');

@@ -11,7 +11,8 @@ namespace plumbline::app {
 std::filesystem::path FindShaderDir(std::string* tried) {
   namespace fs = std::filesystem;
   std::vector<fs::path> candidates;
-  if (const char* env = std::getenv("PLUMBLINE_SHADER_DIR"); env && *env) candidates.emplace_back(env);
+  if (const char* env = std::getenv("PLUMBLINE_SHADER_DIR"); env && *env)
+    candidates.emplace_back(env);
   std::error_code ec;
   const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
   if (!ec) candidates.push_back(exe.parent_path() / "shaders");

@@ -62,14 +62,10 @@ json Shown(const AppState& s) {
   }
   const SlamMap* map = ShownMap(s);
   const std::int64_t id = map ? map->keyframes[s.shown.index].id : -1;
-  return {{"index", s.shown.index},
-          {"id", id},
-          {"image", s.shown.image_path},
-          {"loaded", s.shown.loaded},
-          {"error", s.shown.error},
-          {"width", s.shown.width},
-          {"height", s.shown.height},
-          {"windows_done", s.shown.windows_done},
+  return {{"index", s.shown.index},      {"id", id},
+          {"image", s.shown.image_path}, {"loaded", s.shown.loaded},
+          {"error", s.shown.error},      {"width", s.shown.width},
+          {"height", s.shown.height},    {"windows_done", s.shown.windows_done},
           {"windows", windows}};
 }
 
@@ -106,7 +102,8 @@ json Camera(const AppState& s) {
 json KeyframeCheckCounts(const AppState& s) {
   if (!s.db || s.db->project().keyframe_checks.empty()) return nullptr;
   json counts = {{"agrees", 0}, {"undecided", 0}, {"excluded", 0}, {"relocalised", 0}};
-  for (const KeyframeCheck& c : s.db->project().keyframe_checks) counts[c.state] = counts[c.state].get<int>() + 1;
+  for (const KeyframeCheck& c : s.db->project().keyframe_checks)
+    counts[c.state] = counts[c.state].get<int>() + 1;
   return counts;
 }
 
@@ -155,20 +152,23 @@ json Wizard(const AppState& s) {
   if (w.has_result && w.result) {
     const WizardResult& r = *w.result;
     json predicted = json::array(), residuals = json::array();
-    for (int i = 0; i < 4; ++i) predicted.push_back(Vec(r.predicted_px[i])), residuals.push_back(r.residuals_px[i]);
+    for (int i = 0; i < 4; ++i)
+      predicted.push_back(Vec(r.predicted_px[i])), residuals.push_back(r.residuals_px[i]);
     const Sim3d& t = r.report.cad_from_map;
-    j["result"] = {{"success", r.report.success},
-                   {"message", r.report.message},
-                   {"method", r.report.method},
-                   {"cad_from_map", {{"scale", t.scale},
-                                     {"rotation_wxyz", {t.rotation.w(), t.rotation.x(), t.rotation.y(), t.rotation.z()}},
-                                     {"translation", Vec(t.translation)}}},
-                   {"predicted_px", predicted},
-                   {"residuals_px", residuals},
-                   {"rms_px", r.rms_px},
-                   {"edge_polylines", r.edges_px.size()},
-                   {"planes", r.project.planes.size()},
-                   {"keyframe_check", r.keyframe_counts}};
+    j["result"] = {
+        {"success", r.report.success},
+        {"message", r.report.message},
+        {"method", r.report.method},
+        {"cad_from_map",
+         {{"scale", t.scale},
+          {"rotation_wxyz", {t.rotation.w(), t.rotation.x(), t.rotation.y(), t.rotation.z()}},
+          {"translation", Vec(t.translation)}}},
+        {"predicted_px", predicted},
+        {"residuals_px", residuals},
+        {"rms_px", r.rms_px},
+        {"edge_polylines", r.edges_px.size()},
+        {"planes", r.project.planes.size()},
+        {"keyframe_check", r.keyframe_counts}};
   }
   return j;
 }
@@ -189,10 +189,9 @@ std::string DumpStateJson(const AppState& s) {
       {"shown_keyframe", Shown(s)},
       {"measurements", Measurements(s)},
       {"measurements_unsaved", s.measurements_unsaved},
-      {"pending_measurement",
-       s.pending.active ? json{{"keyframe_index", s.pending.keyframe_index},
-                               {"from_px", Vec(s.pending.from_px)}}
-                        : json(nullptr)},
+      {"pending_measurement", s.pending.active ? json{{"keyframe_index", s.pending.keyframe_index},
+                                                      {"from_px", Vec(s.pending.from_px)}}
+                                               : json(nullptr)},
       {"view_camera", Camera(s)},
       {"wizard", Wizard(s)},
       {"image_view",

@@ -34,7 +34,8 @@ void ViewCamera::LookAt(const glm::dvec3& centre, const glm::dvec3& outward, dou
   target_ = centre;
   glm::dvec3 d = glm::normalize(outward);
   // Keep a little elevation so that the up axis stays defined for a horizontal face.
-  const double up_part = std::clamp(glm::dot(d, up_), -std::sin(kMaxPitchRad), std::sin(kMaxPitchRad));
+  const double up_part =
+      std::clamp(glm::dot(d, up_), -std::sin(kMaxPitchRad), std::sin(kMaxPitchRad));
   pitch_rad_ = std::asin(up_part);
   yaw_rad_ = std::atan2(glm::dot(d, north_), glm::dot(d, east_));
   distance_ = std::max(2.0 * radius / std::tan(0.5 * fov_y_rad_), 0.5);
@@ -61,9 +62,9 @@ void ViewCamera::Zoom(double wheel_steps) {
 }
 
 glm::dvec3 ViewCamera::Forward() const {
-  const glm::dvec3 from_target = std::cos(pitch_rad_) * (std::cos(yaw_rad_) * east_ +
-                                                         std::sin(yaw_rad_) * north_) +
-                                 std::sin(pitch_rad_) * up_;
+  const glm::dvec3 from_target =
+      std::cos(pitch_rad_) * (std::cos(yaw_rad_) * east_ + std::sin(yaw_rad_) * north_) +
+      std::sin(pitch_rad_) * up_;
   return -from_target;
 }
 

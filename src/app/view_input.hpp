@@ -15,7 +15,7 @@ namespace plumbline::app {
 
 struct ViewInput {
   bool pressed_in_view[3] = {false, false, false};  // the press started over the 3D view
-  FlyInput fly_input;      // T: the fly-through, which then takes the view's input
+  FlyInput fly_input;        // T: the fly-through, which then takes the view's input
   RegionInput region_input;  // Shift+click / Shift+drag: the inspection region
 
   void Handle(AppState& state, Controller& controller);

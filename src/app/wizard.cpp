@@ -4,36 +4,41 @@
 #include <limits>
 
 #include "plumbline/cad/cad_io.hpp"
+#include "plumbline/inputs/project_inputs.hpp"
+#include "plumbline/inputs/site.hpp"
 #include "plumbline/metric/keyframe_relocalise.hpp"
 #include "plumbline/metric/measure.hpp"
 #include "plumbline/metric/register_project.hpp"
-#include "plumbline/spatial/spatial_database.hpp"
+#include "plumbline/project/project_paths.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/spatial/project_planes.hpp"
-#include "plumbline/inputs/project_inputs.hpp"
-#include "plumbline/inputs/site.hpp"
-#include "plumbline/project/project_paths.hpp"
+#include "plumbline/spatial/spatial_database.hpp"
 
 namespace plumbline::app {
 
 const char* WizardKindName(WizardKind kind) {
   switch (kind) {
-    case WizardKind::kSite: return "site";
-    case WizardKind::kProject: return "project";
-    case WizardKind::kAgain: return "again";
-    case WizardKind::kPlace: return "place";
+    case WizardKind::kSite:
+      return "site";
+    case WizardKind::kProject:
+      return "project";
+    case WizardKind::kAgain:
+      return "again";
+    case WizardKind::kPlace:
+      return "place";
   }
   return "?";
 }
 
-Result<std::shared_ptr<const WizardSession>> OpenSiteSession(const std::filesystem::path& site_dir) {
+Result<std::shared_ptr<const WizardSession>> OpenSiteSession(
+    const std::filesystem::path& site_dir) {
   Result<Site> site = LoadSite(site_dir);
   if (!site.ok()) return site.error();
   Result<SlamMap> map = ReadSlamMap(site->map_colmap);
   if (!map.ok()) return map.error();
   if (map->keyframes.size() < 2)
-    return Error{site->map_colmap.string() + ": the map has " + std::to_string(map->keyframes.size()) +
-                 " keyframes; registration needs two"};
+    return Error{site->map_colmap.string() + ": the map has " +
+                 std::to_string(map->keyframes.size()) + " keyframes; registration needs two"};
   Result<CadModel> cad = LoadCadModel(site->cad_model);
   if (!cad.ok()) return cad.error();
   auto session = std::make_shared<WizardSession>();
@@ -59,27 +64,32 @@ std::shared_ptr<WizardSession> SessionFromProject(const ProjectData& project, co
   // saved where the engineer says, so they are made absolute here.
   const std::filesystem::path base = std::filesystem::absolute(source).parent_path();
   auto resolve = [&base](const std::string& p) {
-    return p.empty() || std::filesystem::path(p).is_absolute() ? p : (base / p).lexically_normal().string();
+    return p.empty() || std::filesystem::path(p).is_absolute()
+               ? p
+               : (base / p).lexically_normal().string();
   };
   session->site_dir = resolve(project.site_dir);
   session->cad_model = resolve(project.cad_model);
   session->images_dir = resolve(project.images_dir);
   session->map_source = resolve(project.map_source);
-  session->cad_fingerprint = project.cad_fingerprint.empty() ? CadFingerprint(cad) : project.cad_fingerprint;
+  session->cad_fingerprint =
+      project.cad_fingerprint.empty() ? CadFingerprint(cad) : project.cad_fingerprint;
   session->map = project.map;
   session->cad = cad;
   session->scene = std::make_unique<RayCaster>(session->cad);
   return session;
 }
 
-Result<std::shared_ptr<const WizardSession>> SessionFromUnregisteredProject(const ProjectData& project,
-                                                                            const std::filesystem::path& file) {
+Result<std::shared_ptr<const WizardSession>> SessionFromUnregisteredProject(
+    const ProjectData& project, const std::filesystem::path& file) {
   auto absolute = [&file](const std::string& stored) {
     const std::filesystem::path p = ResolveInputPath(stored, file);
     return p.empty() ? std::string() : std::filesystem::absolute(p).lexically_normal().string();
   };
   const std::string map_source = absolute(project.map_source);
-  if (Status usable = CheckMapUsable(project.map, map_source.empty() ? file : std::filesystem::path(map_source)); !usable.ok())
+  if (Status usable = CheckMapUsable(project.map,
+                                     map_source.empty() ? file : std::filesystem::path(map_source));
+      !usable.ok())
     return usable.error();
   auto session = std::make_shared<WizardSession>();
   session->kind = WizardKind::kProject;
@@ -90,7 +100,8 @@ Result<std::shared_ptr<const WizardSession>> SessionFromUnregisteredProject(cons
   session->map_source = map_source;
   Result<CadModel> cad = LoadCadModel(session->cad_model);
   if (!cad.ok()) return cad.error();
-  session->cad_fingerprint = project.cad_fingerprint.empty() ? CadFingerprint(*cad) : project.cad_fingerprint;
+  session->cad_fingerprint =
+      project.cad_fingerprint.empty() ? CadFingerprint(*cad) : project.cad_fingerprint;
   session->kept_measurements = project.measurements;
   session->kept_region = project.region;
   session->map = project.map;
@@ -105,7 +116,8 @@ std::string DefaultClicksPath(const std::string& out_path) {
   return (p.parent_path() / (p.stem().string() + ".clicks.json")).string();
 }
 
-std::optional<SnappedVertex> SnapToVertex(const WizardSession& session, const Eigen::Vector3d& origin,
+std::optional<SnappedVertex> SnapToVertex(const WizardSession& session,
+                                          const Eigen::Vector3d& origin,
                                           const Eigen::Vector3d& direction) {
   const std::optional<RayHit> hit = session.scene->FirstHit(origin, direction);
   if (!hit || hit->element < 0) return std::nullopt;
@@ -121,14 +133,17 @@ std::optional<SnappedVertex> SnapToVertex(const WizardSession& session, const Ei
   return s;
 }
 
-std::vector<std::vector<Eigen::Vector2d>> ReprojectEdges(const Camera& camera, const Rigid3d& cam_from_cad,
+std::vector<std::vector<Eigen::Vector2d>> ReprojectEdges(const Camera& camera,
+                                                         const Rigid3d& cam_from_cad,
                                                          const RayCaster& scene,
-                                                         const std::vector<float>& edges, int samples) {
+                                                         const std::vector<float>& edges,
+                                                         int samples) {
   std::vector<std::vector<Eigen::Vector2d>> out;
   const Eigen::Vector3d centre = cam_from_cad.Center();
   const double margin = 0.05 * std::max(camera.width, camera.height);
   for (std::size_t i = 0; i + 5 < edges.size(); i += 6) {
-    const Eigen::Vector3d a(edges[i], edges[i + 1], edges[i + 2]), b(edges[i + 3], edges[i + 4], edges[i + 5]);
+    const Eigen::Vector3d a(edges[i], edges[i + 1], edges[i + 2]),
+        b(edges[i + 3], edges[i + 4], edges[i + 5]);
     std::vector<Eigen::Vector2d> run;
     for (int j = 0; j <= samples; ++j) {
       const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(j) / samples);
@@ -136,10 +151,11 @@ std::vector<std::vector<Eigen::Vector2d>> ReprojectEdges(const Camera& camera, c
       std::optional<Eigen::Vector2d> px;
       // The distortion polynomial folds back far outside the field of view: only points in front
       // and within a generous cone are projected.
-      if (p_in_cam.z() > 0.05 && std::abs(p_in_cam.x() / p_in_cam.z()) < 2 && std::abs(p_in_cam.y() / p_in_cam.z()) < 2)
+      if (p_in_cam.z() > 0.05 && std::abs(p_in_cam.x() / p_in_cam.z()) < 2 &&
+          std::abs(p_in_cam.y() / p_in_cam.z()) < 2)
         px = camera.Project(p_in_cam);
-      bool visible = px && px->x() > -margin && px->y() > -margin && px->x() < camera.width + margin &&
-                     px->y() < camera.height + margin;
+      bool visible = px && px->x() > -margin && px->y() > -margin &&
+                     px->x() < camera.width + margin && px->y() < camera.height + margin;
       if (visible) {
         // Hidden when the model is hit before the point; 2 cm of slack for the edge's own faces.
         const Eigen::Vector3d d = p - centre;
@@ -157,7 +173,8 @@ std::vector<std::vector<Eigen::Vector2d>> ReprojectEdges(const Camera& camera, c
   return out;
 }
 
-Result<WizardResult> RunWizardRegistration(const WizardSession& session, const RegistrationClicks& clicks,
+Result<WizardResult> RunWizardRegistration(const WizardSession& session,
+                                           const RegistrationClicks& clicks,
                                            const std::vector<float>& edge_positions) {
   WizardResult w;
   const Keyframe* keyframe = session.map.FindKeyframe(clicks.keyframe);
@@ -180,22 +197,26 @@ Result<WizardResult> RunWizardRegistration(const WizardSession& session, const R
   if (!r.check.error.empty()) return Error{"keyframe check: " + r.check.error};
   w.project = std::move(project);
   w.keyframe_counts = r.check.counts;
-  if (Status checked_clicks = AddClickChecks(w, session, clicks, edge_positions); !checked_clicks.ok())
+  if (Status checked_clicks = AddClickChecks(w, session, clicks, edge_positions);
+      !checked_clicks.ok())
     return checked_clicks.error();
   return w;
 }
 
-Status AddClickChecks(WizardResult& w, const WizardSession& session, const RegistrationClicks& clicks,
-                      const std::vector<float>& edge_positions) {
+Status AddClickChecks(WizardResult& w, const WizardSession& session,
+                      const RegistrationClicks& clicks, const std::vector<float>& edge_positions) {
   const Keyframe& keyframe = session.map.keyframes[w.keyframe_index];
   const Camera* camera = session.map.FindCamera(keyframe.camera_id);
-  if (!camera) return Error{"keyframe " + std::to_string(keyframe.id) + " names a camera the map lacks"};
+  if (!camera)
+    return Error{"keyframe " + std::to_string(keyframe.id) + " names a camera the map lacks"};
   const Rigid3d& cam_from_cad = w.project.keyframe_cam_from_cad[w.keyframe_index];
   double sum_sq = 0;
   for (int i = 0; i < 4; ++i) {
     const std::optional<Eigen::Vector2d> px = camera->Project(cam_from_cad * clicks.cad_points[i]);
-    w.predicted_px[i] = px.value_or(Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()));
-    w.residuals_px[i] = px ? (*px - clicks.pixels[i]).norm() : std::numeric_limits<double>::infinity();
+    w.predicted_px[i] =
+        px.value_or(Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN()));
+    w.residuals_px[i] =
+        px ? (*px - clicks.pixels[i]).norm() : std::numeric_limits<double>::infinity();
     sum_sq += w.residuals_px[i] * w.residuals_px[i];
   }
   w.rms_px = std::sqrt(sum_sq / 4);
@@ -211,8 +232,9 @@ Result<int> RemeasureUnderNewRegistration(ProjectData& project, const CadModel& 
   for (ProjectMeasurement& m : project.measurements) {
     const Keyframe* keyframe = project.map.FindKeyframe(m.keyframe_id);
     const Measurement now =
-        keyframe ? MeasureOnPlane(**db, static_cast<std::size_t>(keyframe - project.map.keyframes.data()), m.from_px,
-                                  m.to_px)
+        keyframe ? MeasureOnPlane(**db,
+                                  static_cast<std::size_t>(keyframe - project.map.keyframes.data()),
+                                  m.from_px, m.to_px)
                  : Measurement{};
     if (!now.ok) {
       ++failed;

@@ -59,8 +59,8 @@ std::shared_ptr<WizardSession> SessionFromProject(const ProjectData& project, co
 // An unregistered project (plumbline new, File > New project) read from `project_file`: its map,
 // and its model and images resolved against the project file (project_paths.hpp). Errors name the
 // model that does not load or the map that cannot be registered (fewer than two keyframes).
-Result<std::shared_ptr<const WizardSession>> SessionFromUnregisteredProject(const ProjectData& project,
-                                                                            const std::filesystem::path& project_file);
+Result<std::shared_ptr<const WizardSession>> SessionFromUnregisteredProject(
+    const ProjectData& project, const std::filesystem::path& project_file);
 
 // Where the wizard's Save clicks writes by default: beside the project Accept saves,
 // P.plumbline -> P.clicks.json ("clicks.json" when there is none yet).
@@ -73,13 +73,15 @@ struct SnappedVertex {
   Eigen::Vector3d vertex_in_cad = Eigen::Vector3d::Zero();
   double snap_distance_m = 0;
 };
-std::optional<SnappedVertex> SnapToVertex(const WizardSession& session, const Eigen::Vector3d& origin_in_cad,
+std::optional<SnappedVertex> SnapToVertex(const WizardSession& session,
+                                          const Eigen::Vector3d& origin_in_cad,
                                           const Eigen::Vector3d& direction_in_cad);
 
 struct WizardResult {
   RegistrationReport report;  // success false: message says why
-  ProjectData project;        // registered, keyframes checked, planes fitted; only when report.success
-  std::map<std::string, int> keyframe_counts;  // the keyframe check: agrees, undecided, excluded, relocalised
+  ProjectData project;  // registered, keyframes checked, planes fitted; only when report.success
+  std::map<std::string, int>
+      keyframe_counts;  // the keyframe check: agrees, undecided, excluded, relocalised
   int keyframe_index = 0;
   std::array<Eigen::Vector2d, 4> predicted_px{};  // each CAD corner through the new pose
   std::array<double, 4> residuals_px{};           // |predicted - clicked|
@@ -96,18 +98,20 @@ struct WizardResult {
 // After a successful run: each CAD corner through the clicked keyframe's new pose in w.project
 // (predicted_px, residuals_px, rms_px) and the model's edges on that keyframe (edges_px).
 // w.keyframe_index must be set; errors when the keyframe names a camera the map lacks.
-Status AddClickChecks(WizardResult& w, const WizardSession& session, const RegistrationClicks& clicks,
-                      const std::vector<float>& edge_positions);
+Status AddClickChecks(WizardResult& w, const WizardSession& session,
+                      const RegistrationClicks& clicks, const std::vector<float>& edge_positions);
 
 // edge_positions: two CAD points per edge (x y z x y z), e.g. ModelMesh::edge_positions.
 // Fails (Error) only for a click set that cannot be read; a registration that does not converge is
 // a WizardResult with report.success false.
-Result<WizardResult> RunWizardRegistration(const WizardSession& session, const RegistrationClicks& clicks,
+Result<WizardResult> RunWizardRegistration(const WizardSession& session,
+                                           const RegistrationClicks& clicks,
                                            const std::vector<float>& edge_positions);
 
 // The edges through a camera: each sampled at `samples` points, the samples behind the camera,
 // outside the image (plus a margin) or hidden by the model dropped, the rest joined into polylines.
-std::vector<std::vector<Eigen::Vector2d>> ReprojectEdges(const Camera& camera, const Rigid3d& cam_from_cad,
+std::vector<std::vector<Eigen::Vector2d>> ReprojectEdges(const Camera& camera,
+                                                         const Rigid3d& cam_from_cad,
                                                          const RayCaster& scene,
                                                          const std::vector<float>& edge_positions,
                                                          int samples = 8);

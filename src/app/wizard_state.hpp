@@ -18,11 +18,11 @@ namespace plumbline::app {
 
 struct WizardState {
   std::shared_ptr<const WizardSession> session;  // what is being registered; null = nothing
-  bool opening = false;  // a site is loading
-  std::string site_input;  // the site folder text field
-  std::string out_path;    // where Accept saves the project
+  bool opening = false;                          // a site is loading
+  std::string site_input;                        // the site folder text field
+  std::string out_path;                          // where Accept saves the project
   std::string clicks_path;  // where Save clicks writes them (default: beside out_path)
-  int keyframe_index = 0;  // into session->map.keyframes: the keyframe the corners are clicked in
+  int keyframe_index = 0;   // into session->map.keyframes: the keyframe the corners are clicked in
 
   std::vector<Eigen::Vector3d> cad_points;  // clicked on the model, snapped, CAD frame (<= 4)
   std::vector<int> cad_elements;

@@ -332,7 +332,8 @@ std::vector<std::string> AddMaterials(const CadModel& model, aiScene* scene) {
 }
 
 // The mesh of the element's `triangles` (all of material m), with only the vertices they use.
-aiMesh* MakeMesh(const CadElement& e, const std::vector<int>& triangles, unsigned m, const std::string& name) {
+aiMesh* MakeMesh(const CadElement& e, const std::vector<int>& triangles, unsigned m,
+                 const std::string& name) {
   std::vector<int> local(e.vertices.size(), -1);
   std::vector<int> used;
   for (int t : triangles) {
@@ -352,8 +353,8 @@ aiMesh* MakeMesh(const CadElement& e, const std::vector<int>& triangles, unsigne
   mesh->mVertices = new aiVector3D[used.size()];
   for (std::size_t i = 0; i < used.size(); ++i) {
     const Eigen::Vector3d& p = e.vertices[used[i]];
-    mesh->mVertices[i] = aiVector3D(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                                    static_cast<float>(p.z()));
+    mesh->mVertices[i] =
+        aiVector3D(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
   }
   mesh->mNumFaces = static_cast<unsigned>(triangles.size());
   mesh->mFaces = new aiFace[triangles.size()];

@@ -4,12 +4,21 @@
 
 namespace plumbline {
 
-KeyframeView::KeyframeView(const Rigid3d& cam_from_cad_in, const Camera& camera_in, const ImageProjector* projector_in)
-    : cam_from_cad(cam_from_cad_in), centre(cam_from_cad_in.Center()), camera(&camera_in), projector(projector_in) {}
+KeyframeView::KeyframeView(const Rigid3d& cam_from_cad_in, const Camera& camera_in,
+                           const ImageProjector* projector_in)
+    : cam_from_cad(cam_from_cad_in),
+      centre(cam_from_cad_in.Center()),
+      camera(&camera_in),
+      projector(projector_in) {}
 
-KeyframeView::KeyframeView(const Eigen::Matrix3d& R, const Eigen::Vector3d& t, const Eigen::Vector3d& centre_in,
-                           const Camera& camera_in, const ImageProjector* projector_in)
-    : cam_from_cad(Eigen::Quaterniond(R), t), centre(centre_in), camera(&camera_in), projector(projector_in), R_(R) {}
+KeyframeView::KeyframeView(const Eigen::Matrix3d& R, const Eigen::Vector3d& t,
+                           const Eigen::Vector3d& centre_in, const Camera& camera_in,
+                           const ImageProjector* projector_in)
+    : cam_from_cad(Eigen::Quaterniond(R), t),
+      centre(centre_in),
+      camera(&camera_in),
+      projector(projector_in),
+      R_(R) {}
 
 Status VisibilityOptions::Check() const {
   auto bad = [](const std::string& what) { return Status(Error{"visibility options: " + what}); };
@@ -21,8 +30,8 @@ Status VisibilityOptions::Check() const {
   return Ok{};
 }
 
-bool FacesView(const KeyframeView& view, const Eigen::Vector3d& p_in_cad, const Eigen::Vector3d& normal_in_cad,
-               const VisibilityOptions& options) {
+bool FacesView(const KeyframeView& view, const Eigen::Vector3d& p_in_cad,
+               const Eigen::Vector3d& normal_in_cad, const VisibilityOptions& options) {
   const Eigen::Vector3d to_camera = view.centre - p_in_cad;
   return !(to_camera.dot(normal_in_cad) < options.min_cos_grazing * to_camera.norm());
 }
@@ -49,7 +58,8 @@ VisibilityResult ProjectIntoView(const KeyframeView& view, const Eigen::Vector3d
   // Camera::IsInside shrunk by the margin (with margin 0 exactly IsInside).
   const double m = options.margin_px;
   const Camera& c = *view.camera;
-  if (!(px->x() >= m - 0.5 && px->y() >= m - 0.5 && px->x() < c.width - 0.5 - m && px->y() < c.height - 0.5 - m)) {
+  if (!(px->x() >= m - 0.5 && px->y() >= m - 0.5 && px->x() < c.width - 0.5 - m &&
+        px->y() < c.height - 0.5 - m)) {
     r.why = Visible::kOutside;
     return r;
   }
@@ -63,15 +73,18 @@ bool Unoccluded(const RayCaster& scene, const KeyframeView& view, const Eigen::V
   return !scene.Occluded(view.centre, d, 0.0, d.norm() - options.occlusion_margin_m);
 }
 
-VisibilityResult Visibility(const RayCaster& scene, const KeyframeView& view, const Eigen::Vector3d& p_in_cad,
-                            const std::optional<Eigen::Vector3d>& normal_in_cad, const VisibilityOptions& options) {
+VisibilityResult Visibility(const RayCaster& scene, const KeyframeView& view,
+                            const Eigen::Vector3d& p_in_cad,
+                            const std::optional<Eigen::Vector3d>& normal_in_cad,
+                            const VisibilityOptions& options) {
   if (normal_in_cad && !FacesView(view, p_in_cad, *normal_in_cad, options)) {
     VisibilityResult r;
     r.why = Visible::kGrazing;
     return r;
   }
   VisibilityResult r = ProjectIntoView(view, p_in_cad, options);
-  if (r.why == Visible::kYes && !Unoccluded(scene, view, p_in_cad, options)) r.why = Visible::kOccluded;
+  if (r.why == Visible::kYes && !Unoccluded(scene, view, p_in_cad, options))
+    r.why = Visible::kOccluded;
   return r;
 }
 

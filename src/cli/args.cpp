@@ -49,7 +49,8 @@ bool ParseNumberList(const std::string& text, int n, std::vector<double>* out) {
   while (true) {
     const size_t comma = text.find(',', start);
     double v;
-    if (!ParseDouble(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start), &v))
+    if (!ParseDouble(
+            text.substr(start, comma == std::string::npos ? std::string::npos : comma - start), &v))
       return false;
     out->push_back(v);
     if (comma == std::string::npos) break;

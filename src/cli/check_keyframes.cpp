@@ -9,7 +9,8 @@ using nlohmann::json;
 KeyframeCheckOptions CheckOptionsWithProgress() {
   KeyframeCheckOptions options;
   options.progress = [](int done, int total) {
-    if (done == total || done % 25 == 0) std::fprintf(stderr, "plumbline: keyframes checked %d/%d\n", done, total);
+    if (done == total || done % 25 == 0)
+      std::fprintf(stderr, "plumbline: keyframes checked %d/%d\n", done, total);
   };
   return options;
 }
@@ -29,15 +30,18 @@ json CheckSummaryJson(const ProjectData& project, const ModelCheckReport& r) {
   for (std::size_t k = 0; k < project.keyframe_checks.size(); ++k) {
     const KeyframeCheck& c = project.keyframe_checks[k];
     if (c.state == "excluded" || c.state == "relocalised")
-      changed.push_back({{"keyframe", c.keyframe_id}, {"image", project.map.keyframes[k].image},
-                         {"state", c.state}, {"reason", c.reason}});
+      changed.push_back({{"keyframe", c.keyframe_id},
+                         {"image", project.map.keyframes[k].image},
+                         {"state", c.state},
+                         {"reason", c.reason}});
   }
   json out = r.counts;
   out["changed_keyframes"] = changed;
   out["relocalised_runs"] = runs;
   if (!r.relocalise.error.empty()) out["relocalise_error"] = r.relocalise.error;
   if (r.registered_again) out["registered_again_without_excluded"] = r.registered_again_without;
-  out["view_pairs"] = {{"compared", r.check.pairs_compared}, {"agreeing", r.check.pairs_agreeing},
+  out["view_pairs"] = {{"compared", r.check.pairs_compared},
+                       {"agreeing", r.check.pairs_agreeing},
                        {"disagreeing", r.check.pairs_disagreeing}};
   return out;
 }

@@ -9,10 +9,10 @@
 #include "commands.hpp"
 #include "json_out.hpp"
 #include "plumbline/cad/cad_io.hpp"
-#include "plumbline/project/project.hpp"
-#include "plumbline/slam/map_io.hpp"
 #include "plumbline/inputs/project_inputs.hpp"
 #include "plumbline/inputs/site.hpp"
+#include "plumbline/project/project.hpp"
+#include "plumbline/slam/map_io.hpp"
 
 namespace plumbline::cli {
 namespace {
@@ -43,9 +43,18 @@ json CadInfo(const CadModel& m) {
 json MapInfo(const SlamMap& map, const std::string& file) {
   json cams = json::array();
   for (const Camera& c : map.cameras)
-    cams.push_back({{"id", c.id}, {"width", c.width}, {"height", c.height}, {"fx", c.fx},
-                    {"fy", c.fy}, {"cx", c.cx}, {"cy", c.cy}, {"k1", c.k1}, {"k2", c.k2},
-                    {"p1", c.p1}, {"p2", c.p2}, {"k3", c.k3}});
+    cams.push_back({{"id", c.id},
+                    {"width", c.width},
+                    {"height", c.height},
+                    {"fx", c.fx},
+                    {"fy", c.fy},
+                    {"cx", c.cx},
+                    {"cy", c.cy},
+                    {"k1", c.k1},
+                    {"k2", c.k2},
+                    {"p1", c.p1},
+                    {"p2", c.p2},
+                    {"k3", c.k3}});
   return {{"kind", "slam_map"},
           {"file", file},
           {"keyframes", map.keyframes.size()},
@@ -102,12 +111,14 @@ int RunInfo(int argc, char** argv) {
            {"planes", project->planes.size()},
            {"map", MapInfo(project->map, path.string())}};
     if (!project->keyframe_checks.empty()) {
-      std::map<std::string, int> counts = {{"agrees", 0}, {"undecided", 0}, {"excluded", 0}, {"relocalised", 0}};
+      std::map<std::string, int> counts = {
+          {"agrees", 0}, {"undecided", 0}, {"excluded", 0}, {"relocalised", 0}};
       for (const KeyframeCheck& c : project->keyframe_checks) ++counts[c.state];
       out["keyframe_check"] = counts;
       // The ones to click in with `plumbline place`.
       nlohmann::json excluded = nlohmann::json::array();
-      for (std::size_t k = 0; k < project->keyframe_checks.size() && k < project->map.keyframes.size(); ++k)
+      for (std::size_t k = 0;
+           k < project->keyframe_checks.size() && k < project->map.keyframes.size(); ++k)
         if (project->keyframe_checks[k].state == "excluded")
           excluded.push_back({{"keyframe", project->keyframe_checks[k].keyframe_id},
                               {"image", project->map.keyframes[k].image},
@@ -133,8 +144,7 @@ int RunInfo(int argc, char** argv) {
            {"windows", site->windows.size()},
            {"cad_model", CadInfo(*cad)},
            {"map", MapInfo(*map, site->map_colmap.string())}};
-    if (site->has_ground_truth)
-      out["cad_from_map_scale"] = site->cad_from_map.scale;
+    if (site->has_ground_truth) out["cad_from_map_scale"] = site->cad_from_map.scale;
   } else if (LooksLikeMap(path)) {
     auto map = ReadSlamMap(path);
     if (!map) return Fail("info", map.error().message);

@@ -3,16 +3,16 @@
 // is also checked against the as-built ground truth.
 #include <algorithm>
 #include <cstdio>
-#include <map>
 #include <iostream>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "plumbline/eval/site_truth.hpp"
 #include "plumbline/metric/inspect.hpp"
 #include "plumbline/spatial/query.hpp"
-#include "plumbline/eval/site_truth.hpp"
 
 namespace plumbline::cli {
 namespace {
@@ -22,21 +22,22 @@ using nlohmann::json;
 std::vector<InspectionTruth> SiteTruth(const Site& site, const std::vector<bool>& seen_whole) {
   std::vector<InspectionTruth> out;
   for (std::size_t i = 0; i < site.windows.size(); ++i)
-    out.push_back({site.windows[i].element, site.windows[i].asbuilt_width_m, site.windows[i].asbuilt_height_m,
-                   seen_whole[i]});
+    out.push_back({site.windows[i].element, site.windows[i].asbuilt_width_m,
+                   site.windows[i].asbuilt_height_m, seen_whole[i]});
   return out;
 }
 
 // Against the truth of which keyframe truly shows which window whole ([window][site keyframe]):
 // of the windows some keyframe shows whole, how many get a top-ranked view that truly shows them
 // whole, and how many views `inspect` measured that do not truly show their window whole.
-json ViewsAgainstTruth(const SpatialDatabase& db, const Site& site, const std::vector<std::vector<bool>>& whole,
-                       const InspectionReport& r) {
+json ViewsAgainstTruth(const SpatialDatabase& db, const Site& site,
+                       const std::vector<std::vector<bool>>& whole, const InspectionReport& r) {
   std::map<std::string, std::size_t> site_keyframe;  // by image file name
   for (std::size_t k = 0; k < site.keyframes.size(); ++k)
     site_keyframe[std::filesystem::path(site.keyframes[k].image).filename().string()] = k;
   std::map<std::int64_t, std::string> image_of;
-  for (const Keyframe& k : db.project().map.keyframes) image_of[k.id] = std::filesystem::path(k.image).filename().string();
+  for (const Keyframe& k : db.project().map.keyframes)
+    image_of[k.id] = std::filesystem::path(k.image).filename().string();
   auto truly_whole = [&](std::size_t w, std::int64_t keyframe) {
     const auto it = site_keyframe.find(image_of[keyframe]);
     return it != site_keyframe.end() && whole[w][it->second];
@@ -65,24 +66,32 @@ json ViewsAgainstTruth(const SpatialDatabase& db, const Site& site, const std::v
           wrong_views += !truly_whole(w, k);
         }
   }
-  return {{"seen_whole", seen}, {"top_view_truly_whole", top_whole}, {"seen_whole_without_a_true_top_view", without},
-          {"views_measured", measured_views}, {"views_measured_not_truly_showing_it_whole", wrong_views}};
+  return {{"seen_whole", seen},
+          {"top_view_truly_whole", top_whole},
+          {"seen_whole_without_a_true_top_view", without},
+          {"views_measured", measured_views},
+          {"views_measured_not_truly_showing_it_whole", wrong_views}};
 }
 
 }  // namespace
 
 int RunInspect(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--tolerance", "--views", "--truth"}, {"--help", "--quiet"}, &args);
+  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--tolerance", "--views", "--truth"},
+                         {"--help", "--quiet"}, &args);
       !e.empty())
     return Fail("inspect", e);
   if (args.Has("--help") || args.positional.size() != 1) {
-    std::cout << "usage: plumbline inspect PROJECT [--out DIR] [--tolerance M] [--views N] [--truth SITE_DIR]\n"
-                 "  measures every window of the model in its best views (detected corners on the plane)\n"
-                 "  and flags those whose width or height differs from the design by more than the\n"
-                 "  tolerance (default 0.02 m); writes DIR/inspection.json and DIR/inspection.csv\n"
-                 "  (default DIR: PROJECT's name + '-inspection', beside it). --views: views averaged per\n"
-                 "  window (default 3). --truth: check against a synthetic site's ground truth.\n";
+    std::cout
+        << "usage: plumbline inspect PROJECT [--out DIR] [--tolerance M] [--views N] [--truth "
+           "SITE_DIR]\n"
+           "  measures every window of the model in its best views (detected corners on the "
+           "plane)\n"
+           "  and flags those whose width or height differs from the design by more than the\n"
+           "  tolerance (default 0.02 m); writes DIR/inspection.json and DIR/inspection.csv\n"
+           "  (default DIR: PROJECT's name + '-inspection', beside it). --views: views averaged "
+           "per\n"
+           "  window (default 3). --truth: check against a synthetic site's ground truth.\n";
     return args.Has("--help") ? 0 : 1;
   }
   InspectOptions options;
@@ -91,7 +100,8 @@ int RunInspect(int argc, char** argv) {
       return Fail("inspect", "--tolerance needs a length in metres >= 0");
   if (auto v = args.Get("--views")) {
     long n = 0;
-    if (!ParseInt(*v, &n) || n < 1 || n > 100) return Fail("inspect", "--views needs a number from 1 to 100");
+    if (!ParseInt(*v, &n) || n < 1 || n > 100)
+      return Fail("inspect", "--views needs a number from 1 to 100");
     options.views = static_cast<int>(n);
     options.max_views_tried = std::max(options.max_views_tried, options.views + 5);
   }
@@ -101,7 +111,8 @@ int RunInspect(int argc, char** argv) {
   if (auto t = args.Get("--truth")) {
     auto s = LoadSite(*t);
     if (!s) return Fail("inspect", s.error().message);
-    if (!s->has_ground_truth) return Fail("inspect", s->dir.string() + ": the site has no ground_truth.json");
+    if (!s->has_ground_truth)
+      return Fail("inspect", s->dir.string() + ": the site has no ground_truth.json");
     site = std::move(*s);
   }
   const bool quiet = args.Has("--quiet");
@@ -115,8 +126,8 @@ int RunInspect(int argc, char** argv) {
     };
   const InspectionReport r = InspectWindows(**db, options);
   if (!r.ok) return Fail("inspect", r.error);
-  const std::filesystem::path out =
-      args.Get("--out").value_or((project.parent_path() / (project.stem().string() + "-inspection")).string());
+  const std::filesystem::path out = args.Get("--out").value_or(
+      (project.parent_path() / (project.stem().string() + "-inspection")).string());
   if (auto s = WriteInspection(r, out); !s) return Fail("inspect", s.error().message);
 
   json summary = {{"windows", r.windows.size()},

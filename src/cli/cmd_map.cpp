@@ -12,7 +12,8 @@ namespace plumbline::cli {
 nlohmann::json ColmapReportJson(const ColmapReport& r) {
   nlohmann::json models = nlohmann::json::array();
   for (const ColmapModel& m : r.models)
-    models.push_back({{"folder", m.folder.string()}, {"images", m.images.size()}, {"points", m.points}});
+    models.push_back(
+        {{"folder", m.folder.string()}, {"images", m.images.size()}, {"points", m.points}});
   return {{"images_in_folder", r.images_in_folder}, {"models", models},
           {"images_left_out", r.images_left_out},   {"dropped_models", r.dropped_models},
           {"stage_seconds", r.stage_seconds},       {"log", r.log_file.string()}};
@@ -25,13 +26,19 @@ int RunMap(int argc, char** argv) {
   std::vector<std::string> flags = MappingFlagKeys();
   flags.push_back("--help");
   if (auto e = ParseArgs(argc, argv, 2, keys, flags, &args); !e.empty()) return Fail("map", e);
-  if (args.Has("--help") || !args.positional.empty() || !args.Get("--images") || !args.Get("--out")) {
-    std::cout << "usage: plumbline map --images DIR --out MAP_DIR [--video FILE [--every N] [--max-frames K]]\n"
-                 "                     [--matcher sequential|exhaustive] [--camera-model OPENCV|SIMPLE_RADIAL|...]\n"
-                 "                     [--camera-params P1,P2,... [--fixed-intrinsics]] [--threads N] [--max-features N]\n"
-                 "  runs COLMAP (feature_extractor, the matcher, mapper, model_converter) on the images and\n"
-                 "  writes MAP_DIR (map.json lists the models, largest first). With --video, its frames\n"
-                 "  (every N-th, blurred ones dropped, at most K) are first written to DIR.\n";
+  if (args.Has("--help") || !args.positional.empty() || !args.Get("--images") ||
+      !args.Get("--out")) {
+    std::cout
+        << "usage: plumbline map --images DIR --out MAP_DIR [--video FILE [--every N] "
+           "[--max-frames K]]\n"
+           "                     [--matcher sequential|exhaustive] [--camera-model "
+           "OPENCV|SIMPLE_RADIAL|...]\n"
+           "                     [--camera-params P1,P2,... [--fixed-intrinsics]] [--threads N] "
+           "[--max-features N]\n"
+           "  runs COLMAP (feature_extractor, the matcher, mapper, model_converter) on the images "
+           "and\n"
+           "  writes MAP_DIR (map.json lists the models, largest first). With --video, its frames\n"
+           "  (every N-th, blurred ones dropped, at most K) are first written to DIR.\n";
     return args.Has("--help") ? 0 : 1;
   }
   ColmapOptions colmap;

@@ -23,21 +23,28 @@ bool ParsePixel(const std::string& text, Eigen::Vector2d* out) {
 
 int RunMeasure(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--keyframe", "--from", "--to", "--method", "--click-sigma"}, {"--help", "--snap"}, &args);
+  if (auto e =
+          ParseArgs(argc, argv, 2, {"--keyframe", "--from", "--to", "--method", "--click-sigma"},
+                    {"--help", "--snap"}, &args);
       !e.empty())
     return Fail("measure", e);
   if (args.Has("--help") || args.positional.size() != 1) {
-    std::cout << "usage: plumbline measure PROJECT --keyframe K --from u,v --to u,v [--method plane|paper] [--click-sigma PX] [--snap]\n"
-                 "  the distance (m) between two clicked pixels of keyframe K: on the element's plane\n"
-                 "  (plane, default) or by the scale of the nearest detected window (paper);\n"
-                 "  --snap moves each click to the sub-pixel corner near it (cv::cornerSubPix)\n";
+    std::cout
+        << "usage: plumbline measure PROJECT --keyframe K --from u,v --to u,v [--method "
+           "plane|paper] [--click-sigma PX] [--snap]\n"
+           "  the distance (m) between two clicked pixels of keyframe K: on the element's plane\n"
+           "  (plane, default) or by the scale of the nearest detected window (paper);\n"
+           "  --snap moves each click to the sub-pixel corner near it (cv::cornerSubPix)\n";
     return args.Has("--help") ? 0 : 1;
   }
   const std::string method = args.Get("--method").value_or("plane");
-  if (method != "plane" && method != "paper") return Fail("measure", "--method must be plane or paper");
+  if (method != "plane" && method != "paper")
+    return Fail("measure", "--method must be plane or paper");
   Eigen::Vector2d from, to;
-  if (!args.Get("--from") || !ParsePixel(*args.Get("--from"), &from)) return Fail("measure", "--from u,v is required");
-  if (!args.Get("--to") || !ParsePixel(*args.Get("--to"), &to)) return Fail("measure", "--to u,v is required");
+  if (!args.Get("--from") || !ParsePixel(*args.Get("--from"), &from))
+    return Fail("measure", "--from u,v is required");
+  if (!args.Get("--to") || !ParsePixel(*args.Get("--to"), &to))
+    return Fail("measure", "--to u,v is required");
   long keyframe_id = -1;
   if (!ParseInt(args.Get("--keyframe").value_or(""), &keyframe_id))
     return Fail("measure", "--keyframe K (a keyframe id) is required");
@@ -53,7 +60,8 @@ int RunMeasure(int argc, char** argv) {
   size_t index = kfs.size();
   for (size_t i = 0; i < kfs.size(); ++i)
     if (kfs[i].id == keyframe_id) index = i;
-  if (index == kfs.size()) return Fail("measure", "the project has no keyframe " + std::to_string(keyframe_id));
+  if (index == kfs.size())
+    return Fail("measure", "the project has no keyframe " + std::to_string(keyframe_id));
   std::optional<GrayImage> image;
   if (method == "paper" || args.Has("--snap")) {
     auto loaded = LoadGrayImage((*db)->ImagePath(index));
@@ -78,7 +86,8 @@ int RunMeasure(int argc, char** argv) {
                               {"plane", m.plane_source},
                               {"from_px", {from.x(), from.y()}},
                               {"to_px", {to.x(), to.y()}},
-                              {"from_in_cad", {m.from_in_cad.x(), m.from_in_cad.y(), m.from_in_cad.z()}},
+                              {"from_in_cad",
+                               {m.from_in_cad.x(), m.from_in_cad.y(), m.from_in_cad.z()}},
                               {"to_in_cad", {m.to_in_cad.x(), m.to_in_cad.y(), m.to_in_cad.z()}}}
                    .dump(2)
             << "\n";

@@ -25,14 +25,20 @@ using nlohmann::json;
 
 int RunPlace(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--clicks", "--truth"}, {"--help"}, &args); !e.empty()) return Fail("place", e);
+  if (auto e = ParseArgs(argc, argv, 2, {"--clicks", "--truth"}, {"--help"}, &args); !e.empty())
+    return Fail("place", e);
   const std::vector<std::string> clicks_files = args.GetAll("--clicks");
   if (args.Has("--help") || args.positional.size() != 1 || clicks_files.empty()) {
-    std::cout << "usage: plumbline place PROJECT --clicks FILE [--clicks FILE ...] [--truth SITE_DIR]\n"
-                 "  places keyframes that the check after `register` excluded, by clicks of their own: four\n"
-                 "  CAD<->pixel corners in one excluded keyframe (the clicks file of docs/inputs.md) register\n"
-                 "  its group (the excluded keyframes sharing map points with it) on its own, and the group is\n"
-                 "  checked against the model again. --truth: errors of the placed keyframes (synthetic site).\n";
+    std::cout
+        << "usage: plumbline place PROJECT --clicks FILE [--clicks FILE ...] [--truth SITE_DIR]\n"
+           "  places keyframes that the check after `register` excluded, by clicks of their own: "
+           "four\n"
+           "  CAD<->pixel corners in one excluded keyframe (the clicks file of docs/inputs.md) "
+           "register\n"
+           "  its group (the excluded keyframes sharing map points with it) on its own, and the "
+           "group is\n"
+           "  checked against the model again. --truth: errors of the placed keyframes (synthetic "
+           "site).\n";
     return args.Has("--help") ? 0 : 1;
   }
   const std::string file = args.positional[0];
@@ -40,7 +46,8 @@ int RunPlace(int argc, char** argv) {
   if (!project) return Fail("place", project.error().message);
   const std::vector<MissingInput> missing = MissingInputs(*project, file);
   if (!missing.empty())
-    return Fail("place", file + ": input not found: " + missing.front().Describe() + " (plumbline relink " + file + ")");
+    return Fail("place", file + ": input not found: " + missing.front().Describe() +
+                             " (plumbline relink " + file + ")");
   std::optional<Site> site;
   if (auto t = args.Get("--truth")) {
     auto s = LoadSite(*t);
@@ -59,7 +66,8 @@ int RunPlace(int argc, char** argv) {
   for (const std::string& clicks_file : clicks_files) {
     auto clicks = ReadClicksJson(clicks_file);
     if (!clicks) return Fail("place", clicks.error().message);
-    std::fprintf(stderr, "plumbline: placing the group of the keyframe clicked in %s\n", clicks_file.c_str());
+    std::fprintf(stderr, "plumbline: placing the group of the keyframe clicked in %s\n",
+                 clicks_file.c_str());
     const PlaceReport r = PlaceByClicks(resolved, *cad, scene, *clicks);
     if (!r.success) return Fail("place", clicks_file + ": " + r.message + " (nothing saved)");
     json j = {{"clicks", clicks_file},
@@ -72,7 +80,9 @@ int RunPlace(int argc, char** argv) {
       const std::vector<Rigid3d> truth = TrueCamFromCadByImage(*site, resolved.map, &all_found);
       double angle = 0, centre = 0, worst = 0;
       for (std::size_t k = 0; all_found && k < resolved.map.keyframes.size(); ++k) {
-        if (std::find(r.keyframes.begin(), r.keyframes.end(), resolved.map.keyframes[k].id) == r.keyframes.end()) continue;
+        if (std::find(r.keyframes.begin(), r.keyframes.end(), resolved.map.keyframes[k].id) ==
+            r.keyframes.end())
+          continue;
         angle += RotationAngleDeg(resolved.keyframe_cam_from_cad[k].rotation, truth[k].rotation);
         const double e = (resolved.keyframe_cam_from_cad[k].Center() - truth[k].Center()).norm();
         centre += e;
@@ -89,7 +99,8 @@ int RunPlace(int argc, char** argv) {
   resolved.images_dir = stored_images;
   if (auto s = SaveProject(resolved, file); !s) return Fail("place", s.error().message);
   if (!resolved.planes.empty())
-    out["notes"].push_back("the planes were fitted before these keyframes' points moved: run plumbline planes again");
+    out["notes"].push_back(
+        "the planes were fitted before these keyframes' points moved: run plumbline planes again");
   std::cout << out.dump(2) << "\n";
   return 0;
 }

@@ -26,11 +26,15 @@ json V(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 int RunQuery(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--ray", "--point", "--element", "--top"}, {"--help"}, &args); !e.empty())
+  if (auto e =
+          ParseArgs(argc, argv, 2, {"--ray", "--point", "--element", "--top"}, {"--help"}, &args);
+      !e.empty())
     return JsonFail(e);
   if (args.Has("--help") || args.positional.size() != 1) {
-    std::cout << "usage: plumbline query PROJECT (--ray ox,oy,oz,dx,dy,dz | --point X,Y,Z | --element NAME)"
-                 " [--top K]\n  CAD frame, metres. Prints the hit, the element, the snapped vertex, the nearest\n"
+    std::cout << "usage: plumbline query PROJECT (--ray ox,oy,oz,dx,dy,dz | --point X,Y,Z | "
+                 "--element NAME)"
+                 " [--top K]\n  CAD frame, metres. Prints the hit, the element, the snapped "
+                 "vertex, the nearest\n"
                  "  map point, the paper's source keyframe and the ranked views.\n";
     return args.Has("--help") ? 0 : 1;
   }
@@ -39,7 +43,8 @@ int RunQuery(int argc, char** argv) {
   QueryOptions options;
   if (auto k = args.Get("--top")) {
     long top = 0;
-    if (!ParseInt(*k, &top) || top < 0 || top > 100000) return JsonFail("--top needs a number >= 0");
+    if (!ParseInt(*k, &top) || top < 0 || top > 100000)
+      return JsonFail("--top needs a number >= 0");
     options.top_k = static_cast<int>(top);
   }
   auto db = SpatialDatabase::Open(args.positional[0]);
@@ -67,15 +72,21 @@ int RunQuery(int argc, char** argv) {
                      {"whole", view.whole},
                      {"pixels_per_metre", view.pixels_per_metre},
                      {"viewing_angle_deg", view.viewing_angle_deg}});
-  json out = {{"element", {{"name", r.element_name}, {"type", r.element_type}, {"guid", r.element_guid}}},
-              {"snapped_vertex", V(r.snapped_vertex)},
-              {"nearest_map_point", {{"id", r.nearest_point_id}, {"distance_m", r.nearest_point_distance_m}}},
-              {"source_keyframe", r.source_keyframe},
-              {"views", views},
-              {"views_exhaustive", r.views_exhaustive},
-              {"face", {{"corners", {V(r.face.corners[0]), V(r.face.corners[1]), V(r.face.corners[2]), V(r.face.corners[3])}},
-                        {"normal", V(r.face.normal)}}}};
-  out["hit"] = r.has_hit ? json{{"point", V(r.hit.point)}, {"normal", V(r.hit.normal)}, {"distance_m", r.hit.distance}}
+  json out = {
+      {"element", {{"name", r.element_name}, {"type", r.element_type}, {"guid", r.element_guid}}},
+      {"snapped_vertex", V(r.snapped_vertex)},
+      {"nearest_map_point",
+       {{"id", r.nearest_point_id}, {"distance_m", r.nearest_point_distance_m}}},
+      {"source_keyframe", r.source_keyframe},
+      {"views", views},
+      {"views_exhaustive", r.views_exhaustive},
+      {"face",
+       {{"corners",
+         {V(r.face.corners[0]), V(r.face.corners[1]), V(r.face.corners[2]), V(r.face.corners[3])}},
+        {"normal", V(r.face.normal)}}}};
+  out["hit"] = r.has_hit ? json{{"point", V(r.hit.point)},
+                                {"normal", V(r.hit.normal)},
+                                {"distance_m", r.hit.distance}}
                          : json(nullptr);
   std::cout << out.dump(2, ' ', false, json::error_handler_t::replace) << "\n";
   return 0;

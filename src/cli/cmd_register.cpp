@@ -10,6 +10,7 @@
 #include "check_keyframes.hpp"
 #include "commands.hpp"
 #include "plumbline/cad/cad_io.hpp"
+#include "plumbline/eval/registration_truth.hpp"
 #include "plumbline/inputs/project_inputs.hpp"
 #include "plumbline/inputs/site.hpp"
 #include "plumbline/metric/keyframe_check.hpp"
@@ -18,7 +19,6 @@
 #include "plumbline/project/project.hpp"
 #include "plumbline/project/project_paths.hpp"
 #include "plumbline/registration/horn.hpp"
-#include "plumbline/eval/registration_truth.hpp"
 #include "plumbline/registration/register.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
@@ -35,9 +35,11 @@ json ErrorsJson(const RegistrationErrors& e) {
           {"scale_error_rel", e.scale_error_rel}};
 }
 
-int RegisterProjectInPlace(const std::string& file, const Args& args, const RegisterProjectOptions& options) {
+int RegisterProjectInPlace(const std::string& file, const Args& args,
+                           const RegisterProjectOptions& options) {
   const auto clicks_file = args.Get("--clicks");
-  if (!clicks_file) return Fail("register", "registering a project needs --clicks FILE (docs/registration.md)");
+  if (!clicks_file)
+    return Fail("register", "registering a project needs --clicks FILE (docs/registration.md)");
   if (args.Get("--out")) return Fail("register", "a project is registered in place: drop --out");
   auto project = LoadProject(file);
   if (!project) return Fail("register", project.error().message);
@@ -48,23 +50,27 @@ int RegisterProjectInPlace(const std::string& file, const Args& args, const Regi
   const std::vector<MissingInput> missing = MissingInputs(*project, file);
   if (!missing.empty())
     return Fail("register", file + ": input not found: " + missing.front().Describe() +
-                                " (point the project to it: plumbline relink " + file + " --model FILE --images DIR)");
+                                " (point the project to it: plumbline relink " + file +
+                                " --model FILE --images DIR)");
   const fs::path model = ResolveInputPath(project->cad_model, file);
   auto cad = LoadCadModel(model);
   if (!cad) return Fail("register", cad.error().message);
   const RayCaster scene(*cad);
   const std::size_t old_planes = project->planes.size();
-  const RegisterProjectReport r =
-      RegisterProject(*project, *cad, scene, *clicks, ResolveInputPath(project->images_dir, file), options);
+  const RegisterProjectReport r = RegisterProject(
+      *project, *cad, scene, *clicks, ResolveInputPath(project->images_dir, file), options);
   if (!r.success()) return Fail("register", r.registration.message);
   json j = json::parse(RegistrationReportJson(r.registration));
   if (r.checked) j["keyframe_check"] = CheckSummaryJson(*project, r.check);
   if (auto s = SaveProject(*project, file); !s) return Fail("register", s.error().message);
   j["project"] = file;
-  if (old_planes) j["notes"].push_back(std::to_string(old_planes) + " planes of the previous registration cleared: run plumbline planes");
+  if (old_planes)
+    j["notes"].push_back(std::to_string(old_planes) +
+                         " planes of the previous registration cleared: run plumbline planes");
   if (!project->measurements.empty())
-    j["notes"].push_back(std::to_string(project->measurements.size()) +
-                         " measurements kept with their previous distances: open the project to measure them again");
+    j["notes"].push_back(
+        std::to_string(project->measurements.size()) +
+        " measurements kept with their previous distances: open the project to measure them again");
   std::cout << j.dump(2) << "\n";
   return 0;
 }
@@ -73,17 +79,22 @@ int RegisterProjectInPlace(const std::string& file, const Args& args, const Regi
 
 int RunRegister(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--clicks", "--method", "--map"}, {"--help", "--no-check"}, &args); !e.empty())
+  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--clicks", "--method", "--map"},
+                         {"--help", "--no-check"}, &args);
+      !e.empty())
     return Fail("register", e);
   if (args.Has("--help") || args.positional.size() != 1) {
-    std::cout << "usage: plumbline register PROJECT --clicks FILE [--method paper|refined] [--no-check]\n"
-                 "       plumbline register SITE_DIR --out PROJECT [--clicks FILE] [--map PATH] [--method paper|refined]\n"
-                 "                          [--no-check]\n"
-                 "  four CAD<->keyframe clicks align the SLAM map to the CAD model. A project made by\n"
-                 "  plumbline new is registered in place; a site folder (default clicks: its\n"
-                 "  ground_truth.json; --map: another map of the same images, e.g. COLMAP's) is saved to PROJECT.\n"
-                 "  Then every keyframe is checked against the model; those that disagree are excluded\n"
-                 "  from queries, inspection and texturing (--no-check: skip).\n";
+    std::cout
+        << "usage: plumbline register PROJECT --clicks FILE [--method paper|refined] [--no-check]\n"
+           "       plumbline register SITE_DIR --out PROJECT [--clicks FILE] [--map PATH] "
+           "[--method paper|refined]\n"
+           "                          [--no-check]\n"
+           "  four CAD<->keyframe clicks align the SLAM map to the CAD model. A project made by\n"
+           "  plumbline new is registered in place; a site folder (default clicks: its\n"
+           "  ground_truth.json; --map: another map of the same images, e.g. COLMAP's) is saved to "
+           "PROJECT.\n"
+           "  Then every keyframe is checked against the model; those that disagree are excluded\n"
+           "  from queries, inspection and texturing (--no-check: skip).\n";
     return args.Has("--help") ? 0 : 1;
   }
   RegisterProjectOptions options;
@@ -102,7 +113,8 @@ int RunRegister(int argc, char** argv) {
   std::filesystem::path clicks_file = args.Get("--clicks").value_or("");
   if (clicks_file.empty()) {
     if (!site->has_ground_truth)
-      return Fail("register", "no --clicks FILE given and the site has no ground_truth.json clicks");
+      return Fail("register",
+                  "no --clicks FILE given and the site has no ground_truth.json clicks");
     clicks_file = site->ground_truth;
   }
   auto clicks = ReadClicksJson(clicks_file);
@@ -118,7 +130,8 @@ int RunRegister(int argc, char** argv) {
   if (args.Get("--map") && args.Get("--clicks").value_or("").empty() && clicks->image.empty())
     for (const SiteKeyframeTruth& t : site->keyframes)
       if (t.id == clicks->keyframe) clicks->image = fs::path(t.image).filename().string();
-  if (auto s = CheckImagesAgainstMap(map, site->images_dir); !s) return Fail("register", s.error().message);
+  if (auto s = CheckImagesAgainstMap(map, site->images_dir); !s)
+    return Fail("register", s.error().message);
   const RayCaster scene(*cad);
 
   ProjectData project;
@@ -129,7 +142,8 @@ int RunRegister(int argc, char** argv) {
   project.map_source = PortableInputPath(map_input->source, *out);
   project.cad_fingerprint = CadFingerprint(*cad);
   options.registration.compute_both = site->has_ground_truth;
-  const RegisterProjectReport registered = RegisterProject(project, *cad, scene, *clicks, site->images_dir, options);
+  const RegisterProjectReport registered =
+      RegisterProject(project, *cad, scene, *clicks, site->images_dir, options);
   const RegistrationReport& report = registered.registration;
   if (!report.success) return Fail("register", report.message);
   json j = json::parse(RegistrationReportJson(report));
@@ -155,7 +169,8 @@ int RunRegister(int argc, char** argv) {
       }
       if (const auto oracle = EstimateSimilarityHorn(in_map, in_cad)) {
         double sum = 0;
-        for (std::size_t k = 0; k < in_map.size(); ++k) sum += (*oracle * in_map[k] - in_cad[k]).squaredNorm();
+        for (std::size_t k = 0; k < in_map.size(); ++k)
+          sum += (*oracle * in_map[k] - in_cad[k]).squaredNorm();
         j["ground_truth"]["map_best_fit"] = errors(*oracle);
         j["ground_truth"]["map_best_fit"]["center_rms_m"] = std::sqrt(sum / in_map.size());
       }
@@ -192,14 +207,20 @@ int RunRegister(int argc, char** argv) {
                                              {"center_error_m", centre / kept}};
     // The best any registration could do with the kept part of the map (a similarity on its
     // centres): separates a bent map from a misregistered one.
-    if (const auto fit = kept_in_map.size() >= 3 ? EstimateSimilarityHorn(kept_in_map, kept_true) : std::nullopt) {
+    if (const auto fit = kept_in_map.size() >= 3 ? EstimateSimilarityHorn(kept_in_map, kept_true)
+                                                 : std::nullopt) {
       double sum = 0;
-      for (std::size_t i = 0; i < kept_in_map.size(); ++i) sum += (*fit * kept_in_map[i] - kept_true[i]).squaredNorm();
-      j["ground_truth"]["kept_keyframes"]["map_best_fit_center_rms_m"] = std::sqrt(sum / kept_in_map.size());
+      for (std::size_t i = 0; i < kept_in_map.size(); ++i)
+        sum += (*fit * kept_in_map[i] - kept_true[i]).squaredNorm();
+      j["ground_truth"]["kept_keyframes"]["map_best_fit_center_rms_m"] =
+          std::sqrt(sum / kept_in_map.size());
       double rotation = 0;
       for (std::size_t k : kept_index)
-        rotation += RotationAngleDeg(TransformPose(project.map.keyframes[k].cam_from_world, *fit).rotation, truth[k].rotation);
-      j["ground_truth"]["kept_keyframes"]["map_best_fit_rotation_deg"] = rotation / kept_index.size();
+        rotation +=
+            RotationAngleDeg(TransformPose(project.map.keyframes[k].cam_from_world, *fit).rotation,
+                             truth[k].rotation);
+      j["ground_truth"]["kept_keyframes"]["map_best_fit_rotation_deg"] =
+          rotation / kept_index.size();
     }
   }
   if (auto s = SaveProject(project, *out); !s) return Fail("register", s.error().message);

@@ -16,9 +16,11 @@ int RunRelink(int argc, char** argv) {
   if (auto e = ParseArgs(argc, argv, 2, {"--model", "--images"}, {"--help"}, &args); !e.empty())
     return Fail("relink", e);
   if (args.Has("--help") || args.positional.size() != 1) {
-    std::cout << "usage: plumbline relink PROJECT [--model FILE] [--images DIR]\n"
-                 "  points PROJECT at a moved model or images folder; the model must have the project's\n"
-                 "  elements, the images the map's names and sizes. Without options: says what is missing.\n";
+    std::cout
+        << "usage: plumbline relink PROJECT [--model FILE] [--images DIR]\n"
+           "  points PROJECT at a moved model or images folder; the model must have the project's\n"
+           "  elements, the images the map's names and sizes. Without options: says what is "
+           "missing.\n";
     return args.Has("--help") ? 0 : 1;
   }
   const std::string file = args.positional[0];
@@ -26,7 +28,8 @@ int RunRelink(int argc, char** argv) {
   if (!project) return Fail("relink", project.error().message);
   RelinkInputs in{args.Get("--model").value_or(""), args.Get("--images").value_or("")};
   if (in.model.empty() && in.images_dir.empty()) {
-    std::cout << nlohmann::json{{"project", file}, {"missing", MissingJson(*project, file)}}.dump(2) << "\n";
+    std::cout << nlohmann::json{{"project", file}, {"missing", MissingJson(*project, file)}}.dump(2)
+              << "\n";
     return 0;
   }
   auto done = RelinkProject(*project, file, in);

@@ -17,7 +17,8 @@ int Fail(const char* command, const std::string& message) {
 
 int RunSynth(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--preset", "--config", "--set", "--model", "--threads"},
+  if (auto e = ParseArgs(argc, argv, 2,
+                         {"--out", "--preset", "--config", "--set", "--model", "--threads"},
                          {"--force", "--help", "--quiet"}, &args);
       !e.empty())
     return Fail("synth", e);
@@ -35,7 +36,8 @@ int RunSynth(int argc, char** argv) {
     return Fail("synth", "give --preset or --config, not both");
   const std::string source = args.Get("--config").value_or(args.Get("--preset").value_or("sample"));
   std::vector<std::string> overrides = args.GetAll("--set");
-  if (auto model = args.Get("--model")) overrides.push_back("model=" + nlohmann::json(*model).dump());
+  if (auto model = args.Get("--model"))
+    overrides.push_back("model=" + nlohmann::json(*model).dump());
   auto config = LoadSiteConfig(source, overrides);
   if (!config) return Fail("synth", config.error().message);
 
@@ -43,7 +45,8 @@ int RunSynth(int argc, char** argv) {
   options.overwrite = args.Has("--force");
   if (auto t = args.Get("--threads")) {
     long n = 0;
-    if (!ParseInt(*t, &n) || n < 0 || n > 256) return Fail("synth", "--threads must be 0 (all) .. 256");
+    if (!ParseInt(*t, &n) || n < 0 || n > 256)
+      return Fail("synth", "--threads must be 0 (all) .. 256");
     options.threads = static_cast<int>(n);
   }
   const bool quiet = args.Has("--quiet");

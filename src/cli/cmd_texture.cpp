@@ -2,8 +2,8 @@
 // as .glb or .obj; plumbline eval texture: both methods against a site's ground truth.
 #include <chrono>
 #include <cstdio>
-#include <optional>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -11,8 +11,8 @@
 #include "args.hpp"
 #include "commands.hpp"
 #include "plumbline/cad/cad_io.hpp"
-#include "plumbline/texture/texture.hpp"
 #include "plumbline/eval/texture_methods.hpp"
+#include "plumbline/texture/texture.hpp"
 #include "plumbline/texture/texture_io.hpp"
 
 namespace plumbline::cli {
@@ -24,8 +24,9 @@ using nlohmann::json;
 TextureProgressFn StderrProgress(const std::string& label) {
   return [label](const std::string& stage, int done, int total) {
     const int width = 30, filled = total > 0 ? width * done / total : width;
-    std::fprintf(stderr, "\r%s %-7s [%s%s] %d/%d", label.c_str(), stage.c_str(), std::string(filled, '#').c_str(),
-                 std::string(width - filled, '.').c_str(), done, total);
+    std::fprintf(stderr, "\r%s %-7s [%s%s] %d/%d", label.c_str(), stage.c_str(),
+                 std::string(filled, '#').c_str(), std::string(width - filled, '.').c_str(), done,
+                 total);
     if (done == total) std::fprintf(stderr, "\n");
     std::fflush(stderr);
   };
@@ -43,7 +44,8 @@ std::vector<std::string> CommaList(const std::vector<std::string>& values) {
 }
 
 // An integer option in [lo, hi] into *out; empty or the error `key must be what`.
-std::string IntOption(const Args& args, const std::string& key, long lo, long hi, const std::string& what, int* out) {
+std::string IntOption(const Args& args, const std::string& key, long lo, long hi,
+                      const std::string& what, int* out) {
   const auto v = args.Get(key);
   if (!v) return "";
   long n = 0;
@@ -66,16 +68,19 @@ std::string OnOffOption(const Args& args, const std::string& key, bool* out) {
 std::string ParseTextureOptions(const Args& args, TextureOptions* options) {
   if (auto m = args.Get("--method"))
     if (!ParseTextureMethod(*m, &options->method)) return "--method must be ortho or paper";
-  for (const std::string& entry : CommaList(args.GetAll("--region"))) options->region.elements.push_back(entry);
+  for (const std::string& entry : CommaList(args.GetAll("--region")))
+    options->region.elements.push_back(entry);
   if (auto t = args.Get("--texel-size"))
-    if (!ParseDouble(*t, &options->texel_size_m) || !(options->texel_size_m >= 0.001) || options->texel_size_m > 1)
+    if (!ParseDouble(*t, &options->texel_size_m) || !(options->texel_size_m >= 0.001) ||
+        options->texel_size_m > 1)
       return "--texel-size must be metres per texel, 0.001 .. 1";
-  for (const std::string& e : {IntOption(args, "--threads", 0, 256, "0 (all) .. 256", &options->threads),
-                               IntOption(args, "--texel-samples", 1, 8, "1 .. 8", &options->texel_samples),
-                               IntOption(args, "--bands", 0, 10, "0 (hard seams) .. 10", &options->blend_bands),
-                               OnOffOption(args, "--cad-faces", &options->region.cad_face_charts),
-                               OnOffOption(args, "--align", &options->align_views),
-                               OnOffOption(args, "--windows", &options->window_openings)})
+  for (const std::string& e :
+       {IntOption(args, "--threads", 0, 256, "0 (all) .. 256", &options->threads),
+        IntOption(args, "--texel-samples", 1, 8, "1 .. 8", &options->texel_samples),
+        IntOption(args, "--bands", 0, 10, "0 (hard seams) .. 10", &options->blend_bands),
+        OnOffOption(args, "--cad-faces", &options->region.cad_face_charts),
+        OnOffOption(args, "--align", &options->align_views),
+        OnOffOption(args, "--windows", &options->window_openings)})
     if (!e.empty()) return e;
   return "";
 }
@@ -86,18 +91,20 @@ json ReportJson(const TextureReport& r, const TexturedModel* model = nullptr) {
     const auto& p = r.planes[i];
     json corners = json::array();
     if (model && i < model->planes.size())
-      for (const auto& c : model->planes[i].plane.CornersInCad()) corners.push_back({c.x(), c.y(), c.z()});
+      for (const auto& c : model->planes[i].plane.CornersInCad())
+        corners.push_back({c.x(), c.y(), c.z()});
     const int cad_face = model && i < model->planes.size() ? model->planes[i].plane.cad_face : -1;
     const std::string& name = p.name;
-    // Window openings cut out of the plane: each hole's corners in the CAD frame (CornersInCad order).
+    // Window openings cut out of the plane: each hole's corners in the CAD frame (CornersInCad
+    // order).
     json holes = json::array();
     if (model && i < model->planes.size()) {
       const TexturePlane& tp = model->planes[i].plane;
       for (const Eigen::AlignedBox2d& h : tp.holes) {
         json hole = json::array();
         // Plane y is downwards: (min x, min y) is the top-left corner.
-        for (const Eigen::Vector2d& c : {h.min(), Eigen::Vector2d(h.max().x(), h.min().y()), h.max(),
-                                         Eigen::Vector2d(h.min().x(), h.max().y())}) {
+        for (const Eigen::Vector2d& c : {h.min(), Eigen::Vector2d(h.max().x(), h.min().y()),
+                                         h.max(), Eigen::Vector2d(h.min().x(), h.max().y())}) {
           const Eigen::Vector3d q = tp.cad_from_plane * Eigen::Vector3d(c.x(), c.y(), 0);
           hole.push_back({q.x(), q.y(), q.z()});
         }
@@ -118,45 +125,62 @@ json ReportJson(const TextureReport& r, const TexturedModel* model = nullptr) {
                       {"message", p.message},
                       {"seconds", p.seconds}});
   }
-  json out = {{"method", TextureMethodName(r.method)}, {"success", r.success},     {"message", r.message},
-              {"atlas", {r.atlas_width, r.atlas_height}}, {"coverage", r.Coverage()}, {"seconds", r.seconds},
+  json out = {{"method", TextureMethodName(r.method)},
+              {"success", r.success},
+              {"message", r.message},
+              {"atlas", {r.atlas_width, r.atlas_height}},
+              {"coverage", r.Coverage()},
+              {"seconds", r.seconds},
               {"planes", planes}};
   if (r.method == TextureMethod::kOrtho)
-    out["windows"] = {{"considered", r.windows_considered}, {"opened", r.windows_opened},
+    out["windows"] = {{"considered", r.windows_considered},
+                      {"opened", r.windows_opened},
                       {"left_closed", r.window_messages}};
   if (r.alignment.ran) {
     const ViewAlignmentReport& a = r.alignment;
     json views = json::array();
     for (const auto& v : a.views)
-      views.push_back({{"keyframe", v.keyframe}, {"dx_px", v.dx_px}, {"dy_px", v.dy_px}, {"scale_px", v.scale_px},
+      views.push_back({{"keyframe", v.keyframe},
+                       {"dx_px", v.dx_px},
+                       {"dy_px", v.dy_px},
+                       {"scale_px", v.scale_px},
                        {"roll_px", v.roll_px}});
-    out["alignment"] = {{"views_aligned", a.views_aligned},     {"pairs_used", a.pairs_used},
-                        {"patches_measured", a.patches_measured}, {"patches_used", a.patches_used},
-                        {"median_shift_px", a.median_shift_px}, {"max_shift_px", a.max_shift_px},
-                        {"residual_rms_px", a.residual_rms_px}, {"seconds", a.seconds},
+    out["alignment"] = {{"views_aligned", a.views_aligned},
+                        {"pairs_used", a.pairs_used},
+                        {"patches_measured", a.patches_measured},
+                        {"patches_used", a.patches_used},
+                        {"median_shift_px", a.median_shift_px},
+                        {"max_shift_px", a.max_shift_px},
+                        {"residual_rms_px", a.residual_rms_px},
+                        {"seconds", a.seconds},
                         {"views", views}};
   }
   return out;
 }
 
-const std::vector<std::string> kTextureValueKeys = {"--out",     "--method", "--region",       "--texel-size",
-                                                    "--threads", "--bands",  "--texel-samples",
-                                                    "--cad-faces", "--align", "--windows"};
+const std::vector<std::string> kTextureValueKeys = {
+    "--out",   "--method",        "--region",    "--texel-size", "--threads",
+    "--bands", "--texel-samples", "--cad-faces", "--align",      "--windows"};
 
 }  // namespace
 
 int RunTexture(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, kTextureValueKeys, {"--help", "--quiet"}, &args); !e.empty())
+  if (auto e = ParseArgs(argc, argv, 2, kTextureValueKeys, {"--help", "--quiet"}, &args);
+      !e.empty())
     return Fail("texture", e);
   if (args.Has("--help") || args.positional.size() != 1 || !args.Get("--out")) {
-    std::cout << "usage: plumbline texture PROJECT --out FILE.glb|FILE.obj [--method ortho|paper]\n"
-                 "                         [--region NAME,GUID,PREFIX...] [--texel-size M] [--bands N] [--threads N]\n"
-                 "                         [--cad-faces on|off] [--align on|off] [--windows on|off]\n"
-                 "  textures the facade planes of the region (default: the project's saved region, else every\n"
-                 "  plane a keyframe sees) from the registered keyframes, and (--cad-faces on, the default) the\n"
-                 "  CAD faces no plane covers (column and slab sides); .obj also writes FILE.mtl and\n"
-                 "  FILE.png; report as JSON on stdout\n";
+    std::cout
+        << "usage: plumbline texture PROJECT --out FILE.glb|FILE.obj [--method ortho|paper]\n"
+           "                         [--region NAME,GUID,PREFIX...] [--texel-size M] [--bands N] "
+           "[--threads N]\n"
+           "                         [--cad-faces on|off] [--align on|off] [--windows on|off]\n"
+           "  textures the facade planes of the region (default: the project's saved region, else "
+           "every\n"
+           "  plane a keyframe sees) from the registered keyframes, and (--cad-faces on, the "
+           "default) the\n"
+           "  CAD faces no plane covers (column and slab sides); .obj also writes FILE.mtl and\n"
+           "  FILE.png; report as JSON on stdout\n";
     return args.Has("--help") ? 0 : 1;
   }
   TextureOptions options;
@@ -165,7 +189,8 @@ int RunTexture(int argc, char** argv) {
   const std::string out = *args.Get("--out");
   {
     const std::string ext = std::filesystem::path(out).extension().string();
-    if (ext != ".glb" && ext != ".obj") return Fail("texture", out + ": --out must end in .glb or .obj");
+    if (ext != ".glb" && ext != ".obj")
+      return Fail("texture", out + ": --out must end in .glb or .obj");
   }
   if (!args.Has("--quiet")) options.progress = StderrProgress("texture");
   auto db = SpatialDatabase::Open(project);
@@ -174,8 +199,8 @@ int RunTexture(int argc, char** argv) {
   if (options.region.elements.empty() && !(*db)->project().region.empty()) {
     options.region.elements = (*db)->project().region;
     if (!args.Has("--quiet"))
-      std::fprintf(stderr, "texture: the project's region, %zu element%s\n", options.region.elements.size(),
-                   options.region.elements.size() == 1 ? "" : "s");
+      std::fprintf(stderr, "texture: the project's region, %zu element%s\n",
+                   options.region.elements.size(), options.region.elements.size() == 1 ? "" : "s");
   }
   TextureReport report;
   auto model = TextureRegion(**db, options, &report);
@@ -198,15 +223,21 @@ int RunEvalTexture(int argc, char** argv) {
   if (auto e = ParseArgs(argc, argv, 3, keys, {"--help", "--quiet", "--json"}, &args); !e.empty())
     return Fail("eval", e);
   if (args.Has("--help") || args.positional.size() != 2) {
-    std::cout << "usage: plumbline eval texture SITE_DIR PROJECT [--views N] [--texel-size M] [--region ...]\n"
-                 "                              [--methods LIST] [--supersample N] [--cad-faces on|off] [--out DIR]\n"
+    std::cout << "usage: plumbline eval texture SITE_DIR PROJECT [--views N] [--texel-size M] "
+                 "[--region ...]\n"
+                 "                              [--methods LIST] [--supersample N] [--cad-faces "
+                 "on|off] [--out DIR]\n"
                  "                              [--align on|off] [--windows on|off] [--json]\n"
-                 "  textures PROJECT by both methods (ortho, paper) and compares renders of each from N novel\n"
-                 "  viewpoints with as-built renders of the site: PSNR (per material class too), SSIM, holes,\n"
+                 "  textures PROJECT by both methods (ortho, paper) and compares renders of each "
+                 "from N novel\n"
+                 "  viewpoints with as-built renders of the site: PSNR (per material class too), "
+                 "SSIM, holes,\n"
                  "  texel coverage, window edge straightness; --methods picks from ortho, paper,\n"
-                 "  reference-ortho, reference-keyframe (the truth's own texture seen along the normal / from\n"
+                 "  reference-ortho, reference-keyframe (the truth's own texture seen along the "
+                 "normal / from\n"
                  "  the best keyframe: upper bounds for a planar texture; default ortho,paper);\n"
-                 "  --supersample N renders the model with N x N rays per pixel (default: as the truth);\n"
+                 "  --supersample N renders the model with N x N rays per pixel (default: as the "
+                 "truth);\n"
                  "  --out DIR keeps the models (<method>.glb) and the renders\n";
     return args.Has("--help") ? 0 : 1;
   }
@@ -214,8 +245,9 @@ int RunEvalTexture(int argc, char** argv) {
   if (auto e = ParseTextureOptions(args, &options); !e.empty()) return Fail("eval", e);
   TextureMethodsOptions eval;
   eval.texture = options;
-  for (const std::string& e : {IntOption(args, "--views", 1, 1000, "1 .. 1000", &eval.eval.views),
-                               IntOption(args, "--supersample", 1, 8, "1 .. 8", &eval.eval.supersample)})
+  for (const std::string& e :
+       {IntOption(args, "--views", 1, 1000, "1 .. 1000", &eval.eval.views),
+        IntOption(args, "--supersample", 1, 8, "1 .. 8", &eval.eval.supersample)})
     if (!e.empty()) return Fail("eval", e);
   if (auto m = args.Get("--methods")) eval.methods = CommaList({*m});
   if (auto s = eval.Check(); !s) return Fail("eval", s.error().message);
@@ -230,8 +262,10 @@ int RunEvalTexture(int argc, char** argv) {
 
   json results = json::array();
   std::ostringstream table, classes;
-  table << "| method | texturing s | planes | PSNR dB (mean of views / pooled) | SSIM | facade holes | "
-           "texel coverage | edges (located / in truth) | edge max / p95 / median px | edge median RMS px | "
+  table << "| method | texturing s | planes | PSNR dB (mean of views / pooled) | SSIM | facade "
+           "holes | "
+           "texel coverage | edges (located / in truth) | edge max / p95 / median px | edge median "
+           "RMS px | "
            "edges < 1 px | edge offset median / p95 px | as-built (floor) max / p95 / median px |\n"
            "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const MethodEvaluation& e : *evaluations) {
@@ -248,7 +282,8 @@ int RunEvalTexture(int argc, char** argv) {
                        {"edge_max_dev_px", v.edge_max_dev_px},
                        {"truth_edge_max_dev_px", v.truth_edge_max_dev_px}});
     json class_json = json::array();
-    for (const auto& c : q.classes) class_json.push_back({{"class", c.name}, {"pixels", c.pixels}, {"psnr_db", c.psnr_db}});
+    for (const auto& c : q.classes)
+      class_json.push_back({{"class", c.name}, {"pixels", c.pixels}, {"psnr_db", c.psnr_db}});
     results.push_back({{"method", name},
                        {"texture", ReportJson(report)},
                        {"mean_psnr_db", q.mean_psnr_db},
@@ -276,13 +311,15 @@ int RunEvalTexture(int argc, char** argv) {
     for (const auto& p : report.planes) failed += p.ok ? 0 : 1;
     char row[768];
     std::snprintf(row, sizeof row,
-                  "| %s | %.1f | %zu (%d failed) | %.2f / %.2f | %.3f | %.2f%% | %.2f%% | %d / %d | %.2f / %.2f / %.2f | "
+                  "| %s | %.1f | %zu (%d failed) | %.2f / %.2f | %.3f | %.2f%% | %.2f%% | %d / %d "
+                  "| %.2f / %.2f / %.2f | "
                   "%.2f | %.1f%% | %.2f / %.2f | %.2f / %.2f / %.2f |\n",
-                  name.c_str(), report.seconds, report.planes.size(), failed, q.mean_psnr_db, q.pooled_psnr_db,
-                  q.mean_ssim, 100 * q.facade_hole_fraction, 100 * q.texel_coverage, q.edges, q.truth_edges,
-                  q.edge_max_dev_px, q.edge_p95_dev_px, q.edge_median_dev_px, q.edge_median_rms_px,
-                  100 * q.edges_within_1px, q.edge_offset_median_px, q.edge_offset_p95_px, q.truth_edge_max_dev_px,
-                  q.truth_edge_p95_dev_px, q.truth_edge_median_dev_px);
+                  name.c_str(), report.seconds, report.planes.size(), failed, q.mean_psnr_db,
+                  q.pooled_psnr_db, q.mean_ssim, 100 * q.facade_hole_fraction,
+                  100 * q.texel_coverage, q.edges, q.truth_edges, q.edge_max_dev_px,
+                  q.edge_p95_dev_px, q.edge_median_dev_px, q.edge_median_rms_px,
+                  100 * q.edges_within_1px, q.edge_offset_median_px, q.edge_offset_p95_px,
+                  q.truth_edge_max_dev_px, q.truth_edge_p95_dev_px, q.truth_edge_median_dev_px);
     table << row;
     classes << name << ":";
     std::int64_t class_total = 0;
@@ -295,10 +332,14 @@ int RunEvalTexture(int argc, char** argv) {
     classes << "\n";
   }
   if (args.Has("--json"))
-    std::cout << json{{"site", args.positional[0]}, {"project", args.positional[1]}, {"methods", results}}.dump(2)
+    std::cout << json{{"site", args.positional[0]},
+                      {"project", args.positional[1]},
+                      {"methods", results}}
+                     .dump(2)
               << "\n";
   else
-    std::cout << table.str() << "\nPSNR by as-built surface (share of scored pixels):\n" << classes.str();
+    std::cout << table.str() << "\nPSNR by as-built surface (share of scored pixels):\n"
+              << classes.str();
   return 0;
 }
 

@@ -45,7 +45,8 @@ bool SetInt(const Args& args, const char* key, long lo, long hi, int* out, std::
   if (!v) return true;
   long n = 0;
   if (!ParseInt(*v, &n) || n < lo || n > hi) {
-    *error = std::string(key) + " must be a whole number in " + std::to_string(lo) + ".." + std::to_string(hi);
+    *error = std::string(key) + " must be a whole number in " + std::to_string(lo) + ".." +
+             std::to_string(hi);
     return false;
   }
   *out = static_cast<int>(n);
@@ -57,11 +58,12 @@ bool SetInt(const Args& args, const char* key, long lo, long hi, int* out, std::
 std::vector<std::string> MappingFlagKeys() { return {"--fixed-intrinsics"}; }
 
 std::vector<std::string> MappingValueKeys() {
-  return {"--video",   "--every",         "--max-frames",   "--matcher",     "--camera-model",
+  return {"--video",   "--every",        "--max-frames",    "--matcher",       "--camera-model",
           "--threads", "--max-features", "--camera-params", "--max-image-size"};
 }
 
-std::string ParseMappingOptions(const Args& args, ColmapOptions* colmap, VideoFramesOptions* video) {
+std::string ParseMappingOptions(const Args& args, ColmapOptions* colmap,
+                                VideoFramesOptions* video) {
   std::string error;
   if (auto m = args.Get("--matcher")) colmap->matcher = *m;
   if (auto m = args.Get("--camera-model")) colmap->camera_model = *m;
@@ -78,28 +80,36 @@ std::string ParseMappingOptions(const Args& args, ColmapOptions* colmap, VideoFr
   return {};
 }
 
-std::string ExtractFramesWithProgress(const std::filesystem::path& video, const std::filesystem::path& images_dir,
+std::string ExtractFramesWithProgress(const std::filesystem::path& video,
+                                      const std::filesystem::path& images_dir,
                                       VideoFramesOptions options) {
   CatchInterrupt();
   ProgressPrinter printer;
-  options.progress = [&printer](int done, int total) { printer.Show("video frames decoded", done, total); };
+  options.progress = [&printer](int done, int total) {
+    printer.Show("video frames decoded", done, total);
+  };
   options.cancelled = Interrupted;
   const VideoFramesReport r = ExtractVideoFrames(video, images_dir, options);
   if (r.cancelled) return "interrupted: no frames written";
   if (!r.success) return r.message;
-  std::fprintf(stderr, "plumbline: %zu frames written to %s (%d decoded, %d candidates, %d blurred dropped)\n",
-               r.images.size(), images_dir.string().c_str(), r.frames_in_video, r.candidates, r.dropped_blurred);
+  std::fprintf(
+      stderr,
+      "plumbline: %zu frames written to %s (%d decoded, %d candidates, %d blurred dropped)\n",
+      r.images.size(), images_dir.string().c_str(), r.frames_in_video, r.candidates,
+      r.dropped_blurred);
   return {};
 }
 
-ColmapReport MapWithProgress(const std::filesystem::path& images_dir, const std::filesystem::path& map_dir,
-                             ColmapOptions options) {
+ColmapReport MapWithProgress(const std::filesystem::path& images_dir,
+                             const std::filesystem::path& map_dir, ColmapOptions options) {
   CatchInterrupt();
   ProgressPrinter printer;
   options.progress = [&printer](const ColmapProgress& p) {
     static const std::map<std::string, std::string> names = {
-        {"extract", "COLMAP: images with features"}, {"match", "COLMAP: images matched"},
-        {"map", "COLMAP: images registered"}, {"convert", "COLMAP: models converted"}};
+        {"extract", "COLMAP: images with features"},
+        {"match", "COLMAP: images matched"},
+        {"map", "COLMAP: images registered"},
+        {"convert", "COLMAP: models converted"}};
     const auto it = names.find(p.stage);
     printer.Show(it == names.end() ? p.stage : it->second, p.done, p.total);
   };
@@ -108,11 +118,12 @@ ColmapReport MapWithProgress(const std::filesystem::path& images_dir, const std:
   if (r.cancelled) r.message = "interrupted: COLMAP stopped, nothing written";
   if (!r.success) return r;
   for (std::size_t m = 0; m < r.models.size(); ++m)
-    std::fprintf(stderr, "plumbline: model %zu: %zu images, %zu points (%s)\n", m, r.models[m].images.size(),
-                 r.models[m].points, r.models[m].folder.string().c_str());
+    std::fprintf(stderr, "plumbline: model %zu: %zu images, %zu points (%s)\n", m,
+                 r.models[m].images.size(), r.models[m].points,
+                 r.models[m].folder.string().c_str());
   if (!r.images_left_out.empty())
-    std::fprintf(stderr, "plumbline: %zu of %d images are in no model (first: %s)\n", r.images_left_out.size(),
-                 r.images_in_folder, r.images_left_out.front().c_str());
+    std::fprintf(stderr, "plumbline: %zu of %d images are in no model (first: %s)\n",
+                 r.images_left_out.size(), r.images_in_folder, r.images_left_out.front().c_str());
   return r;
 }
 

@@ -22,12 +22,13 @@ std::string ParseMappingOptions(const Args& args, ColmapOptions* colmap, VideoFr
 
 // Frames from `video` into `images_dir` (which must not exist or be empty), progress on stderr.
 // Empty on success, else the message.
-std::string ExtractFramesWithProgress(const std::filesystem::path& video, const std::filesystem::path& images_dir,
+std::string ExtractFramesWithProgress(const std::filesystem::path& video,
+                                      const std::filesystem::path& images_dir,
                                       VideoFramesOptions options);
 
 // COLMAP on images_dir into map_dir, progress on stderr, a summary (models, images left out) on
 // stderr at the end. The report's message on failure.
-ColmapReport MapWithProgress(const std::filesystem::path& images_dir, const std::filesystem::path& map_dir,
-                             ColmapOptions options);
+ColmapReport MapWithProgress(const std::filesystem::path& images_dir,
+                             const std::filesystem::path& map_dir, ColmapOptions options);
 
 }  // namespace plumbline::cli

@@ -18,8 +18,8 @@ bool NearVertical(const Eigen::Vector2d& d) { return std::abs(d.y()) >= std::abs
 
 }  // namespace
 
-void FitLine(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d* point, Eigen::Vector2d* direction,
-             double* max_residual, double* rms_residual) {
+void FitLine(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d* point,
+             Eigen::Vector2d* direction, double* max_residual, double* rms_residual) {
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
   for (const auto& p : points) mean += p;
   mean /= std::max<size_t>(1, points.size());
@@ -45,12 +45,15 @@ int ScanLineOf(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const EdgeSam
   return static_cast<int>(std::lround(NearVertical(b - a) ? sample.point.y() : sample.point.x()));
 }
 
-EdgeFit LocateStepEdge(const GreyImageView& image, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                       bool bright_left, const EdgeLocatorOptions& options, const std::vector<int>* only_lines) {
+EdgeFit LocateStepEdge(const GreyImageView& image, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b, bool bright_left,
+                       const EdgeLocatorOptions& options, const std::vector<int>* only_lines) {
   const Status valid = options.Check();
   PLUMBLINE_CHECK(valid.ok(), valid.error().message);
-  PLUMBLINE_CHECK(image.pixels && image.width > 1 && image.height > 1, "edge locator needs an image");
-  PLUMBLINE_CHECK(options.search_px > 0 && options.scan_step_px > 0, "edge locator options out of range");
+  PLUMBLINE_CHECK(image.pixels && image.width > 1 && image.height > 1,
+                  "edge locator needs an image");
+  PLUMBLINE_CHECK(options.search_px > 0 && options.scan_step_px > 0,
+                  "edge locator options out of range");
   EdgeFit fit;
   const double length = (b - a).norm();
   if (length < 2) return fit;
@@ -58,7 +61,8 @@ EdgeFit LocateStepEdge(const GreyImageView& image, const Eigen::Vector2d& a, con
   const Eigen::Vector2d left(d.y(), -d.x());
   const Eigen::Vector2d bright = bright_left ? left : Eigen::Vector2d(-left);
   const bool rows = NearVertical(d);
-  const int t_axis = rows ? 1 : 0, s_axis = 1 - t_axis;  // t: scan-line index, s: along the scan line
+  const int t_axis = rows ? 1 : 0,
+            s_axis = 1 - t_axis;  // t: scan-line index, s: along the scan line
   // +1 when the bright side is at the smaller s, so that oriented differences of the expected
   // step are positive.
   const double sign = bright[s_axis] < 0 ? 1.0 : -1.0;
@@ -85,7 +89,8 @@ EdgeFit LocateStepEdge(const GreyImageView& image, const Eigen::Vector2d& a, con
     const int k1 = static_cast<int>(std::ceil(s_expected)) + context;
     auto pixel = [&](int k) { return rows ? image.at(k, t) : image.at(t, k); };
     bool masked = false;
-    for (int k = k0; k <= k1 && !masked; ++k) masked = rows ? !image.usable(k, t) : !image.usable(t, k);
+    for (int k = k0; k <= k1 && !masked; ++k)
+      masked = rows ? !image.usable(k, t) : !image.usable(t, k);
     if (masked) {
       ++fit.counts.masked;
       continue;
@@ -183,7 +188,8 @@ EdgeFit LocateStepEdge(const GreyImageView& image, const Eigen::Vector2d& a, con
   for (size_t i = 0; i < points.size(); ++i) {
     double sum = 0;
     int n = 0;
-    for (size_t j = i >= static_cast<size_t>(half) ? i - half : 0; j < points.size() && j <= i + half; ++j)
+    for (size_t j = i >= static_cast<size_t>(half) ? i - half : 0;
+         j < points.size() && j <= i + half; ++j)
       if (std::abs(points[j][t_axis] - points[i][t_axis]) <= half * options.scan_step_px + 1e-9) {
         sum += (points[j] - fit.point).dot(normal);
         ++n;

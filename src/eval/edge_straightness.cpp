@@ -6,14 +6,17 @@
 
 namespace plumbline::eval_detail {
 
-std::vector<EdgePair> MeasureWindowEdges(const std::vector<float>& grey_truth, const std::vector<float>& grey_model,
+std::vector<EdgePair> MeasureWindowEdges(const std::vector<float>& grey_truth,
+                                         const std::vector<float>& grey_model,
                                          const std::vector<std::uint8_t>& scored,
-                                         const std::vector<std::int32_t>& labels, const Camera& camera,
-                                         const Rigid3d& cam_from_cad, const Site& site, const CadModel& asbuilt,
+                                         const std::vector<std::int32_t>& labels,
+                                         const Camera& camera, const Rigid3d& cam_from_cad,
+                                         const Site& site, const CadModel& asbuilt,
                                          const TextureEvalOptions& options) {
   const int w = camera.width, h = camera.height;
   std::vector<bool> is_wall(asbuilt.elements.size(), false);
-  for (size_t e = 0; e < asbuilt.elements.size(); ++e) is_wall[e] = asbuilt.elements[e].type.rfind("IfcWall", 0) == 0;
+  for (size_t e = 0; e < asbuilt.elements.size(); ++e)
+    is_wall[e] = asbuilt.elements[e].type.rfind("IfcWall", 0) == 0;
   EdgeLocatorOptions truth_options = options.edge_locator;
   EdgeLocatorOptions model_options = options.edge_locator;
   // A double edge in the model (two views disagreeing) is a defect to measure, not to skip.
@@ -42,9 +45,11 @@ std::vector<EdgePair> MeasureWindowEdges(const std::vector<float>& grey_truth, c
     const Eigen::Vector3d to_camera = (cam_from_cad.Center() - mid).normalized();
     const auto& k = window.asbuilt_corners;  // TL, TR, BR, BL from outside
     const Eigen::Vector3d outward = (k[3] - k[0]).cross(k[1] - k[0]).normalized();
-    if (to_camera.dot(outward) < std::cos(options.max_edge_view_angle_deg * std::numbers::pi / 180)) continue;
+    if (to_camera.dot(outward) < std::cos(options.max_edge_view_angle_deg * std::numbers::pi / 180))
+      continue;
     bool any_long = false;
-    for (int e = 0; e < 4; ++e) any_long |= (*q[(e + 1) % 4] - *q[e]).norm() >= options.min_edge_length_px;
+    for (int e = 0; e < 4; ++e)
+      any_long |= (*q[(e + 1) % 4] - *q[e]).norm() >= options.min_edge_length_px;
     if (!any_long) continue;
     // The window's frame and its wall, visible in the as-built render and textured in the model.
     for (size_t i = 0; i < mask.size(); ++i) {

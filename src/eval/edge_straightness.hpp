@@ -19,10 +19,12 @@ struct EdgePair {
 
 // `grey_truth` / `grey_model` are width x height; `scored` marks pixels both may use; `labels` is
 // the as-built element per pixel (-1 sky).
-std::vector<EdgePair> MeasureWindowEdges(const std::vector<float>& grey_truth, const std::vector<float>& grey_model,
+std::vector<EdgePair> MeasureWindowEdges(const std::vector<float>& grey_truth,
+                                         const std::vector<float>& grey_model,
                                          const std::vector<std::uint8_t>& scored,
-                                         const std::vector<std::int32_t>& labels, const Camera& camera,
-                                         const Rigid3d& cam_from_cad, const Site& site, const CadModel& asbuilt,
+                                         const std::vector<std::int32_t>& labels,
+                                         const Camera& camera, const Rigid3d& cam_from_cad,
+                                         const Site& site, const CadModel& asbuilt,
                                          const TextureEvalOptions& options);
 
 }  // namespace plumbline::eval_detail

@@ -19,8 +19,7 @@ Status EdgeLocatorOptions::Check() const {
       rule::Positive("search_px", search_px),
       rule::InRange("end_margin", end_margin, 0, 0.5),  // of the segment, at each end
       rule::NotNegative("min_end_margin_px", min_end_margin_px),
-      rule::CountAtLeast("scan_step_px", scan_step_px, 1),
-      rule::NotNegative("min_step", min_step),
+      rule::CountAtLeast("scan_step_px", scan_step_px, 1), rule::NotNegative("min_step", min_step),
       // A fraction of the peak's difference; a huge one (edge_straightness's 1e9) takes any.
       rule::NotNegativeOrInfinite("max_rival", max_rival),
       rule::NotNegativeOrInfinite("max_extra_spread_px", max_extra_spread_px),  // infinity: off

@@ -66,7 +66,8 @@ void ComputeExperimentStatistics(ExperimentReport& r) {
   r.paper = Stats(r.samples, "paper");
   r.plane = Stats(r.samples, "plane");
   std::vector<double> cells[2][2];  // [method][width?]
-  for (const auto& s : r.samples) cells[s.method == "plane"][s.width ? 0 : 1].push_back(s.measured_m);
+  for (const auto& s : r.samples)
+    cells[s.method == "plane"][s.width ? 0 : 1].push_back(s.measured_m);
   r.t_width = WelchTTest(cells[0][0], cells[1][0], r.alpha);
   r.t_height = WelchTTest(cells[0][1], cells[1][1], r.alpha);
 
@@ -74,7 +75,8 @@ void ComputeExperimentStatistics(ExperimentReport& r) {
   // width/height; needs the same number of replicates in every cell.
   const size_t n = cells[0][0].size();
   r.anova.clear();
-  if (n < 2 || cells[0][1].size() != n || cells[1][0].size() != n || cells[1][1].size() != n) return;
+  if (n < 2 || cells[0][1].size() != n || cells[1][0].size() != n || cells[1][1].size() != n)
+    return;
   double grand = 0;
   for (auto& row : cells)
     for (auto& c : row) grand += std::accumulate(c.begin(), c.end(), 0.0);

@@ -36,7 +36,8 @@ RegistrationErrors CompareKeyframesWithTruth(const Sim3d& est, const SlamMap& ma
   }
   e.rotation_error_deg = angle / n;
   e.center_error_m = centre / n;
-  if (const auto fit = EstimateSimilarityHorn(estimated, truth)) e.scale_error_rel = std::abs(fit->scale - 1.0);
+  if (const auto fit = EstimateSimilarityHorn(estimated, truth))
+    e.scale_error_rel = std::abs(fit->scale - 1.0);
   return e;
 }
 

@@ -10,9 +10,11 @@ namespace plumbline {
 
 namespace {
 
-bool ShowsWhole(const Site& site, const RayCaster& asbuilt, const SiteKeyframeTruth& k, const SiteWindowTruth& w) {
+bool ShowsWhole(const Site& site, const RayCaster& asbuilt, const SiteKeyframeTruth& k,
+                const SiteWindowTruth& w) {
   std::vector<Eigen::Vector3d> probes(w.asbuilt_corners.begin(), w.asbuilt_corners.end());
-  probes.push_back(0.25 * (w.asbuilt_corners[0] + w.asbuilt_corners[1] + w.asbuilt_corners[2] + w.asbuilt_corners[3]));
+  probes.push_back(0.25 * (w.asbuilt_corners[0] + w.asbuilt_corners[1] + w.asbuilt_corners[2] +
+                           w.asbuilt_corners[3]));
   const KeyframeView view(k.cam_from_cad, site.camera);
   const VisibilityOptions in_image{.margin_px = 0, .guard_field_of_view = false};
   return std::all_of(probes.begin(), probes.end(), [&](const Eigen::Vector3d& p) {
@@ -31,9 +33,11 @@ Result<std::vector<std::vector<bool>>> WindowsSeenWholeBy(const Site& site) {
   auto asbuilt = LoadCadModel(site.asbuilt_model);
   if (!asbuilt) return asbuilt.error();
   const RayCaster scene(*asbuilt);
-  std::vector<std::vector<bool>> out(site.windows.size(), std::vector<bool>(site.keyframes.size(), false));
+  std::vector<std::vector<bool>> out(site.windows.size(),
+                                     std::vector<bool>(site.keyframes.size(), false));
   for (std::size_t w = 0; w < site.windows.size(); ++w)
-    for (std::size_t k = 0; k < site.keyframes.size(); ++k) out[w][k] = ShowsWhole(site, scene, site.keyframes[k], site.windows[w]);
+    for (std::size_t k = 0; k < site.keyframes.size(); ++k)
+      out[w][k] = ShowsWhole(site, scene, site.keyframes[k], site.windows[w]);
   return out;
 }
 
@@ -41,15 +45,18 @@ Result<std::vector<bool>> WindowsSeenWhole(const Site& site) {
   auto by = WindowsSeenWholeBy(site);
   if (!by) return by.error();
   std::vector<bool> out;
-  for (const std::vector<bool>& row : *by) out.push_back(std::any_of(row.begin(), row.end(), [](bool b) { return b; }));
+  for (const std::vector<bool>& row : *by)
+    out.push_back(std::any_of(row.begin(), row.end(), [](bool b) { return b; }));
   return out;
 }
 
 Result<SiteClicks> ClicksFromTruth(const Site& site, const std::string& image, std::uint64_t seed) {
-  const auto kf = std::find_if(site.keyframes.begin(), site.keyframes.end(), [&](const SiteKeyframeTruth& k) {
-    return std::filesystem::path(k.image).filename() == std::filesystem::path(image).filename();
-  });
-  if (kf == site.keyframes.end()) return Error{site.dir.string() + ": no keyframe with the image " + image};
+  const auto kf =
+      std::find_if(site.keyframes.begin(), site.keyframes.end(), [&](const SiteKeyframeTruth& k) {
+        return std::filesystem::path(k.image).filename() == std::filesystem::path(image).filename();
+      });
+  if (kf == site.keyframes.end())
+    return Error{site.dir.string() + ": no keyframe with the image " + image};
   auto asbuilt = LoadCadModel(site.asbuilt_model);
   if (!asbuilt) return asbuilt.error();
   const RayCaster scene(*asbuilt);
@@ -66,10 +73,12 @@ Result<SiteClicks> ClicksFromTruth(const Site& site, const std::string& image, s
   bool best_as_designed = false;
   for (const SiteWindowTruth& w : site.windows) {
     if (!ShowsWhole(site, scene, *kf, w)) continue;
-    const Eigen::Vector3d centre = 0.25 * (w.asbuilt_corners[0] + w.asbuilt_corners[1] + w.asbuilt_corners[2] + w.asbuilt_corners[3]);
+    const Eigen::Vector3d centre = 0.25 * (w.asbuilt_corners[0] + w.asbuilt_corners[1] +
+                                           w.asbuilt_corners[2] + w.asbuilt_corners[3]);
     const double d = (*site.camera.Project(kf->cam_from_cad * centre) - image_centre).norm();
     const bool designed = as_designed(w);
-    if (!best || (designed && !best_as_designed) || (designed == best_as_designed && d < best_distance))
+    if (!best || (designed && !best_as_designed) ||
+        (designed == best_as_designed && d < best_distance))
       best = &w, best_distance = d, best_as_designed = designed;
   }
   if (!best) return Error{image + ": its true pose shows no window whole, nothing to click"};
@@ -81,7 +90,8 @@ Result<SiteClicks> ClicksFromTruth(const Site& site, const std::string& image, s
   for (int i = 0; i < 4; ++i) {
     clicks.cad_points[i] = best->design_corners[i];
     clicks.pixels_true[i] = *site.camera.Project(kf->cam_from_cad * best->asbuilt_corners[i]);
-    clicks.pixels[i] = clicks.pixels_true[i] + site.config.click_noise_px * Eigen::Vector2d(gauss(rng), gauss(rng));
+    clicks.pixels[i] = clicks.pixels_true[i] +
+                       site.config.click_noise_px * Eigen::Vector2d(gauss(rng), gauss(rng));
   }
   return clicks;
 }

@@ -11,16 +11,16 @@
 #include "edge_straightness.hpp"
 #include "plumbline/cad/visibility.hpp"
 #include "plumbline/geometry/image_projector.hpp"
-#include "plumbline/util/parallel.hpp"
 #include "plumbline/synth/building.hpp"
 #include "plumbline/synth/renderer.hpp"
+#include "plumbline/util/parallel.hpp"
 
 namespace plumbline {
 namespace {
 
-
 // cam_from_cad of a camera at `centre` looking at `target`, image x horizontal (y down).
-Rigid3d LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& target, const Eigen::Vector3d& up) {
+Rigid3d LookAt(const Eigen::Vector3d& centre, const Eigen::Vector3d& target,
+               const Eigen::Vector3d& up) {
   const Eigen::Vector3d z = (target - centre).normalized();
   Eigen::Vector3d x = z.cross(up);
   if (x.norm() < 1e-6) x = z.unitOrthogonal();
@@ -40,9 +40,10 @@ std::vector<float> Grey(const std::vector<std::uint8_t>& rgb) {
 }
 
 // Mean SSIM (grey, Gaussian 11x11, sigma 1.5, Wang et al. 2004 constants) over the mask.
-double MeanSsim(const std::vector<float>& a, const std::vector<float>& b, const std::vector<std::uint8_t>& mask,
-                int w, int h) {
-  cv::Mat x(h, w, CV_32F, const_cast<float*>(a.data())), y(h, w, CV_32F, const_cast<float*>(b.data()));
+double MeanSsim(const std::vector<float>& a, const std::vector<float>& b,
+                const std::vector<std::uint8_t>& mask, int w, int h) {
+  cv::Mat x(h, w, CV_32F, const_cast<float*>(a.data())),
+      y(h, w, CV_32F, const_cast<float*>(b.data()));
   const double c1 = std::pow(0.01 * 255, 2), c2 = std::pow(0.03 * 255, 2);
   auto blur = [](const cv::Mat& m) {
     cv::Mat o;
@@ -50,7 +51,8 @@ double MeanSsim(const std::vector<float>& a, const std::vector<float>& b, const 
     return o;
   };
   const cv::Mat mx = blur(x), my = blur(y);
-  const cv::Mat sxx = blur(x.mul(x)) - mx.mul(mx), syy = blur(y.mul(y)) - my.mul(my), sxy = blur(x.mul(y)) - mx.mul(my);
+  const cv::Mat sxx = blur(x.mul(x)) - mx.mul(mx), syy = blur(y.mul(y)) - my.mul(my),
+                sxy = blur(x.mul(y)) - mx.mul(my);
   const cv::Mat num = (2 * mx.mul(my) + c1).mul(2 * sxy + c2);
   const cv::Mat den = (mx.mul(mx) + my.mul(my) + c1).mul(sxx + syy + c2);
   cv::Mat ssim;
@@ -71,7 +73,8 @@ double Percentile(std::vector<double> v, double q) {
   return v[std::min(v.size() - 1, static_cast<size_t>(std::floor(q * (v.size() - 1) + 0.5)))];
 }
 
-void WriteRgb(const std::string& dir, const std::string& name, const std::vector<std::uint8_t>& rgb, int w, int h) {
+void WriteRgb(const std::string& dir, const std::string& name, const std::vector<std::uint8_t>& rgb,
+              int w, int h) {
   if (dir.empty()) return;
   cv::Mat image(h, w, CV_8UC3, const_cast<std::uint8_t*>(rgb.data())), bgr;
   cv::cvtColor(image, bgr, cv::COLOR_RGB2BGR);
@@ -87,9 +90,9 @@ std::vector<Rigid3d> NovelViewPoses(const Site& site, const RayCaster& asbuilt_s
   if (k == 0 || count <= 0) return poses;
   const Eigen::Vector3d up = Eigen::Vector3d::UnitY();
   // (out from the facade, up, along it) in metres: between keyframes, then off the flight path.
-  const std::array<Eigen::Vector3d, 5> offsets = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(3, 1, 0),
-                                                  Eigen::Vector3d(-2, -0.5, 1.5), Eigen::Vector3d(1, 2.5, -2),
-                                                  Eigen::Vector3d(0, -1, 2.5)};
+  const std::array<Eigen::Vector3d, 5> offsets = {
+      Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(3, 1, 0), Eigen::Vector3d(-2, -0.5, 1.5),
+      Eigen::Vector3d(1, 2.5, -2), Eigen::Vector3d(0, -1, 2.5)};
   for (int i = 0; i < count; ++i) {
     const int a = std::min(k - 1, static_cast<int>((i + 0.5) * k / count));
     const int b = std::min(k - 1, a + 1);
@@ -129,16 +132,17 @@ TruthViews RenderTruthViews(const Site& site, const RayCaster& asbuilt_scene,
       rgb[i + 1] = view.bgr[i + 1];
       rgb[i + 2] = view.bgr[i];
     }
-    WriteRgb(options.views_dir, "truth_" + std::to_string(truth.rgb.size()), rgb, view.width, view.height);
+    WriteRgb(options.views_dir, "truth_" + std::to_string(truth.rgb.size()), rgb, view.width,
+             view.height);
     truth.rgb.push_back(std::move(rgb));
     truth.labels.push_back(std::move(view.labels));
   }
   return truth;
 }
 
-TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, const RayCaster& asbuilt_scene,
-                                  const TruthViews& truth, const TexturedModel& model,
-                                  const TextureEvalOptions& options) {
+TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt,
+                                  const RayCaster& asbuilt_scene, const TruthViews& truth,
+                                  const TexturedModel& model, const TextureEvalOptions& options) {
   const Status valid = options.Check();  // no message channel: bad options are the caller's error
   PLUMBLINE_CHECK(valid.ok(), valid.error().message);
   const auto start = std::chrono::steady_clock::now();
@@ -146,7 +150,8 @@ TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, con
   const TexturedModelRenderer renderer(model);
   const Camera& camera = truth.camera;
   const int w = camera.width, h = camera.height;
-  const int supersample = options.supersample > 0 ? options.supersample : std::max(1, site.config.supersample);
+  const int supersample =
+      options.supersample > 0 ? options.supersample : std::max(1, site.config.supersample);
   // Classes: material x (on the textured quad, off it).
   constexpr double kOnPlaneM = 0.02;
   const auto& material_names = SynthMaterialNames();
@@ -173,11 +178,13 @@ TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, con
       for (int x = 0; x < w; ++x) {
         const size_t i = static_cast<size_t>(y) * w + x;
         if (!view.hit[i] || truth.labels[v][i] < 0) continue;
-        const auto hit = asbuilt_scene.FirstHit(centre, cad_from_cam * camera.RayFromPixel(Eigen::Vector2d(x, y)));
+        const auto hit = asbuilt_scene.FirstHit(
+            centre, cad_from_cam * camera.RayFromPixel(Eigen::Vector2d(x, y)));
         if (!hit) continue;
         const CadElement& e = asbuilt.elements[hit->element];
         if (hit->triangle >= 0 && hit->triangle < static_cast<int>(e.triangle_material.size()))
-          material[i] = static_cast<std::int8_t>(std::clamp(e.triangle_material[hit->triangle], -1, materials - 1));
+          material[i] = static_cast<std::int8_t>(
+              std::clamp(e.triangle_material[hit->triangle], -1, materials - 1));
         distance[i] = static_cast<float>(hit->distance);
       }
     });
@@ -218,8 +225,9 @@ TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, con
     WriteRgb(options.views_dir, options.views_prefix + "_" + std::to_string(v), view.rgb, w, h);
     const std::vector<float> grey_truth = Grey(truth.rgb[v]), grey_model = Grey(composite);
     q.ssim = MeanSsim(grey_model, grey_truth, scored, w, h);
-    const auto pairs = eval_detail::MeasureWindowEdges(grey_truth, grey_model, scored, truth.labels[v], camera,
-                                                          truth.poses[v], site, asbuilt, options);
+    const auto pairs =
+        eval_detail::MeasureWindowEdges(grey_truth, grey_model, scored, truth.labels[v], camera,
+                                        truth.poses[v], site, asbuilt, options);
     for (const auto& pair : pairs) {
       ++truth_edges;
       truth_max.push_back(pair.truth.max_residual_px);
@@ -241,8 +249,8 @@ TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, con
   report.pooled_psnr_db = psnr(all_squared, all_pixels);
   for (int k = 0; k < 2 * materials; ++k)
     if (class_pixels[k] > 0)
-      report.classes.push_back({material_names[k / 2] + (k % 2 ? " off plane" : " on plane"), class_pixels[k],
-                                psnr(class_squared[k], class_pixels[k])});
+      report.classes.push_back({material_names[k / 2] + (k % 2 ? " off plane" : " on plane"),
+                                class_pixels[k], psnr(class_squared[k], class_pixels[k])});
   report.facade_hole_fraction = facade_total ? double(hole_total) / facade_total : 0;
   report.truth_edges = truth_edges;
   report.edges = static_cast<int>(edge_max.size());
@@ -250,9 +258,11 @@ TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, con
   report.edge_p95_dev_px = Percentile(edge_max, 0.95);
   report.edge_median_dev_px = Percentile(edge_max, 0.5);
   report.edge_median_rms_px = Percentile(edge_rms, 0.5);
-  report.edges_within_1px =
-      edge_max.empty() ? 0 : double(std::count_if(edge_max.begin(), edge_max.end(), [](double d) { return d < 1; })) /
-                                 edge_max.size();
+  report.edges_within_1px = edge_max.empty()
+                                ? 0
+                                : double(std::count_if(edge_max.begin(), edge_max.end(),
+                                                       [](double d) { return d < 1; })) /
+                                      edge_max.size();
   report.edge_offset_median_px = Percentile(edge_offset, 0.5);
   report.edge_offset_p95_px = Percentile(edge_offset, 0.95);
   report.truth_edge_max_dev_px = Percentile(truth_max, 1.0);
@@ -264,8 +274,10 @@ TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, con
   const double cos_min = std::cos(80 * std::numbers::pi / 180);
   const ImageProjector projector(site.camera);
   std::vector<KeyframeView> views;
-  for (const SiteKeyframeTruth& kf : site.keyframes) views.emplace_back(kf.cam_from_cad, site.camera, &projector);
-  const VisibilityOptions visibility{.margin_px = 0, .occlusion_margin_m = 0.03, .min_cos_grazing = cos_min};
+  for (const SiteKeyframeTruth& kf : site.keyframes)
+    views.emplace_back(kf.cam_from_cad, site.camera, &projector);
+  const VisibilityOptions visibility{
+      .margin_px = 0, .occlusion_margin_m = 0.03, .min_cos_grazing = cos_min};
   std::int64_t seen = 0, textured = 0;
   for (const TexturedPlane& p : model.planes) {
     const Eigen::Matrix3d R = p.plane.cad_from_plane.R();
@@ -274,12 +286,15 @@ TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, con
     ParallelFor(rows, options.threads, [&](int r) {
       const int j = 2 * r;
       for (int i = 0; i < p.width_px; i += 2) {
-        const Eigen::Vector3d x = p.plane.cad_from_plane.translation + ((i + 0.5) * model.texel_size_m) * R.col(0) +
+        const Eigen::Vector3d x = p.plane.cad_from_plane.translation +
+                                  ((i + 0.5) * model.texel_size_m) * R.col(0) +
                                   ((j + 0.5) * model.texel_size_m) * R.col(1);
         for (const KeyframeView& view : views) {
-          if (!Visibility(asbuilt_scene, view, x, p.plane.outward_normal, visibility).visible()) continue;
+          if (!Visibility(asbuilt_scene, view, x, p.plane.outward_normal, visibility).visible())
+            continue;
           seen_rows[r]++;
-          if (model.atlas_mask[static_cast<size_t>(p.atlas_y + j) * model.atlas_width + p.atlas_x + i])
+          if (model.atlas_mask[static_cast<size_t>(p.atlas_y + j) * model.atlas_width + p.atlas_x +
+                               i])
             textured_rows[r]++;
           break;
         }

@@ -16,17 +16,19 @@ bool IsReference(const std::string& method) {
 }
 
 // The reference texture of a layout: rendered from the as-built scene, timed as texturing is.
-MethodEvaluation ReferenceModel(const std::string& name, const TexturedModel& layout, const Site& site,
-                                const RayCaster& asbuilt_scene, int threads, TexturedModel* model) {
+MethodEvaluation ReferenceModel(const std::string& name, const TexturedModel& layout,
+                                const Site& site, const RayCaster& asbuilt_scene, int threads,
+                                TexturedModel* model) {
   MethodEvaluation e;
   e.method = name;
   const auto start = std::chrono::steady_clock::now();
-  *model = RenderReferenceTexture(layout, site, asbuilt_scene,
-                                  name == "reference-ortho" ? ReferenceTexture::kOrthographic
-                                                            : ReferenceTexture::kBestKeyframe,
-                                  2, threads);
+  *model = RenderReferenceTexture(
+      layout, site, asbuilt_scene,
+      name == "reference-ortho" ? ReferenceTexture::kOrthographic : ReferenceTexture::kBestKeyframe,
+      2, threads);
   e.texture.success = true;
-  e.texture.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  e.texture.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   e.texture.planes.resize(model->planes.size());
   return e;
 }
@@ -37,7 +39,8 @@ Status TextureMethodsOptions::Check() const {
   if (methods.empty()) return Error{"--methods names no method"};
   for (const std::string& m : methods)
     if (m != "ortho" && m != "paper" && !IsReference(m))
-      return Error{"--methods: unknown method '" + m + "' (ortho, paper, reference-ortho, reference-keyframe)"};
+      return Error{"--methods: unknown method '" + m +
+                   "' (ortho, paper, reference-ortho, reference-keyframe)"};
   if (Status s = texture.Check(); !s) return Error{"texture." + s.error().message};
   if (Status s = eval.Check(); !s) return Error{"eval." + s.error().message};
   return Ok{};
@@ -49,7 +52,8 @@ Result<std::vector<MethodEvaluation>> EvaluateTextureMethods(const std::filesyst
   if (auto s = o.Check(); !s) return s.error();
   auto site = LoadSite(site_dir);
   if (!site) return site.error();
-  if (!site->has_ground_truth) return Error{site->dir.string() + ": the site has no ground_truth.json"};
+  if (!site->has_ground_truth)
+    return Error{site->dir.string() + ": the site has no ground_truth.json"};
   auto asbuilt = LoadCadModel(site->asbuilt_model);
   if (!asbuilt) return asbuilt.error();
   RemapToSynthMaterials(*asbuilt);  // the file's material order -> the renderer's materials
@@ -67,7 +71,8 @@ Result<std::vector<MethodEvaluation>> EvaluateTextureMethods(const std::filesyst
     std::optional<TexturedModel> model;
     if (!IsReference(name) || !ortho_model) {
       ParseTextureMethod(name == "paper" ? "paper" : "ortho", &o.texture.method);
-      o.texture.progress = o.progress_for ? o.progress_for(TextureMethodName(o.texture.method)) : nullptr;
+      o.texture.progress =
+          o.progress_for ? o.progress_for(TextureMethodName(o.texture.method)) : nullptr;
       auto m = TextureRegion(**db, o.texture, &e.texture);
       if (!m) return Error{project.string() + ": " + m.error().message};
       if (o.texture.method == TextureMethod::kOrtho) ortho_model = *m;

@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
-#include "plumbline/util/parallel.hpp"
 #include "plumbline/eval/texture_eval.hpp"
 #include "plumbline/image/bilinear.hpp"
+#include "plumbline/util/parallel.hpp"
 
 namespace plumbline {
 
@@ -25,8 +25,8 @@ TexturedModelRenderer::TexturedModelRenderer(const TexturedModel& model) : model
 
 TexturedModelRenderer::~TexturedModelRenderer() = default;
 
-TexturedView TexturedModelRenderer::Render(const Camera& camera, const Rigid3d& cam_from_cad, int threads,
-                                           int supersample) const {
+TexturedView TexturedModelRenderer::Render(const Camera& camera, const Rigid3d& cam_from_cad,
+                                           int threads, int supersample) const {
   TexturedView out;
   out.width = camera.width;
   out.height = camera.height;
@@ -48,10 +48,11 @@ TexturedView TexturedModelRenderer::Render(const Camera& camera, const Rigid3d& 
   auto shade = [&](const RayHit& hit, double rgb[3]) {
     const TexturedPlane& p = model_.planes[hit.element];
     const Eigen::Vector3d q = plane_from_cad[hit.element] * hit.point;
-    const BilinearTaps<double> t =
-        ClampedBilinearTaps<double>(q.x() / texel - 0.5, q.y() / texel - 0.5, p.width_px, p.height_px);
+    const BilinearTaps<double> t = ClampedBilinearTaps<double>(
+        q.x() / texel - 0.5, q.y() / texel - 0.5, p.width_px, p.height_px);
     auto at = [&](int cx, int cy, int c) {
-      return static_cast<double>(model_.atlas_rgb[(static_cast<size_t>(p.atlas_y + cy) * aw + p.atlas_x + cx) * 3 + c]);
+      return static_cast<double>(
+          model_.atlas_rgb[(static_cast<size_t>(p.atlas_y + cy) * aw + p.atlas_x + cx) * 3 + c]);
     };
     for (int c = 0; c < 3; ++c)
       rgb[c] = t.Mix(at(t.x0, t.y0, c), at(t.x1, t.y0, c), at(t.x0, t.y1, c), at(t.x1, t.y1, c));
@@ -83,7 +84,8 @@ TexturedView TexturedModelRenderer::Render(const Camera& camera, const Rigid3d& 
             for (int c = 0; c < 3; ++c) sum[c] += (sub ? s[c] : rgb[c]) / (ss * ss);
           }
       }
-      for (int c = 0; c < 3; ++c) out.rgb[idx * 3 + c] = static_cast<std::uint8_t>(std::clamp(sum[c] + 0.5, 0.0, 255.0));
+      for (int c = 0; c < 3; ++c)
+        out.rgb[idx * 3 + c] = static_cast<std::uint8_t>(std::clamp(sum[c] + 0.5, 0.0, 255.0));
     }
   });
   return out;

@@ -23,8 +23,10 @@ Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& xy_distorted) const {
     if (f.squaredNorm() < 1e-28) break;
     const double h = 1e-7;
     Eigen::Matrix2d J;
-    J.col(0) = (Distort(xy + Eigen::Vector2d(h, 0)) - Distort(xy - Eigen::Vector2d(h, 0))) / (2 * h);
-    J.col(1) = (Distort(xy + Eigen::Vector2d(0, h)) - Distort(xy - Eigen::Vector2d(0, h))) / (2 * h);
+    J.col(0) =
+        (Distort(xy + Eigen::Vector2d(h, 0)) - Distort(xy - Eigen::Vector2d(h, 0))) / (2 * h);
+    J.col(1) =
+        (Distort(xy + Eigen::Vector2d(0, h)) - Distort(xy - Eigen::Vector2d(0, h))) / (2 * h);
     xy -= J.inverse() * f;
   }
   return xy;
@@ -58,7 +60,8 @@ bool Camera::IsInside(const Eigen::Vector2d& pixel) const {
 
 std::string Camera::Validate() const {
   std::ostringstream s;
-  if (width <= 0 || height <= 0) s << "image size " << width << "x" << height << " is not positive; ";
+  if (width <= 0 || height <= 0)
+    s << "image size " << width << "x" << height << " is not positive; ";
   if (!(fx > 0) || !(fy > 0)) s << "focal length (" << fx << ", " << fy << ") is not positive; ";
   for (double v : {fx, fy, cx, cy, k1, k2, p1, p2, k3})
     if (!std::isfinite(v)) {

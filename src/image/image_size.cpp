@@ -24,21 +24,26 @@ Result<Eigen::Vector2i> JpegSize(std::ifstream& in, const fs::path& path) {
   while (in) {
     unsigned char marker[4];
     if (!in.read(reinterpret_cast<char*>(marker), 2)) break;
-    if (marker[0] != 0xFF) return Error{path.string() + ": damaged JPEG header (no marker where one must be)"};
+    if (marker[0] != 0xFF)
+      return Error{path.string() + ": damaged JPEG header (no marker where one must be)"};
     if (marker[1] == 0xFF) {  // fill bytes
       in.seekg(-1, std::ios::cur);
       continue;
     }
-    if (marker[1] == 0xD8 || (marker[1] >= 0xD0 && marker[1] <= 0xD7) || marker[1] == 0x01) continue;
+    if (marker[1] == 0xD8 || (marker[1] >= 0xD0 && marker[1] <= 0xD7) || marker[1] == 0x01)
+      continue;
     if (!in.read(reinterpret_cast<char*>(marker + 2), 2)) break;
     const unsigned length = Be16(marker + 2);
-    if (length < 2) return Error{path.string() + ": damaged JPEG header (segment length " + std::to_string(length) + ")"};
+    if (length < 2)
+      return Error{path.string() + ": damaged JPEG header (segment length " +
+                   std::to_string(length) + ")"};
     const unsigned m = marker[1];
     if (m >= 0xC0 && m <= 0xCF && m != 0xC4 && m != 0xC8 && m != 0xCC) {
       unsigned char sof[5];
       if (!in.read(reinterpret_cast<char*>(sof), 5)) break;
       const int height = static_cast<int>(Be16(sof + 1)), width = static_cast<int>(Be16(sof + 3));
-      if (width <= 0 || height <= 0) return Error{path.string() + ": JPEG header gives no image size"};
+      if (width <= 0 || height <= 0)
+        return Error{path.string() + ": JPEG header gives no image size"};
       return Eigen::Vector2i(width, height);
     }
     if (m == 0xD9 || m == 0xDA) break;  // end of image or start of scan before any frame header

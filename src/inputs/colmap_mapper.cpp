@@ -294,11 +294,13 @@ Status RunPipeline(Run& run, const fs::path& images_dir, const std::vector<std::
       !s)
     return s;
   fs::create_directories(run.work / "sparse", ec);  // mapper wants its output folder to exist
-  std::vector<std::string> mapper = {"--database_path", "database.db", "--image_path", images_dir.string(),
-                                     "--output_path", "sparse", "--Mapper.num_threads", Threads(o.threads)};
+  std::vector<std::string> mapper = {"--database_path",      "database.db",     "--image_path",
+                                     images_dir.string(),    "--output_path",   "sparse",
+                                     "--Mapper.num_threads", Threads(o.threads)};
   if (!o.refine_intrinsics)
-    for (const char* flag : {"--Mapper.ba_refine_focal_length", "--Mapper.ba_refine_principal_point",
-                             "--Mapper.ba_refine_extra_params"})
+    for (const char* flag :
+         {"--Mapper.ba_refine_focal_length", "--Mapper.ba_refine_principal_point",
+          "--Mapper.ba_refine_extra_params"})
       mapper.insert(mapper.end(), {flag, "0"});
   if (auto s = RunStep(run, "map", "mapping", "mapper", mapper); !s) return s;
   if (auto s = PickAndConvertModels(run); !s) return s;
@@ -329,9 +331,12 @@ Status ColmapOptions::Check() const {
   if (!camera_params.empty()) {
     std::size_t numbers = 1;
     for (char c : camera_params) {
-      if (c == ',') ++numbers;
-      else if (!std::isdigit(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '+' && c != 'e' && c != 'E')
-        return Error{"COLMAP options: camera_params '" + camera_params + "' must be numbers separated by commas"};
+      if (c == ',')
+        ++numbers;
+      else if (!std::isdigit(static_cast<unsigned char>(c)) && c != '.' && c != '-' && c != '+' &&
+               c != 'e' && c != 'E')
+        return Error{"COLMAP options: camera_params '" + camera_params +
+                     "' must be numbers separated by commas"};
     }
     if (numbers < 3) return Error{"COLMAP options: camera_params needs at least f, cx, cy"};
   }

@@ -54,10 +54,11 @@ Result<MapInput> ReadMapInput(const fs::path& path) {
     if (!text) return text.error();
     const nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
     if (j.is_discarded() || !j.is_object() || j.value("format", "") != "plumbline-colmap-maps")
-      return Error{index.string() + ": not a plumbline map index (format is not plumbline-colmap-maps)"};
+      return Error{index.string() +
+                   ": not a plumbline map index (format is not plumbline-colmap-maps)"};
     const auto& models = j.value("models", nlohmann::json::array());
-    if (!models.is_array() || models.empty() || !models[0].is_object() || !models[0].contains("folder") ||
-        !models[0]["folder"].is_string())
+    if (!models.is_array() || models.empty() || !models[0].is_object() ||
+        !models[0].contains("folder") || !models[0]["folder"].is_string())
       return Error{index.string() + ": lists no reconstructed model"};
     // Every model is kept, in one map (map_parts.hpp): the clicks register the part they are in;
     // the others are checked against the model, re-localised, or placed by clicks of their own.
@@ -73,13 +74,16 @@ Result<MapInput> ReadMapInput(const fs::path& path) {
     }
     const std::string left_note = [&] {
       const auto& left = j.value("images_left_out", nlohmann::json::array());
-      return left.is_array() && !left.empty() ? std::to_string(left.size()) + " images are in no reconstructed model" : "";
+      return left.is_array() && !left.empty()
+                 ? std::to_string(left.size()) + " images are in no reconstructed model"
+                 : "";
     }();
     if (!left_note.empty()) in.notes.push_back(left_note);
     if (maps.size() > 1) {
-      in.notes.push_back("the reconstruction split into " + std::to_string(maps.size()) + " models (" + sizes +
-                         " images), all kept: the clicks register the one they are in; each other is re-localised "
-                         "against the model or placed by clicks of its own (plumbline place)");
+      in.notes.push_back(
+          "the reconstruction split into " + std::to_string(maps.size()) + " models (" + sizes +
+          " images), all kept: the clicks register the one they are in; each other is re-localised "
+          "against the model or placed by clicks of its own (plumbline place)");
       auto merged = MergeMaps(maps);
       if (!merged) return Error{index.string() + ": " + merged.error().message};
       in.map = std::move(*merged);
@@ -99,16 +103,19 @@ Result<MapInput> ReadMapInput(const fs::path& path) {
   return in;
 }
 
-Status CheckImagesAgainstMap(const SlamMap& map, const fs::path& images_dir, const InputCheckOptions& o) {
+Status CheckImagesAgainstMap(const SlamMap& map, const fs::path& images_dir,
+                             const InputCheckOptions& o) {
   if (Status s = o.Check(); !s) return s;
   if (!Exists(images_dir)) return Error{images_dir.string() + ": images folder not found"};
-  if (!IsFolder(images_dir)) return Error{images_dir.string() + ": is a file, expected the folder of images"};
+  if (!IsFolder(images_dir))
+    return Error{images_dir.string() + ": is a file, expected the folder of images"};
   std::vector<std::string> missing;
   const int total = static_cast<int>(map.keyframes.size());
   for (int k = 0; k < total; ++k) {
     const Keyframe& kf = map.keyframes[k];
     if (kf.image.empty())
-      return Error{"keyframe " + std::to_string(kf.id) + " names no image: the map cannot be matched to photos"};
+      return Error{"keyframe " + std::to_string(kf.id) +
+                   " names no image: the map cannot be matched to photos"};
     if (!Exists(images_dir / kf.image)) missing.push_back(kf.image);
   }
   if (!missing.empty()) {
@@ -122,13 +129,16 @@ Status CheckImagesAgainstMap(const SlamMap& map, const fs::path& images_dir, con
   for (int k = 0; k < total; ++k) {
     const Keyframe& kf = map.keyframes[k];
     const Camera* cam = map.FindCamera(kf.camera_id);
-    if (!cam) return Error{"keyframe " + std::to_string(kf.id) + " names camera " + std::to_string(kf.camera_id) + ", which the map lacks"};
+    if (!cam)
+      return Error{"keyframe " + std::to_string(kf.id) + " names camera " +
+                   std::to_string(kf.camera_id) + ", which the map lacks"};
     const Result<Eigen::Vector2i> size = ReadImageSize(images_dir / kf.image);
     if (!size) return size.error();
     if (size->x() != cam->width || size->y() != cam->height)
-      return Error{(images_dir / kf.image).string() + ": image is " + std::to_string(size->x()) + "x" +
-                   std::to_string(size->y()) + " but the map's camera " + std::to_string(cam->id) + " is " +
-                   std::to_string(cam->width) + "x" + std::to_string(cam->height) +
+      return Error{(images_dir / kf.image).string() + ": image is " + std::to_string(size->x()) +
+                   "x" + std::to_string(size->y()) + " but the map's camera " +
+                   std::to_string(cam->id) + " is " + std::to_string(cam->width) + "x" +
+                   std::to_string(cam->height) +
                    " (images resized after mapping, or the wrong folder?)"};
     if (o.progress) o.progress(k + 1, total);
   }
@@ -161,7 +171,8 @@ Result<NewProjectReport> MakeNewProject(const ProjectInputs& in, const fs::path&
   if (!cad) return cad.error();
   std::size_t with_triangles = 0;
   for (const CadElement& e : cad->elements) with_triangles += e.triangles.empty() ? 0 : 1;
-  if (with_triangles == 0) return Error{in.model.string() + ": the model has no elements with geometry"};
+  if (with_triangles == 0)
+    return Error{in.model.string() + ": the model has no elements with geometry"};
   Result<MapInput> map = ReadMapInput(in.map);
   if (!map) return map.error();
   if (Status s = CheckMapUsable(map->map, map->source); !s) return s.error();
@@ -194,7 +205,8 @@ std::vector<MissingInput> MissingInputs(const ProjectData& p, const fs::path& pr
 Result<std::vector<std::string>> RelinkProject(ProjectData& project, const fs::path& project_file,
                                                const RelinkInputs& in, const InputCheckOptions& o) {
   if (Status s = o.Check(); !s) return s.error();
-  if (in.model.empty() && in.images_dir.empty()) return Error{"nothing to relink: give --model FILE and/or --images DIR"};
+  if (in.model.empty() && in.images_dir.empty())
+    return Error{"nothing to relink: give --model FILE and/or --images DIR"};
   std::vector<std::string> done;
   std::string fingerprint = project.cad_fingerprint;
   if (!in.model.empty()) {
@@ -202,16 +214,18 @@ Result<std::vector<std::string>> RelinkProject(ProjectData& project, const fs::p
     if (!cad) return cad.error();
     const std::string found = CadFingerprint(*cad);
     if (!project.cad_fingerprint.empty() && found != project.cad_fingerprint)
-      return Error{in.model.string() + ": not the project's model (it has " + found + "; the project's had " +
-                   project.cad_fingerprint + ")"};
+      return Error{in.model.string() + ": not the project's model (it has " + found +
+                   "; the project's had " + project.cad_fingerprint + ")"};
     done.push_back("model -> " + in.model.string() +
-                   (project.cad_fingerprint.empty() ? " (the project predates model fingerprints: not checked)"
-                                                    : " (same " + found + ")"));
+                   (project.cad_fingerprint.empty()
+                        ? " (the project predates model fingerprints: not checked)"
+                        : " (same " + found + ")"));
     fingerprint = found;
   }
   if (!in.images_dir.empty()) {
     if (Status s = CheckImagesAgainstMap(project.map, in.images_dir, o); !s) return s.error();
-    done.push_back("images -> " + in.images_dir.string() + " (" + std::to_string(project.map.keyframes.size()) +
+    done.push_back("images -> " + in.images_dir.string() + " (" +
+                   std::to_string(project.map.keyframes.size()) +
                    " keyframe images, sizes match the cameras)");
   }
   if (!in.model.empty()) project.cad_model = PortableInputPath(in.model, project_file);

@@ -81,7 +81,8 @@ const std::map<std::string, Field>& Fields() {
   return fields;
 }
 
-Status ApplyKey(const std::string& key, const json& value, SiteConfig& c, const std::string& origin) {
+Status ApplyKey(const std::string& key, const json& value, SiteConfig& c,
+                const std::string& origin) {
   const auto it = Fields().find(key);
   if (it == Fields().end()) return Error{origin + ": unknown key '" + key + "'"};
   try {
@@ -112,7 +113,8 @@ Result<SiteConfig> ParseSiteConfig(const std::string& json_text, const std::stri
 }
 
 std::filesystem::path PresetDir() {
-  if (const char* env = std::getenv("PLUMBLINE_DATA")) return std::filesystem::path(env) / "presets";
+  if (const char* env = std::getenv("PLUMBLINE_DATA"))
+    return std::filesystem::path(env) / "presets";
   return std::filesystem::path(PLUMBLINE_DATA_DIR) / "presets";
 }
 
@@ -130,8 +132,7 @@ Result<SiteConfig> LoadSiteConfig(const std::string& preset_or_path,
   if (!config) return config.error();
   for (const std::string& o : overrides) {
     const auto eq = o.find('=');
-    if (eq == std::string::npos || eq == 0)
-      return Error{"--set " + o + ": expected key=value"};
+    if (eq == std::string::npos || eq == 0) return Error{"--set " + o + ": expected key=value"};
     const std::string key = o.substr(0, eq), value_text = o.substr(eq + 1);
     json value = json::parse(value_text, nullptr, /*allow_exceptions=*/false);
     if (value.is_discarded()) value = value_text;  // a bare word is a string
@@ -166,9 +167,8 @@ std::string ValidateSiteConfig(const SiteConfig& c) {
     return "noise sigmas must be >= 0";
   if (c.corners_per_keyframe < 10) return "corners_per_keyframe must be >= 10";
   const double bay_clear = c.bay_width_m - c.column_size_m;
-  if (c.model.empty() &&
-      (c.window_asbuilt_width_m + 6 * c.window_deviation_m >= bay_clear ||
-       c.window_design_width_m >= bay_clear))
+  if (c.model.empty() && (c.window_asbuilt_width_m + 6 * c.window_deviation_m >= bay_clear ||
+                          c.window_design_width_m >= bay_clear))
     return "windows do not fit between the columns: widen bay_width_m";
   if (c.model.empty() && c.sill_height_m + c.window_asbuilt_height_m + 6 * c.window_deviation_m >=
                              c.storey_height_m - c.slab_thickness_m)

@@ -21,7 +21,9 @@ Result<json> ReadJson(const fs::path& path) {
   return j;
 }
 
-Eigen::Vector3d V3(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+Eigen::Vector3d V3(const json& j) {
+  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
+}
 Eigen::Vector2d V2(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>()}; }
 Eigen::Quaterniond Q(const json& j) {
   return Eigen::Quaterniond(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>(),
@@ -35,7 +37,8 @@ std::array<Eigen::Vector3d, 4> Corners(const json& j) {
 
 void ParseGroundTruth(const json& j, Site& s) {
   const json& sim = j.at("cad_from_map");
-  s.cad_from_map = Sim3d(sim.at("scale").get<double>(), Q(sim.at("rotation_wxyz")), V3(sim.at("translation")));
+  s.cad_from_map =
+      Sim3d(sim.at("scale").get<double>(), Q(sim.at("rotation_wxyz")), V3(sim.at("translation")));
   const json& c = j.at("camera");
   s.camera.width = c.at("width");
   s.camera.height = c.at("height");
@@ -81,7 +84,8 @@ void ParseGroundTruth(const json& j, Site& s) {
 
 Result<Site> LoadSite(const fs::path& dir) {
   std::error_code ec;
-  if (!fs::is_directory(dir, ec)) return Error{dir.string() + ": not a site folder (no such folder)"};
+  if (!fs::is_directory(dir, ec))
+    return Error{dir.string() + ": not a site folder (no such folder)"};
   auto index = ReadJson(dir / "site.json");
   if (!index) return index.error();
   Site s;
@@ -89,14 +93,16 @@ Result<Site> LoadSite(const fs::path& dir) {
   const fs::path index_path = dir / "site.json";
   try {
     if (index->value("format", "") != "plumbline-site")
-      return Error{index_path.string() + ": not a plumbline site index (format is not plumbline-site)"};
+      return Error{index_path.string() +
+                   ": not a plumbline site index (format is not plumbline-site)"};
     s.cad_model = dir / index->at("cad_model").get<std::string>();
     s.images_dir = dir / index->at("images_dir").get<std::string>();
     s.map_colmap = dir / index->at("map_colmap").get<std::string>();
     s.map_stella = dir / index->value("map_stella", "");
     s.asbuilt_model = dir / index->value("asbuilt_model", "");
     s.map_points_truth = dir / index->value("map_points_truth", "");
-    if (index->contains("ground_truth")) s.ground_truth = dir / index->at("ground_truth").get<std::string>();
+    if (index->contains("ground_truth"))
+      s.ground_truth = dir / index->at("ground_truth").get<std::string>();
   } catch (const json::exception& e) {
     return Error{index_path.string() + ": missing or malformed key: " + e.what()};
   }
@@ -122,7 +128,8 @@ Result<Site> LoadSite(const fs::path& dir) {
 
 std::vector<Rigid3d> TrueCamFromCadByImage(const Site& site, const SlamMap& map, bool* all_found) {
   std::map<std::string, Rigid3d> by_name;
-  for (const SiteKeyframeTruth& t : site.keyframes) by_name[fs::path(t.image).filename().string()] = t.cam_from_cad;
+  for (const SiteKeyframeTruth& t : site.keyframes)
+    by_name[fs::path(t.image).filename().string()] = t.cam_from_cad;
   std::vector<Rigid3d> truth;
   *all_found = true;
   for (const Keyframe& k : map.keyframes) {
@@ -141,7 +148,8 @@ Result<std::vector<Eigen::Vector3d>> LoadTrueMapPoints(const Site& site) {
     for (const json& p : j->at("points")) {
       const auto id = p.at(0).get<std::int64_t>();
       if (id < 0) throw std::out_of_range("negative id");
-      if (static_cast<size_t>(id) >= points.size()) points.resize(id + 1, Eigen::Vector3d::Constant(NAN));
+      if (static_cast<size_t>(id) >= points.size())
+        points.resize(id + 1, Eigen::Vector3d::Constant(NAN));
       points[id] = {p.at(1).get<double>(), p.at(2).get<double>(), p.at(3).get<double>()};
     }
   } catch (const std::exception& e) {

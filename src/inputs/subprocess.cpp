@@ -184,7 +184,8 @@ void ConfigureSpawn(const SubprocessOptions& options, int write_fd, SpawnSetup& 
 
 // Forwards the child's output line by line until it ends, cancelling it (SIGTERM to its group,
 // SIGKILL after kill_after_ms) when asked to; returns its wait status.
-int FollowChild(const SubprocessOptions& options, int read_fd, Child& child, SubprocessResult& result) {
+int FollowChild(const SubprocessOptions& options, int read_fd, Child& child,
+                SubprocessResult& result) {
   LineSplitter lines(options);
   bool open = true, term_sent = false, kill_sent = false;
   Clock::time_point term_time;

@@ -48,7 +48,8 @@ std::optional<ViewMeasure> MeasureQuad(const SpatialDatabase& db, std::size_t k,
 // Detections per keyframe, each image read once: neighbouring windows share their best views.
 class DetectionCache {
  public:
-  DetectionCache(const SpatialDatabase& db, const WindowDetectorOptions& detector) : db_(db), detector_(detector) {}
+  DetectionCache(const SpatialDatabase& db, const WindowDetectorOptions& detector)
+      : db_(db), detector_(detector) {}
   // The windows detected in keyframe k's image; an error when it cannot be read.
   Result<const std::vector<DetectedWindow>*> Of(std::size_t k) {
     auto it = detections_.find(k);
@@ -67,7 +68,8 @@ class DetectionCache {
 };
 
 // The face's corners in keyframe k's image; nullopt when one does not project.
-std::optional<Quad> ProjectOutline(const SpatialDatabase& db, std::size_t k, const ElementFace& face) {
+std::optional<Quad> ProjectOutline(const SpatialDatabase& db, std::size_t k,
+                                   const ElementFace& face) {
   const Camera& cam = db.CameraOf(k);
   const Rigid3d& cam_from_cad = db.project().keyframe_cam_from_cad[k];
   Quad outline;
@@ -83,17 +85,18 @@ std::optional<Quad> ProjectOutline(const SpatialDatabase& db, std::size_t k, con
 
 // One window's measurements in its best views that show it whole.
 struct WindowViews {
-  int whole = 0;                // views tried that show it whole
+  int whole = 0;                 // views tried that show it whole
   std::vector<ViewMeasure> got;  // at most InspectOptions::views
-  std::string last_error;       // why the last view tried gave no measurement
+  std::string last_error;        // why the last view tried gave no measurement
 };
 
 // Measures the window in `views` (best first), recording the first measured view's keyframe,
 // image and corners and every measured keyframe in `w`; an error when an image cannot be read.
 Result<WindowViews> MeasureViews(const SpatialDatabase& db, const ElementFace& face,
                                  const std::vector<RankedView>& views,
-                                 const std::map<std::int64_t, std::size_t>& index_of, DetectionCache& detections,
-                                 const InspectOptions& o, const MeasureOptions& mo, WindowInspection& w) {
+                                 const std::map<std::int64_t, std::size_t>& index_of,
+                                 DetectionCache& detections, const InspectOptions& o,
+                                 const MeasureOptions& mo, WindowInspection& w) {
   WindowViews out;
   for (const RankedView& view : views) {
     if (static_cast<int>(out.got.size()) >= o.views) break;
@@ -135,7 +138,8 @@ void Conclude(const std::vector<ViewMeasure>& got, double tolerance_m, WindowIns
   }
   w.deviation_width_m = w.measured_width_m - w.design_width_m;
   w.deviation_height_m = w.measured_height_m - w.design_height_m;
-  w.flagged = std::abs(w.deviation_width_m) > tolerance_m || std::abs(w.deviation_height_m) > tolerance_m;
+  w.flagged =
+      std::abs(w.deviation_width_m) > tolerance_m || std::abs(w.deviation_height_m) > tolerance_m;
 }
 
 }  // namespace
@@ -171,7 +175,8 @@ InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions&
     const ElementFace face = OutwardFace(db, e);
     w.design_width_m = (face.corners[1] - face.corners[0]).norm();
     w.design_height_m = (face.corners[3] - face.corners[0]).norm();
-    const Result<WindowViews> views = MeasureViews(db, face, RankViews(db, face, qo), index_of, detections, o, mo, w);
+    const Result<WindowViews> views =
+        MeasureViews(db, face, RankViews(db, face, qo), index_of, detections, o, mo, w);
     if (!views) {
       r.error = views.error().message;
       return r;
@@ -196,7 +201,8 @@ InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions&
   return r;
 }
 
-InspectionCheck CheckInspection(const InspectionReport& r, const std::vector<InspectionTruth>& truth) {
+InspectionCheck CheckInspection(const InspectionReport& r,
+                                const std::vector<InspectionTruth>& truth) {
   InspectionCheck c;
   std::map<std::string, const InspectionTruth*> by_element;
   for (const InspectionTruth& t : truth) by_element[t.element] = &t;
@@ -207,21 +213,27 @@ InspectionCheck CheckInspection(const InspectionReport& r, const std::vector<Ins
     const InspectionTruth& t = *it->second;
     if (t.seen_whole) {
       ++c.seen_whole;
-      if (w.measured) ++c.seen_whole_measured;
-      else c.missed.push_back(w.element);
+      if (w.measured)
+        ++c.seen_whole_measured;
+      else
+        c.missed.push_back(w.element);
     }
     if (!w.measured) continue;
     ++c.measured;
-    const double ew = w.measured_width_m - t.asbuilt_width_m, eh = w.measured_height_m - t.asbuilt_height_m;
+    const double ew = w.measured_width_m - t.asbuilt_width_m,
+                 eh = w.measured_height_m - t.asbuilt_height_m;
     c.max_abs_width_error_m = std::max(c.max_abs_width_error_m, std::abs(ew));
     c.max_abs_height_error_m = std::max(c.max_abs_height_error_m, std::abs(eh));
     sum_w += ew * ew, sum_h += eh * eh;
     const bool deviates = std::abs(t.asbuilt_width_m - w.design_width_m) > r.tolerance_m ||
                           std::abs(t.asbuilt_height_m - w.design_height_m) > r.tolerance_m;
     c.truly_deviating += deviates;
-    if (deviates == w.flagged) ++c.correct_flags;
-    else if (w.flagged) ++c.false_flags;
-    else ++c.missed_flags;
+    if (deviates == w.flagged)
+      ++c.correct_flags;
+    else if (w.flagged)
+      ++c.false_flags;
+    else
+      ++c.missed_flags;
   }
   if (c.measured) {
     c.rms_width_error_m = std::sqrt(sum_w / c.measured);
@@ -233,12 +245,16 @@ InspectionCheck CheckInspection(const InspectionReport& r, const std::vector<Ins
 Status WriteInspection(const InspectionReport& r, const std::filesystem::path& dir) {
   nlohmann::json windows = nlohmann::json::array();
   std::ostringstream csv;
-  csv << "element,guid,measured,keyframe,design_width_m,design_height_m,measured_width_m,measured_height_m,"
+  csv << "element,guid,measured,keyframe,design_width_m,design_height_m,measured_width_m,measured_"
+         "height_m,"
          "sigma_width_m,sigma_height_m,deviation_width_m,deviation_height_m,flagged,reason\n";
   csv << std::fixed << std::setprecision(4);
   for (const WindowInspection& w : r.windows) {
-    nlohmann::json j = {{"element", w.element}, {"guid", w.guid}, {"measured", w.measured},
-                        {"design_width_m", w.design_width_m}, {"design_height_m", w.design_height_m},
+    nlohmann::json j = {{"element", w.element},
+                        {"guid", w.guid},
+                        {"measured", w.measured},
+                        {"design_width_m", w.design_width_m},
+                        {"design_height_m", w.design_height_m},
                         {"flagged", w.flagged}};
     if (w.measured) {
       j["keyframe"] = w.keyframe;
@@ -255,8 +271,8 @@ Status WriteInspection(const InspectionReport& r, const std::filesystem::path& d
       j["corners_px"] = corners;
     } else {
       // Not measured is not zero: the values are null and the reason says why.
-      for (const char* key : {"keyframe", "measured_width_m", "measured_height_m", "deviation_width_m",
-                              "deviation_height_m"})
+      for (const char* key : {"keyframe", "measured_width_m", "measured_height_m",
+                              "deviation_width_m", "deviation_height_m"})
         j[key] = nullptr;
       j["reason"] = w.reason;
     }
@@ -266,20 +282,22 @@ Status WriteInspection(const InspectionReport& r, const std::filesystem::path& d
     for (char ch : w.reason) reason += ch == '"' ? std::string("\"\"") : std::string(1, ch);
     csv << w.element << ',' << w.guid << ',' << (w.measured ? "yes" : "no") << ',';
     if (w.measured)
-      csv << w.keyframe << ',' << w.design_width_m << ',' << w.design_height_m << ',' << w.measured_width_m << ','
-          << w.measured_height_m << ',' << w.sigma_width_m << ',' << w.sigma_height_m << ','
-          << w.deviation_width_m << ',' << w.deviation_height_m << ',';
+      csv << w.keyframe << ',' << w.design_width_m << ',' << w.design_height_m << ','
+          << w.measured_width_m << ',' << w.measured_height_m << ',' << w.sigma_width_m << ','
+          << w.sigma_height_m << ',' << w.deviation_width_m << ',' << w.deviation_height_m << ',';
     else
       csv << ',' << w.design_width_m << ',' << w.design_height_m << ",,,,,,,";
     csv << (w.flagged ? "yes" : "no") << ",\"" << reason << "\"\n";
   }
-  const nlohmann::json doc = {
-      {"windows", windows},
-      {"tolerance_m", r.tolerance_m},
-      {"summary",
-       {{"windows", r.windows.size()}, {"measured", r.measured}, {"not_measured", r.windows.size() - r.measured},
-        {"flagged", r.flagged}, {"mean_deviation_width_m", r.mean_deviation_width_m},
-        {"mean_deviation_height_m", r.mean_deviation_height_m}}}};
+  const nlohmann::json doc = {{"windows", windows},
+                              {"tolerance_m", r.tolerance_m},
+                              {"summary",
+                               {{"windows", r.windows.size()},
+                                {"measured", r.measured},
+                                {"not_measured", r.windows.size() - r.measured},
+                                {"flagged", r.flagged},
+                                {"mean_deviation_width_m", r.mean_deviation_width_m},
+                                {"mean_deviation_height_m", r.mean_deviation_height_m}}}};
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{dir.string() + ": cannot create the folder: " + ec.message()};

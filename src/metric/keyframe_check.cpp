@@ -19,7 +19,8 @@ namespace {
 
 using Quad = std::array<Eigen::Vector2d, 4>;
 
-bool Matches(const std::vector<DetectedWindow>& detections, const Quad& outline, const KeyframeCheckOptions& o) {
+bool Matches(const std::vector<DetectedWindow>& detections, const Quad& outline,
+             const KeyframeCheckOptions& o) {
   return MatchOutline(detections, outline, o.match_centre_fraction, o.match_area_ratio) != nullptr;
 }
 
@@ -32,7 +33,8 @@ std::string Percent(double fraction) {
 using KeyframeIndex = std::map<std::int64_t, std::size_t>;  // keyframe id -> map order
 
 // The windows each pose shows whole, as outlines in its image.
-std::vector<std::vector<Quad>> ExpectedWindows(const SpatialDatabase& db, const KeyframeIndex& index_of) {
+std::vector<std::vector<Quad>> ExpectedWindows(const SpatialDatabase& db,
+                                               const KeyframeIndex& index_of) {
   const ProjectData& p = db.project();
   std::vector<std::vector<Quad>> expected(p.map.keyframes.size());
   QueryOptions all;
@@ -63,7 +65,8 @@ struct PointCounts {
 };
 
 // Points on the model, once per point, then counted per observing keyframe.
-PointCounts CountPointsOnModel(const SpatialDatabase& db, const KeyframeIndex& index_of, double distance_m) {
+PointCounts CountPointsOnModel(const SpatialDatabase& db, const KeyframeIndex& index_of,
+                               double distance_m) {
   const ProjectData& p = db.project();
   const std::size_t n = p.map.keyframes.size();
   PointCounts c{std::vector<int>(n, 0), std::vector<int>(n, 0)};
@@ -89,8 +92,8 @@ struct ImageEvidence {
 
 // Images, in parallel: decoding and the detector's threshold ladder are the cost. Only keyframes
 // with enough expected windows are read, all of them for the views test.
-ImageEvidence ReadImages(const SpatialDatabase& db, const std::vector<std::vector<Quad>>& expected, bool views_test,
-                         const KeyframeCheckOptions& o) {
+ImageEvidence ReadImages(const SpatialDatabase& db, const std::vector<std::vector<Quad>>& expected,
+                         bool views_test, const KeyframeCheckOptions& o) {
   const std::size_t n = expected.size();
   ImageEvidence out{std::vector<int>(n, 0), std::vector<int>(n, 0), std::vector<GrayImage>(n), {}};
   std::vector<std::size_t> work;
@@ -99,8 +102,8 @@ ImageEvidence ReadImages(const SpatialDatabase& db, const std::vector<std::vecto
   std::atomic<std::size_t> next{0};
   std::atomic<int> done{0};
   std::mutex mutex;
-  const int threads = std::max(1, std::min<int>(ThreadCount(o.threads),
-                                                static_cast<int>(work.size())));
+  const int threads =
+      std::max(1, std::min<int>(ThreadCount(o.threads), static_cast<int>(work.size())));
   auto worker = [&] {
     for (std::size_t w; (w = next++) < work.size();) {
       const std::size_t k = work[w];
@@ -137,9 +140,10 @@ struct PairVerdicts {
 
 // The views test's pairs (median NCC of their comparisons), counted into the report; `half` is
 // released once compared. Empty lists without the views test.
-PairVerdicts JudgePairs(const SpatialDatabase& db, std::vector<GrayImage>& half, std::size_t n, bool views_test,
-                        const KeyframeCheckOptions& o, KeyframeCheckReport& r) {
-  PairVerdicts v{std::vector<std::vector<std::size_t>>(n), std::vector<std::vector<std::size_t>>(n)};
+PairVerdicts JudgePairs(const SpatialDatabase& db, std::vector<GrayImage>& half, std::size_t n,
+                        bool views_test, const KeyframeCheckOptions& o, KeyframeCheckReport& r) {
+  PairVerdicts v{std::vector<std::vector<std::size_t>>(n),
+                 std::vector<std::vector<std::size_t>>(n)};
   if (!views_test) return v;
   const view_consistency::PairScores scores = view_consistency::ComparePairs(db, half, {});
   half.clear();
@@ -165,7 +169,8 @@ PairVerdicts JudgePairs(const SpatialDatabase& db, std::vector<GrayImage>& half,
 // The median distance between consecutive keyframes' centres (n >= 2).
 double MedianStep(const SpatialDatabase& db, std::size_t n) {
   std::vector<double> steps;
-  for (std::size_t k = 1; k < n; ++k) steps.push_back((db.Geometry(k).centre - db.Geometry(k - 1).centre).norm());
+  for (std::size_t k = 1; k < n; ++k)
+    steps.push_back((db.Geometry(k).centre - db.Geometry(k - 1).centre).norm());
   std::nth_element(steps.begin(), steps.begin() + steps.size() / 2, steps.end());
   return steps[steps.size() / 2];
 }
@@ -182,7 +187,8 @@ struct RunTally {
   int agree = 0, disagree = 0;
   std::string example;
 };
-RunTally TallyRun(std::size_t run, const Runs& runs, const PairVerdicts& pairs, const std::vector<Keyframe>& keyframes) {
+RunTally TallyRun(std::size_t run, const Runs& runs, const PairVerdicts& pairs,
+                  const std::vector<Keyframe>& keyframes) {
   RunTally t;
   for (std::size_t k = 0; k < keyframes.size(); ++k) {
     if (runs.run_of[k] != run) continue;
@@ -197,14 +203,16 @@ RunTally TallyRun(std::size_t run, const Runs& runs, const PairVerdicts& pairs, 
 }
 
 // Why an excluded run is: its extent, and its share of disagreeing pairs.
-std::string RunReason(std::size_t run, const Runs& runs, const RunTally& t, const std::vector<Keyframe>& keyframes) {
+std::string RunReason(std::size_t run, const Runs& runs, const RunTally& t,
+                      const std::vector<Keyframe>& keyframes) {
   const std::size_t n = keyframes.size();
   std::size_t first = n, last = 0;
   for (std::size_t k = 0; k < n; ++k)
     if (runs.run_of[k] == run) first = std::min(first, k), last = std::max(last, k);
   return "its run of the flight (" + keyframes[first].image + " to " + keyframes[last].image +
-         ") shows the walls otherwise than trusted keyframes do through the model (" + std::to_string(t.disagree) +
-         " of " + std::to_string(t.agree + t.disagree) + " pairs disagree, e.g. " + t.example + ")";
+         ") shows the walls otherwise than trusted keyframes do through the model (" +
+         std::to_string(t.disagree) + " of " + std::to_string(t.agree + t.disagree) +
+         " pairs disagree, e.g. " + t.example + ")";
 }
 
 // The views test by runs of the flight (split where a step is more than run_step_factor times the
@@ -219,11 +227,13 @@ Runs JudgeRuns(const SpatialDatabase& db, const KeyframeIndex& index_of, const P
   const double run_limit = std::max(0.5, o.run_step_factor * median_step_m);
   for (std::size_t k = 1; k < n; ++k)
     runs.run_of[k] =
-        runs.run_of[k - 1] + ((db.Geometry(k).centre - db.Geometry(k - 1).centre).norm() > run_limit ? 1 : 0);
+        runs.run_of[k - 1] +
+        ((db.Geometry(k).centre - db.Geometry(k - 1).centre).norm() > run_limit ? 1 : 0);
   runs.state.assign(runs.run_of.back() + 1, 0);
   runs.reason.assign(runs.state.size(), "");
   for (std::int64_t id : o.trusted_keyframes)
-    if (const auto it = index_of.find(id); it != index_of.end()) runs.state[runs.run_of[it->second]] = 1;
+    if (const auto it = index_of.find(id); it != index_of.end())
+      runs.state[runs.run_of[it->second]] = 1;
   for (bool changed = true; changed;) {
     changed = false;
     for (std::size_t run = 0; run < runs.state.size(); ++run) {
@@ -233,7 +243,8 @@ Runs JudgeRuns(const SpatialDatabase& db, const KeyframeIndex& index_of, const P
       // edge); a glued one disagrees wherever its walls end: on COLMAP's map of the sample preset
       // the glued runs had 11 and 26 % of their pairs with trusted runs disagreeing, the right
       // runs of the paper preset at most 0.8 %.
-      if (t.disagree >= o.min_disagreeing_pairs && t.disagree >= o.min_disagreeing_share * (t.agree + t.disagree)) {
+      if (t.disagree >= o.min_disagreeing_pairs &&
+          t.disagree >= o.min_disagreeing_share * (t.agree + t.disagree)) {
         runs.state[run] = -1;
         runs.reason[run] = RunReason(run, runs, t, keyframes);
         changed = true;
@@ -261,9 +272,11 @@ Parts RegisteredParts(const ProjectData& p, const KeyframeIndex& index_of, bool 
   parts.part = KeyframeParts(p.map);
   parts.registered.assign(PartCount(parts.part), !views_test);
   for (std::int64_t id : o.trusted_keyframes)
-    if (const auto it = index_of.find(id); it != index_of.end()) parts.registered[parts.part[it->second]] = true;
+    if (const auto it = index_of.find(id); it != index_of.end())
+      parts.registered[parts.part[it->second]] = true;
   for (std::int64_t id : o.placed_keyframes)
-    if (const auto it = index_of.find(id); it != index_of.end()) parts.registered[parts.part[it->second]] = true;
+    if (const auto it = index_of.find(id); it != index_of.end())
+      parts.registered[parts.part[it->second]] = true;
   parts.size.assign(parts.registered.size(), 0);
   for (int q : parts.part) ++parts.size[q];
   return parts;
@@ -274,27 +287,33 @@ Parts RegisteredParts(const ProjectData& p, const KeyframeIndex& index_of, bool 
 void JudgeEvidence(int detected, const KeyframeCheckOptions& o, KeyframeCheck& c) {
   const bool window_test = c.windows_expected >= o.min_windows && detected > 0;
   const bool point_test = c.points >= o.min_points;
-  const double window_share = c.windows_expected ? double(c.windows_agreeing) / c.windows_expected : 0;
+  const double window_share =
+      c.windows_expected ? double(c.windows_agreeing) / c.windows_expected : 0;
   const double point_share = c.points ? double(c.points_on_model) / c.points : 0;
   if (window_test && window_share < o.min_window_agreement) {
     c.state = "excluded";
-    c.reason = "its pose shows " + std::to_string(c.windows_expected) + " windows whole; its image has " +
-               std::to_string(c.windows_agreeing) + " of them where the model puts them";
+    c.reason = "its pose shows " + std::to_string(c.windows_expected) +
+               " windows whole; its image has " + std::to_string(c.windows_agreeing) +
+               " of them where the model puts them";
   } else if (point_test && point_share < o.min_point_fraction) {
     c.state = "excluded";
-    c.reason = "only " + Percent(point_share) + " of its " + std::to_string(c.points) + " map points lie on the model";
+    c.reason = "only " + Percent(point_share) + " of its " + std::to_string(c.points) +
+               " map points lie on the model";
   } else if (window_test) {
     c.state = "agrees";
     c.reason = std::to_string(c.windows_agreeing) + " of " + std::to_string(c.windows_expected) +
-               " windows where the model puts them; " + Percent(point_share) + " of its points on the model";
+               " windows where the model puts them; " + Percent(point_share) +
+               " of its points on the model";
   } else if (point_test) {
     c.state = "agrees";
     c.reason = Percent(point_share) + " of its " + std::to_string(c.points) +
-               " map points on the model (too few windows to check: " + std::to_string(c.windows_expected) + ")";
+               " map points on the model (too few windows to check: " +
+               std::to_string(c.windows_expected) + ")";
   } else {
     c.state = "undecided";
-    c.reason = c.windows_expected >= o.min_windows ? "no window detected in its image, and too few map points"
-                                                   : "too few windows and map points to tell";
+    c.reason = c.windows_expected >= o.min_windows
+                   ? "no window detected in its image, and too few map points"
+                   : "too few windows and map points to tell";
   }
 }
 
@@ -302,7 +321,8 @@ void JudgeEvidence(int detected, const KeyframeCheckOptions& o, KeyframeCheck& c
 
 Status KeyframeCheckOptions::Check() const {
   if (min_windows < 1) return Error{"keyframe check: min_windows must be at least 1"};
-  if (!(min_window_agreement >= 0 && min_window_agreement <= 1) || !(min_point_fraction >= 0 && min_point_fraction <= 1))
+  if (!(min_window_agreement >= 0 && min_window_agreement <= 1) ||
+      !(min_point_fraction >= 0 && min_point_fraction <= 1))
     return Error{"keyframe check: the agreement fractions must be in [0, 1]"};
   if (!(point_distance_m > 0)) return Error{"keyframe check: point_distance_m must be positive"};
   if (!(match_centre_fraction > 0) || !(match_area_ratio >= 1))
@@ -344,7 +364,8 @@ KeyframeCheckReport CheckKeyframes(const SpatialDatabase& db, const KeyframeChec
   if (views_test)
     for (std::size_t k = 0; k < n; ++k)
       for (std::size_t j : pairs.agree_with[k])
-        r.trusted_agreements[k] += runs.run_of[j] != runs.run_of[k] && runs.state[runs.run_of[j]] == 1;
+        r.trusted_agreements[k] +=
+            runs.run_of[j] != runs.run_of[k] && runs.state[runs.run_of[j]] == 1;
   for (std::size_t k = 0; k < n; ++k) {
     KeyframeCheck c;
     c.keyframe_id = keyframes[k].id;
@@ -354,9 +375,11 @@ KeyframeCheckReport CheckKeyframes(const SpatialDatabase& db, const KeyframeChec
     c.points_on_model = points.on_model[k];
     if (!parts.registered[parts.part[k]]) {
       c.state = "excluded";
-      c.reason = "in another part of the map (" + std::to_string(parts.size[parts.part[k]]) +
-                 " keyframes sharing no map point with the registered ones: a split reconstruction), which the "
-                 "clicks did not register; re-localised, or placed by clicks of its own (plumbline place)";
+      c.reason =
+          "in another part of the map (" + std::to_string(parts.size[parts.part[k]]) +
+          " keyframes sharing no map point with the registered ones: a split reconstruction), "
+          "which the "
+          "clicks did not register; re-localised, or placed by clicks of its own (plumbline place)";
     } else if (views_test && runs.state[runs.run_of[k]] == -1) {
       c.state = "excluded";
       c.reason = runs.reason[runs.run_of[k]];

@@ -4,7 +4,6 @@
 #include <map>
 #include <set>
 
-
 #include "plumbline/slam/map_parts.hpp"
 
 namespace plumbline {
@@ -50,7 +49,8 @@ ProjectData MovedGroup(const ProjectData& project, const std::vector<std::size_t
                        int* points_moved) {
   ProjectData moved = project;
   for (std::size_t k : group)
-    moved.keyframe_cam_from_cad[k] = TransformPose(project.map.keyframes[k].cam_from_world, cad_from_part);
+    moved.keyframe_cam_from_cad[k] =
+        TransformPose(project.map.keyframes[k].cam_from_world, cad_from_part);
   std::set<std::int64_t> group_ids(group_keyframes.begin(), group_keyframes.end());
   for (std::size_t i = 0; i < project.map.points.size(); ++i) {
     const MapPoint& point = project.map.points[i];
@@ -65,14 +65,16 @@ ProjectData MovedGroup(const ProjectData& project, const std::vector<std::size_t
 
 // The check of the moved project: trusted, the project's registration keyframes and the group's;
 // placed, the keyframes relocalised before.
-KeyframeCheckOptions CheckAfterPlacing(const ProjectData& project, const RegistrationReport& group_registration,
+KeyframeCheckOptions CheckAfterPlacing(const ProjectData& project,
+                                       const RegistrationReport& group_registration,
                                        const KeyframeCheckOptions& options) {
   KeyframeCheckOptions check = options;
   check.trusted_keyframes = RegistrationKeyframes(project.registration);
   check.trusted_keyframes.push_back(group_registration.keyframe0);
   check.trusted_keyframes.push_back(group_registration.keyframe1);
   for (std::size_t k = 0; k < project.map.keyframes.size(); ++k)
-    if (project.keyframe_checks[k].state == "relocalised") check.placed_keyframes.push_back(project.map.keyframes[k].id);
+    if (project.keyframe_checks[k].state == "relocalised")
+      check.placed_keyframes.push_back(project.map.keyframes[k].id);
   return check;
 }
 
@@ -94,9 +96,12 @@ PlaceReport PlaceByClicks(ProjectData& project, const CadModel& cad, const RayCa
   };
   if (Status s = o.Check(); !s) return fail(s.error().message);
   const std::size_t n = project.map.keyframes.size();
-  if (!project.registered) return fail("the project is not registered: register it first (plumbline register)");
+  if (!project.registered)
+    return fail("the project is not registered: register it first (plumbline register)");
   if (project.keyframe_checks.size() != n)
-    return fail("the project's keyframes were not checked against the model: register it again without --no-check");
+    return fail(
+        "the project's keyframes were not checked against the model: register it again without "
+        "--no-check");
   const Result<std::int64_t> id = ResolveClickedKeyframe(clicks, project.map);
   if (!id) return fail(id.error().message);
   std::size_t k0 = 0;
@@ -105,15 +110,18 @@ PlaceReport PlaceByClicks(ProjectData& project, const CadModel& cad, const RayCa
   if (c0.state != "excluded") {
     int excluded = 0;
     for (const KeyframeCheck& c : project.keyframe_checks) excluded += c.state == "excluded";
-    return fail("keyframe " + std::to_string(*id) + " (" + project.map.keyframes[k0].image + ") is not excluded (" +
-                       c0.state + "): place moves keyframes the check excluded, and this project has " +
-                       std::to_string(excluded) + (excluded ? "; click in one of them" : ""));
+    return fail("keyframe " + std::to_string(*id) + " (" + project.map.keyframes[k0].image +
+                ") is not excluded (" + c0.state +
+                "): place moves keyframes the check excluded, and this project has " +
+                std::to_string(excluded) + (excluded ? "; click in one of them" : ""));
   }
   const std::vector<std::size_t> group = ExcludedGroup(project, k0);
   for (std::size_t k : group) r.keyframes.push_back(project.map.keyframes[k].id);
   if (group.size() < 2)
-    return fail("keyframe " + std::to_string(*id) + " shares map points with no other excluded keyframe: one image "
-                       "cannot be registered on its own (the NCC matching needs a second keyframe of its group)");
+    return fail(
+        "keyframe " + std::to_string(*id) +
+        " shares map points with no other excluded keyframe: one image "
+        "cannot be registered on its own (the NCC matching needs a second keyframe of its group)");
 
   std::vector<bool> keep(n, false);
   for (std::size_t k : group) keep[k] = true;
@@ -122,7 +130,7 @@ PlaceReport PlaceByClicks(ProjectData& project, const CadModel& cad, const RayCa
   r.registration = RegisterMap(input, o.registration);
   if (!r.registration.success)
     return fail("registering the group of " + std::to_string(group.size()) +
-                                                  " keyframes: " + r.registration.message);
+                " keyframes: " + r.registration.message);
   const Sim3d& cad_from_part = r.registration.cad_from_map;
 
   ProjectData moved = MovedGroup(project, group, r.keyframes, cad_from_part, &r.points_moved);
@@ -135,18 +143,22 @@ PlaceReport PlaceByClicks(ProjectData& project, const CadModel& cad, const RayCa
   int still = 0;
   for (std::size_t k : group)
     if (again.keyframes[k].state == "excluded") {
-      if (still++ == 0) disagreeing = project.map.keyframes[k].image + ": " + again.keyframes[k].reason;
+      if (still++ == 0)
+        disagreeing = project.map.keyframes[k].image + ": " + again.keyframes[k].reason;
     }
   if (still > 0)
-    return fail("placed by these clicks, " + std::to_string(still) + " of the group's " + std::to_string(group.size()) +
-                       " keyframes still disagree with the model (" + disagreeing + "); the project is unchanged");
+    return fail("placed by these clicks, " + std::to_string(still) + " of the group's " +
+                std::to_string(group.size()) + " keyframes still disagree with the model (" +
+                disagreeing + "); the project is unchanged");
   for (std::size_t k : group) {
     KeyframeCheck c = again.keyframes[k];
     c.state = "relocalised";
     char buf[200];
-    std::snprintf(buf, sizeof buf, "placed with its group of %zu keyframes by clicks of its own in keyframe %lld (refined "
-                  "registration of the group, %d points); then: ",
-                  group.size(), static_cast<long long>(*id), r.points_moved);
+    std::snprintf(
+        buf, sizeof buf,
+        "placed with its group of %zu keyframes by clicks of its own in keyframe %lld (refined "
+        "registration of the group, %d points); then: ",
+        group.size(), static_cast<long long>(*id), r.points_moved);
     c.reason = buf + again.keyframes[k].reason;
     moved.keyframe_checks[k] = c;
   }

@@ -25,9 +25,10 @@ bool Same(const Quad& detected, const Quad& outline, const KeyframeCheckOptions&
 // How well a placement of the run explains its images: per keyframe, the CAD windows it would
 // show whole that a detection matches, minus the detections no CAD window explains, minus half the
 // windows it would show that nothing matches.
-double Score(const SpatialDatabase& db, const std::vector<ElementFace>& windows, const std::vector<std::size_t>& run,
-             const std::vector<std::vector<DetectedWindow>>& detections, const std::vector<Rigid3d>& poses,
-             const KeyframeCheckOptions& o) {
+double Score(const SpatialDatabase& db, const std::vector<ElementFace>& windows,
+             const std::vector<std::size_t>& run,
+             const std::vector<std::vector<DetectedWindow>>& detections,
+             const std::vector<Rigid3d>& poses, const KeyframeCheckOptions& o) {
   double score = 0;
   for (std::size_t i = 0; i < run.size(); ++i) {
     const Camera& cam = db.CameraOf(run[i]);
@@ -47,7 +48,8 @@ double Score(const SpatialDatabase& db, const std::vector<ElementFace>& windows,
         if (px) q[c] = *px, inside += cam.IsInside(*px);
       }
       if (!in_front || inside == 0) continue;
-      if (!Unoccluded(db.scene(), view, w.centre + 0.02 * w.normal, {.occlusion_margin_m = 0.02})) continue;
+      if (!Unoccluded(db.scene(), view, w.centre + 0.02 * w.normal, {.occlusion_margin_m = 0.02}))
+        continue;
       any.push_back(q);
       if (inside == 4) whole.push_back(q);
     }
@@ -57,7 +59,8 @@ double Score(const SpatialDatabase& db, const std::vector<ElementFace>& windows,
                              [&](const DetectedWindow& d) { return Same(d.corners, q, o); });
     int unexplained = 0;
     for (const DetectedWindow& d : detections[i])
-      unexplained += std::none_of(any.begin(), any.end(), [&](const Quad& q) { return Same(d.corners, q, o); });
+      unexplained += std::none_of(any.begin(), any.end(),
+                                  [&](const Quad& q) { return Same(d.corners, q, o); });
     score += matched - unexplained - 0.5 * (static_cast<int>(whole.size()) - matched);
   }
   return score;
@@ -71,10 +74,12 @@ struct CentreMatch {
   Eigen::Vector2d pixel;
   Eigen::Vector3d in_cad;
 };
-std::vector<CentreMatch> MatchedCentres(const SpatialDatabase& db, const std::vector<ElementFace>& windows,
+std::vector<CentreMatch> MatchedCentres(const SpatialDatabase& db,
+                                        const std::vector<ElementFace>& windows,
                                         const std::vector<std::size_t>& run,
                                         const std::vector<std::vector<DetectedWindow>>& detections,
-                                        const std::vector<Rigid3d>& poses, const KeyframeCheckOptions& o) {
+                                        const std::vector<Rigid3d>& poses,
+                                        const KeyframeCheckOptions& o) {
   std::vector<CentreMatch> out;
   for (std::size_t i = 0; i < run.size(); ++i) {
     const Camera& cam = db.CameraOf(run[i]);
@@ -100,14 +105,18 @@ std::vector<CentreMatch> MatchedCentres(const SpatialDatabase& db, const std::ve
 
 // Gauss-Newton on the run's correction (6 parameters, numeric Jacobian): the CAD window centres
 // through each keyframe's corrected pose onto the detected centres.
-Rigid3d RefineCorrection(const SpatialDatabase& db, const std::vector<std::size_t>& run, const ProjectData& p,
-                         Rigid3d correction, const std::vector<CentreMatch>& matches) {
+Rigid3d RefineCorrection(const SpatialDatabase& db, const std::vector<std::size_t>& run,
+                         const ProjectData& p, Rigid3d correction,
+                         const std::vector<CentreMatch>& matches) {
   if (matches.size() < 3) return correction;
   auto residuals = [&](const Rigid3d& d) {
     Eigen::VectorXd r(2 * matches.size());
     for (std::size_t m = 0; m < matches.size(); ++m) {
-      const auto px = db.CameraOf(run[matches[m].i]).Project(p.keyframe_cam_from_cad[run[matches[m].i]] * d * matches[m].in_cad);
-      const Eigen::Vector2d e = px ? Eigen::Vector2d(*px - matches[m].pixel) : Eigen::Vector2d(1e3, 1e3);
+      const auto px =
+          db.CameraOf(run[matches[m].i])
+              .Project(p.keyframe_cam_from_cad[run[matches[m].i]] * d * matches[m].in_cad);
+      const Eigen::Vector2d e =
+          px ? Eigen::Vector2d(*px - matches[m].pixel) : Eigen::Vector2d(1e3, 1e3);
       r.segment<2>(2 * m) = e;
     }
     return r;
@@ -115,7 +124,9 @@ Rigid3d RefineCorrection(const SpatialDatabase& db, const std::vector<std::size_
   auto perturbed = [](const Rigid3d& d, const Eigen::Matrix<double, 6, 1>& x) {
     Rigid3d out = d;
     const Eigen::Vector3d w = x.head<3>();
-    if (w.norm() > 0) out.rotation = (d.rotation * Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.normalized()))).normalized();
+    if (w.norm() > 0)
+      out.rotation = (d.rotation * Eigen::Quaterniond(Eigen::AngleAxisd(w.norm(), w.normalized())))
+                         .normalized();
     out.translation = d.translation + x.tail<3>();
     return out;
   };
@@ -127,7 +138,10 @@ Rigid3d RefineCorrection(const SpatialDatabase& db, const std::vector<std::size_
       x[c] = c < 3 ? 1e-6 : 1e-5;
       J.col(c) = (residuals(perturbed(correction, x)) - r0) / x[c];
     }
-    const Eigen::Matrix<double, 6, 1> step = (J.transpose() * J + 1e-9 * Eigen::Matrix<double, 6, 6>::Identity()).ldlt().solve(-J.transpose() * r0);
+    const Eigen::Matrix<double, 6, 1> step =
+        (J.transpose() * J + 1e-9 * Eigen::Matrix<double, 6, 6>::Identity())
+            .ldlt()
+            .solve(-J.transpose() * r0);
     correction = perturbed(correction, step);
     if (step.norm() < 1e-9) break;
   }
@@ -136,7 +150,8 @@ Rigid3d RefineCorrection(const SpatialDatabase& db, const std::vector<std::size_
 
 // The excluded keyframes by group, map order within each: excluded runs that share map points are
 // one SfM component placed wrong, and are moved together.
-std::map<int, std::vector<std::size_t>> ExcludedGroups(const ProjectData& p, const KeyframeCheckReport& checked) {
+std::map<int, std::vector<std::size_t>> ExcludedGroups(const ProjectData& p,
+                                                       const KeyframeCheckReport& checked) {
   const std::size_t n = p.map.keyframes.size();
   std::vector<int> group(n, -1);
   for (std::size_t k = 0; k < n; ++k)
@@ -152,7 +167,8 @@ std::map<int, std::vector<std::size_t>> ExcludedGroups(const ProjectData& p, con
           lowest = lowest < 0 ? group[it->second] : std::min(lowest, group[it->second]);
       if (lowest < 0) continue;
       for (const Observation& ob : point.observations)
-        if (const auto it = by_id.find(ob.keyframe_id); it != by_id.end() && group[it->second] > lowest) {
+        if (const auto it = by_id.find(ob.keyframe_id);
+            it != by_id.end() && group[it->second] > lowest) {
           const int from = group[it->second];
           for (int& g : group)
             if (g == from) g = lowest;
@@ -208,8 +224,9 @@ struct Hypothesis {
 std::vector<Hypothesis> Hypotheses(const RunContext& c) {
   std::vector<std::size_t> seeds(c.run.size());
   for (std::size_t i = 0; i < c.run.size(); ++i) seeds[i] = i;
-  std::stable_sort(seeds.begin(), seeds.end(),
-                   [&](std::size_t a, std::size_t b) { return c.detections[a].size() > c.detections[b].size(); });
+  std::stable_sort(seeds.begin(), seeds.end(), [&](std::size_t a, std::size_t b) {
+    return c.detections[a].size() > c.detections[b].size();
+  });
   seeds.resize(std::min<std::size_t>(seeds.size(), c.o.keyframes_per_run));
   std::vector<Hypothesis> hypotheses;
   for (std::size_t s : seeds) {
@@ -217,27 +234,33 @@ std::vector<Hypothesis> Hypotheses(const RunContext& c) {
     const Rigid3d& old_pose = c.p.keyframe_cam_from_cad[k];
     for (const DetectedWindow& d : c.detections[s])
       for (const ElementFace& w : c.windows) {
-        const PoseFromFourReport pose = EstimatePoseFromFour(c.db.CameraOf(k), d.corners, w.corners);
+        const PoseFromFourReport pose =
+            EstimatePoseFromFour(c.db.CameraOf(k), d.corners, w.corners);
         if (!pose.success || pose.rms_px > c.o.max_pose_rms_px) continue;
         Hypothesis h;
         h.correction = old_pose.inverse() * pose.cam_from_cad;
-        h.score = Score(c.db, c.windows, c.run, c.detections, CorrectedPoses(c, h.correction), c.o.check);
+        h.score =
+            Score(c.db, c.windows, c.run, c.detections, CorrectedPoses(c, h.correction), c.o.check);
         h.seed_centre = (c.p.keyframe_cam_from_cad[c.run[0]] * h.correction).Center();
         hypotheses.push_back(h);
       }
   }
-  std::sort(hypotheses.begin(), hypotheses.end(), [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
+  std::sort(hypotheses.begin(), hypotheses.end(),
+            [](const Hypothesis& a, const Hypothesis& b) { return a.score > b.score; });
   return hypotheses;
 }
 
 // Distinct placements, best first: repeated windows tie several of them, and only the check (the
 // walls' views at the building's corners) tells them apart.
-std::vector<Hypothesis> DistinctPlacements(const std::vector<Hypothesis>& hypotheses, const RelocaliseOptions& o) {
+std::vector<Hypothesis> DistinctPlacements(const std::vector<Hypothesis>& hypotheses,
+                                           const RelocaliseOptions& o) {
   std::vector<Hypothesis> distinct;
   for (const Hypothesis& h : hypotheses) {
     if (static_cast<int>(distinct.size()) >= o.candidates) break;
     if (h.score < hypotheses[0].score - o.score_margin) break;
-    if (std::any_of(distinct.begin(), distinct.end(), [&](const Hypothesis& d) { return (d.seed_centre - h.seed_centre).norm() < 0.5; }))
+    if (std::any_of(distinct.begin(), distinct.end(), [&](const Hypothesis& d) {
+          return (d.seed_centre - h.seed_centre).norm() < 0.5;
+        }))
       continue;
     distinct.push_back(h);
   }
@@ -279,15 +302,17 @@ struct Trial {
   bool unconfirmed = false;  // kept, but too few agreements with trusted keyframes
   Passed placement;
 };
-Trial TryPlacement(const RunContext& c, const Hypothesis& h, const std::vector<std::size_t>& own_points) {
+Trial TryPlacement(const RunContext& c, const Hypothesis& h,
+                   const std::vector<std::size_t>& own_points) {
   const ProjectData& p = c.p;
   Trial t;
-  const std::vector<CentreMatch> centres =
-      MatchedCentres(c.db, c.windows, c.run, c.detections, CorrectedPoses(c, h.correction), c.o.check);
+  const std::vector<CentreMatch> centres = MatchedCentres(
+      c.db, c.windows, c.run, c.detections, CorrectedPoses(c, h.correction), c.o.check);
   const Rigid3d correction = RefineCorrection(c.db, c.run, p, h.correction, centres);
   ProjectData moved = p;
   moved.keyframe_checks.clear();
-  for (std::size_t k : c.run) moved.keyframe_cam_from_cad[k] = p.keyframe_cam_from_cad[k] * correction;
+  for (std::size_t k : c.run)
+    moved.keyframe_cam_from_cad[k] = p.keyframe_cam_from_cad[k] * correction;
   const Rigid3d points_moved = correction.inverse();
   for (std::size_t i : own_points) moved.point_in_cad[i] = points_moved * p.point_in_cad[i];
   auto moved_db = SpatialDatabase::FromData(moved, c.db.cad());
@@ -315,11 +340,12 @@ Trial TryPlacement(const RunContext& c, const Hypothesis& h, const std::vector<s
   // The run's own points on the model: a placement one bay along a facade of repeated windows
   // explains the windows as well, but pushes the points next to the building's corner off it.
   int on = 0;
-  for (std::size_t i : own_points) on += c.db.scene().Closest(moved.point_in_cad[i], c.o.check.point_distance_m).has_value();
+  for (std::size_t i : own_points)
+    on += c.db.scene().Closest(moved.point_in_cad[i], c.o.check.point_distance_m).has_value();
   const double on_fraction = own_points.empty() ? 0 : double(on) / own_points.size();
   t.passed = true;
-  t.placement = {std::move(moved), std::move(again), h.score, static_cast<int>(centres.size()), on_fraction,
-                 confirmations};
+  t.placement = {std::move(moved), std::move(again), h.score, static_cast<int>(centres.size()),
+                 on_fraction,      confirmations};
   return t;
 }
 
@@ -351,7 +377,8 @@ Placements TryPlacements(const RunContext& c, const std::vector<Hypothesis>& dis
       continue;
     out.passed.push_back(std::move(t.placement));
   }
-  std::sort(out.passed.begin(), out.passed.end(), [](const Passed& a, const Passed& b) { return a.on_model > b.on_model; });
+  std::sort(out.passed.begin(), out.passed.end(),
+            [](const Passed& a, const Passed& b) { return a.on_model > b.on_model; });
   return out;
 }
 
@@ -359,22 +386,27 @@ Placements TryPlacements(const RunContext& c, const std::vector<Hypothesis>& dis
 std::string NoPlacementReason(const Placements& placements) {
   const std::vector<Passed>& passed = placements.passed;
   char buf[200];
-  std::snprintf(buf, sizeof buf, "ambiguous: %zu placements pass the keyframe check, the best two with %.1f %% and %.1f %% "
-                "of the run's points on the model", passed.size(), passed.empty() ? 0.0 : 100 * passed[0].on_model,
-                passed.size() > 1 ? 100 * passed[1].on_model : 0.0);
+  std::snprintf(
+      buf, sizeof buf,
+      "ambiguous: %zu placements pass the keyframe check, the best two with %.1f %% and %.1f %% "
+      "of the run's points on the model",
+      passed.size(), passed.empty() ? 0.0 : 100 * passed[0].on_model,
+      passed.size() > 1 ? 100 * passed[1].on_model : 0.0);
   return !passed.empty() ? std::string(buf)
          : placements.unconfirmed > 0
-             ? "none of the " + std::to_string(placements.tried) + " best placements is confirmed: " +
-                   std::to_string(placements.unconfirmed) +
-                   " explain its windows, but on walls no trusted keyframe sees (repeated facades), so the "
+             ? "none of the " + std::to_string(placements.tried) +
+                   " best placements is confirmed: " + std::to_string(placements.unconfirmed) +
+                   " explain its windows, but on walls no trusted keyframe sees (repeated "
+                   "facades), so the "
                    "model cannot tell which is right"
-             : "none of the " + std::to_string(placements.tried) + " best placements passes the keyframe check";
+             : "none of the " + std::to_string(placements.tried) +
+                   " best placements passes the keyframe check";
 }
 
 // The winning placement into `project`: the run's poses, their verdicts (relocalised, with the
 // check's reason after the move) and the run's own points.
-void ApplyPlacement(const RunContext& c, const Placements& placements, const std::vector<std::size_t>& own_points,
-                    ProjectData& project) {
+void ApplyPlacement(const RunContext& c, const Placements& placements,
+                    const std::vector<std::size_t>& own_points, ProjectData& project) {
   const ProjectData& moved = placements.passed[0].moved;
   const KeyframeCheckReport& again = placements.passed[0].check;
   for (std::size_t k : c.run) {
@@ -383,10 +415,12 @@ void ApplyPlacement(const RunContext& c, const Placements& placements, const std
       KeyframeCheck check = again.keyframes[k];
       check.state = "relocalised";
       char buf[160];
-      std::snprintf(buf, sizeof buf, "moved %.1f m with its run by %d matched windows (the one of %d placements tried "
-                    "that passes the check); then: ",
-                    (c.p.keyframe_cam_from_cad[k].Center() - moved.keyframe_cam_from_cad[k].Center()).norm(),
-                    placements.passed[0].matches, placements.tried);
+      std::snprintf(
+          buf, sizeof buf,
+          "moved %.1f m with its run by %d matched windows (the one of %d placements tried "
+          "that passes the check); then: ",
+          (c.p.keyframe_cam_from_cad[k].Center() - moved.keyframe_cam_from_cad[k].Center()).norm(),
+          placements.passed[0].matches, placements.tried);
       check.reason = buf + again.keyframes[k].reason;
       project.keyframe_checks[k] = check;
     }
@@ -396,8 +430,9 @@ void ApplyPlacement(const RunContext& c, const Placements& placements, const std
 
 }  // namespace
 
-RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const KeyframeCheckReport& checked,
-                                        ProjectData& project, const RelocaliseOptions& o) {
+RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db,
+                                        const KeyframeCheckReport& checked, ProjectData& project,
+                                        const RelocaliseOptions& o) {
   RelocaliseReport report;
   if (Status s = o.Check(); !s) {
     report.error = s.error().message;
@@ -412,7 +447,8 @@ RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const Keyfram
   const std::map<int, std::vector<std::size_t>> runs = ExcludedGroups(p, checked);
   std::vector<ElementFace> windows;
   for (std::size_t e = 0; e < db.cad().elements.size(); ++e)
-    if (db.cad().elements[e].type == "IfcWindow") windows.push_back(OutwardFace(db, static_cast<int>(e)));
+    if (db.cad().elements[e].type == "IfcWindow")
+      windows.push_back(OutwardFace(db, static_cast<int>(e)));
   std::map<std::int64_t, std::size_t> index_of;
   for (std::size_t k = 0; k < n; ++k) index_of[p.map.keyframes[k].id] = k;
 
@@ -420,7 +456,8 @@ RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const Keyfram
     RunRelocalisation out;
     for (std::size_t k : run) out.keyframes.push_back(p.map.keyframes[k].id);
     if (static_cast<int>(run.size()) < o.min_run_keyframes || windows.empty()) {
-      out.reason = windows.empty() ? "the model has no windows to re-localise against" : "too short a run to re-localise";
+      out.reason = windows.empty() ? "the model has no windows to re-localise against"
+                                   : "too short a run to re-localise";
       report.runs.push_back(out);
       continue;
     }
@@ -447,7 +484,8 @@ RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const Keyfram
       return report;
     }
     const std::vector<Passed>& passed = placements.passed;
-    if (passed.empty() || (passed.size() > 1 && passed[0].on_model - passed[1].on_model < o.min_point_margin)) {
+    if (passed.empty() ||
+        (passed.size() > 1 && passed[0].on_model - passed[1].on_model < o.min_point_margin)) {
       out.reason = NoPlacementReason(placements);
       report.runs.push_back(out);
       continue;
@@ -465,7 +503,8 @@ RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const Keyfram
 namespace {
 
 // The check and, where it excluded runs, their re-localisation.
-ModelCheckReport CheckOnce(ProjectData& project, const CadModel& cad, const KeyframeCheckOptions& check) {
+ModelCheckReport CheckOnce(ProjectData& project, const CadModel& cad,
+                           const KeyframeCheckOptions& check) {
   ModelCheckReport out;
   auto db = SpatialDatabase::FromData(project, cad);
   if (!db) {
@@ -491,7 +530,8 @@ ModelCheckReport CheckOnce(ProjectData& project, const CadModel& cad, const Keyf
 
 }  // namespace
 
-ModelCheckReport CheckAgainstModel(ProjectData& project, const CadModel& cad, const KeyframeCheckOptions& check,
+ModelCheckReport CheckAgainstModel(ProjectData& project, const CadModel& cad,
+                                   const KeyframeCheckOptions& check,
                                    const RegistrationAgain& again) {
   ModelCheckReport out = CheckOnce(project, cad, check);
   if (!out.error.empty() || out.check.excluded == 0 || !again.input) return out;

@@ -3,7 +3,6 @@
 #include <cmath>
 #include <optional>
 
-
 #include "plumbline/spatial/query.hpp"
 
 namespace plumbline {
@@ -47,7 +46,8 @@ std::string ClickProblem(const SpatialDatabase& db, std::size_t k, const Eigen::
   for (const auto& [name, px] : {std::pair{"--from", from_px}, std::pair{"--to", to_px}})
     if (!px.allFinite() || !cam.IsInside(px))
       return std::string(name) + " (" + std::to_string(px.x()) + ", " + std::to_string(px.y()) +
-             ") is outside the keyframe (" + std::to_string(cam.width) + "x" + std::to_string(cam.height) + ")";
+             ") is outside the keyframe (" + std::to_string(cam.width) + "x" +
+             std::to_string(cam.height) + ")";
   if ((from_px - to_px).norm() < 1e-9) return "the two clicks are the same pixel";
   return "";
 }
@@ -55,8 +55,8 @@ std::string ClickProblem(const SpatialDatabase& db, std::size_t k, const Eigen::
 // The plane to measure on: a fitted plane of the as-built map that agrees with the CAD face
 // (within 5 deg and 10 cm) and covers the hit, where the surface was actually built; else the
 // face's own plane. `source` says which.
-PlaneNd MeasuringPlane(const SpatialDatabase& db, const ElementFace& face, const Eigen::Vector3d& hit,
-                       std::string* source) {
+PlaneNd MeasuringPlane(const SpatialDatabase& db, const ElementFace& face,
+                       const Eigen::Vector3d& hit, std::string* source) {
   PlaneNd plane{face.normal, -face.normal.dot(face.corners[0])};
   *source = "CAD face";
   double best = 0.10;
@@ -81,8 +81,8 @@ struct PlaneDistance {
   std::size_t k;
   PlaneNd plane;
   double min_cos;
-  std::optional<double> operator()(const Eigen::Vector2d& a, const Eigen::Vector2d& b, Eigen::Vector3d* pa,
-                                   Eigen::Vector3d* pb) const {
+  std::optional<double> operator()(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                                   Eigen::Vector3d* pa, Eigen::Vector3d* pb) const {
     const auto [oa, da] = PixelRay(db, k, a);
     const auto [ob, db_] = PixelRay(db, k, b);
     const auto xa = Intersect(plane, oa, da, min_cos);
@@ -96,8 +96,8 @@ struct PlaneDistance {
 
 // The distance's variance from click noise, through a numeric Jacobian w.r.t. the four pixel
 // coordinates.
-double ClickVariance(const PlaneDistance& distance, const Eigen::Vector2d& from_px, const Eigen::Vector2d& to_px,
-                     double click_sigma_px) {
+double ClickVariance(const PlaneDistance& distance, const Eigen::Vector2d& from_px,
+                     const Eigen::Vector2d& to_px, double click_sigma_px) {
   double var = 0;
   const double h = 0.25;
   for (int i = 0; i < 4; ++i) {
@@ -134,10 +134,12 @@ Measurement MeasureOnPlane(const SpatialDatabase& db, std::size_t k, const Eigen
   }
   const ElementFace face = OutwardFace(db, hit->element);
   m.element = db.cad().elements[hit->element].name;
-  const PlaneDistance distance{db, k, MeasuringPlane(db, face, hit->point, &m.plane_source), o.min_cos_incidence};
+  const PlaneDistance distance{db, k, MeasuringPlane(db, face, hit->point, &m.plane_source),
+                               o.min_cos_incidence};
   const auto d0 = distance(from_px, to_px, &m.from_in_cad, &m.to_in_cad);
   if (!d0) {
-    m.error = "the clicks' rays meet the element's plane too obliquely (or behind the camera) to measure";
+    m.error =
+        "the clicks' rays meet the element's plane too obliquely (or behind the camera) to measure";
     return m;
   }
   m.distance_m = *d0;

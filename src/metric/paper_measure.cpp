@@ -40,7 +40,8 @@ Measurement MeasurePaper(const SpatialDatabase& db, std::size_t k, const GrayIma
     if ((c - mid).norm() < best) best = (c - mid).norm(), nearest = &w;
   }
   // Its CAD height: the window element the ray through the detected quad's centre hits.
-  const Eigen::Vector2d centre = 0.25 * (nearest->corners[0] + nearest->corners[1] + nearest->corners[2] + nearest->corners[3]);
+  const Eigen::Vector2d centre = 0.25 * (nearest->corners[0] + nearest->corners[1] +
+                                         nearest->corners[2] + nearest->corners[3]);
   const auto& g = db.Geometry(k);
   const auto hit = db.scene().FirstHit(g.centre, g.R.transpose() * cam.RayFromPixel(centre));
   if (!hit || db.cad().elements[hit->element].type != "IfcWindow") {
@@ -61,7 +62,8 @@ Measurement MeasurePaper(const SpatialDatabase& db, std::size_t k, const GrayIma
   // height, which scales the whole distance. The method's own bias (perspective, lens
   // distortion, windows built unlike their design) is not in it — that is its weakness.
   const double rel_scale = 0.5 / nearest->height_px;
-  m.sigma_m = std::sqrt(2 * std::pow(scale * o.click_sigma_px, 2) + std::pow(m.distance_m * rel_scale, 2));
+  m.sigma_m =
+      std::sqrt(2 * std::pow(scale * o.click_sigma_px, 2) + std::pow(m.distance_m * rel_scale, 2));
   m.ok = true;
   return m;
 }

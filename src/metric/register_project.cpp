@@ -23,14 +23,16 @@ RegistrationRecord RecordOfRegistration(const RegistrationReport& report) {
 
 Status RegisterProjectOptions::Check() const {
   if (registration.method != "paper" && registration.method != "refined")
-    return Error{"the registration method must be paper or refined, not '" + registration.method + "'"};
+    return Error{"the registration method must be paper or refined, not '" + registration.method +
+                 "'"};
   if (Status s = registration.Check(); !s) return Error{"registration." + s.error().message};
   if (Status s = check.Check(); !s && check_keyframes) return s;
   return Ok{};
 }
 
-RegisterProjectReport RegisterProject(ProjectData& project, const CadModel& cad, const RayCaster& scene,
-                                      const RegistrationClicks& clicks, const std::filesystem::path& images_dir,
+RegisterProjectReport RegisterProject(ProjectData& project, const CadModel& cad,
+                                      const RayCaster& scene, const RegistrationClicks& clicks,
+                                      const std::filesystem::path& images_dir,
                                       const RegisterProjectOptions& options) {
   RegisterProjectReport out;
   if (Status s = options.Check(); !s) {

@@ -9,12 +9,14 @@ namespace plumbline::view_consistency {
 namespace {
 
 // A full-resolution pixel as a half-resolution one: half pixel i is centred on full 2i + 0.5.
-Eigen::Vector2d ToHalf(const Eigen::Vector2d& full) { return (full - Eigen::Vector2d(0.5, 0.5)) / 2; }
+Eigen::Vector2d ToHalf(const Eigen::Vector2d& full) {
+  return (full - Eigen::Vector2d(0.5, 0.5)) / 2;
+}
 
 // Samples of `image` (half resolution) at the projections of `points` through `k`'s pose; false
 // when one falls outside.
-bool Sample(const SpatialDatabase& db, std::size_t k, const GrayImage& image, const std::vector<Eigen::Vector3d>& points,
-            std::vector<double>* out) {
+bool Sample(const SpatialDatabase& db, std::size_t k, const GrayImage& image,
+            const std::vector<Eigen::Vector3d>& points, std::vector<double>* out) {
   const auto& g = db.Geometry(k);
   const Camera& cam = db.CameraOf(k);
   out->clear();
@@ -53,7 +55,8 @@ std::vector<KeyframeView> KeyframeViews(const SpatialDatabase& db) {
 
 // A neighbour sees the point in its image (Camera::IsInside) and unoccluded; the occlusion is
 // tested 1 cm in front of the surface, the ray stopping 2 cm short of that.
-const VisibilityOptions kVisibility{.margin_px = 0, .occlusion_margin_m = 0.02, .guard_field_of_view = false};
+const VisibilityOptions kVisibility{
+    .margin_px = 0, .occlusion_margin_m = 0.02, .guard_field_of_view = false};
 
 }  // namespace
 
@@ -65,12 +68,13 @@ GrayImage HalfResolution(const GrayImage& image) {
   for (int y = 0; y < h.height; ++y)
     for (int x = 0; x < h.width; ++x)
       h.pixels[static_cast<std::size_t>(y) * h.width + x] =
-          0.25f * (image.at(2 * x, 2 * y) + image.at(2 * x + 1, 2 * y) + image.at(2 * x, 2 * y + 1) +
-                   image.at(2 * x + 1, 2 * y + 1));
+          0.25f * (image.at(2 * x, 2 * y) + image.at(2 * x + 1, 2 * y) +
+                   image.at(2 * x, 2 * y + 1) + image.at(2 * x + 1, 2 * y + 1));
   return h;
 }
 
-PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images, const Options& o) {
+PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images,
+                        const Options& o) {
   const Status valid = o.Check();  // no message channel: bad options are the caller's error
   PLUMBLINE_CHECK(valid.ok(), valid.error().message);
   PairScores scores;
@@ -90,59 +94,61 @@ PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>&
     const int cols = 8, rows = std::max(2, o.samples_per_keyframe / cols);
     for (int gy = 0; gy < rows; ++gy)
       for (int gx = 0; gx < cols; ++gx) {
-      const Eigen::Vector2d pixel((gx + 0.5) * cam_k.width / cols, (gy + 0.5) * cam_k.height / rows);
-      const Eigen::Vector3d ray_in_cad = gk.R.transpose() * cam_k.RayFromPixel(pixel);
-      const auto hit = db.scene().FirstHit(gk.centre, ray_in_cad);
-      if (!hit) continue;
-      const Eigen::Vector3d c = hit->point;
-      Eigen::Vector3d normal = hit->normal;
-      if (normal.dot(gk.centre - c) < 0) normal = -normal;  // the side keyframe k sees
-      const Eigen::Vector3d ray_k = (c - gk.centre).normalized();
-      // The surface grid: spacing from keyframe k's pixel footprint at the point.
-      const double step = o.sample_spacing_px * (c - gk.centre).norm() / db.CameraOf(k).fx;
-      const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
-      auto grid = [&](int du, int dv) {
-        std::vector<Eigen::Vector3d> g;
-        for (int v = -r; v <= r; ++v)
-          for (int u = -r; u <= r; ++u) g.push_back(c + 0.005 * normal + step * ((u + du) * t1 + (v + dv) * t2));
-        return g;
-      };
-      if (!Sample(db, k, images[k], grid(0, 0), &a)) continue;
-      const bool flat_k = !Normalise(a);
-      // Neighbours: keyframes that see the point from nearly the same side, nearest first.
-      std::vector<std::pair<double, std::size_t>> near;
-      for (std::size_t j = 0; j < n; ++j) {
-        if (j == k || images[j].pixels.empty()) continue;
-        const auto& gj = db.Geometry(j);
-        const Eigen::Vector3d to = c - gj.centre;
-        if (normal.dot(-to) <= 0 || to.normalized().dot(ray_k) < cos_max) continue;
-        if (!ProjectIntoView(views[j], c, kVisibility).visible()) continue;
-        near.push_back({(gj.centre - gk.centre).norm(), j});
-      }
-      std::sort(near.begin(), near.end());
-      int compared = 0;
-      for (const auto& [distance, j] : near) {
-        if (compared >= o.neighbours) break;
-        if (!Unoccluded(db.scene(), views[j], c + 0.01 * normal, kVisibility)) continue;
-        // Flat in one and textured in the other is a disagreement (0); flat in both says nothing.
-        if (!Sample(db, j, images[j], grid(0, 0), &b)) continue;
-        const bool flat_j = !Normalise(b);
-        ++compared;
-        if (flat_k || flat_j) {
-          if (flat_k != flat_j) scores[{std::min(k, j), std::max(k, j)}].push_back(0.0);
-          continue;
+        const Eigen::Vector2d pixel((gx + 0.5) * cam_k.width / cols,
+                                    (gy + 0.5) * cam_k.height / rows);
+        const Eigen::Vector3d ray_in_cad = gk.R.transpose() * cam_k.RayFromPixel(pixel);
+        const auto hit = db.scene().FirstHit(gk.centre, ray_in_cad);
+        if (!hit) continue;
+        const Eigen::Vector3d c = hit->point;
+        Eigen::Vector3d normal = hit->normal;
+        if (normal.dot(gk.centre - c) < 0) normal = -normal;  // the side keyframe k sees
+        const Eigen::Vector3d ray_k = (c - gk.centre).normalized();
+        // The surface grid: spacing from keyframe k's pixel footprint at the point.
+        const double step = o.sample_spacing_px * (c - gk.centre).norm() / db.CameraOf(k).fx;
+        const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+        auto grid = [&](int du, int dv) {
+          std::vector<Eigen::Vector3d> g;
+          for (int v = -r; v <= r; ++v)
+            for (int u = -r; u <= r; ++u)
+              g.push_back(c + 0.005 * normal + step * ((u + du) * t1 + (v + dv) * t2));
+          return g;
+        };
+        if (!Sample(db, k, images[k], grid(0, 0), &a)) continue;
+        const bool flat_k = !Normalise(a);
+        // Neighbours: keyframes that see the point from nearly the same side, nearest first.
+        std::vector<std::pair<double, std::size_t>> near;
+        for (std::size_t j = 0; j < n; ++j) {
+          if (j == k || images[j].pixels.empty()) continue;
+          const auto& gj = db.Geometry(j);
+          const Eigen::Vector3d to = c - gj.centre;
+          if (normal.dot(-to) <= 0 || to.normalized().dot(ray_k) < cos_max) continue;
+          if (!ProjectIntoView(views[j], c, kVisibility).visible()) continue;
+          near.push_back({(gj.centre - gk.centre).norm(), j});
         }
-        double best = -1;
-        for (int dv = -s; dv <= s; ++dv)
-          for (int du = -s; du <= s; ++du) {
-            if (!Sample(db, j, images[j], grid(du, dv), &b) || !Normalise(b)) continue;
-            double dot = 0;
-            for (std::size_t q = 0; q < a.size(); ++q) dot += a[q] * b[q];
-            best = std::max(best, dot);
+        std::sort(near.begin(), near.end());
+        int compared = 0;
+        for (const auto& [distance, j] : near) {
+          if (compared >= o.neighbours) break;
+          if (!Unoccluded(db.scene(), views[j], c + 0.01 * normal, kVisibility)) continue;
+          // Flat in one and textured in the other is a disagreement (0); flat in both says nothing.
+          if (!Sample(db, j, images[j], grid(0, 0), &b)) continue;
+          const bool flat_j = !Normalise(b);
+          ++compared;
+          if (flat_k || flat_j) {
+            if (flat_k != flat_j) scores[{std::min(k, j), std::max(k, j)}].push_back(0.0);
+            continue;
           }
-        if (best > -1) scores[{std::min(k, j), std::max(k, j)}].push_back(best);
+          double best = -1;
+          for (int dv = -s; dv <= s; ++dv)
+            for (int du = -s; du <= s; ++du) {
+              if (!Sample(db, j, images[j], grid(du, dv), &b) || !Normalise(b)) continue;
+              double dot = 0;
+              for (std::size_t q = 0; q < a.size(); ++q) dot += a[q] * b[q];
+              best = std::max(best, dot);
+            }
+          if (best > -1) scores[{std::min(k, j), std::max(k, j)}].push_back(best);
+        }
       }
-    }
   }
   return scores;
 }

@@ -1,8 +1,8 @@
 // Do two keyframes agree on what a wall looks like? Pairs of registered keyframes compared through
 // the model: a grid of one keyframe's pixels is cast onto the model, and around each hit a small
-// grid on the surface is projected into both images and compared by NCC (the best over a small search in the
-// surface plane, so that centimetres of pose error do not count). Private to src/metric/
-// (keyframe_check.cpp).
+// grid on the surface is projected into both images and compared by NCC (the best over a small
+// search in the surface plane, so that centimetres of pose error do not count). Private to
+// src/metric/ (keyframe_check.cpp).
 #pragma once
 
 #include <cstddef>
@@ -33,7 +33,8 @@ using PairScores = std::map<std::pair<std::size_t, std::size_t>, std::vector<dou
 
 // `images`: every keyframe's image at half resolution (index-aligned with the map's keyframes; an
 // empty image is skipped). Pairs are keyed (smaller index, larger index).
-PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images, const Options& options);
+PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images,
+                        const Options& options);
 
 // Half resolution by 2x2 means (pixel (i, j) covers full-resolution pixels 2i..2i+1).
 GrayImage HalfResolution(const GrayImage& image);

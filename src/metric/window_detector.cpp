@@ -140,8 +140,9 @@ Quad RefineCorners(const std::vector<cv::Point>& contour, const std::array<int, 
 
 // A frame is a ring: the largest hole of contour i must cover most of it (`area`), be about convex
 // and hold nothing bright and large.
-bool IsFrameRing(const std::vector<std::vector<cv::Point>>& contours, const std::vector<cv::Vec4i>& hierarchy,
-                 int i, double area, const WindowDetectorOptions& options) {
+bool IsFrameRing(const std::vector<std::vector<cv::Point>>& contours,
+                 const std::vector<cv::Vec4i>& hierarchy, int i, double area,
+                 const WindowDetectorOptions& options) {
   int best_hole = -1;
   double hole_area = 0;
   for (int h = hierarchy[i][2]; h >= 0; h = hierarchy[h][0]) {
@@ -168,7 +169,8 @@ bool IsFrameRing(const std::vector<std::vector<cv::Point>>& contours, const std:
 // The frame of an outline: its four corners (Douglas-Peucker, then refined on the sides when
 // asked), ordered; nullopt unless it is a convex quadrilateral with about right angles and an
 // aspect a frame can have.
-std::optional<Candidate> FrameCandidate(const std::vector<cv::Point>& c, const WindowDetectorOptions& options) {
+std::optional<Candidate> FrameCandidate(const std::vector<cv::Point>& c,
+                                        const WindowDetectorOptions& options) {
   std::vector<cv::Point> approx;
   cv::approxPolyDP(c, approx, options.approx_epsilon_fraction * cv::arcLength(c, true), true);
   if (approx.size() != 4 || !cv::isContourConvex(approx)) return std::nullopt;

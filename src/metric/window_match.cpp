@@ -17,7 +17,8 @@ double QuadArea(const Quad& q) {
   return 0.5 * std::abs(a);
 }
 // Distance of the centres when the detection matches the outline, else infinity.
-double MatchDistance(const Quad& detected, const Quad& outline, double centre_fraction, double area_ratio) {
+double MatchDistance(const Quad& detected, const Quad& outline, double centre_fraction,
+                     double area_ratio) {
   const double diag = std::max((outline[0] - outline[2]).norm(), (outline[1] - outline[3]).norm());
   const double dist = (QuadCentre(detected) - QuadCentre(outline)).norm();
   const double ratio = QuadArea(detected) / std::max(QuadArea(outline), 1e-9);
@@ -28,12 +29,13 @@ double MatchDistance(const Quad& detected, const Quad& outline, double centre_fr
 
 }  // namespace
 
-bool OutlineMatches(const Quad& detected, const Quad& outline, double centre_fraction, double area_ratio) {
+bool OutlineMatches(const Quad& detected, const Quad& outline, double centre_fraction,
+                    double area_ratio) {
   return std::isfinite(MatchDistance(detected, outline, centre_fraction, area_ratio));
 }
 
-const DetectedWindow* MatchOutline(const std::vector<DetectedWindow>& detections, const Quad& outline,
-                                   double centre_fraction, double area_ratio) {
+const DetectedWindow* MatchOutline(const std::vector<DetectedWindow>& detections,
+                                   const Quad& outline, double centre_fraction, double area_ratio) {
   const DetectedWindow* best = nullptr;
   double best_d = std::numeric_limits<double>::infinity();
   for (const DetectedWindow& d : detections) {

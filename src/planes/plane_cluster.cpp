@@ -40,8 +40,8 @@ struct PlaneBox {
 
 // Fills w.pu, w.pv with the members' in-plane coordinates, per chunk of members, and returns
 // their bounding box.
-PlaneBox InPlaneCoordinates(const PointPool& pool, const std::vector<int>& members, const PlaneF& plane,
-                            WorkerPool& workers, ClusterScratch& w) {
+PlaneBox InPlaneCoordinates(const PointPool& pool, const std::vector<int>& members,
+                            const PlaneF& plane, WorkerPool& workers, ClusterScratch& w) {
   const int n = static_cast<int>(members.size());
   const Eigen::Vector3f normal(plane.a, plane.b, plane.c);
   Eigen::Index axis;
@@ -79,7 +79,8 @@ PlaneBox InPlaneCoordinates(const PointPool& pool, const std::vector<int>& membe
 // (ClusterScratch::grid) or a hash of the cell key.
 class CellIndex {
  public:
-  CellIndex(const PlaneBox& box, double tolerance, std::vector<int>& grid) : u0_(box.u0), v0_(box.v0), grid_(grid) {
+  CellIndex(const PlaneBox& box, double tolerance, std::vector<int>& grid)
+      : u0_(box.u0), v0_(box.v0), grid_(grid) {
     // Cells never fewer than the extent allows to index (a stray point kilometres away).
     cell_ = std::max({tolerance / 2, (box.u1 - box.u0) / 1e9, (box.v1 - box.v0) / 1e9});
     width_ = static_cast<std::int64_t>((box.u1 - box.u0) / cell_) + 1;
@@ -87,8 +88,12 @@ class CellIndex {
     dense_ = width_ * height_ <= kMaxDenseCells;
     grid_.assign(dense_ ? width_ * height_ : 0, -1);
   }
-  std::int64_t CellU(float pu) const { return std::min<std::int64_t>(width_ - 1, (pu - u0_) / cell_); }
-  std::int64_t CellV(float pv) const { return std::min<std::int64_t>(height_ - 1, (pv - v0_) / cell_); }
+  std::int64_t CellU(float pu) const {
+    return std::min<std::int64_t>(width_ - 1, (pu - u0_) / cell_);
+  }
+  std::int64_t CellV(float pv) const {
+    return std::min<std::int64_t>(height_ - 1, (pv - v0_) / cell_);
+  }
   // The slot of a cell in the grid, -1 until one is given; created on demand in the hash.
   int& Slot(std::int64_t cu, std::int64_t cv) {
     return dense_ ? grid_[Key(cu, cv)] : hash_.try_emplace(Key(cu, cv), -1).first->second;

@@ -113,7 +113,8 @@ void KeepPatches(const std::vector<Eigen::Vector3d>& points, std::vector<std::ve
       counts->scraps += size;
       continue;
     }
-    std::optional<Plane> p = FinishPlane(points, std::move(m), options.distance_threshold_m, workers);
+    std::optional<Plane> p =
+        FinishPlane(points, std::move(m), options.distance_threshold_m, workers);
     if (p) {
       planes->push_back(std::move(*p));
     } else {
@@ -189,7 +190,8 @@ PlaneFitReport FitPlanes(const std::vector<Eigen::Vector3d>& points,
     int patches = 0;
     planes_detail::ClusterInPlane(pool, voters, plane, options.cluster_tolerance_m, workers,
                                   scratch, &label, &patches);
-    KeepPatches(points, PatchMembers(pool, voters, label, patches), options, workers, &planes, &counts);
+    KeepPatches(points, PatchMembers(pool, voters, label, patches), options, workers, &planes,
+                &counts);
     pool.Remove(voters, workers);
   }
 

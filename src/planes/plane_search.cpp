@@ -18,7 +18,7 @@ constexpr int kBatch = 256;
 // The first batch has no best to reject against, so every one of its hypotheses is scored on the
 // whole subsample: keep it small.
 constexpr int kFirstBatch = 16;
-constexpr int kPerTask = 16;  // hypotheses per task: most take a microsecond
+constexpr int kPerTask = 16;      // hypotheses per task: most take a microsecond
 constexpr int kFirstBlock = 128;  // early-rejection tests after blocks of points that grow
 constexpr int kBlock = 1024;      // to this size
 constexpr int kMaxDrawsPerHypothesis = 100;

@@ -17,8 +17,9 @@ void ApplyRegistration(ProjectData& project) {
   project.keyframe_checks.clear();  // checks of the previous registration's poses
 }
 
-ProjectData MakeRegisteredProject(SlamMap map, RegistrationRecord registration, std::string site_dir,
-                                  std::string cad_model, std::string images_dir) {
+ProjectData MakeRegisteredProject(SlamMap map, RegistrationRecord registration,
+                                  std::string site_dir, std::string cad_model,
+                                  std::string images_dir) {
   ProjectData project;
   project.site_dir = std::move(site_dir);
   project.cad_model = std::move(cad_model);

@@ -139,24 +139,26 @@ std::string ReadRegistrationDetails(Database& db, ProjectData& p) {
       reg.translation_sigma_m = u->value("translation_sigma_m", 0.0);
     }
     if (const auto k = j.find("keyframes"); k != j.end() && k->is_array() && k->size() == 2 &&
-                                            (*k)[0].is_number_integer() && (*k)[1].is_number_integer()) {
+                                            (*k)[0].is_number_integer() &&
+                                            (*k)[1].is_number_integer()) {
       reg.keyframe0 = (*k)[0].get<std::int64_t>();
       reg.keyframe1 = (*k)[1].get<std::int64_t>();
     }
     return {};
   }
   int rows = 0;
-  std::string why = ForEachRow(db, "registration_details",
-                               "SELECT scale_sigma_rel, rotation_sigma_deg, translation_sigma_m, keyframe0, keyframe1 "
-                               "FROM registration_details",
-                               [&](Row& r) {
-                                 ++rows;
-                                 reg.scale_sigma_rel = r.Real(0, "scale_sigma_rel");
-                                 reg.rotation_sigma_deg = r.Real(1, "rotation_sigma_deg");
-                                 reg.translation_sigma_m = r.Real(2, "translation_sigma_m");
-                                 reg.keyframe0 = r.Int(3, "keyframe0");
-                                 reg.keyframe1 = r.Int(4, "keyframe1");
-                               });
+  std::string why = ForEachRow(
+      db, "registration_details",
+      "SELECT scale_sigma_rel, rotation_sigma_deg, translation_sigma_m, keyframe0, keyframe1 "
+      "FROM registration_details",
+      [&](Row& r) {
+        ++rows;
+        reg.scale_sigma_rel = r.Real(0, "scale_sigma_rel");
+        reg.rotation_sigma_deg = r.Real(1, "rotation_sigma_deg");
+        reg.translation_sigma_m = r.Real(2, "translation_sigma_m");
+        reg.keyframe0 = r.Int(3, "keyframe0");
+        reg.keyframe1 = r.Int(4, "keyframe1");
+      });
   if (why.empty() && rows != 1)
     why = "table registration_details: " + std::to_string(rows) + " rows for one registration";
   return why;
@@ -164,18 +166,19 @@ std::string ReadRegistrationDetails(Database& db, ProjectData& p) {
 
 // The registration table: at most one row.
 std::string ReadRegistration(Database& db, ProjectData& p) {
-  return ForEachRow(db, "registration",
-                    "SELECT method, scale, qw, qx, qy, qz, tx, ty, tz, report_json FROM registration",
-                    [&](Row& r) {
-                      if (p.registered) return r.Fail("more than one registration");
-                      p.registered = true;
-                      p.registration.method = r.Text(0, "method");
-                      p.registration.cad_from_map.scale = r.Real(1, "scale");
-                      const Rigid3d rt = r.Pose(2, "rotation and translation");
-                      p.registration.cad_from_map.rotation = rt.rotation;
-                      p.registration.cad_from_map.translation = rt.translation;
-                      p.registration.report_json = r.Text(9, "report_json");
-                    });
+  return ForEachRow(
+      db, "registration",
+      "SELECT method, scale, qw, qx, qy, qz, tx, ty, tz, report_json FROM registration",
+      [&](Row& r) {
+        if (p.registered) return r.Fail("more than one registration");
+        p.registered = true;
+        p.registration.method = r.Text(0, "method");
+        p.registration.cad_from_map.scale = r.Real(1, "scale");
+        const Rigid3d rt = r.Pose(2, "rotation and translation");
+        p.registration.cad_from_map.rotation = rt.rotation;
+        p.registration.cad_from_map.translation = rt.translation;
+        p.registration.report_json = r.Text(9, "report_json");
+      });
 }
 
 std::string ReadCameras(Database& db, ProjectData& p) {
@@ -300,20 +303,21 @@ std::string ReadRegion(Database& db, ProjectData& p) {
 // Version 5 added the keyframe checks.
 std::string ReadKeyframeChecks(Database& db, ProjectData& p) {
   if (p.schema_version < 5) return {};
-  return ForEachRow(db, "keyframe_checks",
-                    "SELECT keyframe_id, state, windows_expected, windows_agreeing, points, points_on_model, "
-                    "reason FROM keyframe_checks ORDER BY ordinal",
-                    [&](Row& r) {
-                      KeyframeCheck c;
-                      c.keyframe_id = r.Int(0, "keyframe_id");
-                      c.state = r.Text(1, "state");
-                      c.windows_expected = r.SmallInt(2, "windows_expected", 0, INT32_MAX);
-                      c.windows_agreeing = r.SmallInt(3, "windows_agreeing", 0, INT32_MAX);
-                      c.points = r.SmallInt(4, "points", 0, INT32_MAX);
-                      c.points_on_model = r.SmallInt(5, "points_on_model", 0, INT32_MAX);
-                      c.reason = r.Text(6, "reason");
-                      p.keyframe_checks.push_back(std::move(c));
-                    });
+  return ForEachRow(
+      db, "keyframe_checks",
+      "SELECT keyframe_id, state, windows_expected, windows_agreeing, points, points_on_model, "
+      "reason FROM keyframe_checks ORDER BY ordinal",
+      [&](Row& r) {
+        KeyframeCheck c;
+        c.keyframe_id = r.Int(0, "keyframe_id");
+        c.state = r.Text(1, "state");
+        c.windows_expected = r.SmallInt(2, "windows_expected", 0, INT32_MAX);
+        c.windows_agreeing = r.SmallInt(3, "windows_agreeing", 0, INT32_MAX);
+        c.points = r.SmallInt(4, "points", 0, INT32_MAX);
+        c.points_on_model = r.SmallInt(5, "points_on_model", 0, INT32_MAX);
+        c.reason = r.Text(6, "reason");
+        p.keyframe_checks.push_back(std::move(c));
+      });
 }
 
 // The observations, each attached to its map point (which must have been read).
@@ -342,8 +346,9 @@ std::string ReadObservations(Database& db, SlamMap& map) {
 // the first problem found.
 std::string ReadTables(Database& db, ProjectData& p) {
   using Reader = std::string (*)(Database&, ProjectData&);
-  const Reader readers[] = {ReadRegistration, ReadCameras, ReadKeyframes, ReadMapPoints, ReadPlanes,
-                            ReadMeasurements, ReadRegion, ReadKeyframeChecks, ReadRegistrationDetails};
+  const Reader readers[] = {ReadRegistration, ReadCameras,        ReadKeyframes,
+                            ReadMapPoints,    ReadPlanes,         ReadMeasurements,
+                            ReadRegion,       ReadKeyframeChecks, ReadRegistrationDetails};
   for (const Reader read : readers)
     if (std::string why = read(db, p); !why.empty()) return why;
   return ReadObservations(db, p.map);
@@ -369,7 +374,8 @@ Result<ProjectData> LoadProject(const std::filesystem::path& file) {
     *paths[i] = it->second;
   }
   // Optional keys: files written before issue 12 lack them.
-  if (const auto it = opened->meta.find("map_source"); it != opened->meta.end()) project.map_source = it->second;
+  if (const auto it = opened->meta.find("map_source"); it != opened->meta.end())
+    project.map_source = it->second;
   if (const auto it = opened->meta.find("cad_fingerprint"); it != opened->meta.end())
     project.cad_fingerprint = it->second;
   if (const std::string why = ReadTables(opened->db, project); !why.empty())

@@ -34,7 +34,8 @@ fs::path ResolveInputPath(const std::string& stored, const fs::path& project_fil
 }
 
 void RebaseInputPaths(ProjectData& project, const fs::path& from_file, const fs::path& to_file) {
-  for (std::string* stored : {&project.site_dir, &project.cad_model, &project.images_dir, &project.map_source})
+  for (std::string* stored :
+       {&project.site_dir, &project.cad_model, &project.images_dir, &project.map_source})
     *stored = PortableInputPath(ResolveInputPath(*stored, from_file), to_file);
 }
 

@@ -77,7 +77,8 @@ std::string WriteDatabase(const fs::path& file, const ProjectData& project,
     sqlite::Transaction transaction(*db);
     if (!transaction.ok()) return "cannot start a transaction: " + db->Message();
     if (!db->Exec(project_schema::kTablesV2) || !db->Exec(project_schema::kMeasurementsTable) ||
-        !db->Exec(project_schema::kRegionTable) || !db->Exec(project_schema::kKeyframeChecksTable) ||
+        !db->Exec(project_schema::kRegionTable) ||
+        !db->Exec(project_schema::kKeyframeChecksTable) ||
         !db->Exec(project_schema::kRegistrationDetailsTable))
       return "creating the tables: " + db->Message();
     const int fail_after = options.fail_after_tables_for_test;

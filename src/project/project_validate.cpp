@@ -127,16 +127,21 @@ std::string FindKeyframeCheckProblem(const ProjectData& project) {
   if (!project.registered) return "keyframe checks in a project that is not registered";
   if (project.keyframe_checks.size() != project.map.keyframes.size())
     return "keyframe checks: " + std::to_string(project.keyframe_checks.size()) + " for " +
-           std::to_string(project.map.keyframes.size()) + " keyframes (one per keyframe, in map order)";
+           std::to_string(project.map.keyframes.size()) +
+           " keyframes (one per keyframe, in map order)";
   for (std::size_t i = 0; i < project.keyframe_checks.size(); ++i) {
     const KeyframeCheck& c = project.keyframe_checks[i];
     if (c.keyframe_id != project.map.keyframes[i].id)
-      return "keyframe check " + std::to_string(i) + ": names keyframe " + std::to_string(c.keyframe_id) + ", expected " +
+      return "keyframe check " + std::to_string(i) + ": names keyframe " +
+             std::to_string(c.keyframe_id) + ", expected " +
              std::to_string(project.map.keyframes[i].id);
-    if (c.state != "agrees" && c.state != "undecided" && c.state != "excluded" && c.state != "relocalised")
-      return "keyframe check of keyframe " + std::to_string(c.keyframe_id) + ": unknown state '" + c.state + "'";
+    if (c.state != "agrees" && c.state != "undecided" && c.state != "excluded" &&
+        c.state != "relocalised")
+      return "keyframe check of keyframe " + std::to_string(c.keyframe_id) + ": unknown state '" +
+             c.state + "'";
     if (c.windows_agreeing > c.windows_expected || c.points_on_model > c.points)
-      return "keyframe check of keyframe " + std::to_string(c.keyframe_id) + ": more agreeing than checked";
+      return "keyframe check of keyframe " + std::to_string(c.keyframe_id) +
+             ": more agreeing than checked";
   }
   return {};
 }
@@ -160,7 +165,8 @@ std::string FindProblem(const ProjectData& project) {
                                     std::pair{"rotation_sigma_deg", r.rotation_sigma_deg},
                                     std::pair{"translation_sigma_m", r.translation_sigma_m}})
     if (!std::isfinite(sigma) || sigma < 0)
-      return std::string("registration: ") + name + " " + std::to_string(sigma) + " is not finite and >= 0";
+      return std::string("registration: ") + name + " " + std::to_string(sigma) +
+             " is not finite and >= 0";
   if (project.keyframe_cam_from_cad.size() != project.map.keyframes.size() ||
       project.point_in_cad.size() != project.map.points.size())
     return "registered, but the CAD-frame poses and points are not one per keyframe and point";

@@ -142,7 +142,8 @@ bool WriteRegistration(sqlite::Database& db, const ProjectData& project) {
   for (int i = 0; i < 7; ++i) s->Bind(3 + i, v[i]);
   s->Bind(10, r.report_json);
   if (!s->Run()) return false;
-  std::optional<Statement> details = db.Prepare("INSERT INTO registration_details VALUES (1, ?, ?, ?, ?, ?)");
+  std::optional<Statement> details =
+      db.Prepare("INSERT INTO registration_details VALUES (1, ?, ?, ?, ?, ?)");
   if (!details) return false;
   details->Bind(1, r.scale_sigma_rel);
   details->Bind(2, r.rotation_sigma_deg);
@@ -180,8 +181,8 @@ bool WriteMeasurements(sqlite::Database& db, const ProjectData& project) {
     s->Bind(1, m.id);
     s->Bind(2, static_cast<std::int64_t>(i));
     s->Bind(3, m.keyframe_id);
-    const double v[] = {m.from_px.x(), m.from_px.y(), m.to_px.x(), m.to_px.y(), m.distance_m,
-                        m.sigma_m};
+    const double v[] = {m.from_px.x(), m.from_px.y(), m.to_px.x(),
+                        m.to_px.y(),   m.distance_m,  m.sigma_m};
     for (int k = 0; k < 6; ++k) s->Bind(4 + k, v[k]);
     s->Bind(10, m.method);
     s->Bind(11, m.element);
@@ -203,7 +204,8 @@ bool WriteRegion(sqlite::Database& db, const ProjectData& project) {
 }
 
 bool WriteKeyframeChecks(sqlite::Database& db, const ProjectData& project) {
-  std::optional<Statement> s = db.Prepare("INSERT INTO keyframe_checks VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  std::optional<Statement> s =
+      db.Prepare("INSERT INTO keyframe_checks VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
   if (!s) return false;
   for (std::size_t i = 0; i < project.keyframe_checks.size(); ++i) {
     const KeyframeCheck& c = project.keyframe_checks[i];

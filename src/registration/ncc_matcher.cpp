@@ -20,8 +20,9 @@ Template MakeTemplate(const GrayImage& image, const Eigen::Vector2d& p, int r) {
   const bool integral = p.x() == std::floor(p.x()) && p.y() == std::floor(p.y());
   for (int dy = -r; dy <= r; ++dy)
     for (int dx = -r; dx <= r; ++dx)
-      t.values.push_back(integral ? image.at(static_cast<int>(p.x()) + dx, static_cast<int>(p.y()) + dy)
-                                  : image.Sample(p.x() + dx, p.y() + dy));
+      t.values.push_back(integral
+                             ? image.at(static_cast<int>(p.x()) + dx, static_cast<int>(p.y()) + dy)
+                             : image.Sample(p.x() + dx, p.y() + dy));
   double mean = 0;
   for (float v : t.values) mean += v;
   mean /= static_cast<double>(t.values.size());
@@ -59,7 +60,8 @@ double NccAt(const Template& t, const GrayImage& image, int x, int y, int r) {
 }
 
 // Sub-pixel position of the integer peak (bx, by) whose score is `best`.
-Eigen::Vector2d SubPixelPeak(const Template& tmpl, const GrayImage& image1, int bx, int by, int r, double best) {
+Eigen::Vector2d SubPixelPeak(const Template& tmpl, const GrayImage& image1, int bx, int by, int r,
+                             double best) {
   // Sub-pixel peak: a 2D quadratic fitted to the 3x3 scores around the best pixel (captures a
   // peak elongated along an edge better than two 1D parabolas, which remain the fallback).
   auto s_at = [&](int x, int y) { return NccAt(tmpl, image1, x, y, r); };
@@ -88,7 +90,8 @@ Eigen::Vector2d SubPixelPeak(const Template& tmpl, const GrayImage& image1, int 
       const double denom = l - 2 * c + rr;
       return std::abs(denom) > 1e-12 ? std::clamp(0.5 * (l - rr) / denom, -0.5, 0.5) : 0.0;
     };
-    offset = Eigen::Vector2d(vertex(grid[1][0], best, grid[1][2]), vertex(grid[0][1], best, grid[2][1]));
+    offset =
+        Eigen::Vector2d(vertex(grid[1][0], best, grid[1][2]), vertex(grid[0][1], best, grid[2][1]));
   }
   return Eigen::Vector2d(bx, by) + offset;
 }
@@ -96,16 +99,18 @@ Eigen::Vector2d SubPixelPeak(const Template& tmpl, const GrayImage& image1, int 
 // The scores of the pixels searched, keyed by their packed integer position.
 using ScoreMap = std::unordered_map<long long, double>;
 
-long long PixelKey(int x, int y) { return (static_cast<long long>(x) << 32) ^ static_cast<unsigned>(y); }
+long long PixelKey(int x, int y) {
+  return (static_cast<long long>(x) << 32) ^ static_cast<unsigned>(y);
+}
 int KeyX(long long k) { return static_cast<int>(k >> 32); }
 int KeyY(long long k) { return static_cast<int>(static_cast<unsigned>(k & 0xffffffff)); }
 
 // The epipolar curve: the click's ray at sampled depths, projected into image 1 (through the
 // distortion, so the curve is exact, not a straight line of the undistorted geometry). Only the
 // samples whose patch fits in image 1 are kept.
-std::vector<Eigen::Vector2d> EpipolarCurve(const GrayImage& image1, const Camera& camera, const Camera& camera1,
-                                           const Rigid3d& cam1_from_cam0, const Eigen::Vector2d& pixel0,
-                                           const NccOptions& o) {
+std::vector<Eigen::Vector2d> EpipolarCurve(const GrayImage& image1, const Camera& camera,
+                                           const Camera& camera1, const Rigid3d& cam1_from_cam0,
+                                           const Eigen::Vector2d& pixel0, const NccOptions& o) {
   const Eigen::Vector3d ray0 = camera.RayFromPixel(pixel0);
   const double baseline = std::max(1e-9, cam1_from_cam0.Center().norm());
   const double d_min = o.min_depth > 0 ? o.min_depth : 1e-3 * baseline;
@@ -121,15 +126,16 @@ std::vector<Eigen::Vector2d> EpipolarCurve(const GrayImage& image1, const Camera
 }
 
 // Every integer pixel within band_px of the curve, scored once.
-ScoreMap ScoreBand(const Template& tmpl, const GrayImage& image1, const std::vector<Eigen::Vector2d>& curve,
-                   const NccOptions& o) {
+ScoreMap ScoreBand(const Template& tmpl, const GrayImage& image1,
+                   const std::vector<Eigen::Vector2d>& curve, const NccOptions& o) {
   ScoreMap scores;
   const int band = static_cast<int>(std::ceil(o.band_px));
   Eigen::Vector2d last_kept(-1e9, -1e9);
   for (size_t i = 0; i < curve.size(); ++i) {
     if ((curve[i] - last_kept).norm() < 0.25) continue;  // dense samples: skip near-repeats
     last_kept = curve[i];
-    const int cx = static_cast<int>(std::lround(curve[i].x())), cy = static_cast<int>(std::lround(curve[i].y()));
+    const int cx = static_cast<int>(std::lround(curve[i].x())),
+              cy = static_cast<int>(std::lround(curve[i].y()));
     for (int dy = -band; dy <= band; ++dy)
       for (int dx = -band; dx <= band; ++dx) {
         if (std::hypot(cx + dx - curve[i].x(), cy + dy - curve[i].y()) > o.band_px) continue;
@@ -177,8 +183,9 @@ double SecondScore(const ScoreMap& scores, const BestPixel& b, double min_separa
 // Every distinct peak good enough to be the match, best first (greedy, min_peak_separation_px
 // apart), for the geometric choice among them when the facade repeats. The best pixel's peak is
 // `best_subpixel`, already refined.
-std::vector<NccPeak> DistinctPeaks(const ScoreMap& scores, const Template& tmpl, const GrayImage& image1,
-                                   const BestPixel& b, const Eigen::Vector2d& best_subpixel, const NccOptions& o) {
+std::vector<NccPeak> DistinctPeaks(const ScoreMap& scores, const Template& tmpl,
+                                   const GrayImage& image1, const BestPixel& b,
+                                   const Eigen::Vector2d& best_subpixel, const NccOptions& o) {
   std::vector<std::pair<double, std::pair<int, int>>> maxima;
   for (const auto& [k, s] : scores) {
     if (s < o.min_score) continue;
@@ -187,7 +194,8 @@ std::vector<NccPeak> DistinctPeaks(const ScoreMap& scores, const Template& tmpl,
     for (int dy = -1; dy <= 1 && local_max; ++dy)
       for (int dx = -1; dx <= 1 && local_max; ++dx) {
         const auto it = scores.find(PixelKey(x + dx, y + dy));
-        if ((dx || dy) && it != scores.end() && (it->second > s || (it->second == s && it->first < k)))
+        if ((dx || dy) && it != scores.end() &&
+            (it->second > s || (it->second == s && it->first < k)))
           local_max = false;
       }
     if (local_max) maxima.push_back({s, {x, y}});
@@ -200,14 +208,18 @@ std::vector<NccPeak> DistinctPeaks(const ScoreMap& scores, const Template& tmpl,
     if (static_cast<int>(peaks.size()) >= o.max_peaks) break;
     bool separate = true;
     for (const NccPeak& q : peaks)
-      if (std::hypot(xy.first - q.pixel.x(), xy.second - q.pixel.y()) < o.min_peak_separation_px) separate = false;
+      if (std::hypot(xy.first - q.pixel.x(), xy.second - q.pixel.y()) < o.min_peak_separation_px)
+        separate = false;
     if (!separate) continue;
     const bool is_best = xy.first == b.x && xy.second == b.y;
-    peaks.push_back({is_best ? best_subpixel : SubPixelPeak(tmpl, image1, xy.first, xy.second, o.patch_radius, s), s});
+    peaks.push_back({is_best ? best_subpixel
+                             : SubPixelPeak(tmpl, image1, xy.first, xy.second, o.patch_radius, s),
+                     s});
   }
   // The best pixel is a local maximum scoring best: it comes first whenever it is good enough.
   if (!peaks.empty() && peaks.front().pixel != best_subpixel) {
-    auto it = std::find_if(peaks.begin(), peaks.end(), [&](const NccPeak& q) { return q.pixel == best_subpixel; });
+    auto it = std::find_if(peaks.begin(), peaks.end(),
+                           [&](const NccPeak& q) { return q.pixel == best_subpixel; });
     if (it != peaks.end()) std::rotate(peaks.begin(), it, it + 1);
   }
   return peaks;
@@ -220,7 +232,8 @@ double PatchNcc(const GrayImage& image0, const Eigen::Vector2d& p0, const GrayIm
   const Template a = MakeTemplate(image0, p0, radius), b = MakeTemplate(image1, p1, radius);
   if (!a.ok || !b.ok) return -1;
   double dot = 0;
-  for (size_t i = 0; i < a.values.size(); ++i) dot += static_cast<double>(a.values[i]) * b.values[i];
+  for (size_t i = 0; i < a.values.size(); ++i)
+    dot += static_cast<double>(a.values[i]) * b.values[i];
   return dot;
 }
 
@@ -248,7 +261,8 @@ NccMatch MatchAlongEpipolar(const GrayImage& image0, const GrayImage& image1, co
     m.message = "the patch around the click is flat: nothing to match";
     return m;
   }
-  const std::vector<Eigen::Vector2d> curve = EpipolarCurve(image1, camera, camera1, cam1_from_cam0, pixel0, o);
+  const std::vector<Eigen::Vector2d> curve =
+      EpipolarCurve(image1, camera, camera1, cam1_from_cam0, pixel0, o);
   if (curve.empty()) {
     m.message = "the epipolar line of the click does not cross keyframe 1";
     return m;
@@ -264,12 +278,14 @@ NccMatch MatchAlongEpipolar(const GrayImage& image0, const GrayImage& image1, co
   m.peaks = DistinctPeaks(scores, tmpl, image1, b, m.pixel, o);
   if (best < o.min_score) {
     m.message = "no good match in keyframe 1 (best NCC " + std::to_string(best).substr(0, 5) +
-                " < " + std::to_string(o.min_score).substr(0, 4) + "): is the corner visible there?";
+                " < " + std::to_string(o.min_score).substr(0, 4) +
+                "): is the corner visible there?";
     return m;
   }
   if (second > o.max_second_ratio * best) {
-    m.message = "ambiguous match in keyframe 1 (two peaks, NCC " + std::to_string(best).substr(0, 5) +
-                " and " + std::to_string(second).substr(0, 5) + "): click a more distinctive corner";
+    m.message = "ambiguous match in keyframe 1 (two peaks, NCC " +
+                std::to_string(best).substr(0, 5) + " and " + std::to_string(second).substr(0, 5) +
+                "): click a more distinctive corner";
     return m;
   }
   m.ok = true;

@@ -179,8 +179,8 @@ struct NormalisedP3P {
 
 // False when the input fixes no pose: non-finite bearings, coincident or collinear points,
 // parallel bearings.
-bool Normalise(const std::array<Eigen::Vector3d, 3>& bearings_in_cam, const std::array<Eigen::Vector3d, 3>& x,
-               NormalisedP3P* n) {
+bool Normalise(const std::array<Eigen::Vector3d, 3>& bearings_in_cam,
+               const std::array<Eigen::Vector3d, 3>& x, NormalisedP3P* n) {
   const Vector3d* y = n->y;
   for (int i = 0; i < 3; ++i) n->y[i] = bearings_in_cam[i].normalized();
   for (int i = 0; i < 3; ++i)
@@ -236,7 +236,8 @@ bool DegenerateMember(const Matrix3d& D1, const Matrix3d& D2, Matrix3d* D0, Vect
 
 // Steps [3]-[5]: the distinct positive depth triples (at most four, normalised units) on the two
 // planes of D0, polished on the rigidity equations. Returns how many.
-int DepthsOnPlanes(const NormalisedP3P& n, const Matrix3d& D0, const Vector2d& best_mu, Vector3d lambdas[4]) {
+int DepthsOnPlanes(const NormalisedP3P& n, const Matrix3d& D0, const Vector2d& best_mu,
+                   Vector3d lambdas[4]) {
   // Split D0 into its two planes (step [3]): in an orthonormal basis (f1, f2) of the complement of
   // the null vector e3, D0 is a 2x2 indefinite form whose two zero rays span the planes with e3.
   const Vector3d e3 = NullVector(D0);

@@ -145,20 +145,23 @@ Hypothesis Score(const Camera& cam, const Rigid3d& pose, int held_out,
 
 // Why four correspondences cannot fix a pose (not finite, coincident, or the CAD points on one
 // line), for the user; empty when they can.
-std::string CheckCorrespondences(const std::array<Vector2d, 4>& pixels, const std::array<Vector3d, 4>& points_in_cad) {
+std::string CheckCorrespondences(const std::array<Vector2d, 4>& pixels,
+                                 const std::array<Vector3d, 4>& points_in_cad) {
   for (int i = 0; i < 4; ++i)
     if (!pixels[i].allFinite() || !points_in_cad[i].allFinite())
       return "correspondence " + std::to_string(i + 1) + " is not finite";
   double extent = 0;
   for (int i = 0; i < 4; ++i)
-    for (int j = i + 1; j < 4; ++j) extent = std::max(extent, (points_in_cad[i] - points_in_cad[j]).norm());
+    for (int j = i + 1; j < 4; ++j)
+      extent = std::max(extent, (points_in_cad[i] - points_in_cad[j]).norm());
   if (extent == 0) return "coincident points: the four CAD points are one point";
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) {
       const std::string pair = std::to_string(i + 1) + " and " + std::to_string(j + 1);
       if ((points_in_cad[i] - points_in_cad[j]).norm() <= 1e-6 * extent)
         return "coincident points: CAD points " + pair + " are the same point";
-      if ((pixels[i] - pixels[j]).norm() < 0.5) return "coincident points: clicks " + pair + " are on the same pixel";
+      if ((pixels[i] - pixels[j]).norm() < 0.5)
+        return "coincident points: clicks " + pair + " are on the same pixel";
     }
   if (Spread(points_in_cad) < 1e-6)
     return "collinear points: the four CAD points lie on one line; pick corners that span an area";
@@ -177,7 +180,8 @@ std::vector<Hypothesis> AllHypotheses(const Camera& camera, const std::array<Vec
       if (i != held_out) b[k] = bearings[i], x[k++] = points_in_cad[i];
     solutions.clear();
     SolveP3P(b, x, &solutions);
-    for (const Rigid3d& s : solutions) hypotheses.push_back(Score(camera, s, held_out, pixels, points_in_cad));
+    for (const Rigid3d& s : solutions)
+      hypotheses.push_back(Score(camera, s, held_out, pixels, points_in_cad));
   }
   return hypotheses;
 }
@@ -186,7 +190,8 @@ std::vector<Hypothesis> AllHypotheses(const Camera& camera, const std::array<Vec
 // held-out point within the limit. Refining each of them on all four points and keeping the
 // lowest cost (rather than refining only the best predictor) avoids ending in the mirrored local
 // minimum of a planar target.
-std::vector<const Hypothesis*> Candidates(const std::vector<Hypothesis>& in_front, double limit, bool* fallback) {
+std::vector<const Hypothesis*> Candidates(const std::vector<Hypothesis>& in_front, double limit,
+                                          bool* fallback) {
   std::vector<const Hypothesis*> candidates;
   for (const Hypothesis& h : in_front)
     if (h.max_px <= limit) candidates.push_back(&h);
@@ -213,8 +218,8 @@ struct Refined {
   double max_px = INFINITY;  // largest residual of the four
 };
 Refined RefineBest(const Camera& camera, const std::vector<const Hypothesis*>& candidates,
-                   const std::array<Vector2d, 4>& pixels, const std::array<Vector3d, 4>& points_in_cad,
-                   int iterations) {
+                   const std::array<Vector2d, 4>& pixels,
+                   const std::array<Vector3d, 4>& points_in_cad, int iterations) {
   Refined best;
   double best_cost = INFINITY;
   for (const Hypothesis* h : candidates) {
@@ -224,7 +229,8 @@ Refined RefineBest(const Camera& camera, const std::vector<const Hypothesis*>& c
     if (rh.squaredNorm() < best_cost * (1 - 1e-6) - 1e-12) {
       best_cost = rh.squaredNorm(), best.chosen = h, best.pose = pose, best.r = rh;
       best.max_px = 0;
-      for (int i = 0; i < 4; ++i) best.max_px = std::max(best.max_px, best.r.segment<2>(2 * i).norm());
+      for (int i = 0; i < 4; ++i)
+        best.max_px = std::max(best.max_px, best.r.segment<2>(2 * i).norm());
     }
   }
   return best;
@@ -245,7 +251,8 @@ PoseFromFourReport EstimatePoseFromFour(const Camera& camera,
   if (Status s = options.Check(); !s) return fail(s.error().message);
   if (const std::string bad = camera.Validate(); !bad.empty())
     return fail("invalid camera: " + bad);
-  if (const std::string bad = CheckCorrespondences(pixels, points_in_cad); !bad.empty()) return fail(bad);
+  if (const std::string bad = CheckCorrespondences(pixels, points_in_cad); !bad.empty())
+    return fail(bad);
 
   std::array<Vector3d, 4> bearings;
   std::array<Vector2d, 4> normalized;
@@ -283,7 +290,8 @@ PoseFromFourReport EstimatePoseFromFour(const Camera& camera,
 
   bool fallback = false;
   const std::vector<const Hypothesis*> candidates = Candidates(in_front, limit, &fallback);
-  const Refined best = RefineBest(camera, candidates, pixels, points_in_cad, options.refine_iterations);
+  const Refined best =
+      RefineBest(camera, candidates, pixels, points_in_cad, options.refine_iterations);
   if (best.chosen == nullptr || (fallback && !(best.max_px <= limit))) {
     const Hypothesis& h = *best_in_front;
     report.cam_from_cad = h.pose;
@@ -291,8 +299,8 @@ PoseFromFourReport EstimatePoseFromFour(const Camera& camera,
     std::ostringstream s;
     s << "no hypothesis explains the fourth point: the best of " << hypotheses.size()
       << " P3P poses reprojects point " << h.held_out + 1 << " " << h.held_out_px
-      << " px from its click, and " << best.max_px << " px after refining on all four (limit " << limit
-      << " px); check the click order";
+      << " px from its click, and " << best.max_px << " px after refining on all four (limit "
+      << limit << " px); check the click order";
     return fail(s.str());
   }
   report.fourth_point_error_px = best.chosen->held_out_px;

@@ -44,7 +44,8 @@ struct ClickReprojection {
   bool operator()(const T* log_s, const T* q_xyzw, const T* t, T* r) const {
     const Eigen::Map<const Eigen::Quaternion<T>> q(q_xyzw);
     const Eigen::Matrix<T, 3, 1> t_v = Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t);
-    const Eigen::Matrix<T, 3, 1> p_map = ceres::exp(-log_s[0]) * (q.conjugate() * (x_cad.cast<T>() - t_v));
+    const Eigen::Matrix<T, 3, 1> p_map =
+        ceres::exp(-log_s[0]) * (q.conjugate() * (x_cad.cast<T>() - t_v));
     const Eigen::Matrix<T, 3, 1> p =
         cam_from_map.rotation.cast<T>() * p_map + cam_from_map.translation.cast<T>();
     if (p.z() <= T(0)) return false;
@@ -67,7 +68,6 @@ double ClickRms(const RefineInput& in, const Sim3d& cad_from_map, const Rigid3d&
   return std::sqrt(sum / 4);
 }
 
-
 // A fixed-seed subset keeps the cost bounded at site scale and the result reproducible.
 std::vector<int> Subset(size_t n, int max_points, std::uint64_t seed) {
   std::vector<int> order(n);
@@ -83,7 +83,8 @@ std::vector<int> Subset(size_t n, int max_points, std::uint64_t seed) {
 
 // Per-point inverse sigma: surface_sigma at the median reference depth, proportional to depth
 // (monocular points are uncertain in proportion to it); surface_sigma alone without depths.
-std::vector<double> InverseSigmas(const RefineInput& in, const RefineOptions& o, const std::vector<int>& order) {
+std::vector<double> InverseSigmas(const RefineInput& in, const RefineOptions& o,
+                                  const std::vector<int>& order) {
   std::vector<double> inv_sigma(order.size(), 1.0 / o.surface_sigma_m);
   if (in.reference_depth.size() == in.points_in_map.size()) {
     std::vector<double> depths;
@@ -100,8 +101,10 @@ std::vector<double> InverseSigmas(const RefineInput& in, const RefineOptions& o,
 
 // The CAD surface closest to each point of `order` under `current`, within `gate`. The queries
 // are independent and thread-safe: they are split over the threads.
-std::vector<std::optional<SurfacePoint>> ClosestSurfaces(const RefineInput& in, const std::vector<int>& order,
-                                                         const Sim3d& current, double gate, int threads) {
+std::vector<std::optional<SurfacePoint>> ClosestSurfaces(const RefineInput& in,
+                                                         const std::vector<int>& order,
+                                                         const Sim3d& current, double gate,
+                                                         int threads) {
   std::vector<std::optional<SurfacePoint>> closest(order.size());
   std::vector<std::thread> pool;
   for (int th = 0; th < threads; ++th)
@@ -122,7 +125,8 @@ struct SimParameters {
 
 // Adds a point-to-plane residual for every point that found a surface; returns how many.
 int AddSurfaceResiduals(ceres::Problem& problem, const RefineInput& in, const RefineOptions& o,
-                        const std::vector<int>& order, const std::vector<std::optional<SurfacePoint>>& closest,
+                        const std::vector<int>& order,
+                        const std::vector<std::optional<SurfacePoint>>& closest,
                         const std::vector<double>& inv_sigma, bool late, const SimParameters& x) {
   int residuals = 0;
   for (size_t k = 0; k < order.size(); ++k) {
@@ -134,7 +138,8 @@ int AddSurfaceResiduals(ceres::Problem& problem, const RefineInput& in, const Re
             new PointToPlane{in.points_in_map[idx], s->point, s->normal, inv_sigma[k]}),
         // Cauchy while far; a redescending Tukey loss once close, so that systematic as-built
         // deviations (reveals of windows built wider) stop pulling instead of pulling weakly.
-        late ? static_cast<ceres::LossFunction*>(new ceres::TukeyLoss(o.tukey_sigmas)) : new ceres::CauchyLoss(1.0),
+        late ? static_cast<ceres::LossFunction*>(new ceres::TukeyLoss(o.tukey_sigmas))
+             : new ceres::CauchyLoss(1.0),
         x.log_s, x.q, x.t);
     ++residuals;
   }
@@ -142,12 +147,14 @@ int AddSurfaceResiduals(ceres::Problem& problem, const RefineInput& in, const Re
 }
 
 // Adds the reprojections of the four clicked CAD points in keyframes 0 and 1.
-void AddClickResiduals(ceres::Problem& problem, const RefineInput& in, const RefineOptions& o, const SimParameters& x) {
+void AddClickResiduals(ceres::Problem& problem, const RefineInput& in, const RefineOptions& o,
+                       const SimParameters& x) {
   for (int k = 0; k < 2; ++k)
     for (int i = 0; i < 4; ++i)
       problem.AddResidualBlock(
           new ceres::AutoDiffCostFunction<ClickReprojection, 2, 1, 4, 3>(new ClickReprojection{
-              in.cad_points[i], k == 0 ? in.pixels0[i] : in.pixels1[i], k == 0 ? in.cam0_from_map : in.cam1_from_map,
+              in.cad_points[i], k == 0 ? in.pixels0[i] : in.pixels1[i],
+              k == 0 ? in.cam0_from_map : in.cam1_from_map,
               k == 0 || !in.camera1 ? *in.camera : *in.camera1, 1.0 / o.click_sigma_px}),
           new ceres::CauchyLoss(1.0), x.log_s, x.q, x.t);
 }
@@ -157,7 +164,8 @@ void AddClickResiduals(ceres::Problem& problem, const RefineInput& in, const Ref
 void EstimateUncertainty(ceres::Problem& problem, const SimParameters& x, RefineReport& report) {
   ceres::Covariance::Options co;
   ceres::Covariance covariance(co);
-  std::vector<std::pair<const double*, const double*>> blocks = {{x.log_s, x.log_s}, {x.q, x.q}, {x.t, x.t}};
+  std::vector<std::pair<const double*, const double*>> blocks = {
+      {x.log_s, x.log_s}, {x.q, x.q}, {x.t, x.t}};
   if (covariance.Compute(blocks, &problem)) {
     double var_log_s = 0;
     covariance.GetCovarianceBlock(x.log_s, x.log_s, &var_log_s);
@@ -174,7 +182,8 @@ void EstimateUncertainty(ceres::Problem& problem, const SimParameters& x, Refine
 
 // The report's fit statistics at report.cad_from_map: surface distances of the points of `order`
 // (median, inliers within 3 sigma and their RMS) and the clicks' reprojection RMS.
-void MeasureFit(const RefineInput& in, const RefineOptions& o, const std::vector<int>& order, RefineReport& report) {
+void MeasureFit(const RefineInput& in, const RefineOptions& o, const std::vector<int>& order,
+                RefineReport& report) {
   std::vector<double> distances;
   for (int idx : order) {
     const auto s = in.scene->Closest(report.cad_from_map * in.points_in_map[idx], 1.0);
@@ -208,18 +217,21 @@ RefineReport RefineOnce(const RefineInput& in, const Sim3d& initial, const Refin
   n_outer = std::max(1, n_outer);
   const std::vector<double> inv_sigma = InverseSigmas(in, o, order);
   for (int outer = 0; outer < n_outer; ++outer) {
-    const double gate = o.initial_gate_m *
-                        std::pow(o.final_gate_m / o.initial_gate_m, n_outer > 1 ? double(outer) / (n_outer - 1) : 1.0);
+    const double gate =
+        o.initial_gate_m * std::pow(o.final_gate_m / o.initial_gate_m,
+                                    n_outer > 1 ? double(outer) / (n_outer - 1) : 1.0);
     const Sim3d current(std::exp(log_s), q, t);
     // A diverged estimate must not reach the query threads (Closest checks its input and throws).
-    if (!std::isfinite(current.scale) || !current.translation.allFinite() || !q.coeffs().allFinite()) {
+    if (!std::isfinite(current.scale) || !current.translation.allFinite() ||
+        !q.coeffs().allFinite()) {
       report.message = "the refinement diverged (non-finite estimate)";
       return report;
     }
     const bool late = outer >= n_outer - o.tukey_iterations;
     ceres::Problem problem;
     const SimParameters x{&log_s, q.coeffs().data(), t.data()};
-    const std::vector<std::optional<SurfacePoint>> closest = ClosestSurfaces(in, order, current, gate, threads);
+    const std::vector<std::optional<SurfacePoint>> closest =
+        ClosestSurfaces(in, order, current, gate, threads);
     const int residuals = AddSurfaceResiduals(problem, in, o, order, closest, inv_sigma, late, x);
     AddClickResiduals(problem, in, o, x);
     if (residuals < 10) {
@@ -265,7 +277,8 @@ RefineReport RefineCadFromMap(const RefineInput& in, const Sim3d& initial, const
   // Scale starts about the anchor: the anchor keeps its CAD position, scale varies.
   std::vector<double> factors = {1.0};
   if (o.scale_search_range > 0 && o.scale_search_step > 0)
-    for (double f = o.scale_search_step; f <= o.scale_search_range + 1e-12; f += o.scale_search_step)
+    for (double f = o.scale_search_step; f <= o.scale_search_range + 1e-12;
+         f += o.scale_search_step)
       factors.insert(factors.end(), {1.0 + f, 1.0 - f});
   std::vector<RefineReport> trial(factors.size());
   // The scale may move 5 % beyond the searched range, no further.
@@ -277,8 +290,10 @@ RefineReport RefineCadFromMap(const RefineInput& in, const Sim3d& initial, const
     const Eigen::Vector3d anchor_cad = initial * in.anchor_in_map;
     auto run = [&](size_t i) {
       const double s = initial.scale * factors[i];
-      const Sim3d start(s, initial.rotation, anchor_cad - s * (initial.rotation * in.anchor_in_map));
-      trial[i] = RefineOnce(in, start, o, search, o.search_iterations, false, 1, min_log_s, max_log_s);
+      const Sim3d start(s, initial.rotation,
+                        anchor_cad - s * (initial.rotation * in.anchor_in_map));
+      trial[i] =
+          RefineOnce(in, start, o, search, o.search_iterations, false, 1, min_log_s, max_log_s);
     };
     std::vector<std::thread> pool;
     const size_t threads = std::max(1, o.threads);
@@ -297,7 +312,8 @@ RefineReport RefineCadFromMap(const RefineInput& in, const Sim3d& initial, const
          trial[i].rms_inlier_distance_m < trial[best].rms_inlier_distance_m))
       best = i;
   }
-  const Sim3d start = factors.size() > 1 && trial[best].success ? trial[best].cad_from_map : initial;
+  const Sim3d start =
+      factors.size() > 1 && trial[best].success ? trial[best].cad_from_map : initial;
   const std::vector<int> order = Subset(in.points_in_map.size(), o.max_points, o.seed);
   if (order.size() < 10) {
     RefineReport r;
@@ -306,9 +322,10 @@ RefineReport RefineCadFromMap(const RefineInput& in, const Sim3d& initial, const
   }
   // The chosen start has converged on the search subset: the full run needs no 2 m gate.
   RefineOptions full = o;
-  if (factors.size() > 1 && trial[best].success) full.initial_gate_m = std::max(o.final_gate_m, 0.5);
-  RefineReport report =
-      RefineOnce(in, start, full, order, o.outer_iterations, true, std::max(1, o.threads), min_log_s, max_log_s);
+  if (factors.size() > 1 && trial[best].success)
+    full.initial_gate_m = std::max(o.final_gate_m, 0.5);
+  RefineReport report = RefineOnce(in, start, full, order, o.outer_iterations, true,
+                                   std::max(1, o.threads), min_log_s, max_log_s);
   report.scale_starts = static_cast<int>(factors.size());
   report.chosen_scale_factor = factors[best];
   return report;

@@ -24,7 +24,8 @@ double Ms(Clock::time_point since) {
 struct DepthRange {
   double lo = 1e300, hi = 0, median = 0;
 };
-DepthRange DepthPrior(const SlamMap& map, const Keyframe& kf0, const Eigen::Vector2d& pixel, double radius_px) {
+DepthRange DepthPrior(const SlamMap& map, const Keyframe& kf0, const Eigen::Vector2d& pixel,
+                      double radius_px) {
   DepthRange d;
   std::vector<double> depths;
   for (const MapPoint& p : map.points)
@@ -52,7 +53,8 @@ struct ClickedView {
 
 // Fills `view`, and the report's part counts and keyframe0, for the clicked keyframe (which the
 // map has). An error when its part is a single keyframe or its camera is missing.
-Status SelectClickedView(const SlamMap& whole, std::int64_t clicked, RegistrationReport& r, ClickedView& view) {
+Status SelectClickedView(const SlamMap& whole, std::int64_t clicked, RegistrationReport& r,
+                         ClickedView& view) {
   const std::vector<int> parts = KeyframeParts(whole);
   r.map_parts = PartCount(parts);
   view.map = &whole;
@@ -64,7 +66,9 @@ Status SelectClickedView(const SlamMap& whole, std::int64_t clicked, Registratio
     view.part_map = SubMap(whole, keep);
     view.map = &view.part_map;
     if (view.part_map.keyframes.size() < 2)
-      return Error{"keyframe " + std::to_string(clicked) + " shares no map point with any other keyframe: click in a keyframe of the map's main part"};
+      return Error{"keyframe " + std::to_string(clicked) +
+                   " shares no map point with any other keyframe: click in a keyframe of the map's "
+                   "main part"};
   }
   const SlamMap& map = *view.map;
   r.part_keyframes = static_cast<int>(map.keyframes.size());
@@ -75,8 +79,8 @@ Status SelectClickedView(const SlamMap& whole, std::int64_t clicked, Registratio
   r.keyframe0 = kf0.id;
   view.camera = map.FindCamera(kf0.camera_id);
   if (!view.camera)
-    return Error{"keyframe " + std::to_string(kf0.id) + ": its camera " + std::to_string(kf0.camera_id) +
-                 " is not in the map"};
+    return Error{"keyframe " + std::to_string(kf0.id) + ": its camera " +
+                 std::to_string(kf0.camera_id) + " is not in the map"};
   return Ok{};
 }
 
@@ -84,14 +88,17 @@ Status SelectClickedView(const SlamMap& whole, std::int64_t clicked, Registratio
 Status CheckClicks(const RegistrationClicks& clicks, const Camera& cam, std::int64_t kf0) {
   for (int i = 0; i < 4; ++i) {
     if (!cam.IsInside(clicks.pixels[i]))
-      return Error{"click " + std::to_string(i + 1) + " (" + std::to_string(clicks.pixels[i].x()) + ", " +
-                   std::to_string(clicks.pixels[i].y()) + ") is outside keyframe " + std::to_string(kf0) + " (" +
-                   std::to_string(cam.width) + "x" + std::to_string(cam.height) + ")"};
+      return Error{"click " + std::to_string(i + 1) + " (" + std::to_string(clicks.pixels[i].x()) +
+                   ", " + std::to_string(clicks.pixels[i].y()) + ") is outside keyframe " +
+                   std::to_string(kf0) + " (" + std::to_string(cam.width) + "x" +
+                   std::to_string(cam.height) + ")"};
     for (int j = 0; j < i; ++j) {
       if ((clicks.pixels[i] - clicks.pixels[j]).norm() < 2.0)
-        return Error{"clicks " + std::to_string(j + 1) + " and " + std::to_string(i + 1) + " are the same pixel"};
+        return Error{"clicks " + std::to_string(j + 1) + " and " + std::to_string(i + 1) +
+                     " are the same pixel"};
       if ((clicks.cad_points[i] - clicks.cad_points[j]).norm() < 1e-3)
-        return Error{"CAD points " + std::to_string(j + 1) + " and " + std::to_string(i + 1) + " are the same point"};
+        return Error{"CAD points " + std::to_string(j + 1) + " and " + std::to_string(i + 1) +
+                     " are the same point"};
     }
   }
   return Ok{};
@@ -99,8 +106,9 @@ Status CheckClicks(const RegistrationClicks& clicks, const Camera& cam, std::int
 
 // The second-view search's input: the clicks, and per corner the NCC depth range and prior depth
 // from the map points seen near it in keyframe 0.
-SecondViewInput SecondViewInputFor(const RegistrationInput& in, const SlamMap& map, const Keyframe& kf0,
-                                   const GrayImage& image0, const RegistrationOptions& o) {
+SecondViewInput SecondViewInputFor(const RegistrationInput& in, const SlamMap& map,
+                                   const Keyframe& kf0, const GrayImage& image0,
+                                   const RegistrationOptions& o) {
   SecondViewInput sv;
   sv.map = &map;
   sv.keyframe0 = kf0.id;
@@ -141,8 +149,8 @@ bool AlignPaper(const RegistrationClicks& clicks, RegistrationReport& r) {
 
 // The refinement's input: every map point (with its reference-keyframe depth) and both
 // keyframes' clicks, anchored at the centre of the four triangulated corners.
-RefineInput RefineInputFor(const RegistrationInput& in, const SlamMap& map, const Keyframe& kf0, const Camera& cam,
-                           const Keyframe& kf1, const RegistrationReport& r) {
+RefineInput RefineInputFor(const RegistrationInput& in, const SlamMap& map, const Keyframe& kf0,
+                           const Camera& cam, const Keyframe& kf1, const RegistrationReport& r) {
   RefineInput ri;
   ri.camera = &cam;
   ri.scene = in.cad;
@@ -159,7 +167,8 @@ RefineInput RefineInputFor(const RegistrationInput& in, const SlamMap& map, cons
   ri.cam1_from_map = kf1.cam_from_world;
   ri.camera1 = map.FindCamera(kf1.camera_id);
   const std::array<Triangulated, 4>& p = r.triangulated;
-  ri.anchor_in_map = 0.25 * (p[0].point_in_world + p[1].point_in_world + p[2].point_in_world + p[3].point_in_world);
+  ri.anchor_in_map = 0.25 * (p[0].point_in_world + p[1].point_in_world + p[2].point_in_world +
+                             p[3].point_in_world);
   return ri;
 }
 
@@ -176,7 +185,8 @@ Result<RegistrationClicks> ReadClicksJson(const std::filesystem::path& file) {
     if (j.contains("keyframe") && j["keyframe"].is_string()) {
       c.image = j["keyframe"].get<std::string>();
     } else if (j.contains("keyframe") && !j["keyframe"].is_number_integer()) {
-      return Error{file.string() + ": \"keyframe\" must be an integer keyframe id or an image name"};
+      return Error{file.string() +
+                   ": \"keyframe\" must be an integer keyframe id or an image name"};
     } else {
       c.keyframe = j.value("keyframe", std::int64_t{0});
     }
@@ -186,13 +196,15 @@ Result<RegistrationClicks> ReadClicksJson(const std::filesystem::path& file) {
       c.image = j["image"].get<std::string>();
     }
     if (!j.contains("keyframe") && !j.contains("image"))
-      return Error{file.string() + ": name the clicked keyframe: \"keyframe\": ID or \"image\": NAME"};
+      return Error{file.string() +
+                   ": name the clicked keyframe: \"keyframe\": ID or \"image\": NAME"};
     const auto& pts = j.at("cad_points");
     const auto& px = j.at("pixels");
     if (pts.size() != 4 || px.size() != 4)
       return Error{file.string() + ": expected exactly 4 cad_points and 4 pixels"};
     for (int i = 0; i < 4; ++i) {
-      c.cad_points[i] = {pts[i].at(0).get<double>(), pts[i].at(1).get<double>(), pts[i].at(2).get<double>()};
+      c.cad_points[i] = {pts[i].at(0).get<double>(), pts[i].at(1).get<double>(),
+                         pts[i].at(2).get<double>()};
       c.pixels[i] = {px[i].at(0).get<double>(), px[i].at(1).get<double>()};
       if (!c.cad_points[i].allFinite() || !c.pixels[i].allFinite())
         return Error{file.string() + ": click " + std::to_string(i + 1) + " is not finite"};
@@ -220,13 +232,15 @@ Result<std::int64_t> ResolveClickedKeyframe(const RegistrationClicks& c, const S
   auto some = [&map]() {
     std::string names;
     for (std::size_t k = 0; k < map.keyframes.size() && k < 3; ++k)
-      names += (k ? ", " : "") + std::to_string(map.keyframes[k].id) + " (" + map.keyframes[k].image + ")";
+      names += (k ? ", " : "") + std::to_string(map.keyframes[k].id) + " (" +
+               map.keyframes[k].image + ")";
     return " (the map has " + std::to_string(map.keyframes.size()) + " keyframes: " + names +
            (map.keyframes.size() > 3 ? ", ..." : "") + ")";
   };
   if (c.image.empty()) {
     if (map.FindKeyframe(c.keyframe)) return c.keyframe;
-    return Error{"the clicks name keyframe " + std::to_string(c.keyframe) + ", which the map does not have" + some()};
+    return Error{"the clicks name keyframe " + std::to_string(c.keyframe) +
+                 ", which the map does not have" + some()};
   }
   for (const Keyframe& k : map.keyframes)
     if (k.image == c.image) return k.id;
@@ -238,7 +252,8 @@ Result<std::int64_t> ResolveClickedKeyframe(const RegistrationClicks& c, const S
   if (found.size() > 1)
     return Error{"the clicks name image " + c.image + ", and " + std::to_string(found.size()) +
                  " keyframes have that file name: give its path as the map stores it"};
-  return Error{"the clicks name image " + c.image + ", which no keyframe of the map shows" + some()};
+  return Error{"the clicks name image " + c.image + ", which no keyframe of the map shows" +
+               some()};
 }
 
 RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOptions& o) {
@@ -251,14 +266,17 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
     return r;
   };
   if (const Status s = o.Check(); !s) return fail(s.error().message);
-  if (o.method != "paper" && o.method != "refined") return fail("unknown method '" + o.method + "' (paper, refined)");
+  if (o.method != "paper" && o.method != "refined")
+    return fail("unknown method '" + o.method + "' (paper, refined)");
   const SlamMap& whole = *in.map;
-  if (whole.keyframes.size() < 2) return fail("the map has fewer than 2 keyframes: registration needs two");
+  if (whole.keyframes.size() < 2)
+    return fail("the map has fewer than 2 keyframes: registration needs two");
   // Keyframe 0 is the clicked one; the second is chosen by overlap below.
   const Result<std::int64_t> clicked = ResolveClickedKeyframe(in.clicks, whole);
   if (!clicked) return fail(clicked.error().message);
   ClickedView view;
-  if (const Status s = SelectClickedView(whole, *clicked, r, view); !s) return fail(s.error().message);
+  if (const Status s = SelectClickedView(whole, *clicked, r, view); !s)
+    return fail(s.error().message);
   const SlamMap& map = *view.map;
   const Keyframe& kf0 = *view.keyframe;
   const Camera* cam = view.camera;
@@ -266,9 +284,11 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
 
   // 1. The first keyframe's pose in the CAD frame (P3P + fourth point + refinement).
   auto t = Clock::now();
-  r.first_keyframe_pose = EstimatePoseFromFour(*cam, in.clicks.pixels, in.clicks.cad_points, o.pose);
+  r.first_keyframe_pose =
+      EstimatePoseFromFour(*cam, in.clicks.pixels, in.clicks.cad_points, o.pose);
   r.timings_ms["p3p"] = Ms(t);
-  if (!r.first_keyframe_pose.success) return fail("first keyframe pose: " + r.first_keyframe_pose.message);
+  if (!r.first_keyframe_pose.success)
+    return fail("first keyframe pose: " + r.first_keyframe_pose.message);
 
   // 2. The second keyframe, chosen by overlap, and NCC matches of the four clicks in it along the
   // epipolar curves, chosen among their peaks by the CAD quadrilateral (second_view.hpp).
@@ -279,8 +299,8 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
     return fail((in.images_dir / kf0.image).string() + ": image size does not match the camera");
   r.timings_ms["load_images"] = Ms(t);
   t = Clock::now();
-  const SecondViewChoice choice =
-      ChooseSecondView(SecondViewInputFor(in, map, kf0, *image0, o), o.second_view, o.ncc, o.triangulation);
+  const SecondViewChoice choice = ChooseSecondView(SecondViewInputFor(in, map, kf0, *image0, o),
+                                                   o.second_view, o.ncc, o.triangulation);
   r.second_view_candidates = choice.candidates;
   r.timings_ms["ncc"] = Ms(t);
   if (!choice.ok) return fail(choice.message);
@@ -293,12 +313,14 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
   // 3. The four corners triangulated in the SLAM frame (by the choice above), and 4. Horn's
   // similarity on them: the paper's alignment.
   if (!AlignPaper(in.clicks, r))
-    return fail("the four points are degenerate (collinear or coincident): click four corners of one face");
+    return fail(
+        "the four points are degenerate (collinear or coincident): click four corners of one face");
 
   // 5. Beyond the paper: refine against every map point and both keyframes' clicks.
   if (o.method == "refined" || o.compute_both) {
     t = Clock::now();
-    r.refine = RefineCadFromMap(RefineInputFor(in, map, kf0, *cam, kf1, r), r.cad_from_map_paper, o.refine);
+    r.refine = RefineCadFromMap(RefineInputFor(in, map, kf0, *cam, kf1, r), r.cad_from_map_paper,
+                                o.refine);
     r.timings_ms["refine"] = Ms(t);
     if (o.method == "refined") {
       if (!r.refine.success) return fail("refinement: " + r.refine.message);

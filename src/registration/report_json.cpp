@@ -24,8 +24,9 @@ std::string RegistrationReportJson(const RegistrationReport& r) {
                    {"peaks", r.matches[i].peaks.size()},
                    {"peak_used", r.peak_used[i]}});
     tri.push_back({{"parallax_deg", r.triangulated[i].parallax_deg},
-                   {"reprojection_px", {r.triangulated[i].reprojection_error_px.x(),
-                                        r.triangulated[i].reprojection_error_px.y()}}});
+                   {"reprojection_px",
+                    {r.triangulated[i].reprojection_error_px.x(),
+                     r.triangulated[i].reprojection_error_px.y()}}});
   }
   json second = json::array();
   for (const SecondViewCandidate& c : r.second_view_candidates) {

@@ -20,7 +20,8 @@ std::string Fixed(double v, int digits) {
 std::string NameKeyframe(std::string message, std::int64_t id) {
   const std::string generic = "keyframe 1";
   const std::size_t at = message.find(generic);
-  if (at != std::string::npos) message.replace(at, generic.size(), "keyframe " + std::to_string(id));
+  if (at != std::string::npos)
+    message.replace(at, generic.size(), "keyframe " + std::to_string(id));
   return message;
 }
 
@@ -56,8 +57,9 @@ struct ClickedView {
 // Loads the candidate's image and matches the four clicks into it, triangulating every peak.
 // False, with the candidate's message set, when the image is unusable or a corner has no
 // triangulable peak; `found` keeps whatever was matched up to then.
-bool MatchCorners(const SecondViewInput& in, const ClickedView& view0, const NccOptions& ncc_options,
-                  const TriangulationOptions& triangulation, SecondViewCandidate& cand, CandidateMatches& found) {
+bool MatchCorners(const SecondViewInput& in, const ClickedView& view0,
+                  const NccOptions& ncc_options, const TriangulationOptions& triangulation,
+                  SecondViewCandidate& cand, CandidateMatches& found) {
   const SlamMap& map = *in.map;
   const Keyframe* kf0 = view0.keyframe;
   const Keyframe* kf1 = map.FindKeyframe(cand.keyframe);
@@ -74,23 +76,26 @@ bool MatchCorners(const SecondViewInput& in, const ClickedView& view0, const Ncc
   }
   if (image1->width != cam1->width || image1->height != cam1->height) {
     cand.message = path.string() + ": image is " + std::to_string(image1->width) + "x" +
-                   std::to_string(image1->height) + ", its camera " + std::to_string(cam1->width) + "x" +
-                   std::to_string(cam1->height);
+                   std::to_string(image1->height) + ", its camera " + std::to_string(cam1->width) +
+                   "x" + std::to_string(cam1->height);
     return false;
   }
   const Rigid3d cam1_from_cam0 = kf1->cam_from_world * kf0->cam_from_world.inverse();
   for (int i = 0; i < 4; ++i) {
     NccOptions ncc = ncc_options;
     if (in.max_depth[i] > 0) ncc.min_depth = in.min_depth[i], ncc.max_depth = in.max_depth[i];
-    found.matches[i] = MatchAlongEpipolar(*in.image0, *image1, *view0.camera, *cam1, cam1_from_cam0, in.pixels0[i], ncc);
-    std::string why = found.matches[i].peaks.empty() ? NameKeyframe(found.matches[i].message, cand.keyframe) : "";
+    found.matches[i] = MatchAlongEpipolar(*in.image0, *image1, *view0.camera, *cam1, cam1_from_cam0,
+                                          in.pixels0[i], ncc);
+    std::string why =
+        found.matches[i].peaks.empty() ? NameKeyframe(found.matches[i].message, cand.keyframe) : "";
     for (const NccPeak& peak : found.matches[i].peaks) {
       Triangulated t = TriangulateTwoView(*view0.camera, kf0->cam_from_world, in.pixels0[i], *cam1,
                                           kf1->cam_from_world, peak.pixel, triangulation);
       if (!t.ok && why.empty()) why = t.message;
       found.points[i].push_back(t);
     }
-    if (std::none_of(found.points[i].begin(), found.points[i].end(), [](const Triangulated& t) { return t.ok; })) {
+    if (std::none_of(found.points[i].begin(), found.points[i].end(),
+                     [](const Triangulated& t) { return t.ok; })) {
       cand.message = "corner " + std::to_string(i + 1) + ": " + why;
       return false;
     }
@@ -100,7 +105,8 @@ bool MatchCorners(const SecondViewInput& in, const ClickedView& view0, const Ncc
 
 // Mean |log| ratio of the points' keyframe-0 depths to the map's prior depths, over the corners
 // that have a prior (0 when none has).
-double DepthError(const Keyframe& kf0, const std::array<Eigen::Vector3d, 4>& p, const std::array<double, 4>& prior) {
+double DepthError(const Keyframe& kf0, const std::array<Eigen::Vector3d, 4>& p,
+                  const std::array<double, 4>& prior) {
   double error = 0;
   int priors = 0;
   for (int i = 0; i < 4; ++i)
@@ -115,8 +121,9 @@ double DepthError(const Keyframe& kf0, const std::array<Eigen::Vector3d, 4>& p, 
 
 // Tries every combination of the corners' peaks in candidate c (at most max_peaks^4) and keeps,
 // in `solutions`, those whose four points form the CAD quadrilateral up to a similarity.
-void CombinePeaks(const SecondViewInput& in, const Keyframe& kf0, std::size_t c, const CandidateMatches& found,
-                  const SecondViewOptions& o, SecondViewCandidate& cand, std::vector<Solution>& solutions) {
+void CombinePeaks(const SecondViewInput& in, const Keyframe& kf0, std::size_t c,
+                  const CandidateMatches& found, const SecondViewOptions& o,
+                  SecondViewCandidate& cand, std::vector<Solution>& solutions) {
   const double cad_size = MaxPairwiseDistance(in.cad_points);
   const std::array<std::vector<Triangulated>, 4>& points = found.points;
   std::array<int, 4> pick{};
@@ -130,13 +137,15 @@ void CombinePeaks(const SecondViewInput& in, const Keyframe& kf0, std::size_t c,
     }
     if (usable) {
       ++cand.combinations;
-      const std::vector<Eigen::Vector3d> a(p.begin(), p.end()), b(in.cad_points.begin(), in.cad_points.end());
+      const std::vector<Eigen::Vector3d> a(p.begin(), p.end()),
+          b(in.cad_points.begin(), in.cad_points.end());
       if (const auto horn = EstimateSimilarityHorn(a, b)) {
         double sum = 0;
         for (int i = 0; i < 4; ++i) sum += (*horn * p[i] - in.cad_points[i]).squaredNorm();
         const double rel = std::sqrt(sum / 4) / cad_size;
         best_rel = std::min(best_rel, rel);
-        if (rel <= o.max_quad_residual_rel) solutions.push_back({c, pick, p, rel, DepthError(kf0, p, in.prior_depth), 0});
+        if (rel <= o.max_quad_residual_rel)
+          solutions.push_back({c, pick, p, rel, DepthError(kf0, p, in.prior_depth), 0});
       }
     }
     int i = 0;
@@ -144,9 +153,10 @@ void CombinePeaks(const SecondViewInput& in, const Keyframe& kf0, std::size_t c,
     if (i == 4) break;
   }
   if (best_rel > o.max_quad_residual_rel)
-    cand.message = "no combination of the corners' matches forms the clicked quadrilateral (best residual " +
-                   Fixed(100 * best_rel, 1) + " % of its size, at most " + Fixed(100 * o.max_quad_residual_rel, 1) +
-                   " %)";
+    cand.message =
+        "no combination of the corners' matches forms the clicked quadrilateral (best residual " +
+        Fixed(100 * best_rel, 1) + " % of its size, at most " +
+        Fixed(100 * o.max_quad_residual_rel, 1) + " %)";
 }
 
 // Votes: a solution is supported by every other candidate with a solution that puts the four
@@ -168,7 +178,8 @@ void CountSupport(std::vector<Solution>& solutions, double agreement_rel) {
 
 // Ranks the solutions (most support, better-ranked candidate, depth agreement, residual), marks
 // each candidate with its best one, and reports the winner's matches and points.
-void ReportBest(std::vector<Solution>& solutions, const std::vector<CandidateMatches>& found, SecondViewChoice& out) {
+void ReportBest(std::vector<Solution>& solutions, const std::vector<CandidateMatches>& found,
+                SecondViewChoice& out) {
   const auto better = [](const Solution& a, const Solution& b) {
     if (a.support != b.support) return a.support > b.support;
     if (a.candidate != b.candidate) return a.candidate < b.candidate;
@@ -259,23 +270,26 @@ std::vector<SecondViewCandidate> RankSecondViews(const SlamMap& map, std::int64_
   };
   std::vector<SecondViewCandidate> ranked;
   for (const SecondViewCandidate& c : all)
-    if (c.shared_points >= std::max(1, o.min_shared_points) && c.baseline_ratio >= o.min_baseline_ratio &&
-        c.baseline_ratio <= o.max_baseline_ratio)
+    if (c.shared_points >= std::max(1, o.min_shared_points) &&
+        c.baseline_ratio >= o.min_baseline_ratio && c.baseline_ratio <= o.max_baseline_ratio)
       ranked.push_back(c);
   if (ranked.empty())
     for (const SecondViewCandidate& c : all)
       if (c.shared_points > 0 && c.baseline_ratio > 0) ranked.push_back(c);
   const bool by_overlap = !ranked.empty();
   if (!by_overlap) ranked = all;
-  std::stable_sort(ranked.begin(), ranked.end(), [&](const SecondViewCandidate& a, const SecondViewCandidate& b) {
-    if (by_overlap && a.shared_points != b.shared_points) return a.shared_points > b.shared_points;
-    return order(a.keyframe) < order(b.keyframe);
-  });
+  std::stable_sort(ranked.begin(), ranked.end(),
+                   [&](const SecondViewCandidate& a, const SecondViewCandidate& b) {
+                     if (by_overlap && a.shared_points != b.shared_points)
+                       return a.shared_points > b.shared_points;
+                     return order(a.keyframe) < order(b.keyframe);
+                   });
   if (ranked.size() > static_cast<std::size_t>(o.max_candidates)) ranked.resize(o.max_candidates);
   return ranked;
 }
 
-SecondViewChoice ChooseSecondView(const SecondViewInput& in, const SecondViewOptions& o, const NccOptions& ncc_options,
+SecondViewChoice ChooseSecondView(const SecondViewInput& in, const SecondViewOptions& o,
+                                  const NccOptions& ncc_options,
                                   const TriangulationOptions& triangulation) {
   SecondViewChoice out;
   for (const Status& s : {o.Check(), ncc_options.Check(), triangulation.Check()}) {
@@ -304,7 +318,8 @@ SecondViewChoice ChooseSecondView(const SecondViewInput& in, const SecondViewOpt
   if (solutions.empty()) {
     out.message = "no second keyframe gave four matches that form the clicked CAD corners:";
     for (const SecondViewCandidate& c : out.candidates)
-      out.message += " keyframe " + std::to_string(c.keyframe) + ": " + (c.message.empty() ? "no match" : c.message) + ";";
+      out.message += " keyframe " + std::to_string(c.keyframe) + ": " +
+                     (c.message.empty() ? "no match" : c.message) + ";";
     out.message.pop_back();
     return out;
   }

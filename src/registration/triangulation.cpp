@@ -8,8 +8,10 @@ namespace plumbline {
 
 Triangulated TriangulateTwoView(const Camera& camera, const Rigid3d& cam0_from_world,
                                 const Eigen::Vector2d& pixel0, const Rigid3d& cam1_from_world,
-                                const Eigen::Vector2d& pixel1, const TriangulationOptions& options) {
-  return TriangulateTwoView(camera, cam0_from_world, pixel0, camera, cam1_from_world, pixel1, options);
+                                const Eigen::Vector2d& pixel1,
+                                const TriangulationOptions& options) {
+  return TriangulateTwoView(camera, cam0_from_world, pixel0, camera, cam1_from_world, pixel1,
+                            options);
 }
 
 Triangulated TriangulateTwoView(const Camera& camera0, const Rigid3d& cam0_from_world,
@@ -21,7 +23,8 @@ Triangulated TriangulateTwoView(const Camera& camera0, const Rigid3d& cam0_from_
     t.message = s.error().message;
     return t;
   }
-  const Eigen::Vector2d x0 = camera0.NormalizedFromPixel(pixel0), x1 = camera1.NormalizedFromPixel(pixel1);
+  const Eigen::Vector2d x0 = camera0.NormalizedFromPixel(pixel0),
+                        x1 = camera1.NormalizedFromPixel(pixel1);
   const Eigen::Matrix<double, 3, 4> P0 = cam0_from_world.matrix(), P1 = cam1_from_world.matrix();
   // Hartley & Zisserman 12.2: x P.row(2) - P.row(0) = 0 and y P.row(2) - P.row(1) = 0 per view.
   Eigen::Matrix4d A;
@@ -36,10 +39,12 @@ Triangulated TriangulateTwoView(const Camera& camera0, const Rigid3d& cam0_from_
     return t;
   }
   t.point_in_world = X.head<3>() / X[3];
-  const Eigen::Vector3d p0 = cam0_from_world * t.point_in_world, p1 = cam1_from_world * t.point_in_world;
+  const Eigen::Vector3d p0 = cam0_from_world * t.point_in_world,
+                        p1 = cam1_from_world * t.point_in_world;
   const Eigen::Vector3d ray0 = t.point_in_world - cam0_from_world.Center();
   const Eigen::Vector3d ray1 = t.point_in_world - cam1_from_world.Center();
-  t.parallax_deg = std::acos(std::clamp(ray0.normalized().dot(ray1.normalized()), -1.0, 1.0)) * 180 / M_PI;
+  t.parallax_deg =
+      std::acos(std::clamp(ray0.normalized().dot(ray1.normalized()), -1.0, 1.0)) * 180 / M_PI;
   if (p0.z() <= 0 || p1.z() <= 0) {
     t.message = "the triangulated point lies behind a camera (wrong match?)";
     return t;

@@ -14,8 +14,9 @@ int Find(std::vector<int>& parent, int i) {
 }
 
 bool SameIntrinsics(const Camera& a, const Camera& b) {
-  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy && a.cx == b.cx &&
-         a.cy == b.cy && a.k1 == b.k1 && a.k2 == b.k2 && a.p1 == b.p1 && a.p2 == b.p2 && a.k3 == b.k3;
+  return a.width == b.width && a.height == b.height && a.fx == b.fx && a.fy == b.fy &&
+         a.cx == b.cx && a.cy == b.cy && a.k1 == b.k1 && a.k2 == b.k2 && a.p1 == b.p1 &&
+         a.p2 == b.p2 && a.k3 == b.k3;
 }
 
 }  // namespace
@@ -63,9 +64,10 @@ SlamMap SubMap(const SlamMap& map, const std::vector<bool>& keep) {
       kept.insert(map.keyframes[k].id);
     }
   for (const MapPoint& p : map.points) {
-    const bool own = !p.observations.empty() &&
-                     std::all_of(p.observations.begin(), p.observations.end(),
-                                 [&](const Observation& ob) { return kept.count(ob.keyframe_id) > 0; });
+    const bool own =
+        !p.observations.empty() &&
+        std::all_of(p.observations.begin(), p.observations.end(),
+                    [&](const Observation& ob) { return kept.count(ob.keyframe_id) > 0; });
     if (own) out.points.push_back(p);
   }
   return out;
@@ -84,7 +86,8 @@ Result<SlamMap> MergeMaps(const std::vector<SlamMap>& maps) {
     // models is two cameras here, the later one renumbered.
     std::unordered_map<int, int> camera_id;
     for (const Camera& c : maps[m].cameras) {
-      const auto it = std::find_if(out.cameras.begin(), out.cameras.end(), [&](const Camera& o) { return o.id == c.id; });
+      const auto it = std::find_if(out.cameras.begin(), out.cameras.end(),
+                                   [&](const Camera& o) { return o.id == c.id; });
       Camera added = c;
       if (it != out.cameras.end()) {
         if (SameIntrinsics(*it, c)) continue;
@@ -95,18 +98,22 @@ Result<SlamMap> MergeMaps(const std::vector<SlamMap>& maps) {
     }
     for (const Keyframe& k : maps[m].keyframes) {
       if (!ids.insert(k.id).second)
-        return Error{"map " + std::to_string(m + 1) + ": keyframe " + std::to_string(k.id) + " is in an earlier map too"};
+        return Error{"map " + std::to_string(m + 1) + ": keyframe " + std::to_string(k.id) +
+                     " is in an earlier map too"};
       if (!k.image.empty() && !images.insert(k.image).second)
-        return Error{"map " + std::to_string(m + 1) + ": image " + k.image + " is in an earlier map too"};
+        return Error{"map " + std::to_string(m + 1) + ": image " + k.image +
+                     " is in an earlier map too"};
       out.keyframes.push_back(k);
-      if (const auto it = camera_id.find(k.camera_id); it != camera_id.end()) out.keyframes.back().camera_id = it->second;
+      if (const auto it = camera_id.find(k.camera_id); it != camera_id.end())
+        out.keyframes.back().camera_id = it->second;
     }
     for (MapPoint p : maps[m].points) {
       p.id = next_point++;
       out.points.push_back(std::move(p));
     }
   }
-  std::sort(out.cameras.begin(), out.cameras.end(), [](const Camera& a, const Camera& b) { return a.id < b.id; });
+  std::sort(out.cameras.begin(), out.cameras.end(),
+            [](const Camera& a, const Camera& b) { return a.id < b.id; });
   return out;
 }
 

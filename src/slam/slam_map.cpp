@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unordered_map>
 #include <string>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "io_common.hpp"
@@ -101,7 +101,8 @@ bool NaturalLess(const std::string& a, const std::string& b) {
       std::size_t ei = i, ej = j;
       while (ei < a.size() && a[ei] >= '0' && a[ei] <= '9') ++ei;
       while (ej < b.size() && b[ej] >= '0' && b[ej] <= '9') ++ej;
-      // Compare the runs as numbers without overflow: strip leading zeros, then length, then digits.
+      // Compare the runs as numbers without overflow: strip leading zeros, then length, then
+      // digits.
       std::size_t si = i, sj = j;
       while (si + 1 < ei && a[si] == '0') ++si;
       while (sj + 1 < ej && b[sj] == '0') ++sj;
@@ -122,10 +123,12 @@ bool NaturalLess(const std::string& a, const std::string& b) {
 bool NaturalNameLess(const std::string& a, const std::string& b) { return NaturalLess(a, b); }
 
 bool SortKeyframesByCaptureOrder(SlamMap& map) {
-  if (std::any_of(map.keyframes.begin(), map.keyframes.end(), [](const Keyframe& k) { return k.image.empty(); }))
+  if (std::any_of(map.keyframes.begin(), map.keyframes.end(),
+                  [](const Keyframe& k) { return k.image.empty(); }))
     return false;
-  std::stable_sort(map.keyframes.begin(), map.keyframes.end(),
-                   [](const Keyframe& a, const Keyframe& b) { return NaturalLess(a.image, b.image); });
+  std::stable_sort(
+      map.keyframes.begin(), map.keyframes.end(),
+      [](const Keyframe& a, const Keyframe& b) { return NaturalLess(a.image, b.image); });
   std::unordered_map<std::int64_t, std::size_t> rank;
   for (std::size_t k = 0; k < map.keyframes.size(); ++k) rank[map.keyframes[k].id] = k;
   for (MapPoint& p : map.points) {

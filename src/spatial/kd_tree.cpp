@@ -46,7 +46,8 @@ void KdTree::NearestIn(int n, const Eigen::Vector3d& q, Neighbour& best, double&
   if (node.left < 0) {
     for (int i = node.begin; i < node.end; ++i) {
       const double d = (points_[order_[i]] - q).squaredNorm();
-      if (d < best_sq || (d == best_sq && order_[i] < best.index)) best_sq = d, best.index = order_[i];
+      if (d < best_sq || (d == best_sq && order_[i] < best.index))
+        best_sq = d, best.index = order_[i];
     }
     return;
   }
@@ -65,7 +66,8 @@ std::optional<KdTree::Neighbour> KdTree::Nearest(const Eigen::Vector3d& query) c
   return best;
 }
 
-void KdTree::RadiusIn(int n, const Eigen::Vector3d& q, double r_sq, double r, std::vector<int>& out) const {
+void KdTree::RadiusIn(int n, const Eigen::Vector3d& q, double r_sq, double r,
+                      std::vector<int>& out) const {
   const Node& node = nodes_[n];
   if (node.left < 0) {
     for (int i = node.begin; i < node.end; ++i)

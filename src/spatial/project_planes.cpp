@@ -24,9 +24,11 @@ PlaneFitReport FitProjectPlanes(ProjectData* project, const PlaneFitOptions& opt
   PlaneFitReport fit = FitPlanes(points, options);
   project->planes.clear();
   for (const Plane& p : fit.planes)
-    project->planes.push_back({p.normal, p.offset, p.bounds, p.rms_m, static_cast<int>(p.inliers.size())});
+    project->planes.push_back(
+        {p.normal, p.offset, p.bounds, p.rms_m, static_cast<int>(p.inliers.size())});
   project->point_plane.assign(project->point_in_cad.size(), -1);
-  for (std::size_t j = 0; j < used.size() && j < fit.point_plane.size(); ++j) project->point_plane[used[j]] = fit.point_plane[j];
+  for (std::size_t j = 0; j < used.size() && j < fit.point_plane.size(); ++j)
+    project->point_plane[used[j]] = fit.point_plane[j];
   // The report in the project's point indices.
   for (Plane& p : fit.planes)
     for (int& i : p.inliers) i = static_cast<int>(used[i]);

@@ -31,7 +31,8 @@ ElementFace OutwardFace(const CadModel& cad, int element, const Eigen::Vector3d&
   // The element's dominant face axis: principal direction of its area-weighted triangle normals.
   Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
   for (const auto& t : e.triangles) {
-    const Eigen::Vector3d n = (e.vertices[t[1]] - e.vertices[t[0]]).cross(e.vertices[t[2]] - e.vertices[t[0]]);
+    const Eigen::Vector3d n =
+        (e.vertices[t[1]] - e.vertices[t[0]]).cross(e.vertices[t[2]] - e.vertices[t[0]]);
     const double area2 = n.norm();
     if (area2 > 0) M += (n / area2) * (n / area2).transpose() * area2;
   }
@@ -60,12 +61,12 @@ ElementFace OutwardFace(const CadModel& cad, int element, const Eigen::Vector3d&
 }
 
 std::vector<RankedView> RankViews(const SpatialDatabase& db, int element, const QueryOptions& o,
-                                 bool* exhaustive) {
+                                  bool* exhaustive) {
   return RankViews(db, OutwardFace(db, element), o, exhaustive);
 }
 
-std::vector<RankedView> RankViews(const SpatialDatabase& db, const ElementFace& face, const QueryOptions& o,
-                                 bool* exhaustive) {
+std::vector<RankedView> RankViews(const SpatialDatabase& db, const ElementFace& face,
+                                  const QueryOptions& o, bool* exhaustive) {
   const Status valid = o.Check();  // no message channel: bad options are the caller's error
   PLUMBLINE_CHECK(valid.ok(), valid.error().message);
   if (exhaustive) *exhaustive = true;
@@ -82,7 +83,8 @@ std::vector<RankedView> RankViews(const SpatialDatabase& db, const ElementFace& 
     }
   // The grid's four corners are the face's corners: a "whole" view needs every one of them.
   auto is_corner = [&](size_t s) {
-    return s == 0 || s == static_cast<size_t>(n - 1) || s == samples.size() - n || s == samples.size() - 1;
+    return s == 0 || s == static_cast<size_t>(n - 1) || s == samples.size() - n ||
+           s == samples.size() - 1;
   };
   const auto& kfs = db.project().map.keyframes;
   struct Candidate {
@@ -153,13 +155,16 @@ std::vector<RankedView> RankViews(const SpatialDatabase& db, const ElementFace& 
     for (size_t s = 0; s < samples.size(); ++s) {
       const auto px = cam.Project(g.R * samples[s] + g.t);
       const bool in = px && px->x() >= o.image_margin_px && px->y() >= o.image_margin_px &&
-                      px->x() <= cam.width - 1 - o.image_margin_px && px->y() <= cam.height - 1 - o.image_margin_px;
+                      px->x() <= cam.width - 1 - o.image_margin_px &&
+                      px->y() <= cam.height - 1 - o.image_margin_px;
       if (!in) {
         if (is_corner(s)) corners_ok = false;
         continue;
       }
-      if (Unoccluded(db.scene(), view, samples[s], kSampleOcclusion)) ++visible;
-      else if (is_corner(s)) corners_ok = false;
+      if (Unoccluded(db.scene(), view, samples[s], kSampleOcclusion))
+        ++visible;
+      else if (is_corner(s))
+        corners_ok = false;
     }
     if (visible == 0) continue;
     RankedView v;
@@ -172,7 +177,9 @@ std::vector<RankedView> RankViews(const SpatialDatabase& db, const ElementFace& 
     v.score = v.visible_fraction * v.pixels_per_metre * c.cos_angle;
     views.push_back(v);
     best.emplace_back(v.whole, v.score);
-    std::sort(best.begin(), best.end(), [&](const auto& a, const auto& b) { return better(a.first, a.second, b.first, b.second); });
+    std::sort(best.begin(), best.end(), [&](const auto& a, const auto& b) {
+      return better(a.first, a.second, b.first, b.second);
+    });
     if (best.size() > k_max) best.pop_back();
   }
   std::sort(views.begin(), views.end(), [](const RankedView& a, const RankedView& b) {
@@ -234,7 +241,8 @@ QueryResult QueryRay(const SpatialDatabase& db, const Eigen::Vector3d& origin,
   return Complete(db, r, hit->point, o);
 }
 
-QueryResult QueryPoint(const SpatialDatabase& db, const Eigen::Vector3d& point, const QueryOptions& o) {
+QueryResult QueryPoint(const SpatialDatabase& db, const Eigen::Vector3d& point,
+                       const QueryOptions& o) {
   QueryResult r;
   if (Status s = o.Check(); !s) {
     r.error = s.error().message;
@@ -259,7 +267,8 @@ QueryResult QueryPoint(const SpatialDatabase& db, const Eigen::Vector3d& point, 
   return Complete(db, r, s->point, o);
 }
 
-QueryResult QueryElement(const SpatialDatabase& db, const std::string& name_or_guid, const QueryOptions& o) {
+QueryResult QueryElement(const SpatialDatabase& db, const std::string& name_or_guid,
+                         const QueryOptions& o) {
   QueryResult r;
   if (Status s = o.Check(); !s) {
     r.error = s.error().message;

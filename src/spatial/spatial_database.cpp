@@ -25,8 +25,10 @@ Result<std::unique_ptr<SpatialDatabase>> SpatialDatabase::Open(const std::filesy
   return db;
 }
 
-Result<std::unique_ptr<SpatialDatabase>> SpatialDatabase::FromData(ProjectData project, CadModel cad) {
-  if (!project.registered) return Error{"the project is not registered yet (run plumbline register)"};
+Result<std::unique_ptr<SpatialDatabase>> SpatialDatabase::FromData(ProjectData project,
+                                                                   CadModel cad) {
+  if (!project.registered)
+    return Error{"the project is not registered yet (run plumbline register)"};
   if (project.map.points.empty()) return Error{"the project's map has no points"};
   if (project.map.keyframes.empty()) return Error{"the project's map has no keyframes"};
   if (project.point_in_cad.size() != project.map.points.size() ||

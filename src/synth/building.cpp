@@ -9,9 +9,9 @@
 namespace plumbline {
 namespace {
 
+using Eigen::Vector3d;
 using synth_detail::AddQuad;
 using synth_detail::Finish;
-using Eigen::Vector3d;
 
 const Vector3d kUp = Vector3d::UnitY();
 
@@ -68,14 +68,19 @@ void AddWallWithOpenings(CadElement& e, const Local& L, double length, double y0
               L(ss[i], ys[j + 1], thickness), L(ss[i + 1], ys[j + 1], thickness), m);
     }
   for (const Opening& o : openings) {  // reveals, facing into the opening
-    AddQuad(e, L(o.s0, o.y0, thickness), L(o.s0, o.y0, 0), L(o.s0, o.y1, 0), L(o.s0, o.y1, thickness), m);
-    AddQuad(e, L(o.s1, o.y0, 0), L(o.s1, o.y0, thickness), L(o.s1, o.y1, thickness), L(o.s1, o.y1, 0), m);
-    AddQuad(e, L(o.s0, o.y1, 0), L(o.s1, o.y1, 0), L(o.s1, o.y1, thickness), L(o.s0, o.y1, thickness), m);
-    AddQuad(e, L(o.s0, o.y0, thickness), L(o.s1, o.y0, thickness), L(o.s1, o.y0, 0), L(o.s0, o.y0, 0), m);
+    AddQuad(e, L(o.s0, o.y0, thickness), L(o.s0, o.y0, 0), L(o.s0, o.y1, 0),
+            L(o.s0, o.y1, thickness), m);
+    AddQuad(e, L(o.s1, o.y0, 0), L(o.s1, o.y0, thickness), L(o.s1, o.y1, thickness),
+            L(o.s1, o.y1, 0), m);
+    AddQuad(e, L(o.s0, o.y1, 0), L(o.s1, o.y1, 0), L(o.s1, o.y1, thickness),
+            L(o.s0, o.y1, thickness), m);
+    AddQuad(e, L(o.s0, o.y0, thickness), L(o.s1, o.y0, thickness), L(o.s1, o.y0, 0),
+            L(o.s0, o.y0, 0), m);
   }
   // Ends and top/bottom of the wall.
   AddQuad(e, L(0, y0, thickness), L(0, y0, 0), L(0, y1, 0), L(0, y1, thickness), m);
-  AddQuad(e, L(length, y0, 0), L(length, y0, thickness), L(length, y1, thickness), L(length, y1, 0), m);
+  AddQuad(e, L(length, y0, 0), L(length, y0, thickness), L(length, y1, thickness), L(length, y1, 0),
+          m);
   AddQuad(e, L(0, y1, 0), L(length, y1, 0), L(length, y1, thickness), L(0, y1, thickness), m);
   AddQuad(e, L(0, y0, thickness), L(length, y0, thickness), L(length, y0, 0), L(0, y0, 0), m);
 }
@@ -122,8 +127,8 @@ SynthBuilding BuildProceduralBuilding(const SiteConfig& c, std::mt19937_64& rng)
 
   for (const Facade& f : b.facades) {
     const Local L{f};
-    const bool has_windows =
-        std::find(c.window_facades.begin(), c.window_facades.end(), f.name) != c.window_facades.end();
+    const bool has_windows = std::find(c.window_facades.begin(), c.window_facades.end(), f.name) !=
+                             c.window_facades.end();
     const int bays = static_cast<int>(std::lround(f.length_m / c.bay_width_m));
     const std::string tag(1, static_cast<char>(std::toupper(f.name[0])));
     for (int storey = 0; storey < c.storeys; ++storey) {
@@ -137,7 +142,8 @@ SynthBuilding BuildProceduralBuilding(const SiteConfig& c, std::mt19937_64& rng)
         // Built: wider as in the paper, plus a per-window deviation of size and position.
         const double w = c.window_asbuilt_width_m + c.window_deviation_m * dev(rng);
         const double h = c.window_asbuilt_height_m + c.window_deviation_m * dev(rng);
-        const double s_off = c.window_deviation_m * dev(rng), y_off = c.window_deviation_m * dev(rng);
+        const double s_off = c.window_deviation_m * dev(rng),
+                     y_off = c.window_deviation_m * dev(rng);
         const Opening ob{sc + s_off - w / 2, sc + s_off + w / 2, sill + y_off, sill + y_off + h};
         design_openings.push_back(od);
         built_openings.push_back(ob);

@@ -62,8 +62,7 @@ std::vector<Facade> MakeFacades(double x0, double x1, double z0, double z1, doub
 }
 
 std::string MakeGlobalId(std::uint64_t seed, const std::string& label) {
-  static const char* kAlphabet =
-      "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz_$";
+  static const char* kAlphabet = "0123456789ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz_$";
   // FNV-1a over the label, then splitmix64 steps: stable across platforms and runs.
   std::uint64_t h = 1469598103934665603ull ^ seed;
   for (unsigned char ch : label) h = (h ^ ch) * 1099511628211ull;
@@ -99,7 +98,7 @@ void RemapToSynthMaterials(CadModel& model) {
   for (CadElement& e : model.elements)
     for (int& m : e.triangle_material)
       m = m >= 0 && m < static_cast<int>(remap.size()) ? remap[m]
-                                                        : static_cast<int>(SynthMaterial::kConcrete);
+                                                       : static_cast<int>(SynthMaterial::kConcrete);
   model.materials = names;
 }
 

@@ -28,13 +28,14 @@ std::vector<FlightPose> PlanFlight(const SiteConfig& c, const std::vector<Facade
       const double standoff = c.pass_standoff_m[p];
       const double height = f->origin.y() + c.pass_height_m[p];
       const double s_begin = -c.flight_margin_m, s_end = f->length_m + c.flight_margin_m;
-      const int steps = std::max(1, static_cast<int>(std::floor((s_end - s_begin) / c.keyframe_spacing_m)));
+      const int steps =
+          std::max(1, static_cast<int>(std::floor((s_end - s_begin) / c.keyframe_spacing_m)));
       const bool reverse = pass_index % 2 == 1;  // serpentine: every other pass flies back
       for (int k = 0; k <= steps; ++k) {
         const double frac = static_cast<double>(reverse ? steps - k : k) / steps;
         const double s = s_begin + frac * (s_end - s_begin);
-        const Eigen::Vector3d centre =
-            Eigen::Vector3d(f->origin.x(), height, f->origin.z()) + s * f->right + standoff * f->normal;
+        const Eigen::Vector3d centre = Eigen::Vector3d(f->origin.x(), height, f->origin.z()) +
+                                       s * f->right + standoff * f->normal;
         // Sway left/right over ~8 keyframes; phase per pass so passes differ.
         const double yaw = c.yaw_sway_deg * M_PI / 180 * std::sin(0.8 * k + 1.3 * pass_index);
         const double pitch = c.pitch_deg * M_PI / 180;
@@ -42,7 +43,8 @@ std::vector<FlightPose> PlanFlight(const SiteConfig& c, const std::vector<Facade
         const Eigen::Vector3d forward =
             (std::cos(yaw) * ahead + std::sin(yaw) * f->right) * std::cos(pitch) +
             std::sin(pitch) * Eigen::Vector3d::UnitY();
-        if (!poses.empty()) time += (centre - poses.back().cam_from_cad.Center()).norm() / speed_mps;
+        if (!poses.empty())
+          time += (centre - poses.back().cam_from_cad.Center()).norm() / speed_mps;
         poses.push_back({LookAlong(centre, forward), time, name});
       }
     }

@@ -57,7 +57,8 @@ void MapSimulator::AddKeyframe(const std::string& image_name, double timestamp,
            static_cast<std::int64_t>(std::floor(p.y() / cell) + 1e6);
   };
   std::unordered_multimap<std::int64_t, int> grid;
-  for (int i = 0; i < static_cast<int>(detections.size()); ++i) grid.emplace(key(detections[i].pixel), i);
+  for (int i = 0; i < static_cast<int>(detections.size()); ++i)
+    grid.emplace(key(detections[i].pixel), i);
   struct Candidate {
     double dist;
     int point, detection;
@@ -81,8 +82,9 @@ void MapSimulator::AddKeyframe(const std::string& image_name, double timestamp,
       }
   }
   std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    return a.dist < b.dist || (a.dist == b.dist && (a.point < b.point ||
-                                                    (a.point == b.point && a.detection < b.detection)));
+    return a.dist < b.dist ||
+           (a.dist == b.dist &&
+            (a.point < b.point || (a.point == b.point && a.detection < b.detection)));
   });
   std::vector<char> point_seen(points_.size(), 0);
   for (const Candidate& c : candidates) {
@@ -127,8 +129,9 @@ SimulatedMap MapSimulator::Finish(std::mt19937_64& rng) {
       const Eigen::Vector3d axis(gauss(rng), gauss(rng), gauss(rng));
       const double angle = config_.pose_noise_deg * M_PI / 180 * gauss(rng);
       const Eigen::Quaterniond dq(Eigen::AngleAxisd(angle, axis.normalized()));
-      const Eigen::Vector3d centre = noisy.Center() + config_.pose_noise_m *
-                                                          Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
+      const Eigen::Vector3d centre =
+          noisy.Center() +
+          config_.pose_noise_m * Eigen::Vector3d(gauss(rng), gauss(rng), gauss(rng));
       const Eigen::Quaterniond q = dq * noisy.rotation;
       noisy = Rigid3d(q, -(q * centre));
     }

@@ -98,8 +98,9 @@ Result<SynthBuilding> BuildFromModel(const SiteConfig& c, std::mt19937_64& rng) 
     e.triangle_material.resize(e.triangles.size());
     for (size_t t = 0; t < e.triangles.size(); ++t) {
       const int src = design.triangle_material.empty() ? -1 : design.triangle_material[t];
-      const std::string src_name =
-          src >= 0 && src < static_cast<int>(b.design.materials.size()) ? b.design.materials[src] : "";
+      const std::string src_name = src >= 0 && src < static_cast<int>(b.design.materials.size())
+                                       ? b.design.materials[src]
+                                       : "";
       e.triangle_material[t] = static_cast<int>(MaterialFor(e.type, src_name));
     }
     if (e.type != "IfcWindow" || e.vertices.size() < 4) continue;
@@ -129,15 +130,15 @@ Result<SynthBuilding> BuildFromModel(const SiteConfig& c, std::mt19937_64& rng) 
     b.windows.push_back(t);
   }
   const double height = box.max().y() - box.min().y();
-  b.facades = synth_detail::MakeFacades(box.min().x(), box.max().x(), box.min().z(),
-                                        box.max().z(), box.min().y(), height);
+  b.facades = synth_detail::MakeFacades(box.min().x(), box.max().x(), box.min().z(), box.max().z(),
+                                        box.min().y(), height);
   for (WindowTruth& t : b.windows) {  // name the facade the window faces most
     double best = -1;
     for (const Facade& f : b.facades)
       if (f.normal.dot(t.normal) > best) best = f.normal.dot(t.normal), t.facade = f.name;
   }
-  b.asbuilt.elements.push_back(synth_detail::MakeGround(centre.x(), centre.z(), box.min().y(),
-                                                        150.0));
+  b.asbuilt.elements.push_back(
+      synth_detail::MakeGround(centre.x(), centre.z(), box.min().y(), 150.0));
   return b;
 }
 

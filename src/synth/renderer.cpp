@@ -52,8 +52,9 @@ RenderedView RenderView(const RayCaster& scene, const Camera& camera, const Rigi
           const Eigen::Vector2d px(u + (sx + 0.5) / ss - 0.5, v + (sy + 0.5) / ss - 0.5);
           const Eigen::Vector3d dir = cad_from_cam * camera.RayFromPixel(px);
           const auto hit = scene.FirstHit(centre, dir);
-          sum += hit ? ShadeSurface(MaterialOfHit(scene.model(), *hit), hit->point, hit->normal, dir)
-                     : ShadeSky(dir);
+          sum +=
+              hit ? ShadeSurface(MaterialOfHit(scene.model(), *hit), hit->point, hit->normal, dir)
+                  : ShadeSky(dir);
         }
       sum /= static_cast<float>(ss * ss);
       for (int c = 0; c < 3; ++c) {

@@ -77,7 +77,8 @@ Vector3f Concrete(const Eigen::Vector2d& uv) {
   const float fine = ValueNoise(uv.x() * 90, uv.y() * 90, 13);
   float v = 0.55f + 0.25f * n + 0.08f * fine;
   // Formwork tie holes on a 0.6 m grid: small dark dots, good corners for a detector.
-  const double gx = uv.x() / 0.6 - std::floor(uv.x() / 0.6), gy = uv.y() / 0.6 - std::floor(uv.y() / 0.6);
+  const double gx = uv.x() / 0.6 - std::floor(uv.x() / 0.6),
+               gy = uv.y() / 0.6 - std::floor(uv.y() / 0.6);
   if (std::abs(gx - 0.5) < 0.035 && std::abs(gy - 0.5) < 0.035) v *= 0.35f;
   return {v, v * 0.98f, v * 0.95f};
 }
@@ -102,7 +103,8 @@ Vector3f Ground(const Eigen::Vector2d& uv) {
   const float fine = ValueNoise(uv.x() * 25, uv.y() * 25, 31);
   const float v = 0.3f + 0.15f * n + 0.1f * fine;
   // Paving joints every 1.2 m.
-  const double jx = uv.x() / 1.2 - std::floor(uv.x() / 1.2), jy = uv.y() / 1.2 - std::floor(uv.y() / 1.2);
+  const double jx = uv.x() / 1.2 - std::floor(uv.x() / 1.2),
+               jy = uv.y() / 1.2 - std::floor(uv.y() / 1.2);
   const float joint = (jx < 0.012 || jy < 0.012) ? 0.6f : 1.0f;
   return Vector3f(v, v * 0.97f, v * 0.9f) * joint;
 }
@@ -118,12 +120,22 @@ Vector3f ShadeSurface(SynthMaterial m, const Vector3d& p, const Vector3d& n, con
   const Eigen::Vector2d uv = SurfaceUv(p, n);
   Vector3f albedo;
   switch (m) {
-    case SynthMaterial::kBrick: albedo = Brick(uv); break;
-    case SynthMaterial::kConcrete: albedo = Concrete(uv); break;
-    case SynthMaterial::kFrame: albedo = Frame(uv); break;
-    case SynthMaterial::kGlass: return Glass(p, n, view);
-    case SynthMaterial::kGround: albedo = Ground(uv); break;
-    default: albedo = Vector3f(1, 0, 1);
+    case SynthMaterial::kBrick:
+      albedo = Brick(uv);
+      break;
+    case SynthMaterial::kConcrete:
+      albedo = Concrete(uv);
+      break;
+    case SynthMaterial::kFrame:
+      albedo = Frame(uv);
+      break;
+    case SynthMaterial::kGlass:
+      return Glass(p, n, view);
+    case SynthMaterial::kGround:
+      albedo = Ground(uv);
+      break;
+    default:
+      albedo = Vector3f(1, 0, 1);
   }
   return albedo * Lighting(n);
 }

@@ -39,8 +39,8 @@ json GroundTruthJson(const SiteConfig& config, const Camera& camera, const Simul
                    {"image", "images/" + sim.map.keyframes[k].image},
                    {"timestamp", flight[k].timestamp},
                    {"facade", flight[k].facade},
-                   {"cam_from_cad", {{"rotation_wxyz", QuatWxyz(p.rotation)},
-                                     {"translation", Vec(p.translation)}}},
+                   {"cam_from_cad",
+                    {{"rotation_wxyz", QuatWxyz(p.rotation)}, {"translation", Vec(p.translation)}}},
                    {"centre_in_cad", Vec(p.Center())}});
   }
   j["keyframes"] = kfs;
@@ -62,18 +62,19 @@ json GroundTruthJson(const SiteConfig& config, const Camera& camera, const Simul
     pixels.push_back(Vec(clicks.pixels[i]));
     pixels_true.push_back(Vec(clicks.pixels_true[i]));
   }
-  j["clicks"] = {{"element", clicks.element},       {"keyframe", clicks.keyframe},
-                 {"second_keyframe", 1},            {"cad_points", cad_points},
-                 {"pixels", pixels},                {"pixels_true", pixels_true},
+  j["clicks"] = {{"element", clicks.element},
+                 {"keyframe", clicks.keyframe},
+                 {"second_keyframe", 1},
+                 {"cad_points", cad_points},
+                 {"pixels", pixels},
+                 {"pixels_true", pixels_true},
                  {"click_noise_px", config.click_noise_px},
-                 {"note", "cad_points: design corners clicked on the model; pixels: the as-built "
-                          "corners clicked in keyframe 0, TL TR BR BL"}};
-  j["map"] = {{"points", sim.map.points.size()},
-              {"observations", sim.map.ObservationCount()},
-              {"map_noise", config.map_noise},
-              {"pose_noise_deg", config.pose_noise_deg},
-              {"pose_noise_m", config.pose_noise_m},
-              {"true_points_file", "truth/map_points.json"}};
+                 {"note",
+                  "cad_points: design corners clicked on the model; pixels: the as-built "
+                  "corners clicked in keyframe 0, TL TR BR BL"}};
+  j["map"] = {{"points", sim.map.points.size()},     {"observations", sim.map.ObservationCount()},
+              {"map_noise", config.map_noise},       {"pose_noise_deg", config.pose_noise_deg},
+              {"pose_noise_m", config.pose_noise_m}, {"true_points_file", "truth/map_points.json"}};
   return j;
 }
 

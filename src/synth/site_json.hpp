@@ -5,10 +5,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "plumbline/inputs/site.hpp"
 #include "plumbline/synth/building.hpp"
 #include "plumbline/synth/flight.hpp"
 #include "plumbline/synth/map_simulator.hpp"
-#include "plumbline/inputs/site.hpp"
 
 namespace plumbline {
 

@@ -15,8 +15,8 @@
 #include "plumbline/synth/map_simulator.hpp"
 #include "plumbline/synth/renderer.hpp"
 #include "plumbline/synth/site.hpp"
-#include "site_json.hpp"
 #include "plumbline/util/files.hpp"
+#include "site_json.hpp"
 
 namespace plumbline {
 namespace {
@@ -40,7 +40,8 @@ Camera MakeCamera(const SiteConfig& c) {
 // A corner is usable for a click when it projects inside the image away from the border (room
 // for the 11x11 NCC patch) and nothing hides it.
 std::optional<Eigen::Vector2d> VisibleCorner(const RayCaster& scene, const Camera& cam,
-                                             const Rigid3d& cam_from_cad, const Eigen::Vector3d& p) {
+                                             const Rigid3d& cam_from_cad,
+                                             const Eigen::Vector3d& p) {
   const auto px = cam.Project(cam_from_cad * p);
   const double margin = 8;
   if (!px || px->x() < margin || px->y() < margin || px->x() > cam.width - 1 - margin ||
@@ -48,7 +49,8 @@ std::optional<Eigen::Vector2d> VisibleCorner(const RayCaster& scene, const Camer
     return std::nullopt;
   // The image test above stays its own: its far edge, width - 1 - margin, counts as inside, where
   // the visibility test's (Camera::IsInside's) does not.
-  if (!Unoccluded(scene, KeyframeView(cam_from_cad, cam), p, {.occlusion_margin_m = 0.01})) return std::nullopt;
+  if (!Unoccluded(scene, KeyframeView(cam_from_cad, cam), p, {.occlusion_margin_m = 0.01}))
+    return std::nullopt;
   return px;
 }
 
@@ -61,8 +63,10 @@ int ChooseRegistrationWindow(const SynthBuilding& b, const RayCaster& scene, con
     std::array<Eigen::Vector2d, 4> px0;
     bool ok = true;
     for (int i = 0; i < 4 && ok; ++i) {
-      const auto p0 = VisibleCorner(scene, cam, flight[0].cam_from_cad, b.windows[w].asbuilt_corners[i]);
-      const auto p1 = VisibleCorner(scene, cam, flight[1].cam_from_cad, b.windows[w].asbuilt_corners[i]);
+      const auto p0 =
+          VisibleCorner(scene, cam, flight[0].cam_from_cad, b.windows[w].asbuilt_corners[i]);
+      const auto p1 =
+          VisibleCorner(scene, cam, flight[1].cam_from_cad, b.windows[w].asbuilt_corners[i]);
       ok = p0 && p1;
       if (ok) px0[i] = *p0;
     }
@@ -132,8 +136,9 @@ Result<SynthReport> GenerateSite(const SiteConfig& config, const fs::path& out_d
   auto scene = std::make_unique<RayCaster>(building.asbuilt);
   const int reg_window = ChooseRegistrationWindow(building, *scene, camera, flight);
   if (reg_window < 0)
-    return Error{"config: no window is seen whole by keyframes 0 and 1; move the first pass "
-                 "(pass_standoff_m, pass_height_m, flight_margin_m)"};
+    return Error{
+        "config: no window is seen whole by keyframes 0 and 1; move the first pass "
+        "(pass_standoff_m, pass_height_m, flight_margin_m)"};
   if (config.registration_window_as_designed) {
     // The engineer registers on an element built to plan: make its as-built equal the design.
     WindowTruth& w = building.windows[reg_window];
@@ -190,8 +195,8 @@ Result<SynthReport> GenerateSite(const SiteConfig& config, const fs::path& out_d
   for (int i = 0; i < 4; ++i) {
     clicks.cad_points[i] = rw.design_corners[i];
     clicks.pixels_true[i] = *camera.Project(flight[0].cam_from_cad * rw.asbuilt_corners[i]);
-    clicks.pixels[i] = clicks.pixels_true[i] +
-                       config.click_noise_px * Eigen::Vector2d(gauss(rng), gauss(rng));
+    clicks.pixels[i] =
+        clicks.pixels_true[i] + config.click_noise_px * Eigen::Vector2d(gauss(rng), gauss(rng));
   }
 
   const json truth = GroundTruthJson(config, camera, sim, flight, building, clicks);
@@ -200,7 +205,8 @@ Result<SynthReport> GenerateSite(const SiteConfig& config, const fs::path& out_d
       !s)
     return s.error();
   if (auto s = WriteFileAtomic(tmp / "config.json", SiteConfigToJson(config)); !s) return s.error();
-  if (auto s = WriteFileAtomic(tmp / "site.json", SiteIndexJson(config).dump(2)); !s) return s.error();
+  if (auto s = WriteFileAtomic(tmp / "site.json", SiteIndexJson(config).dump(2)); !s)
+    return s.error();
 
   // Move into place: the old site (if replacing) goes only once the new one is complete.
   if (fs::exists(out_dir, ec)) fs::remove_all(out_dir, ec);

@@ -8,14 +8,16 @@
 
 namespace plumbline::texture_detail {
 
-Result<TexturedModel> PackAtlas(const std::vector<TexturePlane>& planes, const std::vector<PlaneTexture>& textures,
+Result<TexturedModel> PackAtlas(const std::vector<TexturePlane>& planes,
+                                const std::vector<PlaneTexture>& textures,
                                 const TextureOptions& options) {
   PLUMBLINE_CHECK(planes.size() == textures.size());
   const int pad = std::max(0, options.atlas_padding_px);
   const int half = pad / 2;
   std::vector<int> order(planes.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return textures[a].bgr.rows > textures[b].bgr.rows; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](int a, int b) { return textures[a].bgr.rows > textures[b].bgr.rows; });
   double area = 0;
   int widest = 0;
   for (const auto& t : textures) {
@@ -23,7 +25,8 @@ Result<TexturedModel> PackAtlas(const std::vector<TexturePlane>& planes, const s
     widest = std::max(widest, t.bgr.cols + pad);
   }
   // Roughly square, never narrower than the widest chart.
-  const int atlas_width = (std::max(widest, static_cast<int>(std::ceil(std::sqrt(area * 1.1)))) + 3) / 4 * 4;
+  const int atlas_width =
+      (std::max(widest, static_cast<int>(std::ceil(std::sqrt(area * 1.1)))) + 3) / 4 * 4;
   std::vector<cv::Point> slot(planes.size());
   int x = 0, y = 0, shelf = 0;
   for (int i : order) {
@@ -39,8 +42,9 @@ Result<TexturedModel> PackAtlas(const std::vector<TexturePlane>& planes, const s
   }
   const int atlas_height = (y + shelf + 3) / 4 * 4;
   if (atlas_width > options.max_atlas_px || atlas_height > options.max_atlas_px)
-    return Error{"the texture atlas would be " + std::to_string(atlas_width) + "x" + std::to_string(atlas_height) +
-                 " texels, over the limit of " + std::to_string(options.max_atlas_px) +
+    return Error{"the texture atlas would be " + std::to_string(atlas_width) + "x" +
+                 std::to_string(atlas_height) + " texels, over the limit of " +
+                 std::to_string(options.max_atlas_px) +
                  ": choose a coarser texel size or a smaller region"};
 
   cv::Mat atlas(atlas_height, atlas_width, CV_8UC3, cv::Scalar::all(128));
@@ -65,8 +69,10 @@ Result<TexturedModel> PackAtlas(const std::vector<TexturePlane>& planes, const s
     const double u0 = tp.atlas_x, v0 = tp.atlas_y;
     const double u1 = u0 + planes[i].width_m / options.texel_size_m;
     const double v1 = v0 + planes[i].height_m / options.texel_size_m;
-    tp.uv = {Eigen::Vector2d(u0 / atlas_width, v0 / atlas_height), Eigen::Vector2d(u1 / atlas_width, v0 / atlas_height),
-             Eigen::Vector2d(u1 / atlas_width, v1 / atlas_height), Eigen::Vector2d(u0 / atlas_width, v1 / atlas_height)};
+    tp.uv = {Eigen::Vector2d(u0 / atlas_width, v0 / atlas_height),
+             Eigen::Vector2d(u1 / atlas_width, v0 / atlas_height),
+             Eigen::Vector2d(u1 / atlas_width, v1 / atlas_height),
+             Eigen::Vector2d(u0 / atlas_width, v1 / atlas_height)};
     model.planes.push_back(tp);
   }
   cv::Mat rgb;

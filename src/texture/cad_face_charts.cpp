@@ -25,7 +25,8 @@ struct FaceGroup {
 };
 
 // Groups an element's uncovered triangles by plane (normal within ~1 degree, 1 cm apart).
-std::vector<FaceGroup> GroupFaces(const CadModel& cad, int e, const std::set<std::pair<int, int>>& covered) {
+std::vector<FaceGroup> GroupFaces(const CadModel& cad, int e,
+                                  const std::set<std::pair<int, int>>& covered) {
   const CadElement& element = cad.elements[e];
   Eigen::AlignedBox3d box;
   for (const auto& v : element.vertices) box.extend(v);
@@ -87,8 +88,8 @@ CellRect BoundSeen(const std::vector<std::uint8_t>& seen, int nx, const CellRect
 // The seen cells as rectangles at least half full: a slab's overhang seen along two facades is an
 // L, whose bounding rectangle is the whole slab (mostly inside the building, costly to texture).
 // Cut at the row or column that leaves the smallest total bounding area, recursively.
-void SplitInto(const std::vector<std::uint8_t>& seen, int nx, const CellRect& r, std::vector<CellRect>* out,
-               int depth = 0) {
+void SplitInto(const std::vector<std::uint8_t>& seen, int nx, const CellRect& r,
+               std::vector<CellRect>* out, int depth = 0) {
   const CellRect b = BoundSeen(seen, nx, r);
   if (b.count == 0) return;
   if (2L * b.count >= b.Area() || b.Area() <= 16) {
@@ -98,12 +99,14 @@ void SplitInto(const std::vector<std::uint8_t>& seen, int nx, const CellRect& r,
   long best = b.Area();
   CellRect best_a, best_b;
   for (int c = b.i0 + 1; c < b.i1; ++c) {
-    const CellRect l = BoundSeen(seen, nx, {b.i0, c, b.j0, b.j1}), h = BoundSeen(seen, nx, {c, b.i1, b.j0, b.j1});
+    const CellRect l = BoundSeen(seen, nx, {b.i0, c, b.j0, b.j1}),
+                   h = BoundSeen(seen, nx, {c, b.i1, b.j0, b.j1});
     const long area = (l.count ? l.Area() : 0) + (h.count ? h.Area() : 0);
     if (area < best) best = area, best_a = {b.i0, c, b.j0, b.j1}, best_b = {c, b.i1, b.j0, b.j1};
   }
   for (int c = b.j0 + 1; c < b.j1; ++c) {
-    const CellRect l = BoundSeen(seen, nx, {b.i0, b.i1, b.j0, c}), h = BoundSeen(seen, nx, {b.i0, b.i1, c, b.j1});
+    const CellRect l = BoundSeen(seen, nx, {b.i0, b.i1, b.j0, c}),
+                   h = BoundSeen(seen, nx, {b.i0, b.i1, c, b.j1});
     const long area = (l.count ? l.Area() : 0) + (h.count ? h.Area() : 0);
     if (area < best) best = area, best_a = {b.i0, b.i1, b.j0, c}, best_b = {b.i0, b.i1, c, b.j1};
   }
@@ -116,12 +119,16 @@ void SplitInto(const std::vector<std::uint8_t>& seen, int nx, const CellRect& r,
     }
     double best_score = 1e300;
     for (int c = b.i0 + 1; c < b.i1; ++c) {
-      const double score = BoundSeen(seen, nx, {c, c + 1, b.j0, b.j1}).count + std::abs(c - 0.5 * (b.i0 + b.i1)) * 1e-6;
-      if (score < best_score) best_score = score, best_a = {b.i0, c, b.j0, b.j1}, best_b = {c, b.i1, b.j0, b.j1};
+      const double score = BoundSeen(seen, nx, {c, c + 1, b.j0, b.j1}).count +
+                           std::abs(c - 0.5 * (b.i0 + b.i1)) * 1e-6;
+      if (score < best_score)
+        best_score = score, best_a = {b.i0, c, b.j0, b.j1}, best_b = {c, b.i1, b.j0, b.j1};
     }
     for (int c = b.j0 + 1; c < b.j1; ++c) {
-      const double score = BoundSeen(seen, nx, {b.i0, b.i1, c, c + 1}).count + std::abs(c - 0.5 * (b.j0 + b.j1)) * 1e-6;
-      if (score < best_score) best_score = score, best_a = {b.i0, b.i1, b.j0, c}, best_b = {b.i0, b.i1, c, b.j1};
+      const double score = BoundSeen(seen, nx, {b.i0, b.i1, c, c + 1}).count +
+                           std::abs(c - 0.5 * (b.j0 + b.j1)) * 1e-6;
+      if (score < best_score)
+        best_score = score, best_a = {b.i0, b.i1, b.j0, c}, best_b = {b.i0, b.i1, c, b.j1};
     }
     if (best_score >= 1e300) {
       out->push_back(b);
@@ -139,7 +146,8 @@ std::vector<CellRect> SplitSeenCells(const std::vector<std::uint8_t>& seen, int 
 }
 
 // Every keyframe's pose as the visibility test takes it, through its camera's projector.
-std::vector<KeyframeView> KeyframeViews(const SpatialDatabase& db, const std::vector<ImageProjector>& projectors) {
+std::vector<KeyframeView> KeyframeViews(const SpatialDatabase& db,
+                                        const std::vector<ImageProjector>& projectors) {
   std::vector<KeyframeView> views;
   for (std::size_t k = 0; k < projectors.size(); ++k) {
     const auto& g = db.Geometry(k);
@@ -150,8 +158,8 @@ std::vector<KeyframeView> KeyframeViews(const SpatialDatabase& db, const std::ve
 
 }  // namespace
 
-Rigid3d CadFromPlane(const Eigen::Vector3d& right, const Eigen::Vector3d& down, const Eigen::Vector3d& outward,
-                     const Eigen::Vector3d& top_left) {
+Rigid3d CadFromPlane(const Eigen::Vector3d& right, const Eigen::Vector3d& down,
+                     const Eigen::Vector3d& outward, const Eigen::Vector3d& top_left) {
   Eigen::Matrix3d cad_from_plane_R;
   cad_from_plane_R << right, down, -outward;
   return Rigid3d(Eigen::Quaterniond(cad_from_plane_R), top_left);
@@ -162,8 +170,8 @@ std::vector<int> FrustumKeyframes(const SpatialDatabase& db, const TexturePlane&
   std::vector<Eigen::Vector3d> samples;
   for (int i = 0; i < n_side; ++i)
     for (int j = 0; j < n_side; ++j)
-      samples.push_back(tp.cad_from_plane *
-                        Eigen::Vector3d(tp.width_m * i / (n_side - 1), tp.height_m * j / (n_side - 1), 0));
+      samples.push_back(tp.cad_from_plane * Eigen::Vector3d(tp.width_m * i / (n_side - 1),
+                                                            tp.height_m * j / (n_side - 1), 0));
   const Eigen::Vector3d origin = tp.cad_from_plane.translation;
   const VisibilityOptions in_image{.margin_px = 0};
   std::vector<int> keyframes;
@@ -194,8 +202,9 @@ std::vector<TexturePlane> FindCadFaceCharts(const SpatialDatabase& db, const Reg
   projectors.reserve(keyframe_count);
   for (int k = 0; k < keyframe_count; ++k) projectors.emplace_back(db.CameraOf(k));
   const std::vector<KeyframeView> views = KeyframeViews(db, projectors);
-  const VisibilityOptions visibility{
-      .margin_px = 1.0, .occlusion_margin_m = options.cad_face_occlusion_margin_m, .min_cos_grazing = cos_min};
+  const VisibilityOptions visibility{.margin_px = 1.0,
+                                     .occlusion_margin_m = options.cad_face_occlusion_margin_m,
+                                     .min_cos_grazing = cos_min};
   std::vector<Rigid3d> plane_from_cad;
   for (const auto& p : planes) plane_from_cad.push_back(p.cad_from_plane.inverse());
 
@@ -243,7 +252,8 @@ std::vector<TexturePlane> FindCadFaceCharts(const SpatialDatabase& db, const Reg
               }
             const double area = (u1 - u0) * (w1 - w0);
             if (area < best_area * (1 - 1e-9) ||
-                (area < best_area * (1 + 1e-9) && u1 - u0 > (w1 - w0) && std::abs(ex.x()) > std::abs(right.x()))) {
+                (area < best_area * (1 + 1e-9) && u1 - u0 > (w1 - w0) &&
+                 std::abs(ex.x()) > std::abs(right.x()))) {
               best_area = std::min(best_area, area);
               right = ex;
             }
@@ -269,16 +279,20 @@ std::vector<TexturePlane> FindCadFaceCharts(const SpatialDatabase& db, const Reg
         flat.push_back(f);
       }
       if (!((x1 - x0) * (y1 - y0) >= options.min_face_area_m2)) continue;
-      const double cell = std::max(options.cad_face_grid_m,
-                                   std::sqrt((x1 - x0) * (y1 - y0) / std::max(1, options.cad_face_max_grid_cells)));
+      const double cell =
+          std::max(options.cad_face_grid_m,
+                   std::sqrt((x1 - x0) * (y1 - y0) / std::max(1, options.cad_face_max_grid_cells)));
       const int nx = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cell)));
       const int ny = std::max(1, static_cast<int>(std::ceil((y1 - y0) / cell)));
       // Which cells some keyframe sees.
       std::vector<std::uint8_t> seen_cell(static_cast<size_t>(nx) * ny, 0);
       ParallelFor(ny, 0, [&](int j) {
         for (int i = 0; i < nx; ++i) {
-          const Eigen::Vector2d c(x0 + std::min((i + 0.5) * cell, x1 - x0), y0 + std::min((j + 0.5) * cell, y1 - y0));
-          if (std::none_of(flat.begin(), flat.end(), [&](const auto& t) { return InTriangle(c, t); })) continue;
+          const Eigen::Vector2d c(x0 + std::min((i + 0.5) * cell, x1 - x0),
+                                  y0 + std::min((j + 0.5) * cell, y1 - y0));
+          if (std::none_of(flat.begin(), flat.end(),
+                           [&](const auto& t) { return InTriangle(c, t); }))
+            continue;
           const Eigen::Vector3d p = origin + c.x() * right + c.y() * down;
           if (!behind_a_plane(p) && seen(p, n)) seen_cell[static_cast<size_t>(j) * nx + i] = 1;
         }
@@ -288,7 +302,8 @@ std::vector<TexturePlane> FindCadFaceCharts(const SpatialDatabase& db, const Reg
         if (seen_area < options.min_face_area_m2) continue;
         const double cx0 = x0 + r.i0 * cell, cx1 = std::min(x1, x0 + r.i1 * cell);
         const double cy0 = y0 + r.j0 * cell, cy1 = std::min(y1, y0 + r.j1 * cell);
-        // Slivers (a frame's edge a centimetre or two proud of the wall) add nothing a render shows.
+        // Slivers (a frame's edge a centimetre or two proud of the wall) add nothing a render
+        // shows.
         if (std::min(cx1 - cx0, cy1 - cy0) < options.cad_face_min_width_m) continue;
         TexturePlane tp;
         tp.outward_normal = n;
@@ -303,8 +318,9 @@ std::vector<TexturePlane> FindCadFaceCharts(const SpatialDatabase& db, const Reg
       }
     }
   }
-  std::stable_sort(charts.begin(), charts.end(),
-                   [](const TexturePlane& a, const TexturePlane& b) { return a.face_area_m2 > b.face_area_m2; });
+  std::stable_sort(charts.begin(), charts.end(), [](const TexturePlane& a, const TexturePlane& b) {
+    return a.face_area_m2 > b.face_area_m2;
+  });
   for (size_t c = 0; c < charts.size(); ++c) charts[c].cad_face = static_cast<int>(c);
   return charts;
 }

@@ -10,11 +10,11 @@
 
 namespace plumbline::texture_detail {
 
-// A chart's cad_from_plane (TexturePlane's frame): plane x along `right`, y along `down`, z into the
-// face (minus `outward`), origin at the rectangle's top-left corner `top_left` (CAD frame). The
+// A chart's cad_from_plane (TexturePlane's frame): plane x along `right`, y along `down`, z into
+// the face (minus `outward`), origin at the rectangle's top-left corner `top_left` (CAD frame). The
 // three axes must be orthonormal with right = outward x down.
-Rigid3d CadFromPlane(const Eigen::Vector3d& right, const Eigen::Vector3d& down, const Eigen::Vector3d& outward,
-                     const Eigen::Vector3d& top_left);
+Rigid3d CadFromPlane(const Eigen::Vector3d& right, const Eigen::Vector3d& down,
+                     const Eigen::Vector3d& outward, const Eigen::Vector3d& top_left);
 
 // Keyframes (capture order) on the rectangle's outer side whose image a grid of n_side x n_side
 // points of it reaches: a chart's candidate views.

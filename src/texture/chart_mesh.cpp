@@ -38,11 +38,13 @@ ChartMesh MeshOf(const TexturedPlane& p) {
   for (size_t i = 0; i + 1 < xs.size(); ++i)
     for (size_t j = 0; j + 1 < ys.size(); ++j) {
       const double xc = 0.5 * (xs[i] + xs[i + 1]), yc = 0.5 * (ys[j] + ys[j + 1]);
-      const bool in_hole = std::any_of(p.plane.holes.begin(), p.plane.holes.end(), [&](const Eigen::AlignedBox2d& b) {
-        return xc > b.min().x() && xc < b.max().x() && yc > b.min().y() && yc < b.max().y();
-      });
+      const bool in_hole = std::any_of(
+          p.plane.holes.begin(), p.plane.holes.end(), [&](const Eigen::AlignedBox2d& b) {
+            return xc > b.min().x() && xc < b.max().x() && yc > b.min().y() && yc < b.max().y();
+          });
       if (in_hole) continue;
-      const int tl = index(i, j), tr = index(i + 1, j), br = index(i + 1, j + 1), bl = index(i, j + 1);
+      const int tl = index(i, j), tr = index(i + 1, j), br = index(i + 1, j + 1),
+                bl = index(i, j + 1);
       mesh.triangles.emplace_back(tl, bl, br);
       mesh.triangles.emplace_back(tl, br, tr);
     }

@@ -28,7 +28,8 @@ cv::Mat PushPull(const cv::Mat& colour_w, const cv::Mat& weight) {
       // Pixels with little weight lean on the coarser level.
       const cv::Vec3f c = colour_w.at<cv::Vec3f>(y, x);
       const cv::Vec3f u = up.at<cv::Vec3f>(y, x);
-      out.at<cv::Vec3f>(y, x) = w >= 1e-3f ? cv::Vec3f(c / w) * std::min(1.f, w) + u * (1 - std::min(1.f, w)) : u;
+      out.at<cv::Vec3f>(y, x) =
+          w >= 1e-3f ? cv::Vec3f(c / w) * std::min(1.f, w) + u * (1 - std::min(1.f, w)) : u;
     }
   return out;
 }

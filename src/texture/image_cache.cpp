@@ -18,8 +18,9 @@ Result<std::shared_ptr<const cv::Mat>> KeyframeImageCache::Get(int keyframe) {
   if (image.empty()) return Error{path.string() + ": missing or not a readable image"};
   const Camera& camera = db_.CameraOf(keyframe);
   if (image.cols != camera.width || image.rows != camera.height)
-    return Error{path.string() + ": image is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
-                 " but its camera is " + std::to_string(camera.width) + "x" + std::to_string(camera.height)};
+    return Error{path.string() + ": image is " + std::to_string(image.cols) + "x" +
+                 std::to_string(image.rows) + " but its camera is " + std::to_string(camera.width) +
+                 "x" + std::to_string(camera.height)};
   auto shared = std::make_shared<const cv::Mat>(std::move(image));
   std::lock_guard<std::mutex> lock(mutex_);
   if (auto it = images_.find(keyframe); it != images_.end()) return it->second.first;  // raced

@@ -18,7 +18,8 @@ namespace plumbline::texture_detail {
 
 class KeyframeImageCache {
  public:
-  KeyframeImageCache(const SpatialDatabase& db, std::int64_t budget_bytes) : db_(db), budget_(budget_bytes) {}
+  KeyframeImageCache(const SpatialDatabase& db, std::int64_t budget_bytes)
+      : db_(db), budget_(budget_bytes) {}
 
   // The keyframe's image, BGR 8-bit, at the camera's size. Errors name the file: missing, not an
   // image, or a size other than the camera's.

@@ -17,10 +17,10 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/stitching/detail/blenders.hpp>
 
+#include "plane_texture.hpp"
 #include "plumbline/cad/visibility.hpp"
 #include "plumbline/geometry/image_projector.hpp"
 #include "plumbline/util/parallel.hpp"
-#include "plane_texture.hpp"
 #include "view_alignment.hpp"
 #include "window_openings.hpp"
 
@@ -34,7 +34,9 @@ struct View {
   const ViewCorrection* correction = nullptr;  // AlignViews' image-space correction, if any
 
   // Where the texture samples a point that projects to px (view_alignment.hpp).
-  Eigen::Vector2d Corrected(const Eigen::Vector2d& px) const { return correction ? px + correction->At(px) : px; }
+  Eigen::Vector2d Corrected(const Eigen::Vector2d& px) const {
+    return correction ? px + correction->At(px) : px;
+  }
 };
 
 // The texel grid of a plane in the CAD frame.
@@ -49,8 +51,8 @@ struct TexelGrid {
 
 // Whether view v sees texel point p, and how well (score > 0), ignoring occlusion. The obliqueness
 // is tested here, not by the visibility test: its cosine is the score's.
-double ViewScore(const View& v, const TexelGrid& grid, const Eigen::Vector3d& p, double cos_min, double margin,
-                 Eigen::Vector2d* pixel) {
+double ViewScore(const View& v, const TexelGrid& grid, const Eigen::Vector3d& p, double cos_min,
+                 double margin, Eigen::Vector2d* pixel) {
   const Eigen::Vector3d to_camera = v.view.centre - p;
   const double distance = to_camera.norm();
   const double cos_angle = to_camera.dot(grid.outward) / distance;
@@ -77,8 +79,9 @@ bool Unoccluded(const RayCaster& scene, const View& v, const Eigen::Vector3d& p,
 // The texel's colour in a view: the mean of samples_per_axis^2 bilinear samples spread over the
 // texel's square (a box prefilter: the source pixels are finer than a texel at the sites'
 // distances, and a single bilinear sample would alias brick grain and mortar into the texture).
-cv::Vec3f SampleTexel(const cv::Mat& img, const View& v, const TexelGrid& grid, const Eigen::Vector3d& p,
-                      const Eigen::Vector2d& centre_px, int samples_per_axis) {
+cv::Vec3f SampleTexel(const cv::Mat& img, const View& v, const TexelGrid& grid,
+                      const Eigen::Vector3d& p, const Eigen::Vector2d& centre_px,
+                      int samples_per_axis) {
   if (samples_per_axis <= 1) {
     const Eigen::Vector2d at = v.Corrected(centre_px);
     return SampleBilinear(img, at.x(), at.y());
@@ -87,7 +90,8 @@ cv::Vec3f SampleTexel(const cv::Mat& img, const View& v, const TexelGrid& grid, 
   int n = 0;
   for (int sy = 0; sy < samples_per_axis; ++sy)
     for (int sx = 0; sx < samples_per_axis; ++sx) {
-      const Eigen::Vector3d q = p + (((sx + 0.5) / samples_per_axis - 0.5) * grid.texel) * grid.right +
+      const Eigen::Vector3d q = p +
+                                (((sx + 0.5) / samples_per_axis - 0.5) * grid.texel) * grid.right +
                                 (((sy + 0.5) / samples_per_axis - 0.5) * grid.texel) * grid.down;
       const VisibilityResult px = ProjectIntoView(v.view, q, {.margin_px = 0});
       const Eigen::Vector2d at = v.Corrected(px.visible() ? px.pixel : centre_px);
@@ -110,7 +114,8 @@ TexelGrid GridOf(const TexturePlane& plane, double texel) {
   return grid;
 }
 
-std::vector<View> ViewsOf(const SpatialDatabase& db, const TexturePlane& plane, std::vector<ImageProjector>* projectors,
+std::vector<View> ViewsOf(const SpatialDatabase& db, const TexturePlane& plane,
+                          std::vector<ImageProjector>* projectors,
                           const ViewCorrections* corrections = nullptr) {
   projectors->clear();
   projectors->reserve(plane.keyframes.size());
@@ -128,8 +133,9 @@ std::vector<View> ViewsOf(const SpatialDatabase& db, const TexturePlane& plane, 
 
 }  // namespace
 
-void CountSeenTexels(const SpatialDatabase& db, const TexturePlane& plane, const TextureOptions& options,
-                     const cv::Mat& textured, int stride, std::int64_t* seen, std::int64_t* textured_seen) {
+void CountSeenTexels(const SpatialDatabase& db, const TexturePlane& plane,
+                     const TextureOptions& options, const cv::Mat& textured, int stride,
+                     std::int64_t* seen, std::int64_t* textured_seen) {
   const TexelGrid grid = GridOf(plane, options.texel_size_m);
   std::vector<ImageProjector> projectors;
   const std::vector<View> views = ViewsOf(db, plane, &projectors);
@@ -161,8 +167,9 @@ void CountSeenTexels(const SpatialDatabase& db, const TexturePlane& plane, const
   *textured_seen = static_cast<std::int64_t>(std::llround(t * scale));
 }
 
-Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane& plane, const TextureOptions& options,
-                                  KeyframeImageCache& images, const ViewCorrections* corrections) {
+Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane& plane,
+                                  const TextureOptions& options, KeyframeImageCache& images,
+                                  const ViewCorrections* corrections) {
   PlaneTexture out;
   const TexelGrid grid = GridOf(plane, options.texel_size_m);
   out.report.plane = plane.plane;
@@ -190,10 +197,12 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
   constexpr double kOpeningSlackM = 0.005;
   auto visible = [&](const View& v, const Eigen::Vector3d& p, double margin_m) {
     if (!host_from_cad) return Unoccluded(scene, v, p, margin_m);
-    const auto entry = EntryThroughOpening(*plane.through, *host_from_cad, v.view.centre, p, kOpeningSlackM);
+    const auto entry =
+        EntryThroughOpening(*plane.through, *host_from_cad, v.view.centre, p, kOpeningSlackM);
     if (!entry) return false;
-    return Unoccluded(scene, v, plane.through->host_cad_from_plane * Eigen::Vector3d(entry->x(), entry->y(), 0),
-                      options.occlusion_margin_m);
+    return Unoccluded(
+        scene, v, plane.through->host_cad_from_plane * Eigen::Vector3d(entry->x(), entry->y(), 0),
+        options.occlusion_margin_m);
   };
 
   // 1. Labels. A texel that no view sees because a CAD element stands proud of the plane in front
@@ -201,7 +210,8 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
   // element's front face: its sample point moves out along the normal to the face, so that the
   // planar model shows the proud face where it stands instead of a hole.
   cv::Mat labels(grid.height, grid.width, CV_16S, cv::Scalar(-1));
-  cv::Mat offset(grid.height, grid.width, CV_32F, cv::Scalar(0));  // metres along the outward normal
+  cv::Mat offset(grid.height, grid.width, CV_32F,
+                 cv::Scalar(0));  // metres along the outward normal
   std::vector<std::int64_t> proxied_rows(grid.height, 0);
   ParallelFor(grid.height, options.threads, [&](int j) {
     std::vector<std::pair<double, int>> scored;
@@ -212,7 +222,8 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
     auto best_view = [&](const Eigen::Vector3d& p, double margin_m, double cos_limit) {
       scored.clear();
       for (int v = 0; v < view_count; ++v)
-        if (const double s = ViewScore(views[v], grid, p, cos_limit, margin_px, &px); s > 0) scored.emplace_back(s, v);
+        if (const double s = ViewScore(views[v], grid, p, cos_limit, margin_px, &px); s > 0)
+          scored.emplace_back(s, v);
       // Best first; the first unoccluded view wins.
       while (!scored.empty()) {
         auto best = std::max_element(scored.begin(), scored.end());
@@ -228,9 +239,11 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
       // A CAD face chart (a column's side) is often seen only edge-on by a drone flying along the
       // facade: a texel no view sees within max_view_angle_deg takes the best grazing view. So
       // do the reveals of a window opening (plane -1 too), which every view sees obliquely.
-      if (v < 0 && plane.plane < 0 && cos_grazing < cos_min) v = best_view(p, options.occlusion_margin_m, cos_grazing);
+      if (v < 0 && plane.plane < 0 && cos_grazing < cos_min)
+        v = best_view(p, options.occlusion_margin_m, cos_grazing);
       if (v < 0 && options.proud_reach_m > 0 && !plane.through) {
-        if (const auto hit = scene.FirstHit(p + 0.005 * grid.outward, grid.outward, 0, options.proud_reach_m)) {
+        if (const auto hit =
+                scene.FirstHit(p + 0.005 * grid.outward, grid.outward, 0, options.proud_reach_m)) {
           const float along = static_cast<float>(hit->distance + 0.005 + 0.002);
           v = best_view(p + along * grid.outward, 0.004, cos_min);
           if (v >= 0) {
@@ -242,7 +255,9 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
       row[i] = static_cast<std::int16_t>(v);
     }
   });
-  auto sample_point = [&](int i, int j) { return Eigen::Vector3d(grid.Centre(i, j) + offset.at<float>(j, i) * grid.outward); };
+  auto sample_point = [&](int i, int j) {
+    return Eigen::Vector3d(grid.Centre(i, j) + offset.at<float>(j, i) * grid.outward);
+  };
 
   // Each view's label region, for sampling and the blender.
   std::vector<cv::Rect> region(view_count);
@@ -309,8 +324,9 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
   std::vector<cv::Rect> feed_rects(used.size());
   ParallelFor(static_cast<int>(used.size()), options.threads, [&](int u) {
     const int v = used[u];
-    const cv::Rect r = cv::Rect(region[v].x - reach, region[v].y - reach, region[v].width + 2 * reach,
-                                region[v].height + 2 * reach) & whole;
+    const cv::Rect r = cv::Rect(region[v].x - reach, region[v].y - reach,
+                                region[v].width + 2 * reach, region[v].height + 2 * reach) &
+                       whole;
     feed_rects[u] = r;
     auto image = images.Get(views[v].keyframe);
     if (!image) return;  // reported by step 2 already
@@ -331,7 +347,8 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
         }
         const Eigen::Vector3d p = sample_point(i, j);
         const double margin_m = offset.at<float>(j, i) > 0 ? 0.004 : options.occlusion_margin_m;
-        if (ViewScore(views[v], grid, p, cos_min, margin_px, &px) > 0 && visible(views[v], p, margin_m)) {
+        if (ViewScore(views[v], grid, p, cos_min, margin_px, &px) > 0 &&
+            visible(views[v], p, margin_m)) {
           const cv::Vec3f c = SampleTexel(img, views[v], grid, p, px, options.texel_samples);
           dst[i - r.x] = cv::Vec3s(static_cast<short>(c[0] + 0.5f), static_cast<short>(c[1] + 0.5f),
                                    static_cast<short>(c[2] + 0.5f));

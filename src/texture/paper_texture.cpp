@@ -16,19 +16,23 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/stitching.hpp>
 
+#include "plane_texture.hpp"
 #include "plumbline/cad/visibility.hpp"
 #include "plumbline/geometry/image_projector.hpp"
-#include "plane_texture.hpp"
 
 namespace plumbline::texture_detail {
 namespace {
 
 const char* StitcherStatusName(cv::Stitcher::Status s) {
   switch (s) {
-    case cv::Stitcher::OK: return "OK";
-    case cv::Stitcher::ERR_NEED_MORE_IMGS: return "ERR_NEED_MORE_IMGS (the keyframes did not match each other)";
-    case cv::Stitcher::ERR_HOMOGRAPHY_EST_FAIL: return "ERR_HOMOGRAPHY_EST_FAIL";
-    case cv::Stitcher::ERR_CAMERA_PARAMS_ADJUST_FAIL: return "ERR_CAMERA_PARAMS_ADJUST_FAIL";
+    case cv::Stitcher::OK:
+      return "OK";
+    case cv::Stitcher::ERR_NEED_MORE_IMGS:
+      return "ERR_NEED_MORE_IMGS (the keyframes did not match each other)";
+    case cv::Stitcher::ERR_HOMOGRAPHY_EST_FAIL:
+      return "ERR_HOMOGRAPHY_EST_FAIL";
+    case cv::Stitcher::ERR_CAMERA_PARAMS_ADJUST_FAIL:
+      return "ERR_CAMERA_PARAMS_ADJUST_FAIL";
   }
   return "unknown status";
 }
@@ -43,8 +47,9 @@ double VisibleFraction(const SpatialDatabase& db, const TexturePlane& plane, int
   int seen = 0;
   for (int a = 0; a < kSide; ++a)
     for (int b = 0; b < kSide; ++b) {
-      const Eigen::Vector3d p = plane.cad_from_plane * Eigen::Vector3d(plane.width_m * (a + 0.5) / kSide,
-                                                                        plane.height_m * (b + 0.5) / kSide, 0);
+      const Eigen::Vector3d p =
+          plane.cad_from_plane *
+          Eigen::Vector3d(plane.width_m * (a + 0.5) / kSide, plane.height_m * (b + 0.5) / kSide, 0);
       if (Visibility(db.scene(), view, p, std::nullopt, visibility).visible()) ++seen;
     }
   return seen / double(kSide * kSide);
@@ -56,8 +61,8 @@ cv::Mat CameraMatrix(const Camera& c) {
 
 }  // namespace
 
-Result<PlaneTexture> PaperTexture(const SpatialDatabase& db, const TexturePlane& plane, const TextureOptions& options,
-                                  KeyframeImageCache& images) {
+Result<PlaneTexture> PaperTexture(const SpatialDatabase& db, const TexturePlane& plane,
+                                  const TextureOptions& options, KeyframeImageCache& images) {
   PlaneTexture out;
   const double texel = options.texel_size_m;
   const int width = TexelsAlong(plane.width_m, texel), height = TexelsAlong(plane.height_m, texel);
@@ -79,7 +84,8 @@ Result<PlaneTexture> PaperTexture(const SpatialDatabase& db, const TexturePlane&
   for (int k : plane.keyframes)
     if (VisibleFraction(db, plane, k) >= options.paper_min_visible) seeing.push_back(k);
   std::vector<int> chosen;
-  for (size_t i = 0; i < seeing.size(); i += std::max(1, options.paper_stride)) chosen.push_back(seeing[i]);
+  for (size_t i = 0; i < seeing.size(); i += std::max(1, options.paper_stride))
+    chosen.push_back(seeing[i]);
   if (chosen.empty()) return fail("no keyframe sees enough of the plane to stitch");
   out.report.views_used = static_cast<int>(chosen.size());
 
@@ -99,13 +105,15 @@ Result<PlaneTexture> PaperTexture(const SpatialDatabase& db, const TexturePlane&
   } else {
     try {
       cv::Ptr<cv::Stitcher> stitcher = cv::Stitcher::create(cv::Stitcher::SCANS);
-      // The default 1.0 keeps only pairs the matcher is sure of; keyframes ten apart overlap little.
+      // The default 1.0 keeps only pairs the matcher is sure of; keyframes ten apart overlap
+      // little.
       stitcher->setPanoConfidenceThresh(options.paper_confidence);
-      if (options.paper_compose_megapix > 0) stitcher->setCompositingResol(options.paper_compose_megapix);
+      if (options.paper_compose_megapix > 0)
+        stitcher->setCompositingResol(options.paper_compose_megapix);
       const cv::Stitcher::Status status = stitcher->stitch(undistorted, pano);
       if (status != cv::Stitcher::OK)
-        return fail(std::string("cv::Stitcher failed on ") + std::to_string(chosen.size()) + " keyframes: " +
-                    StitcherStatusName(status));
+        return fail(std::string("cv::Stitcher failed on ") + std::to_string(chosen.size()) +
+                    " keyframes: " + StitcherStatusName(status));
     } catch (const cv::Exception& e) {
       return fail(std::string("cv::Stitcher threw: ") + e.what());
     }
@@ -145,9 +153,11 @@ Result<PlaneTexture> PaperTexture(const SpatialDatabase& db, const TexturePlane&
       if (!(t > 0)) continue;
       const auto hit = db.scene().FirstHit(g.centre, ray_in_cad);
       const double ray_norm = ray_in_cad.norm();
-      if (!hit || std::abs(hit->distance - t * ray_norm) > 0.05) continue;  // not the plane's surface
+      if (!hit || std::abs(hit->distance - t * ray_norm) > 0.05)
+        continue;  // not the plane's surface
       const Eigen::Vector3d p_in_plane = plane_from_cad * (g.centre + t * ray_in_cad);
-      if (p_in_plane.x() < 0 || p_in_plane.y() < 0 || p_in_plane.x() > plane.width_m || p_in_plane.y() > plane.height_m)
+      if (p_in_plane.x() < 0 || p_in_plane.y() < 0 || p_in_plane.x() > plane.width_m ||
+          p_in_plane.y() > plane.height_m)
         continue;
       from_pano.push_back(pano_keys[m[0].trainIdx].pt);
       to_texel.emplace_back(static_cast<float>(p_in_plane.x() / texel - 0.5),
@@ -155,26 +165,29 @@ Result<PlaneTexture> PaperTexture(const SpatialDatabase& db, const TexturePlane&
     }
   }
   if (from_pano.size() < 8)
-    return fail("too few feature matches between the mosaic and the plane (" + std::to_string(from_pano.size()) + ")");
+    return fail("too few feature matches between the mosaic and the plane (" +
+                std::to_string(from_pano.size()) + ")");
   cv::Mat inliers;
   const cv::Mat texel_from_pano = cv::findHomography(from_pano, to_texel, cv::RANSAC, 4.0, inliers);
   if (texel_from_pano.empty() || cv::countNonZero(inliers) < 8)
-    return fail("no homography from the mosaic to the plane (" + std::to_string(from_pano.size()) + " matches)");
+    return fail("no homography from the mosaic to the plane (" + std::to_string(from_pano.size()) +
+                " matches)");
 
   cv::Mat pano_valid;
   cv::Mat any_channel;
   cv::cvtColor(pano, any_channel, cv::COLOR_BGR2GRAY);
   pano_valid = any_channel > 0;
   cv::erode(pano_valid, pano_valid, cv::Mat(), cv::Point(-1, -1), 2);
-  cv::warpPerspective(pano, out.bgr, texel_from_pano, out.bgr.size(), cv::INTER_LINEAR, cv::BORDER_CONSTANT,
-                      cv::Scalar::all(128));
-  cv::warpPerspective(pano_valid, out.mask, texel_from_pano, out.mask.size(), cv::INTER_NEAREST, cv::BORDER_CONSTANT,
-                      cv::Scalar(0));
+  cv::warpPerspective(pano, out.bgr, texel_from_pano, out.bgr.size(), cv::INTER_LINEAR,
+                      cv::BORDER_CONSTANT, cv::Scalar::all(128));
+  cv::warpPerspective(pano_valid, out.mask, texel_from_pano, out.mask.size(), cv::INTER_NEAREST,
+                      cv::BORDER_CONSTANT, cv::Scalar(0));
   out.bgr.setTo(cv::Scalar::all(128), ~out.mask);
   out.report.textured_texels = cv::countNonZero(out.mask);
   std::ostringstream msg;
-  msg << chosen.size() << " of " << seeing.size() << " keyframes stitched, mosaic " << pano.cols << "x" << pano.rows
-      << ", homography from " << cv::countNonZero(inliers) << "/" << from_pano.size() << " matches";
+  msg << chosen.size() << " of " << seeing.size() << " keyframes stitched, mosaic " << pano.cols
+      << "x" << pano.rows << ", homography from " << cv::countNonZero(inliers) << "/"
+      << from_pano.size() << " matches";
   out.report.message = msg.str();
   return out;
 }

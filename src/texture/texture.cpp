@@ -17,12 +17,17 @@ namespace plumbline {
 using texture_detail::KeyframeImageCache;
 using texture_detail::PlaneTexture;
 
-const char* TextureMethodName(TextureMethod method) { return method == TextureMethod::kPaper ? "paper" : "ortho"; }
+const char* TextureMethodName(TextureMethod method) {
+  return method == TextureMethod::kPaper ? "paper" : "ortho";
+}
 
 bool ParseTextureMethod(const std::string& name, TextureMethod* method) {
-  if (name == "ortho") *method = TextureMethod::kOrtho;
-  else if (name == "paper") *method = TextureMethod::kPaper;
-  else return false;
+  if (name == "ortho")
+    *method = TextureMethod::kOrtho;
+  else if (name == "paper")
+    *method = TextureMethod::kPaper;
+  else
+    return false;
   return true;
 }
 
@@ -35,7 +40,8 @@ double TextureReport::Coverage() const {
   return seen > 0 ? static_cast<double>(textured) / seen : 1.0;
 }
 
-Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOptions& options, TextureReport* report) {
+Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOptions& options,
+                                    TextureReport* report) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   TextureReport local;
@@ -46,7 +52,8 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
     r.message = s.error().message;
     return s.error();
   }
-  PLUMBLINE_CHECK(options.texel_size_m > 0 && std::isfinite(options.texel_size_m), "texel size must be positive");
+  PLUMBLINE_CHECK(options.texel_size_m > 0 && std::isfinite(options.texel_size_m),
+                  "texel size must be positive");
   auto progress = [&](const char* stage, int done, int total) {
     if (options.progress) options.progress(stage, done, total);
   };
@@ -94,7 +101,8 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
       return texture.error();
     }
     if (options.method == TextureMethod::kPaper)
-      texture_detail::CountSeenTexels(db, plane, options, texture->mask, 4, &texture->report.seen_texels,
+      texture_detail::CountSeenTexels(db, plane, options, texture->mask, 4,
+                                      &texture->report.seen_texels,
                                       &texture->report.textured_texels);
     texture->report.seconds = std::chrono::duration<double>(Clock::now() - plane_start).count();
     r.planes.push_back(texture->report);
@@ -109,8 +117,9 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
     std::vector<std::pair<size_t, texture_detail::WindowOpening>> openings;
     for (size_t p = 0; p < planes->size(); ++p)
       if ((*planes)[p].plane >= 0)
-        for (auto& o : texture_detail::FindWindowOpenings(db.cad(), (*planes)[p], textures[p].bgr, textures[p].mask,
-                                                          options, &r.windows_considered, &r.window_messages))
+        for (auto& o : texture_detail::FindWindowOpenings(
+                 db.cad(), (*planes)[p], textures[p].bgr, textures[p].mask, options,
+                 &r.windows_considered, &r.window_messages))
           openings.emplace_back(p, std::move(o));
     std::vector<TexturePlane> insert_planes;
     std::vector<PlaneTexture> insert_textures;
@@ -131,7 +140,8 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
         }
         texture->report.seconds = std::chrono::duration<double>(Clock::now() - chart_start).count();
         charts_textured.push_back(std::move(*texture));
-        if (charts_textured.size() == 1 && charts_textured[0].report.textured_texels == 0) break;  // the glass
+        if (charts_textured.size() == 1 && charts_textured[0].report.textured_texels == 0)
+          break;  // the glass
       }
       if (charts_textured.empty() || charts_textured[0].report.textured_texels == 0) {
         r.window_messages.push_back((element.empty() ? "(unnamed window)" : element) +
@@ -166,7 +176,8 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
   r.success = true;
   int failed = 0;
   for (const auto& p : r.planes) failed += p.ok ? 0 : 1;
-  r.message = std::to_string(r.planes.size()) + " planes textured (" + TextureMethodName(options.method) + ")" +
+  r.message = std::to_string(r.planes.size()) + " planes textured (" +
+              TextureMethodName(options.method) + ")" +
               (failed ? ", " + std::to_string(failed) + " without texture" : "");
   r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return model;

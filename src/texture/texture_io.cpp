@@ -7,9 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "plumbline/util/files.hpp"
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include "plumbline/util/files.hpp"
 
 namespace plumbline {
 namespace {
@@ -37,8 +37,10 @@ std::string PlaneName(const TexturedPlane& p) { return p.plane.ChartName(); }
 }  // namespace
 
 Result<std::vector<std::uint8_t>> EncodeAtlasPng(const TexturedModel& model) {
-  PLUMBLINE_CHECK(static_cast<int>(model.atlas_rgb.size()) == model.atlas_width * model.atlas_height * 3);
-  cv::Mat rgb(model.atlas_height, model.atlas_width, CV_8UC3, const_cast<std::uint8_t*>(model.atlas_rgb.data()));
+  PLUMBLINE_CHECK(static_cast<int>(model.atlas_rgb.size()) ==
+                  model.atlas_width * model.atlas_height * 3);
+  cv::Mat rgb(model.atlas_height, model.atlas_width, CV_8UC3,
+              const_cast<std::uint8_t*>(model.atlas_rgb.data()));
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   std::vector<std::uint8_t> png;
@@ -53,15 +55,16 @@ Status WriteGlb(const TexturedModel& model, const fs::path& file) {
   auto png = EncodeAtlasPng(model);
   if (!png) return Error{file.string() + ": " + png.error().message};
   std::vector<std::uint8_t> bin;
-  json buffer_views = json::array(), accessors = json::array(), meshes = json::array(), nodes = json::array();
+  json buffer_views = json::array(), accessors = json::array(), meshes = json::array(),
+       nodes = json::array();
   auto add_view = [&](size_t offset, size_t length, int target) {
     json v = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}};
     if (target) v["target"] = target;
     buffer_views.push_back(v);
     return static_cast<int>(buffer_views.size()) - 1;
   };
-  constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963, kFloat = 5126, kUnsignedShort = 5123,
-                kUnsignedInt = 5125;
+  constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963, kFloat = 5126,
+                kUnsignedShort = 5123, kUnsignedInt = 5125;
   for (const TexturedPlane& plane : model.planes) {
     const ChartMesh mesh = MeshOf(plane);
     const int count = static_cast<int>(mesh.positions.size());
@@ -98,19 +101,31 @@ Status WriteGlb(const TexturedModel& model, const fs::path& file) {
       }
     const size_t index_bytes = bin.size() - indices;
     PadTo4(&bin, 0);
-    const int pv = add_view(positions, 12 * count, kArrayBuffer), nv = add_view(normals, 12 * count, kArrayBuffer);
-    const int tv = add_view(uvs, 8 * count, kArrayBuffer), iv = add_view(indices, index_bytes, kElementArrayBuffer);
+    const int pv = add_view(positions, 12 * count, kArrayBuffer),
+              nv = add_view(normals, 12 * count, kArrayBuffer);
+    const int tv = add_view(uvs, 8 * count, kArrayBuffer),
+              iv = add_view(indices, index_bytes, kElementArrayBuffer);
     const int a0 = static_cast<int>(accessors.size());
-    accessors.push_back({{"bufferView", pv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC3"},
-                         {"min", {lo.x(), lo.y(), lo.z()}}, {"max", {hi.x(), hi.y(), hi.z()}}});
-    accessors.push_back({{"bufferView", nv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC3"}});
-    accessors.push_back({{"bufferView", tv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC2"}});
-    accessors.push_back({{"bufferView", iv}, {"componentType", wide ? kUnsignedInt : kUnsignedShort},
-                         {"count", 3 * mesh.triangles.size()}, {"type", "SCALAR"}});
-    meshes.push_back({{"name", PlaneName(plane)},
-                      {"primitives", {{{"attributes", {{"POSITION", a0}, {"NORMAL", a0 + 1}, {"TEXCOORD_0", a0 + 2}}},
-                                       {"indices", a0 + 3},
-                                       {"material", 0}}}}});
+    accessors.push_back({{"bufferView", pv},
+                         {"componentType", kFloat},
+                         {"count", count},
+                         {"type", "VEC3"},
+                         {"min", {lo.x(), lo.y(), lo.z()}},
+                         {"max", {hi.x(), hi.y(), hi.z()}}});
+    accessors.push_back(
+        {{"bufferView", nv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC3"}});
+    accessors.push_back(
+        {{"bufferView", tv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC2"}});
+    accessors.push_back({{"bufferView", iv},
+                         {"componentType", wide ? kUnsignedInt : kUnsignedShort},
+                         {"count", 3 * mesh.triangles.size()},
+                         {"type", "SCALAR"}});
+    meshes.push_back(
+        {{"name", PlaneName(plane)},
+         {"primitives",
+          {{{"attributes", {{"POSITION", a0}, {"NORMAL", a0 + 1}, {"TEXCOORD_0", a0 + 2}}},
+            {"indices", a0 + 3},
+            {"material", 0}}}}});
     nodes.push_back({{"name", PlaneName(plane)}, {"mesh", static_cast<int>(meshes.size()) - 1}});
   }
   const size_t image_offset = bin.size();
@@ -126,11 +141,15 @@ Status WriteGlb(const TexturedModel& model, const fs::path& file) {
       {"scenes", {{{"name", "textured as-built model"}, {"nodes", scene_nodes}}}},
       {"nodes", nodes},
       {"meshes", meshes},
-      {"materials", {{{"name", "atlas"},
-                      {"pbrMetallicRoughness",
-                       {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0.0}, {"roughnessFactor", 1.0}}},
-                      {"doubleSided", true}}}},
-      {"samplers", {{{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}}}},
+      {"materials",
+       {{{"name", "atlas"},
+         {"pbrMetallicRoughness",
+          {{"baseColorTexture", {{"index", 0}}},
+           {"metallicFactor", 0.0},
+           {"roughnessFactor", 1.0}}},
+         {"doubleSided", true}}}},
+      {"samplers",
+       {{{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}}}},
       {"textures", {{{"sampler", 0}, {"source", 0}}}},
       {"images", {{{"name", "atlas"}, {"bufferView", image_view}, {"mimeType", "image/png"}}}},
       {"buffers", {{{"byteLength", bin.size()}}}},
@@ -160,7 +179,8 @@ Status WriteObj(const TexturedModel& model, const fs::path& file) {
   const std::string stem = file.stem().string();
   const fs::path mtl = fs::path(file).replace_extension(".mtl");
   const fs::path png_file = fs::path(file).replace_extension(".png");
-  std::string obj = "# plumbline texture: textured as-built model, CAD frame, metres\nmtllib " + stem + ".mtl\n";
+  std::string obj =
+      "# plumbline texture: textured as-built model, CAD frame, metres\nmtllib " + stem + ".mtl\n";
   char line[160];
   int base = 1, normal_index = 0;
   for (const TexturedPlane& plane : model.planes) {
@@ -180,13 +200,15 @@ Status WriteObj(const TexturedModel& model, const fs::path& file) {
     obj += line;
     ++normal_index;  // one normal per chart
     for (const Eigen::Vector3i& t : mesh.triangles) {
-      std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d\n", base + t[0], base + t[0], normal_index,
-                    base + t[1], base + t[1], normal_index, base + t[2], base + t[2], normal_index);
+      std::snprintf(line, sizeof line, "f %d/%d/%d %d/%d/%d %d/%d/%d\n", base + t[0], base + t[0],
+                    normal_index, base + t[1], base + t[1], normal_index, base + t[2], base + t[2],
+                    normal_index);
       obj += line;
     }
     base += static_cast<int>(mesh.positions.size());
   }
-  const std::string mtl_text = "newmtl atlas\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " + stem + ".png\n";
+  const std::string mtl_text =
+      "newmtl atlas\nKa 1 1 1\nKd 1 1 1\nKs 0 0 0\nillum 1\nmap_Kd " + stem + ".png\n";
   if (auto s = WriteBytes(png_file, *png); !s) return s;
   if (auto s = WriteFileAtomic(mtl, mtl_text); !s) return s;
   return WriteFileAtomic(file, obj);

@@ -12,7 +12,8 @@ namespace plumbline {
 namespace {
 
 // Which elements the region names; all when it names none.
-Result<std::vector<int>> ResolveRegion(const CadModel& cad, const std::vector<std::string>& entries) {
+Result<std::vector<int>> ResolveRegion(const CadModel& cad,
+                                       const std::vector<std::string>& entries) {
   std::vector<int> all;
   if (entries.empty()) {
     for (int e = 0; e < static_cast<int>(cad.elements.size()); ++e) all.push_back(e);
@@ -42,7 +43,8 @@ Result<std::vector<int>> ResolveRegion(const CadModel& cad, const std::vector<st
 // A plane through the centre is turned towards the majority of keyframe centres.
 Eigen::Vector3d OutwardNormal(const SpatialDatabase& db, const ProjectPlane& plane) {
   const double centre_side = plane.normal.dot(db.model_centre()) + plane.offset;
-  if (std::abs(centre_side) > 0.5) return centre_side < 0 ? plane.normal : Eigen::Vector3d(-plane.normal);
+  if (std::abs(centre_side) > 0.5)
+    return centre_side < 0 ? plane.normal : Eigen::Vector3d(-plane.normal);
   int front = 0, back = 0;
   for (size_t k = 0; k < db.project().keyframe_cam_from_cad.size(); ++k)
     (plane.normal.dot(db.Geometry(k).centre) + plane.offset > 0 ? front : back)++;
@@ -60,8 +62,10 @@ struct FaceTriangle {
 }  // namespace
 
 std::array<Eigen::Vector3d, 4> TexturePlane::CornersInCad() const {
-  return {cad_from_plane * Eigen::Vector3d(0, 0, 0), cad_from_plane * Eigen::Vector3d(width_m, 0, 0),
-          cad_from_plane * Eigen::Vector3d(width_m, height_m, 0), cad_from_plane * Eigen::Vector3d(0, height_m, 0)};
+  return {cad_from_plane * Eigen::Vector3d(0, 0, 0),
+          cad_from_plane * Eigen::Vector3d(width_m, 0, 0),
+          cad_from_plane * Eigen::Vector3d(width_m, height_m, 0),
+          cad_from_plane * Eigen::Vector3d(0, height_m, 0)};
 }
 
 std::string TexturePlane::ChartName() const {
@@ -69,11 +73,13 @@ std::string TexturePlane::ChartName() const {
   return plane >= 0 ? "plane_" + std::to_string(plane) : "face_" + std::to_string(cad_face);
 }
 
-Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, const RegionOptions& options) {
+Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db,
+                                                    const RegionOptions& options) {
   if (Status s = options.Check(); !s) return s.error();
   const ProjectData& project = db.project();
   const CadModel& cad = db.cad();
-  if (!project.registered) return Error{"the project is not registered (run plumbline register first)"};
+  if (!project.registered)
+    return Error{"the project is not registered (run plumbline register first)"};
   if (project.planes.empty())
     return Error{"the project has no fitted planes (run plumbline planes PROJECT first)"};
   auto region = ResolveRegion(cad, options.elements);
@@ -88,8 +94,10 @@ Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, c
     // Coplanar patches (the fronts of a row of columns) are separate planes with one equation: only
     // faces near a plane's own inliers belong to it.
     reach[p] = project.planes[p].bounds;
-    if (!reach[p].isEmpty()) reach[p].extend(reach[p].min() - Eigen::Vector3d::Constant(0.5)).extend(
-        reach[p].max() + Eigen::Vector3d::Constant(0.5));
+    if (!reach[p].isEmpty())
+      reach[p]
+          .extend(reach[p].min() - Eigen::Vector3d::Constant(0.5))
+          .extend(reach[p].max() + Eigen::Vector3d::Constant(0.5));
   }
 
   // Each triangle of the region goes to the closest plane it lies on (a ghost plane a few
@@ -99,7 +107,8 @@ Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, c
     const CadElement& element = cad.elements[e];
     for (int ti = 0; ti < static_cast<int>(element.triangles.size()); ++ti) {
       const Eigen::Vector3i& t = element.triangles[ti];
-      FaceTriangle tri{e, ti, {element.vertices[t[0]], element.vertices[t[1]], element.vertices[t[2]]}, 0};
+      FaceTriangle tri{
+          e, ti, {element.vertices[t[0]], element.vertices[t[1]], element.vertices[t[2]]}, 0};
       const Eigen::Vector3d cross = (tri.v[1] - tri.v[0]).cross(tri.v[2] - tri.v[0]);
       tri.area = 0.5 * cross.norm();
       if (!(tri.area > 1e-9)) continue;
@@ -110,9 +119,12 @@ Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, c
       double best_distance = 1e300;
       for (int p = 0; p < plane_count; ++p) {
         const ProjectPlane& plane = project.planes[p];
-        if (std::abs(n.dot(plane.normal)) < cos_max || reach[p].isEmpty() || !reach[p].intersects(box)) continue;
+        if (std::abs(n.dot(plane.normal)) < cos_max || reach[p].isEmpty() ||
+            !reach[p].intersects(box))
+          continue;
         double worst = 0;
-        for (const auto& v : tri.v) worst = std::max(worst, std::abs(plane.normal.dot(v) + plane.offset));
+        for (const auto& v : tri.v)
+          worst = std::max(worst, std::abs(plane.normal.dot(v) + plane.offset));
         if (worst <= options.max_distance_m && worst < best_distance) {
           best = p;
           best_distance = worst;
@@ -153,7 +165,8 @@ Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, c
         y0 = std::min(y0, d.dot(down));
         y1 = std::max(y1, d.dot(down));
       }
-    tp.cad_from_plane = texture_detail::CadFromPlane(right, down, n, on_plane_origin + x0 * right + y0 * down);
+    tp.cad_from_plane =
+        texture_detail::CadFromPlane(right, down, n, on_plane_origin + x0 * right + y0 * down);
     tp.width_m = x1 - x0;
     tp.height_m = y1 - y0;
 
@@ -163,11 +176,13 @@ Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, c
     planes.push_back(std::move(tp));
   }
   if (planes.empty())
-    return Error{options.elements.empty()
-                     ? "no fitted plane lies on a CAD face that a keyframe sees"
-                     : "no fitted plane lies on a face of the region's elements that a keyframe sees"};
-  std::stable_sort(planes.begin(), planes.end(),
-                   [](const TexturePlane& a, const TexturePlane& b) { return a.face_area_m2 > b.face_area_m2; });
+    return Error{
+        options.elements.empty()
+            ? "no fitted plane lies on a CAD face that a keyframe sees"
+            : "no fitted plane lies on a face of the region's elements that a keyframe sees"};
+  std::stable_sort(planes.begin(), planes.end(), [](const TexturePlane& a, const TexturePlane& b) {
+    return a.face_area_m2 > b.face_area_m2;
+  });
   if (options.cad_face_charts) {
     std::set<std::pair<int, int>> covered;
     for (const TexturePlane& tp : planes)

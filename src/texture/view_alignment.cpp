@@ -22,24 +22,26 @@
 #include <Eigen/SparseCholesky>
 #include <opencv2/imgproc.hpp>
 
+#include "plane_texture.hpp"
 #include "plumbline/cad/visibility.hpp"
 #include "plumbline/geometry/image_projector.hpp"
 #include "plumbline/image/bilinear.hpp"
-#include "plane_texture.hpp"
 #include "plumbline/util/parallel.hpp"
 
 namespace plumbline::texture_detail {
 namespace {
 
-constexpr int kCellsPerPatch = 4;         // footprint grid: a patch spans 4 x 4 cells
-constexpr int kMaskStride = 16;           // samples per surface test inside a patch
-constexpr double kSurfaceMarginM = 0.05;  // a ray's first CAD hit this close to the plane point sees it
-constexpr double kPriorWeight = 0.01;     // per parameter, against one measurement's unit weight
-constexpr double kMinCorrelation = 0.5;   // normalised cross-correlation of the aligned patches
-constexpr double kMaxShiftSamples = 4;    // a larger measured shift did not converge
-constexpr double kMinValidFraction = 0.25;  // of a patch's samples seen on the surface by both views
-constexpr double kMinIsotropy = 0.05;     // smaller / larger eigenvalue of the gradients' tensor
-constexpr double kOutlierFactor = 3;      // residual over this times the median is dropped
+constexpr int kCellsPerPatch = 4;  // footprint grid: a patch spans 4 x 4 cells
+constexpr int kMaskStride = 16;    // samples per surface test inside a patch
+constexpr double kSurfaceMarginM =
+    0.05;  // a ray's first CAD hit this close to the plane point sees it
+constexpr double kPriorWeight = 0.01;    // per parameter, against one measurement's unit weight
+constexpr double kMinCorrelation = 0.5;  // normalised cross-correlation of the aligned patches
+constexpr double kMaxShiftSamples = 4;   // a larger measured shift did not converge
+constexpr double kMinValidFraction =
+    0.25;                              // of a patch's samples seen on the surface by both views
+constexpr double kMinIsotropy = 0.05;  // smaller / larger eigenvalue of the gradients' tensor
+constexpr double kOutlierFactor = 3;   // residual over this times the median is dropped
 constexpr int kMaxLkIterations = 20;
 constexpr double kLkStepSamples = 0.005;  // converged when a step is below this
 // Samples this close to where a view does not see the surface are not measured on: the as-built
@@ -54,10 +56,11 @@ struct PlaneFrame {
 // Whether view v sees the facade surface at plane point p: on the outer side within cos_min, inside
 // the image by margin_px, and the first CAD hit on its ray near p (neither occluded nor looking
 // into an opening, whose glass and reveals lie off the plane and move with parallax).
-bool SeesSurface(const RayCaster& scene, const KeyframeView& v, const PlaneFrame& f, const Eigen::Vector3d& p,
-                 double cos_min, double margin_px) {
+bool SeesSurface(const RayCaster& scene, const KeyframeView& v, const PlaneFrame& f,
+                 const Eigen::Vector3d& p, double cos_min, double margin_px) {
   const VisibilityOptions in_view{.margin_px = margin_px, .min_cos_grazing = cos_min};
-  if (!FacesView(v, p, f.outward, in_view) || !ProjectIntoView(v, p, in_view).visible()) return false;
+  if (!FacesView(v, p, f.outward, in_view) || !ProjectIntoView(v, p, in_view).visible())
+    return false;
   // Not an occlusion test (Unoccluded): the first hit must be the surface itself, not the glass or
   // the reveals behind an opening.
   const Eigen::Vector3d to_camera = v.centre - p;
@@ -75,9 +78,9 @@ std::optional<Eigen::Vector2d> ProjectGuarded(const KeyframeView& v, const Eigen
 
 // The n x n patch with top-left (x0, y0) (plane metres) of view v's image, grey (CV_32F), and the
 // samples v sees on the surface (CV_8U, 255).
-void RenderPatch(const cv::Mat& bgr, const KeyframeView& v, const ViewCorrection& correction, const PlaneFrame& f,
-                 const RayCaster& scene, double x0, double y0, double sample, int n, double cos_min, cv::Mat* grey,
-                 cv::Mat* mask) {
+void RenderPatch(const cv::Mat& bgr, const KeyframeView& v, const ViewCorrection& correction,
+                 const PlaneFrame& f, const RayCaster& scene, double x0, double y0, double sample,
+                 int n, double cos_min, cv::Mat* grey, cv::Mat* mask) {
   grey->create(n, n, CV_32F);
   *mask = cv::Mat(n, n, CV_8U, cv::Scalar(0));
   for (int j = 0; j < n; ++j) {
@@ -106,20 +109,25 @@ void RenderPatch(const cv::Mat& bgr, const KeyframeView& v, const ViewCorrection
   for (int bj = 0; bj < blocks; ++bj)
     for (int bi = 0; bi < blocks; ++bi) {
       const double x = x0 + (bi - grow + 0.5) * block_m, y = y0 + (bj - grow + 0.5) * block_m;
-      surface.at<std::uint8_t>(bj, bi) = SeesSurface(scene, v, f, f.At(x, y), cos_min, -1e6) ? 255 : 0;
+      surface.at<std::uint8_t>(bj, bi) =
+          SeesSurface(scene, v, f, f.At(x, y), cos_min, -1e6) ? 255 : 0;
     }
-  if (grow > 0) cv::erode(surface, surface, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * grow + 1, 2 * grow + 1)));
+  if (grow > 0)
+    cv::erode(surface, surface,
+              cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * grow + 1, 2 * grow + 1)));
   for (int bj = grow; bj < blocks - grow; ++bj)
     for (int bi = grow; bi < blocks - grow; ++bi)
       if (!surface.at<std::uint8_t>(bj, bi))
-        (*mask)(cv::Rect((bi - grow) * kMaskStride, (bj - grow) * kMaskStride, kMaskStride, kMaskStride) &
+        (*mask)(cv::Rect((bi - grow) * kMaskStride, (bj - grow) * kMaskStride, kMaskStride,
+                         kMaskStride) &
                 cv::Rect(0, 0, n, n)) = 0;
 }
 
 // A grey patch's bilinear value; MeasureShift samples at least 4 samples inside the patch (its
 // mask's border exceeds the largest shift), where the sampler's clamping never acts.
 inline float Bilinear(const cv::Mat& img, double x, double y) {
-  return InterpolateBilinear<float>(x, y, img.cols, img.rows, [&](int i, int j) { return img.ptr<float>(j)[i]; });
+  return InterpolateBilinear<float>(x, y, img.cols, img.rows,
+                                    [&](int i, int j) { return img.ptr<float>(j)[i]; });
 }
 
 // The shift t (samples) with a(x) ~ gain * b(x + t) + bias over the mask, and the normalised
@@ -127,7 +135,8 @@ inline float Bilinear(const cv::Mat& img, double x, double y) {
 // one-directional or the correlation is poor. Gain and bias are taken out once (both patches
 // normalised over the mask); then Gauss-Newton from zero with a's gradients (the Hessian is fixed,
 // each step one bilinear lookup of b per sample: b(x + t) ~ a(x) near the solution).
-std::optional<Eigen::Vector2d> MeasureShift(const cv::Mat& a_in, const cv::Mat& b_in, const cv::Mat& mask, double* rho) {
+std::optional<Eigen::Vector2d> MeasureShift(const cv::Mat& a_in, const cv::Mat& b_in,
+                                            const cv::Mat& mask, double* rho) {
   std::vector<cv::Point> pts;
   cv::findNonZero(mask, pts);
   if (pts.size() < 100) return std::nullopt;
@@ -148,7 +157,8 @@ std::optional<Eigen::Vector2d> MeasureShift(const cv::Mat& a_in, const cv::Mat& 
   }
   H(1, 0) = H(0, 1);
   const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(H);
-  if (eig.eigenvalues()[0] < kMinIsotropy * eig.eigenvalues()[1] || eig.eigenvalues()[0] <= 0) return std::nullopt;
+  if (eig.eigenvalues()[0] < kMinIsotropy * eig.eigenvalues()[1] || eig.eigenvalues()[0] <= 0)
+    return std::nullopt;
   const Eigen::Matrix2d H_inv = H.inverse();
   Eigen::Vector2d t = Eigen::Vector2d::Zero();
   bool converged = false;
@@ -179,8 +189,8 @@ std::optional<Eigen::Vector2d> MeasureShift(const cv::Mat& a_in, const cv::Mat& 
 
 // A patch of a pair of views to measure on.
 struct Job {
-  int plane = -1;  // into the planes measured on
-  int u = -1, v = -1;  // into views
+  int plane = -1;         // into the planes measured on
+  int u = -1, v = -1;     // into views
   double x0 = 0, y0 = 0;  // plane metres, top-left
 };
 
@@ -188,13 +198,17 @@ struct Job {
 struct Measurement {
   int u = -1, v = -1;
   Eigen::Vector2d s_m = Eigen::Vector2d::Zero();  // plane metres (x right, y down)
-  Eigen::Vector2d px_u = Eigen::Vector2d::Zero(), px_v = Eigen::Vector2d::Zero();  // the centre's pixels
-  Eigen::Matrix2d Jinv_u = Eigen::Matrix2d::Identity(), Jinv_v = Eigen::Matrix2d::Identity();  // d plane / d pixel
+  Eigen::Vector2d px_u = Eigen::Vector2d::Zero(),
+                  px_v = Eigen::Vector2d::Zero();  // the centre's pixels
+  Eigen::Matrix2d Jinv_u = Eigen::Matrix2d::Identity(),
+                  Jinv_v = Eigen::Matrix2d::Identity();  // d plane / d pixel
   double pixels_per_m = 1;
 };
 
-Eigen::Matrix<double, 2, Eigen::Dynamic> Basis(const Eigen::Vector2d& px, const ViewCorrection& c, int dim) {
-  Eigen::Matrix<double, 2, Eigen::Dynamic> B = Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, dim);
+Eigen::Matrix<double, 2, Eigen::Dynamic> Basis(const Eigen::Vector2d& px, const ViewCorrection& c,
+                                               int dim) {
+  Eigen::Matrix<double, 2, Eigen::Dynamic> B =
+      Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, dim);
   B(0, 0) = B(1, 1) = 1;
   if (dim == 4) {
     const Eigen::Vector2d q = (px - c.principal_px) / c.focal_px;
@@ -206,7 +220,8 @@ Eigen::Matrix<double, 2, Eigen::Dynamic> Basis(const Eigen::Vector2d& px, const 
 
 }  // namespace
 
-Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<TexturePlane>& planes,
+Result<ViewCorrections> AlignViews(const SpatialDatabase& db,
+                                   const std::vector<TexturePlane>& planes,
                                    const TextureOptions& options, KeyframeImageCache& images,
                                    ViewAlignmentReport* report) {
   using Clock = std::chrono::steady_clock;
@@ -243,8 +258,10 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
   std::vector<PlaneFrame> frames;
   std::vector<Job> jobs;
   for (const TexturePlane& plane : planes) {
-    if (plane.plane < 0 || plane.width_m * plane.height_m < options.align_min_plane_area_m2) continue;
-    const int nx = static_cast<int>(plane.width_m / cell), ny = static_cast<int>(plane.height_m / cell);
+    if (plane.plane < 0 || plane.width_m * plane.height_m < options.align_min_plane_area_m2)
+      continue;
+    const int nx = static_cast<int>(plane.width_m / cell),
+              ny = static_cast<int>(plane.height_m / cell);
     if (nx < kCellsPerPatch || ny < kCellsPerPatch) continue;
     const Eigen::Matrix3d R = plane.cad_from_plane.R();
     const PlaneFrame f{plane.cad_from_plane.translation, R.col(0), R.col(1), plane.outward_normal};
@@ -259,7 +276,10 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
       for (int cy = 0; cy < ny; ++cy)
         for (int cx = 0; cx < nx; ++cx)
           seen[a][cy * nx + cx] =
-              SeesSurface(scene, v, f, f.At(ox + (cx + 0.5) * cell, oy + (cy + 0.5) * cell), cos_min, 4) ? 1 : 0;
+              SeesSurface(scene, v, f, f.At(ox + (cx + 0.5) * cell, oy + (cy + 0.5) * cell),
+                          cos_min, 4)
+                  ? 1
+                  : 0;
     });
     // Partners: the most-overlapping view in each direction (right, down, left, up: where the
     // partner's footprint lies from this one's), then, up to options.align_partners, the
@@ -288,7 +308,8 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
       std::array<bool, 4> sector_taken{};
       for (const auto& [c, b] : overlap) {
         const Eigen::Vector2d d = centroid[b] - centroid[a];
-        const int sector = std::abs(d.x()) >= std::abs(d.y()) ? (d.x() >= 0 ? 0 : 2) : (d.y() >= 0 ? 1 : 3);
+        const int sector =
+            std::abs(d.x()) >= std::abs(d.y()) ? (d.x() >= 0 ? 0 : 2) : (d.y() >= 0 ? 1 : 3);
         if (!sector_taken[sector]) sector_taken[sector] = true, chosen.push_back(b);
       }
       for (const auto& [c, b] : overlap) {
@@ -306,7 +327,8 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
         for (int cx = 0; cx + kCellsPerPatch <= nx; cx += kCellsPerPatch / 2) {
           int c = 0;
           for (int y = cy; y < cy + kCellsPerPatch; ++y)
-            for (int x = cx; x < cx + kCellsPerPatch; ++x) c += seen[a][y * nx + x] & seen[b][y * nx + x];
+            for (int x = cx; x < cx + kCellsPerPatch; ++x)
+              c += seen[a][y * nx + x] & seen[b][y * nx + x];
           if (c >= kMinCells) candidates.push_back({c, cx, cy});
         }
       if (candidates.empty()) continue;
@@ -314,10 +336,11 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
       for (const auto& c : candidates) mx += c[1], my += c[2];
       mx /= candidates.size(), my /= candidates.size();
       std::vector<std::array<int, 3>> chosen;
-      auto best = std::max_element(candidates.begin(), candidates.end(), [&](const auto& p, const auto& q) {
-        if (p[0] != q[0]) return p[0] < q[0];
-        return std::hypot(p[1] - mx, p[2] - my) > std::hypot(q[1] - mx, q[2] - my);
-      });
+      auto best =
+          std::max_element(candidates.begin(), candidates.end(), [&](const auto& p, const auto& q) {
+            if (p[0] != q[0]) return p[0] < q[0];
+            return std::hypot(p[1] - mx, p[2] - my) > std::hypot(q[1] - mx, q[2] - my);
+          });
       chosen.push_back(*best);
       while (static_cast<int>(chosen.size()) < options.align_patches_per_pair) {
         double farthest = kCellsPerPatch - 0.5;
@@ -331,7 +354,8 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
         chosen.push_back(*pick);
       }
       for (const auto& c : chosen)
-        jobs.push_back({plane_index, plane.keyframes[a], plane.keyframes[b], ox + c[1] * cell, oy + c[2] * cell});
+        jobs.push_back({plane_index, plane.keyframes[a], plane.keyframes[b], ox + c[1] * cell,
+                        oy + c[2] * cell});
     }
   }
   if (jobs.empty()) {
@@ -353,7 +377,8 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
     for (int chunk = 0; chunk < chunks; ++chunk) {
       progress(pass * chunks + chunk, passes * chunks);
       if (options.cancelled && options.cancelled()) return Error{kCancelledMessage};
-      const int first = chunk * kChunk, last = std::min<int>(first + kChunk, static_cast<int>(jobs.size()));
+      const int first = chunk * kChunk,
+                last = std::min<int>(first + kChunk, static_cast<int>(jobs.size()));
       ParallelFor(last - first, options.threads, [&](int i) {
         const Job& job = jobs[first + i];
         const PlaneFrame& f = frames[job.plane];
@@ -365,10 +390,10 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
           return;
         }
         cv::Mat grey_u, grey_v, mask_u, mask_v;
-        RenderPatch(**image_u, views[job.u], corrections.keyframes[job.u], f, scene, job.x0, job.y0, sample, n,
-                    cos_min, &grey_u, &mask_u);
-        RenderPatch(**image_v, views[job.v], corrections.keyframes[job.v], f, scene, job.x0, job.y0, sample, n,
-                    cos_min, &grey_v, &mask_v);
+        RenderPatch(**image_u, views[job.u], corrections.keyframes[job.u], f, scene, job.x0, job.y0,
+                    sample, n, cos_min, &grey_u, &mask_u);
+        RenderPatch(**image_v, views[job.v], corrections.keyframes[job.v], f, scene, job.x0, job.y0,
+                    sample, n, cos_min, &grey_v, &mask_v);
         // Smoothing widens Gauss-Newton's reach and averages the JPEG noise; the mask shrinks by
         // the blur's reach and the largest shift so that no sample outside either view counts.
         cv::GaussianBlur(grey_u, grey_u, cv::Size(7, 7), 1.0);
@@ -467,7 +492,8 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
       Eigen::SparseMatrix<double> H(n, n);
       H.setFromTriplets(triplets.begin(), triplets.end());  // duplicates are summed
       Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(H);
-      theta = solver.info() == Eigen::Success ? Eigen::VectorXd(solver.solve(g)) : Eigen::VectorXd::Zero(n);
+      theta = solver.info() == Eigen::Success ? Eigen::VectorXd(solver.solve(g))
+                                              : Eigen::VectorXd::Zero(n);
       std::vector<double> kept_residuals;
       for (size_t i = 0; i < all.size(); ++i) {
         const Row& row = rows[i];
@@ -479,7 +505,8 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<
       if (round == 1 || kept_residuals.empty()) break;
       std::nth_element(kept_residuals.begin(), kept_residuals.begin() + kept_residuals.size() / 2,
                        kept_residuals.end());
-      const double limit = std::max(kOutlierFactor * kept_residuals[kept_residuals.size() / 2], 0.05);
+      const double limit =
+          std::max(kOutlierFactor * kept_residuals[kept_residuals.size() / 2], 0.05);
       for (size_t i = 0; i < all.size(); ++i) keep[i] = residual[i] <= limit;
     }
     // The new corrections; views without a kept measurement get none.

@@ -30,7 +30,8 @@ struct ViewCorrection {
 
   Eigen::Vector2d At(const Eigen::Vector2d& px) const {
     const Eigen::Vector2d q = (px - principal_px) / focal_px;
-    return shift_px + Eigen::Vector2d(scale_px * q.x() - roll_px * q.y(), roll_px * q.x() + scale_px * q.y());
+    return shift_px +
+           Eigen::Vector2d(scale_px * q.x() - roll_px * q.y(), roll_px * q.x() + scale_px * q.y());
   }
 };
 
@@ -42,7 +43,8 @@ struct ViewCorrections {
 // Estimates the corrections from the planes with plane >= 0 and at least
 // options.align_min_plane_area_m2 of rectangle. Fills *report (ran, counts, statistics, seconds).
 // Errors: an unreadable keyframe image; "texturing cancelled" when options.cancelled says so.
-Result<ViewCorrections> AlignViews(const SpatialDatabase& db, const std::vector<TexturePlane>& planes,
+Result<ViewCorrections> AlignViews(const SpatialDatabase& db,
+                                   const std::vector<TexturePlane>& planes,
                                    const TextureOptions& options, KeyframeImageCache& images,
                                    ViewAlignmentReport* report);
 

@@ -19,12 +19,13 @@ struct WindowSection {
   double depth_m = 0;  // the glass behind the host plane
 };
 
-constexpr double kFlushM = 0.05;         // the window's outer face within this of the wall plane
-constexpr double kOutlineBandM = 0.02;   // vertices this close to the outer face make the outline
+constexpr double kFlushM = 0.05;        // the window's outer face within this of the wall plane
+constexpr double kOutlineBandM = 0.02;  // vertices this close to the outer face make the outline
 constexpr double kGlassMinM = 0.02, kGlassMaxM = 0.6;  // glass this far behind the outer face
-constexpr double kMinFrameM = 0.01;      // a "glass" face reaching the outline is a sash, not glass
+constexpr double kMinFrameM = 0.01;  // a "glass" face reaching the outline is a sash, not glass
 
-std::optional<WindowSection> SectionOf(const CadElement& e, const TexturePlane& host, std::string* why) {
+std::optional<WindowSection> SectionOf(const CadElement& e, const TexturePlane& host,
+                                       std::string* why) {
   const Rigid3d plane_from_cad = host.cad_from_plane.inverse();
   std::vector<Eigen::Vector3d> v_in_plane;
   double front_z = 1e300;
@@ -65,8 +66,10 @@ std::optional<WindowSection> SectionOf(const CadElement& e, const TexturePlane& 
     *why = "the CAD has no glass face behind the frame";
     return std::nullopt;
   }
-  const long bin = std::max_element(area_at_depth.begin(), area_at_depth.end(),
-                                    [](const auto& x, const auto& y) { return x.second < y.second; })->first;
+  const long bin =
+      std::max_element(area_at_depth.begin(), area_at_depth.end(),
+                       [](const auto& x, const auto& y) { return x.second < y.second; })
+          ->first;
   double depth_sum = 0, weight = 0;
   for (const Face& f : faces) {
     if (std::abs(f.z * 100 - bin) > 1.0) continue;
@@ -91,7 +94,8 @@ std::optional<WindowSection> SectionOf(const CadElement& e, const TexturePlane& 
 // Grey-level profile of the texture across one edge of the window: along `axis` (0: x, 1: y),
 // texels [k0, k1), each the mean over the band [b0, b1) of texels on the other axis (textured ones
 // only); NaN where fewer than half the band is textured.
-std::vector<double> Profile(const cv::Mat& grey, const cv::Mat& mask, int axis, int k0, int k1, int b0, int b1) {
+std::vector<double> Profile(const cv::Mat& grey, const cv::Mat& mask, int axis, int k0, int k1,
+                            int b0, int b1) {
   std::vector<double> p;
   for (int k = k0; k < k1; ++k) {
     double sum = 0;
@@ -113,15 +117,17 @@ std::vector<double> Profile(const cv::Mat& grey, const cv::Mat& mask, int axis, 
 // a frame-wide band inside (towards +axis when inside_sign > 0) is brighter than a band outside by
 // the most (the frame, 0.86 albedo on the synthetic sites, against brick or concrete), refined to
 // the centroid of the profile's step there. nullopt when the best step is under min_step.
-std::optional<double> FindFrameEdge(const cv::Mat& grey, const cv::Mat& mask, int axis, double design_m,
-                                    int inside_sign, double band_lo_m, double band_hi_m, double frame_m,
-                                    const TextureOptions& options, double* step) {
+std::optional<double> FindFrameEdge(const cv::Mat& grey, const cv::Mat& mask, int axis,
+                                    double design_m, int inside_sign, double band_lo_m,
+                                    double band_hi_m, double frame_m, const TextureOptions& options,
+                                    double* step) {
   const double t = options.texel_size_m;
   const int w = std::max(1, static_cast<int>(std::lround(frame_m / t)));
   const int search = std::max(2, static_cast<int>(std::ceil(options.window_search_m / t)));
   const int centre = static_cast<int>(std::lround(design_m / t));
   const int k0 = centre - search - w - 2, k1 = centre + search + w + 2;
-  const int b0 = static_cast<int>(std::floor(band_lo_m / t)), b1 = static_cast<int>(std::ceil(band_hi_m / t));
+  const int b0 = static_cast<int>(std::floor(band_lo_m / t)),
+            b1 = static_cast<int>(std::ceil(band_hi_m / t));
   const std::vector<double> p = Profile(grey, mask, axis, k0, k1, b0, b1);
   auto at = [&](int k) { return p[k - k0]; };
   auto band_mean = [&](int from, int to) {  // [from, to)
@@ -148,12 +154,14 @@ std::optional<double> FindFrameEdge(const cv::Mat& grey, const cv::Mat& mask, in
   return (weight > 0 ? sum / weight : best_b) * t;
 }
 
-std::string Describe(const CadElement& e) { return e.name.empty() ? std::string("(unnamed window)") : e.name; }
+std::string Describe(const CadElement& e) {
+  return e.name.empty() ? std::string("(unnamed window)") : e.name;
+}
 
 // A chart of the rectangle spanned from `top_left` by width_m along `right` and height_m along
 // `down`, facing `outward` (right = outward x down keeps the frame right-handed, as the planes').
-TexturePlane Chart(const Eigen::Vector3d& top_left, const Eigen::Vector3d& outward, const Eigen::Vector3d& down,
-                   double width_m, double height_m) {
+TexturePlane Chart(const Eigen::Vector3d& top_left, const Eigen::Vector3d& outward,
+                   const Eigen::Vector3d& down, double width_m, double height_m) {
   TexturePlane tp;
   tp.outward_normal = outward;
   tp.cad_from_plane = CadFromPlane(outward.cross(down), down, outward, top_left);
@@ -166,9 +174,12 @@ TexturePlane Chart(const Eigen::Vector3d& top_left, const Eigen::Vector3d& outwa
 }  // namespace
 
 std::optional<Eigen::Vector2d> EntryThroughOpening(const TexturePlane::SeenThrough& through,
-                                                   const Rigid3d& host_from_cad, const Eigen::Vector3d& centre_in_cad,
-                                                   const Eigen::Vector3d& p_in_cad, double slack_m) {
-  const Eigen::Vector3d centre_in_host = host_from_cad * centre_in_cad, p_in_host = host_from_cad * p_in_cad;
+                                                   const Rigid3d& host_from_cad,
+                                                   const Eigen::Vector3d& centre_in_cad,
+                                                   const Eigen::Vector3d& p_in_cad,
+                                                   double slack_m) {
+  const Eigen::Vector3d centre_in_host = host_from_cad * centre_in_cad,
+                        p_in_host = host_from_cad * p_in_cad;
   if (centre_in_host.z() >= 0 || p_in_host.z() < -1e-9) return std::nullopt;
   const double s = -centre_in_host.z() / (p_in_host.z() - centre_in_host.z());
   const Eigen::Vector2d entry = (centre_in_host + s * (p_in_host - centre_in_host)).head<2>();
@@ -179,8 +190,9 @@ std::optional<Eigen::Vector2d> EntryThroughOpening(const TexturePlane::SeenThrou
   return entry;
 }
 
-std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const TexturePlane& host, const cv::Mat& bgr,
-                                              const cv::Mat& mask, const TextureOptions& options, int* considered,
+std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const TexturePlane& host,
+                                              const cv::Mat& bgr, const cv::Mat& mask,
+                                              const TextureOptions& options, int* considered,
                                               std::vector<std::string>* messages) {
   std::vector<WindowOpening> out;
   cv::Mat grey;
@@ -196,20 +208,23 @@ std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const Texture
       continue;
     }
     const Eigen::AlignedBox2d& d = section->outline;
-    const Eigen::Vector2d frame_lo = section->glass.min() - d.min(), frame_hi = d.max() - section->glass.max();
+    const Eigen::Vector2d frame_lo = section->glass.min() - d.min(),
+                          frame_hi = d.max() - section->glass.max();
     // The middle half of each side: clear of the corners, where the other bars cross.
     const Eigen::Vector2d q = 0.25 * d.sizes();
     double steps[4];
-    const auto left = FindFrameEdge(grey, mask, 0, d.min().x(), +1, d.min().y() + q.y(), d.max().y() - q.y(),
-                                    frame_lo.x(), options, &steps[0]);
-    const auto right = FindFrameEdge(grey, mask, 0, d.max().x(), -1, d.min().y() + q.y(), d.max().y() - q.y(),
-                                     frame_hi.x(), options, &steps[1]);
-    const auto top = FindFrameEdge(grey, mask, 1, d.min().y(), +1, d.min().x() + q.x(), d.max().x() - q.x(),
-                                   frame_lo.y(), options, &steps[2]);
-    const auto bottom = FindFrameEdge(grey, mask, 1, d.max().y(), -1, d.min().x() + q.x(), d.max().x() - q.x(),
-                                      frame_hi.y(), options, &steps[3]);
+    const auto left = FindFrameEdge(grey, mask, 0, d.min().x(), +1, d.min().y() + q.y(),
+                                    d.max().y() - q.y(), frame_lo.x(), options, &steps[0]);
+    const auto right = FindFrameEdge(grey, mask, 0, d.max().x(), -1, d.min().y() + q.y(),
+                                     d.max().y() - q.y(), frame_hi.x(), options, &steps[1]);
+    const auto top = FindFrameEdge(grey, mask, 1, d.min().y(), +1, d.min().x() + q.x(),
+                                   d.max().x() - q.x(), frame_lo.y(), options, &steps[2]);
+    const auto bottom = FindFrameEdge(grey, mask, 1, d.max().y(), -1, d.min().x() + q.x(),
+                                      d.max().x() - q.x(), frame_hi.y(), options, &steps[3]);
     if (!left || !right || !top || !bottom) {
-      std::string text = Describe(element) + ": frame not found in the wall's texture (grey step left, right, top, bottom:";
+      std::string text =
+          Describe(element) +
+          ": frame not found in the wall's texture (grey step left, right, top, bottom:";
       for (double step : steps) {
         char value[32];
         std::snprintf(value, sizeof value, " %.0f", step);
@@ -226,8 +241,10 @@ std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const Texture
     o.hole = Eigen::AlignedBox2d(o.outline.min() + frame_lo, o.outline.max() - frame_hi);
     o.depth_m = section->depth_m;
     if (o.hole.isEmpty() || o.hole.sizes().minCoeff() < 0.5 * section->glass.sizes().minCoeff() ||
-        o.hole.min().minCoeff() < 0 || o.hole.max().x() > host.width_m || o.hole.max().y() > host.height_m) {
-      messages->push_back(Describe(element) + ": the frame found in the texture leaves no plausible opening");
+        o.hole.min().minCoeff() < 0 || o.hole.max().x() > host.width_m ||
+        o.hole.max().y() > host.height_m) {
+      messages->push_back(Describe(element) +
+                          ": the frame found in the texture leaves no plausible opening");
       continue;
     }
     out.push_back(o);
@@ -235,12 +252,16 @@ std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const Texture
   return out;
 }
 
-std::vector<TexturePlane> OpeningCharts(const SpatialDatabase& db, const TexturePlane& host, const WindowOpening& o,
-                                        int n, int frustum_samples_per_side) {
+std::vector<TexturePlane> OpeningCharts(const SpatialDatabase& db, const TexturePlane& host,
+                                        const WindowOpening& o, int n,
+                                        int frustum_samples_per_side) {
   const Eigen::Matrix3d R = host.cad_from_plane.R();
   const Eigen::Vector3d hr = R.col(0), hd = R.col(1), hz = R.col(2), out = host.outward_normal;
-  auto at = [&](double x, double y, double z) { return host.cad_from_plane * Eigen::Vector3d(x, y, z); };
-  const double x0 = o.hole.min().x(), x1 = o.hole.max().x(), y0 = o.hole.min().y(), y1 = o.hole.max().y();
+  auto at = [&](double x, double y, double z) {
+    return host.cad_from_plane * Eigen::Vector3d(x, y, z);
+  };
+  const double x0 = o.hole.min().x(), x1 = o.hole.max().x(), y0 = o.hole.min().y(),
+               y1 = o.hole.max().y();
   const double w = x1 - x0, h = y1 - y0, g = o.depth_m;
   struct Part {
     const char* name;
@@ -248,10 +269,8 @@ std::vector<TexturePlane> OpeningCharts(const SpatialDatabase& db, const Texture
   };
   // Each reveal faces into the opening; the horizontal ones have their rows going into the wall.
   const Part parts[] = {
-      {"glass", Chart(at(x0, y0, g), out, hd, w, h)},
-      {"left", Chart(at(x0, y0, 0), hr, hd, g, h)},
-      {"right", Chart(at(x1, y0, g), -hr, hd, g, h)},
-      {"top", Chart(at(x0, y0, 0), hd, hz, w, g)},
+      {"glass", Chart(at(x0, y0, g), out, hd, w, h)},  {"left", Chart(at(x0, y0, 0), hr, hd, g, h)},
+      {"right", Chart(at(x1, y0, g), -hr, hd, g, h)},  {"top", Chart(at(x0, y0, 0), hd, hz, w, g)},
       {"bottom", Chart(at(x1, y1, 0), -hd, hz, w, g)},
   };
   std::vector<TexturePlane> charts;
@@ -262,7 +281,9 @@ std::vector<TexturePlane> OpeningCharts(const SpatialDatabase& db, const Texture
     tp.name = "window_" + std::to_string(n) + "_" + part.name;
     tp.keyframes = FrustumKeyframes(db, tp, frustum_samples_per_side);
     // Only views on the wall's outer side look into the opening.
-    std::erase_if(tp.keyframes, [&](int k) { return out.dot(db.Geometry(k).centre - host.cad_from_plane.translation) <= 0; });
+    std::erase_if(tp.keyframes, [&](int k) {
+      return out.dot(db.Geometry(k).centre - host.cad_from_plane.translation) <= 0;
+    });
     // Kept without keyframes too (untextured): a missing reveal would leave the box open.
     charts.push_back(std::move(tp));
   }

@@ -26,8 +26,9 @@ struct WindowOpening {
 // mask as PlaneTexture: texel (i, j) centred on ((i + 0.5) s, (j + 0.5) s)). A window that cannot
 // be opened (no face flush with the wall, no glass face behind it, its frame not found in the
 // texture) gets a line in `messages` and stays part of the wall. `considered` counts the windows.
-std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const TexturePlane& host, const cv::Mat& bgr,
-                                              const cv::Mat& mask, const TextureOptions& options, int* considered,
+std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const TexturePlane& host,
+                                              const cv::Mat& bgr, const cv::Mat& mask,
+                                              const TextureOptions& options, int* considered,
                                               std::vector<std::string>* messages);
 
 // Where the ray from a camera centre to a point inside an opening enters the host plane (host
@@ -36,13 +37,15 @@ std::vector<WindowOpening> FindWindowOpenings(const CadModel& cad, const Texture
 // enters outside the opening (it would pass through the frame or the wall). Pure geometry: the
 // caller still tests the CAD for occluders in front of the wall, up to the entry point.
 std::optional<Eigen::Vector2d> EntryThroughOpening(const TexturePlane::SeenThrough& through,
-                                                   const Rigid3d& host_from_cad, const Eigen::Vector3d& centre_in_cad,
+                                                   const Rigid3d& host_from_cad,
+                                                   const Eigen::Vector3d& centre_in_cad,
                                                    const Eigen::Vector3d& p_in_cad, double slack_m);
 
 // The opening's glass and its left, right, top and bottom reveals (in that order) as charts seen
 // through the opening (TexturePlane::through), named window_<n>_<part>, each with its candidate
 // keyframes (possibly none: a sill no keyframe looks at is still part of the box).
-std::vector<TexturePlane> OpeningCharts(const SpatialDatabase& db, const TexturePlane& host, const WindowOpening& o,
-                                        int n, int frustum_samples_per_side);
+std::vector<TexturePlane> OpeningCharts(const SpatialDatabase& db, const TexturePlane& host,
+                                        const WindowOpening& o, int n,
+                                        int frustum_samples_per_side);
 
 }  // namespace plumbline::texture_detail

@@ -20,9 +20,9 @@ namespace plumbline::app {
 namespace {
 
 TEST(AppOptions, ParsesEveryOptionAndRefusesNonsense) {
-  const Result<AppOptions> o = ParseAppOptions(
-      {"p.plumbline", "--script", "s.txt", "--screenshot", "a.png", "--dump-state", "d.json",
-       "--size", "1280x720", "--no-vsync"});
+  const Result<AppOptions> o =
+      ParseAppOptions({"p.plumbline", "--script", "s.txt", "--screenshot", "a.png", "--dump-state",
+                       "d.json", "--size", "1280x720", "--no-vsync"});
   ASSERT_TRUE(o.ok()) << o.error().message;
   EXPECT_EQ(o->project, "p.plumbline");
   EXPECT_EQ(o->script, "s.txt");
@@ -87,7 +87,8 @@ TEST(Outline, SamplesTheProjectedEdgesThroughTheDistortedCamera) {
   const Eigen::Vector2d chord = 0.5 * (outline[0] + outline[8]);
   EXPECT_GT(std::abs(mid.y() - chord.y()), 0.05);
   // Behind the camera: nothing to draw.
-  EXPECT_TRUE(ProjectFaceOutline(camera, Rigid3d(Eigen::Quaterniond::Identity(), {0, 0, -5}), face).empty());
+  EXPECT_TRUE(ProjectFaceOutline(camera, Rigid3d(Eigen::Quaterniond::Identity(), {0, 0, -5}), face)
+                  .empty());
 }
 
 TEST(ImageView, ScreenAndPixelMapBothWaysAndTheMagnifierMagnifies) {
@@ -144,7 +145,8 @@ TEST(AppJob, CancelledRunsNeverLand) {
   EXPECT_FALSE(job.busy());
   release = true;
   // The cancelled run has really finished (its result is there to be dropped) before the poll.
-  for (int i = 0; i < 5000 && !finished; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  for (int i = 0; i < 5000 && !finished; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
   ASSERT_TRUE(finished);
   std::this_thread::sleep_for(std::chrono::milliseconds(5));  // past the result's hand-over
   EXPECT_FALSE(job.Poll().has_value());

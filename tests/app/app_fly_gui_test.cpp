@@ -16,12 +16,12 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "plumbline/eval/texture_eval.hpp"
+#include "plumbline/inputs/site.hpp"
 #include "plumbline/project/project.hpp"
 #include "plumbline/project/project_paths.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
-#include "plumbline/inputs/site.hpp"
 #include "plumbline/texture/texture.hpp"
-#include "plumbline/eval/texture_eval.hpp"
 
 namespace plumbline {
 namespace {

@@ -16,9 +16,9 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "plumbline/inputs/site.hpp"
 #include "plumbline/project/project.hpp"
 #include "plumbline/project/project_paths.hpp"
-#include "plumbline/inputs/site.hpp"
 
 namespace plumbline {
 namespace {
@@ -60,9 +60,10 @@ class AppGui : public ::testing::Test {
     std::ofstream(script_file) << script;
     // The recent-projects list goes to the test's folder, not the user's ~/.config.
     const std::string cmd = "XDG_CONFIG_HOME='" + (dir_ / "config").string() +
-                            "' xvfb-run -a -s '-screen 0 1600x1000x24' " + std::string(PLUMBLINE_APP) +
-                            " " + args + " --script '" + script_file.string() + "' > '" +
-                            (dir_ / (tag + ".log")).string() + "' 2>&1";
+                            "' xvfb-run -a -s '-screen 0 1600x1000x24' " +
+                            std::string(PLUMBLINE_APP) + " " + args + " --script '" +
+                            script_file.string() + "' > '" + (dir_ / (tag + ".log")).string() +
+                            "' 2>&1";
     const int status = std::system(cmd.c_str());
     return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   }
@@ -73,7 +74,9 @@ class AppGui : public ::testing::Test {
     if (in) in >> j;
     return j;
   }
-  std::string Q(const fs::path& p) const { return std::string(1, '\'').append(p.string()).append(1, '\''); }
+  std::string Q(const fs::path& p) const {
+    return std::string(1, '\'').append(p.string()).append(1, '\'');
+  }
 
   // The window to inspect: the first one that some ground-truth keyframe sees whole.
   int SeenWindow() const {
@@ -87,7 +90,8 @@ class AppGui : public ::testing::Test {
     for (const Eigen::Vector3d& c : site_.windows[w].asbuilt_corners) {
       const std::optional<Eigen::Vector2d> px = Pixel(k, c);
       if (!px || px->x() < margin_px || px->y() < margin_px ||
-          px->x() > site_.camera.width - 1 - margin_px || px->y() > site_.camera.height - 1 - margin_px)
+          px->x() > site_.camera.width - 1 - margin_px ||
+          px->y() > site_.camera.height - 1 - margin_px)
         return false;
     }
     return true;
@@ -122,7 +126,8 @@ class AppGui : public ::testing::Test {
 Eigen::Vector2d ScreenOf(const json& camera, const Eigen::Vector3d& p) {
   Eigen::Matrix4d clip_from_cad;
   for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r) clip_from_cad(r, c) = camera["clip_from_cad"][4 * c + r].get<double>();
+    for (int r = 0; r < 4; ++r)
+      clip_from_cad(r, c) = camera["clip_from_cad"][4 * c + r].get<double>();
   const Eigen::Vector4d clip = clip_from_cad * p.homogeneous();
   const json& vp = camera["viewport"];
   const double x = vp[0].get<double>() + 0.5 * (clip.x() / clip.w() + 1) * vp[2].get<double>();
@@ -135,7 +140,8 @@ double HighlightShare(const cv::Mat& bgr, const Eigen::Vector2d& at) {
   int hits = 0, total = 0;
   for (int dy = -2; dy <= 2; ++dy)
     for (int dx = -2; dx <= 2; ++dx) {
-      const int x = static_cast<int>(std::floor(at.x())) + dx, y = static_cast<int>(std::floor(at.y())) + dy;
+      const int x = static_cast<int>(std::floor(at.x())) + dx,
+                y = static_cast<int>(std::floor(at.y())) + dy;
       if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows) continue;
       const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
       ++total;
@@ -149,10 +155,10 @@ TEST_F(AppGui, ClickingAWindowSelectsItShowsAViewOfItAndHighlightsIt) {
   const int w = SeenWindow();
   ASSERT_GE(w, 0) << "no window of the tiny site is seen whole";
   const std::string element = site_.windows[w].element;
-  const std::string script = SelectScript(element) + "screenshot " + (dir_ / "before.png").string() +
-                             "\nclick_model_element " + element + "\nwait_idle\nscreenshot " +
-                             (dir_ / "after.png").string() + "\ndump_state " +
-                             (dir_ / "state.json").string() + "\nquit\n";
+  const std::string script = SelectScript(element) + "screenshot " +
+                             (dir_ / "before.png").string() + "\nclick_model_element " + element +
+                             "\nwait_idle\nscreenshot " + (dir_ / "after.png").string() +
+                             "\ndump_state " + (dir_ / "state.json").string() + "\nquit\n";
   ASSERT_EQ(RunApp(Q(project_), script, "click"), 0);
   const json s = ReadJson(dir_ / "state.json");
   ASSERT_TRUE(s["errors"].empty()) << s["errors"].dump();
@@ -172,7 +178,8 @@ TEST_F(AppGui, ClickingAWindowSelectsItShowsAViewOfItAndHighlightsIt) {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& c : site_.windows[w].design_corners) centre += c / 4;
   const Eigen::Vector2d at = ScreenOf(s["view_camera"], centre);
-  const cv::Mat before = cv::imread((dir_ / "before.png").string()), after = cv::imread((dir_ / "after.png").string());
+  const cv::Mat before = cv::imread((dir_ / "before.png").string()),
+                after = cv::imread((dir_ / "after.png").string());
   ASSERT_FALSE(before.empty());
   ASSERT_FALSE(after.empty());
   EXPECT_EQ(after.cols, s["window"][0].get<int>());
@@ -185,8 +192,9 @@ TEST_F(AppGui, TwoClicksAtTheTrueCornersMeasureTheAsBuiltWidthAndSurviveSaveAndR
   ASSERT_GE(w, 0);
   const SiteWindowTruth& window = site_.windows[w];
   // Which keyframe the app shows for the window.
-  ASSERT_EQ(RunApp(Q(project_), "wait_idle\nsearch " + window.element + "\nwait_idle\ndump_state " +
-                                    (dir_ / "shown.json").string() + "\nquit\n",
+  ASSERT_EQ(RunApp(Q(project_),
+                   "wait_idle\nsearch " + window.element + "\nwait_idle\ndump_state " +
+                       (dir_ / "shown.json").string() + "\nquit\n",
                    "shown"),
             0);
   const json shown = ReadJson(dir_ / "shown.json");
@@ -222,9 +230,10 @@ TEST_F(AppGui, TwoClicksAtTheTrueCornersMeasureTheAsBuiltWidthAndSurviveSaveAndR
   ASSERT_TRUE(saved.ok()) << saved.error().message;
   ASSERT_EQ(saved->measurements.size(), 1u);
   EXPECT_EQ(saved->measurements[0].distance_m, got["distance_m"].get<double>());
-  ASSERT_EQ(RunApp(Q(project_), "wait_idle\ndump_state " + (dir_ / "reopened.json").string() + "\nquit\n",
-                   "reopen"),
-            0);
+  ASSERT_EQ(
+      RunApp(Q(project_), "wait_idle\ndump_state " + (dir_ / "reopened.json").string() + "\nquit\n",
+             "reopen"),
+      0);
   const json r = ReadJson(dir_ / "reopened.json");
   ASSERT_EQ(r["measurements"].size(), 1u);
   EXPECT_EQ(r["measurements"][0]["distance_m"], got["distance_m"]);
@@ -239,8 +248,9 @@ TEST_F(AppGui, RegistrationWizardRegistersASiteAndSavesTheProject) {
   std::string script = "wait_idle\nlook_at_element " + clicks.element + "\nwait_frames 2\n";
   script += CornerClicks(clicks);
   const fs::path saved = dir_ / "registered.plumbline";
-  script += "wizard run\nwait_idle\ndump_state " + (dir_ / "result.json").string() + "\nwizard accept " +
-            saved.string() + "\nwait_idle\ndump_state " + (dir_ / "accepted.json").string() + "\nquit\n";
+  script += "wizard run\nwait_idle\ndump_state " + (dir_ / "result.json").string() +
+            "\nwizard accept " + saved.string() + "\nwait_idle\ndump_state " +
+            (dir_ / "accepted.json").string() + "\nquit\n";
   ASSERT_EQ(RunApp("--register " + Q(TINY_SITE), script, "wizard"), 0);
 
   const json r = ReadJson(dir_ / "result.json");
@@ -249,8 +259,10 @@ TEST_F(AppGui, RegistrationWizardRegistersASiteAndSavesTheProject) {
   ASSERT_EQ(w["cad_points"].size(), 4u);
   ASSERT_EQ(w["pixels"].size(), 4u);
   for (int i = 0; i < 4; ++i) {
-    for (int a = 0; a < 3; ++a) EXPECT_NEAR(w["cad_points"][i][a].get<double>(), clicks.cad_points[i][a], 1e-5);
-    for (int a = 0; a < 2; ++a) EXPECT_NEAR(w["pixels"][i][a].get<double>(), clicks.pixels[i][a], 0.126);
+    for (int a = 0; a < 3; ++a)
+      EXPECT_NEAR(w["cad_points"][i][a].get<double>(), clicks.cad_points[i][a], 1e-5);
+    for (int a = 0; a < 2; ++a)
+      EXPECT_NEAR(w["pixels"][i][a].get<double>(), clicks.pixels[i][a], 0.126);
   }
   ASSERT_FALSE(w["result"].is_null());
   ASSERT_TRUE(w["result"]["success"].get<bool>()) << w["result"]["message"];
@@ -274,13 +286,15 @@ TEST_F(AppGui, RegistrationWizardRegistersASiteAndSavesTheProject) {
   EXPECT_TRUE(p->registered);
   EXPECT_EQ(p->registration.method, "refined");
   EXPECT_FALSE(p->planes.empty());
-  EXPECT_NEAR(p->registration.cad_from_map.scale, w["result"]["cad_from_map"]["scale"].get<double>(), 1e-12);
+  EXPECT_NEAR(p->registration.cad_from_map.scale,
+              w["result"]["cad_from_map"]["scale"].get<double>(), 1e-12);
 }
 
 // "Register this project again": the wizard on the open project's own map and model.
 TEST_F(AppGui, RegistrationWizardRegistersTheOpenProjectAgain) {
   const SiteClicks& clicks = site_.clicks;
-  std::string script = "wait_idle\nwizard again\nwait_idle\nlook_at_element " + clicks.element + "\nwait_frames 2\n";
+  std::string script =
+      "wait_idle\nwizard again\nwait_idle\nlook_at_element " + clicks.element + "\nwait_frames 2\n";
   script += CornerClicks(clicks);
   const fs::path saved = dir_ / "again.plumbline";
   script += "wizard run\nwait_idle\nwizard accept " + saved.string() + "\nwait_idle\ndump_state " +
@@ -295,19 +309,22 @@ TEST_F(AppGui, RegistrationWizardRegistersTheOpenProjectAgain) {
   // The same clicks as `plumbline register` used: the same alignment, to the solver's noise.
   EXPECT_NEAR(after->registration.cad_from_map.scale, before->registration.cad_from_map.scale,
               1e-4 * before->registration.cad_from_map.scale);
-  EXPECT_LT((after->registration.cad_from_map.translation - before->registration.cad_from_map.translation).norm(), 0.01);
+  EXPECT_LT(
+      (after->registration.cad_from_map.translation - before->registration.cad_from_map.translation)
+          .norm(),
+      0.01);
 }
 
 // Work not yet saved is never thrown away: File > Open and Open site are refused while the
 // region is unsaved (the project stays open with it); after Ctrl+S the same Open goes through.
 TEST_F(AppGui, OpeningAProjectOrSiteOverUnsavedWorkIsRefused) {
   const std::string e = site_.windows[0].element;
-  const std::string script = "wait_idle\nlook_at_element " + e + "\nwait_frames 2\nregion_click " + e +
-                             "\nwait_frames 2\nopen " + project_.string() + "\nwait_idle\nopen_site " +
-                             std::string(TINY_SITE) + "\nwait_idle\ndump_state " +
-                             (dir_ / "refused.json").string() + "\nkey ctrl+s\nwait_idle\nopen " +
-                             project_.string() + "\nwait_idle\ndump_state " +
-                             (dir_ / "reopened.json").string() + "\nquit\n";
+  const std::string script =
+      "wait_idle\nlook_at_element " + e + "\nwait_frames 2\nregion_click " + e +
+      "\nwait_frames 2\nopen " + project_.string() + "\nwait_idle\nopen_site " +
+      std::string(TINY_SITE) + "\nwait_idle\ndump_state " + (dir_ / "refused.json").string() +
+      "\nkey ctrl+s\nwait_idle\nopen " + project_.string() + "\nwait_idle\ndump_state " +
+      (dir_ / "reopened.json").string() + "\nquit\n";
   ASSERT_EQ(RunApp(Q(project_), script, "unsaved"), 0);
   const json r = ReadJson(dir_ / "refused.json");
   ASSERT_EQ(r["errors"].size(), 2u) << r["errors"].dump();
@@ -332,8 +349,8 @@ TEST_F(AppGui, RegisteringTheOpenProjectAgainKeepsItsRegion) {
                        "\nkey ctrl+s\nwait_idle\nwizard again\nwait_idle\nlook_at_element " +
                        clicks.element + "\nwait_frames 2\n";
   script += CornerClicks(clicks);
-  script += "wizard run\nwait_idle\nwizard accept\nwait_idle\ndump_state " + (dir_ / "again.json").string() +
-            "\nquit\n";
+  script += "wizard run\nwait_idle\nwizard accept\nwait_idle\ndump_state " +
+            (dir_ / "again.json").string() + "\nquit\n";
   ASSERT_EQ(RunApp(Q(project_), script, "again-region"), 0);
   const json a = ReadJson(dir_ / "again.json");
   ASSERT_TRUE(a["errors"].empty()) << a["errors"].dump();
@@ -362,7 +379,8 @@ TEST_F(AppGui, RegisteringASiteWithABrokenMapIsAnErrorInTheWindow) {
   ASSERT_EQ(RunApp("--register " + Q(site), script, "broken-map"), 0);
   const json j = ReadJson(dir_ / "state.json");
   ASSERT_FALSE(j["errors"].empty());
-  EXPECT_NE(j["errors"][0].get<std::string>().find("images.txt"), std::string::npos) << j["errors"].dump();
+  EXPECT_NE(j["errors"][0].get<std::string>().find("images.txt"), std::string::npos)
+      << j["errors"].dump();
   EXPECT_TRUE(j["project_open"].get<bool>());
   EXPECT_TRUE(j["wizard"]["session"].is_null());
 }
@@ -402,9 +420,10 @@ TEST_P(AppGuiBroken, ShowsTheErrorAndKeepsRunning) {
     }
     ASSERT_TRUE(SaveProject(*project, bad).ok());
   }
-  const std::string script = "wait_idle\n" + extra + "dump_state " + (dir_ / "broken.json").string() +
-                             "\nopen " + project_.string() + "\nwait_idle\ndump_state " +
-                             (dir_ / "recovered.json").string() + "\nquit\n";
+  const std::string script = "wait_idle\n" + extra + "dump_state " +
+                             (dir_ / "broken.json").string() + "\nopen " + project_.string() +
+                             "\nwait_idle\ndump_state " + (dir_ / "recovered.json").string() +
+                             "\nquit\n";
   ASSERT_EQ(RunApp(Q(bad), script, "broken"), 0);
   const json s = ReadJson(dir_ / "broken.json");
   ASSERT_FALSE(s["errors"].empty());

@@ -13,7 +13,8 @@ CadElement Cube(const std::string& name, double x0) {
   e.type = "IfcColumn";
   for (int i = 0; i < 8; ++i) e.vertices.emplace_back(x0 + (i & 1), (i >> 1) & 1, (i >> 2) & 1);
   // Two triangles per face; the shared diagonal lies inside the face.
-  const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+  const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
+                           {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
   for (const auto& f : faces) {
     e.triangles.emplace_back(f[0], f[1], f[2]);
     e.triangles.emplace_back(f[0], f[2], f[3]);
@@ -55,7 +56,8 @@ TEST(ModelMesh, FlatQuadShowsItsBoundaryAndDegenerateTrianglesAreDropped) {
   EXPECT_EQ(mesh.edge_count(), 4u);  // the quad's outline, not its diagonal
   for (std::size_t e = 0; e < mesh.edge_count(); ++e) {
     const float* p = &mesh.edge_positions[6 * e];
-    const double len = std::hypot(static_cast<double>(p[3] - p[0]), static_cast<double>(p[4] - p[1]));
+    const double len =
+        std::hypot(static_cast<double>(p[3] - p[0]), static_cast<double>(p[4] - p[1]));
     EXPECT_GT(std::abs(len - std::sqrt(5.0)), 1e-4) << "the diagonal inside the flat quad is drawn";
   }
 }

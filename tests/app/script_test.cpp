@@ -69,10 +69,10 @@ TEST(Script, AMissingFileIsAnErrorNamingIt) {
 // The wizard's commands (script_wizard.hpp), place mode included: a typo fails before the window
 // opens, as other commands do.
 TEST(Script, WizardCommandsAreCheckedWhenParsed) {
-  const Result<std::vector<ScriptCommand>> r =
-      ParseScript("wizard place\nwizard keyframe kf_0013.jpg\nwizard run\nwizard accept /tmp/p.plumbline\n"
-                  "wizard cancel\n",
-                  "s.txt");
+  const Result<std::vector<ScriptCommand>> r = ParseScript(
+      "wizard place\nwizard keyframe kf_0013.jpg\nwizard run\nwizard accept /tmp/p.plumbline\n"
+      "wizard cancel\n",
+      "s.txt");
   ASSERT_TRUE(r.ok()) << r.error().message;
   ASSERT_EQ(r->size(), 5u);
   EXPECT_EQ((*r)[1].args, (std::vector<std::string>{"keyframe", "kf_0013.jpg"}));
@@ -152,7 +152,8 @@ TEST(Script, WizardKeyframeFindsAKeyframeByImageOrId) {
   EXPECT_EQ(FindKeyframeIndex(map, "10").value(), 0);
   const Result<int> missing = FindKeyframeIndex(map, "kf_0099.jpg");
   ASSERT_FALSE(missing.ok());
-  EXPECT_NE(missing.error().message.find("kf_0099.jpg"), std::string::npos) << missing.error().message;
+  EXPECT_NE(missing.error().message.find("kf_0099.jpg"), std::string::npos)
+      << missing.error().message;
   EXPECT_FALSE(FindKeyframeIndex(map, "7").ok());
 }
 

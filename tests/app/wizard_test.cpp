@@ -12,10 +12,10 @@
 #include <filesystem>
 
 #include "model_mesh.hpp"
-#include "plumbline/metric/measure.hpp"
-#include "plumbline/spatial/spatial_database.hpp"
 #include "plumbline/eval/registration_truth.hpp"
 #include "plumbline/inputs/site.hpp"
+#include "plumbline/metric/measure.hpp"
+#include "plumbline/spatial/spatial_database.hpp"
 
 namespace plumbline::app {
 namespace {
@@ -40,11 +40,13 @@ class Wizard : public ::testing::Test {
 
 TEST_F(Wizard, SnapsAClickNearACornerToTheModelsVertex) {
   // A ray from 5 m in front of each clicked corner, aimed 3 cm inside the corner on the face.
-  const Eigen::Vector3d centre = 0.25 * (clicks_.cad_points[0] + clicks_.cad_points[1] + clicks_.cad_points[2] +
-                                         clicks_.cad_points[3]);
-  Eigen::Vector3d outward =
-      (clicks_.cad_points[1] - clicks_.cad_points[0]).cross(clicks_.cad_points[3] - clicks_.cad_points[0]).normalized();
-  if ((centre + outward - session_->cad.Bounds().center()).norm() < (centre - session_->cad.Bounds().center()).norm())
+  const Eigen::Vector3d centre = 0.25 * (clicks_.cad_points[0] + clicks_.cad_points[1] +
+                                         clicks_.cad_points[2] + clicks_.cad_points[3]);
+  Eigen::Vector3d outward = (clicks_.cad_points[1] - clicks_.cad_points[0])
+                                .cross(clicks_.cad_points[3] - clicks_.cad_points[0])
+                                .normalized();
+  if ((centre + outward - session_->cad.Bounds().center()).norm() <
+      (centre - session_->cad.Bounds().center()).norm())
     outward = -outward;
   for (const Eigen::Vector3d& corner : clicks_.cad_points) {
     const Eigen::Vector3d aim = corner + 0.03 * (centre - corner).normalized();
@@ -54,7 +56,8 @@ TEST_F(Wizard, SnapsAClickNearACornerToTheModelsVertex) {
     EXPECT_LT((v->vertex_in_cad - corner).norm(), 1e-6) << corner.transpose();
     EXPECT_EQ(session_->cad.elements[v->element].name, site_.clicks.element);
   }
-  EXPECT_FALSE(SnapToVertex(*session_, centre + Eigen::Vector3d(0, 0, 1000), Eigen::Vector3d::UnitZ()));
+  EXPECT_FALSE(
+      SnapToVertex(*session_, centre + Eigen::Vector3d(0, 0, 1000), Eigen::Vector3d::UnitZ()));
 }
 
 TEST_F(Wizard, RegistersTheSiteAndShowsResidualsAndEdges) {
@@ -66,7 +69,8 @@ TEST_F(Wizard, RegistersTheSiteAndShowsResidualsAndEdges) {
   // Scale and camera centres against the truth, as `plumbline register` is checked.
   std::vector<Rigid3d> truth;
   for (const auto& k : site_.keyframes) truth.push_back(k.cam_from_cad);
-  const RegistrationErrors e = CompareWithTruth(r->report.cad_from_map, site_.cad_from_map, session_->map, truth);
+  const RegistrationErrors e =
+      CompareWithTruth(r->report.cad_from_map, site_.cad_from_map, session_->map, truth);
   EXPECT_LT(e.rotation_error_deg, 0.2);
   EXPECT_LT(e.center_error_m, 0.05);
   EXPECT_LT(e.scale_error_rel, 0.005);
@@ -76,10 +80,13 @@ TEST_F(Wizard, RegistersTheSiteAndShowsResidualsAndEdges) {
   const std::size_t k = static_cast<std::size_t>(r->keyframe_index);
   double truth_sum_sq = 0;
   for (int i = 0; i < 4; ++i)
-    truth_sum_sq += (*site_.camera.Project(site_.keyframes[k].cam_from_cad * clicks_.cad_points[i]) - clicks_.pixels[i])
-                        .squaredNorm();
+    truth_sum_sq +=
+        (*site_.camera.Project(site_.keyframes[k].cam_from_cad * clicks_.cad_points[i]) -
+         clicks_.pixels[i])
+            .squaredNorm();
   const double truth_rms = std::sqrt(truth_sum_sq / 4);
-  std::printf("click residual RMS: registered pose %.2f px, true pose %.2f px\n", r->rms_px, truth_rms);
+  std::printf("click residual RMS: registered pose %.2f px, true pose %.2f px\n", r->rms_px,
+              truth_rms);
   EXPECT_NEAR(r->rms_px, truth_rms, 1.5);
   for (double res : r->residuals_px) EXPECT_TRUE(std::isfinite(res));
   EXPECT_TRUE(r->project.registered);
@@ -105,8 +112,8 @@ TEST_F(Wizard, MeasurementsAreMeasuredAgainUnderTheNewRegistration) {
   ProjectMeasurement width;
   width.id = 1;
   width.keyframe_id = clicks_.keyframe;  // a Keyframe::id, as measurements store it
-  width.from_px = clicks_.pixels[0];  // top-left
-  width.to_px = clicks_.pixels[1];    // top-right
+  width.from_px = clicks_.pixels[0];     // top-left
+  width.to_px = clicks_.pixels[1];       // top-right
   width.distance_m = 99;
   width.sigma_m = 1;
   width.method = "plane";
@@ -121,8 +128,9 @@ TEST_F(Wizard, MeasurementsAreMeasuredAgainUnderTheNewRegistration) {
   ASSERT_TRUE(db.ok()) << db.error().message;
   const Keyframe* keyframe = project.map.FindKeyframe(clicks_.keyframe);
   ASSERT_NE(keyframe, nullptr);
-  const Measurement fresh = MeasureOnPlane(**db, static_cast<std::size_t>(keyframe - project.map.keyframes.data()),
-                                           width.from_px, width.to_px);
+  const Measurement fresh =
+      MeasureOnPlane(**db, static_cast<std::size_t>(keyframe - project.map.keyframes.data()),
+                     width.from_px, width.to_px);
   ASSERT_TRUE(fresh.ok) << fresh.error;
   EXPECT_DOUBLE_EQ(project.measurements[0].distance_m, fresh.distance_m);
   EXPECT_LT(project.measurements[0].sigma_m, 0.1);
@@ -146,7 +154,8 @@ TEST_F(Wizard, BadClicksAndBadSitesAreMessages) {
   EXPECT_FALSE(RunWizardRegistration(*session_, missing, {}).ok());
   auto none = OpenSiteSession("/nonexistent/site");
   ASSERT_FALSE(none.ok());
-  EXPECT_NE(none.error().message.find("/nonexistent/site"), std::string::npos) << none.error().message;
+  EXPECT_NE(none.error().message.find("/nonexistent/site"), std::string::npos)
+      << none.error().message;
 }
 
 // The place mode's session and run without a window (wizard_place.hpp): a project whose check
@@ -161,7 +170,8 @@ TEST_F(Wizard, ThePlaceModeOffersTheExcludedKeyframesAndRefusesClicksInAKeptOne)
   const std::string source = (std::filesystem::path(TINY_SITE) / "registered.plumbline").string();
   const auto none = SessionForPlacing(project, session_->cad, source);
   ASSERT_FALSE(none.ok());
-  EXPECT_NE(none.error().message.find("nothing to place"), std::string::npos) << none.error().message;
+  EXPECT_NE(none.error().message.find("nothing to place"), std::string::npos)
+      << none.error().message;
 
   ASSERT_EQ(project.keyframe_checks.size(), project.map.keyframes.size());
   project.keyframe_checks[3].state = project.keyframe_checks[7].state = "excluded";
@@ -178,7 +188,8 @@ TEST_F(Wizard, ThePlaceModeOffersTheExcludedKeyframesAndRefusesClicksInAKeptOne)
   ASSERT_TRUE(refused.ok()) << refused.error().message;
   EXPECT_TRUE(refused->is_placement);
   EXPECT_FALSE(refused->report.success);
-  EXPECT_NE(refused->report.message.find("is not excluded"), std::string::npos) << refused->report.message;
+  EXPECT_NE(refused->report.message.find("is not excluded"), std::string::npos)
+      << refused->report.message;
 }
 
 }  // namespace

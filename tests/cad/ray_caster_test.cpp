@@ -215,7 +215,8 @@ CadModel CubeAndQuad() {
   CadElement cube;
   cube.name = "cube";
   for (int i = 0; i < 8; ++i) cube.vertices.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
-  const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1}, {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
+  const int faces[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
+                           {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
   for (const auto& f : faces) {
     cube.triangles.emplace_back(f[0], f[1], f[2]);
     cube.triangles.emplace_back(f[0], f[2], f[3]);
@@ -274,12 +275,14 @@ TEST(RayCasterClosest, MatchesBruteForceOnRandomQueries) {
     const Eigen::Vector3d p(u(rng), u(rng) * 0.3, u(rng) * 0.3);
     // Brute force over the cube's and quad's faces via dense sampling is too coarse; use the
     // closed forms: distance to the axis-aligned unit box, and to the quad rectangle.
-    const Eigen::Vector3d box_clamped = p.cwiseMax(Eigen::Vector3d::Zero()).cwiseMin(Eigen::Vector3d::Ones());
+    const Eigen::Vector3d box_clamped =
+        p.cwiseMax(Eigen::Vector3d::Zero()).cwiseMin(Eigen::Vector3d::Ones());
     double d_box = (p - box_clamped).norm();
     if (d_box == 0) {  // inside: distance to the nearest face
       d_box = std::min({p.x(), 1 - p.x(), p.y(), 1 - p.y(), p.z(), 1 - p.z()});
     }
-    const Eigen::Vector3d q_clamped(std::clamp(p.x(), 10.0, 12.0), std::clamp(p.y(), 0.0, 2.0), 0.0);
+    const Eigen::Vector3d q_clamped(std::clamp(p.x(), 10.0, 12.0), std::clamp(p.y(), 0.0, 2.0),
+                                    0.0);
     const double d_quad = (p - q_clamped).norm();
     const auto c = caster.Closest(p, 100);
     ASSERT_TRUE(c);

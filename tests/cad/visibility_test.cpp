@@ -11,7 +11,8 @@ namespace plumbline {
 namespace {
 
 // Axis-aligned rectangle [x0, x1] x [y0, y1] in the plane z = depth, as two triangles.
-CadElement Rectangle(const std::string& name, double x0, double x1, double y0, double y1, double depth) {
+CadElement Rectangle(const std::string& name, double x0, double x1, double y0, double y1,
+                     double depth) {
   CadElement e;
   e.name = name;
   e.vertices = {{x0, y0, depth}, {x1, y0, depth}, {x1, y1, depth}, {x0, y1, depth}};
@@ -71,19 +72,23 @@ TEST_F(VisibilityTest, AWallPointInViewIsVisibleAtItsPixel) {
     EXPECT_TRUE(r.visible());
     EXPECT_EQ(r.pixel, Eigen::Vector2d(191.5, 303.5));  // 512 * (-1/4) + 319.5, 512 / 8 + 239.5
   }
-  EXPECT_EQ(Visibility(scene_, view_, {0, 0, 8}, std::nullopt, Guarded()).pixel, Eigen::Vector2d(319.5, 239.5));
+  EXPECT_EQ(Visibility(scene_, view_, {0, 0, 8}, std::nullopt, Guarded()).pixel,
+            Eigen::Vector2d(319.5, 239.5));
 }
 
 TEST_F(VisibilityTest, APointBehindTheCameraIsBehind) {
   EXPECT_EQ(Visibility(scene_, view_, {0, 0, -8}, std::nullopt, Guarded()).why, Visible::kBehind);
   EXPECT_EQ(Visibility(scene_, view_, {0, 0, -8}, std::nullopt, Unguarded()).why, Visible::kBehind);
-  EXPECT_EQ(ProjectIntoView(view_, {1, 1, 0}, Unguarded()).why, Visible::kBehind);  // in the camera's plane
+  EXPECT_EQ(ProjectIntoView(view_, {1, 1, 0}, Unguarded()).why,
+            Visible::kBehind);  // in the camera's plane
 }
 
 TEST_F(VisibilityTest, APointPastTheImageIsOutside) {
   // x / z = 1: u = 831.5, past the right edge (639.5).
-  EXPECT_EQ(Visibility(scene_, view_, {8, 0, 8}, towards_camera_, Guarded()).why, Visible::kOutside);
-  EXPECT_EQ(Visibility(scene_, view_, {8, 0, 8}, towards_camera_, Unguarded()).why, Visible::kOutside);
+  EXPECT_EQ(Visibility(scene_, view_, {8, 0, 8}, towards_camera_, Guarded()).why,
+            Visible::kOutside);
+  EXPECT_EQ(Visibility(scene_, view_, {8, 0, 8}, towards_camera_, Unguarded()).why,
+            Visible::kOutside);
 }
 
 TEST_F(VisibilityTest, TheImageMarginIsInPixels) {
@@ -134,8 +139,10 @@ TEST_F(VisibilityTest, AnObliqueOrBackFacingSurfaceIsGrazing) {
     return Eigen::Vector3d(std::sin(a), 0, -std::cos(a));
   };
   EXPECT_EQ(Visibility(scene_, view_, p, tilted(75), Guarded()).why, Visible::kYes);
-  EXPECT_EQ(Visibility(scene_, view_, p, tilted(85), Guarded()).why, Visible::kGrazing);  // default 80 deg
-  EXPECT_EQ(Visibility(scene_, view_, p, Eigen::Vector3d(0, 0, 1), Guarded()).why, Visible::kGrazing);
+  EXPECT_EQ(Visibility(scene_, view_, p, tilted(85), Guarded()).why,
+            Visible::kGrazing);  // default 80 deg
+  EXPECT_EQ(Visibility(scene_, view_, p, Eigen::Vector3d(0, 0, 1), Guarded()).why,
+            Visible::kGrazing);
   VisibilityOptions steep = Guarded();
   steep.min_cos_grazing = std::cos(89 * std::numbers::pi / 180);
   EXPECT_EQ(Visibility(scene_, view_, p, tilted(85), steep).why, Visible::kYes);
@@ -145,7 +152,8 @@ TEST_F(VisibilityTest, AnObliqueOrBackFacingSurfaceIsGrazing) {
 }
 
 TEST_F(VisibilityTest, GrazingIsTestedBeforeTheImage) {
-  EXPECT_EQ(Visibility(scene_, view_, {0, 0, -8}, Eigen::Vector3d(0, 0, -1), Guarded()).why, Visible::kGrazing);
+  EXPECT_EQ(Visibility(scene_, view_, {0, 0, -8}, Eigen::Vector3d(0, 0, -1), Guarded()).why,
+            Visible::kGrazing);
 }
 
 TEST_F(VisibilityTest, APointBehindThePanelIsOccludedAndKeepsItsPixel) {
@@ -168,8 +176,9 @@ TEST_F(VisibilityTest, TheOcclusionMarginDecidesForAPointJustBehindAFace) {
 }
 
 TEST_F(VisibilityTest, AMatrixViewAndAPoseViewAgree) {
-  const Rigid3d pose(Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1, 0.1).normalized())),
-                     Eigen::Vector3d(0.5, -0.2, 1));
+  const Rigid3d pose(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1, 0.1).normalized())),
+      Eigen::Vector3d(0.5, -0.2, 1));
   const KeyframeView from_pose(pose, camera_, &projector_);
   const KeyframeView from_matrix(pose.R(), pose.translation, pose.Center(), camera_, &projector_);
   EXPECT_EQ(from_pose.centre, pose.Center());
@@ -190,7 +199,8 @@ TEST_F(VisibilityTest, TheGuardedProjectionNeedsAProjector) {
 
 TEST(VisibilityOptions, CheckRejectsNegativeAndNonFiniteValues) {
   EXPECT_TRUE(VisibilityOptions{}.Check().ok());
-  const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
+  const double nan = std::numeric_limits<double>::quiet_NaN(),
+               inf = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(VisibilityOptions{.margin_px = nan}.Check().ok());
   EXPECT_FALSE(VisibilityOptions{.margin_px = -inf}.Check().ok());
   EXPECT_FALSE(VisibilityOptions{.occlusion_margin_m = -0.01}.Check().ok());

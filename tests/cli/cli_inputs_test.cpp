@@ -33,16 +33,19 @@ fs::path ClicksFile(const fs::path& dir, const std::string& image_name = "") {
   const json& c = truth["clicks"];
   std::string image = image_name;
   for (const json& k : truth["keyframes"])
-    if (image.empty() && k["id"] == c["keyframe"]) image = fs::path(k["image"].get<std::string>()).filename();
+    if (image.empty() && k["id"] == c["keyframe"])
+      image = fs::path(k["image"].get<std::string>()).filename();
   const fs::path file = dir / "clicks.json";
-  std::ofstream(file) << json{{"image", image}, {"cad_points", c["cad_points"]}, {"pixels", c["pixels"]}}.dump(1);
+  std::ofstream(file)
+      << json{{"image", image}, {"cad_points", c["cad_points"]}, {"pixels", c["pixels"]}}.dump(1);
   return file;
 }
 
 std::string Q(const fs::path& p) { return "'" + p.string() + "'"; }
 
 std::string NewArgs(const fs::path& project, const fs::path& images, const std::string& map) {
-  return "new " + Q(project) + " --model " + Q(kTiny / "cad/model.glb") + " --images " + Q(images) + " " + map;
+  return "new " + Q(project) + " --model " + Q(kTiny / "cad/model.glb") + " --images " + Q(images) +
+         " " + map;
 }
 
 TEST(CliNew, FromFilesThenRegisterPlanesAndInspect) {
@@ -72,7 +75,8 @@ TEST(CliNew, FromFilesThenRegisterPlanesAndInspect) {
   j = Json(r.out);
   EXPECT_EQ(j["keyframes"][0], 0);
   EXPECT_FALSE(j["second_keyframe_candidates"].empty());
-  EXPECT_EQ(j["keyframe_check"]["agrees"], 20) << j["keyframe_check"].dump();  // every keyframe checked
+  EXPECT_EQ(j["keyframe_check"]["agrees"], 20)
+      << j["keyframe_check"].dump();  // every keyframe checked
   EXPECT_EQ(j["keyframe_check"]["excluded"], 0);
   r = Plumbline("info " + Q(project));
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -97,16 +101,20 @@ TEST(CliNew, BadInputGivesAClearMessageAndNoProject) {
   // Images that the map names but the folder lacks.
   const fs::path few = dir / "few-images";
   fs::create_directories(few);
-  for (const char* name : {"kf_0000.jpg", "kf_0001.jpg"}) fs::copy_file(kTiny / "images" / name, few / name);
+  for (const char* name : {"kf_0000.jpg", "kf_0001.jpg"})
+    fs::copy_file(kTiny / "images" / name, few / name);
   std::ofstream(dir / "not-a-video.mp4") << "this is text, not a video";
   const std::vector<Case> cases = {
-      {NewArgs(project, dir / "no-such-images", "--map " + Q(kTiny / "map/colmap")), "images folder not found"},
-      {NewArgs(project, few, "--map " + Q(kTiny / "map/colmap")), "18 of the map's 20 keyframe images are missing"},
+      {NewArgs(project, dir / "no-such-images", "--map " + Q(kTiny / "map/colmap")),
+       "images folder not found"},
+      {NewArgs(project, few, "--map " + Q(kTiny / "map/colmap")),
+       "18 of the map's 20 keyframe images are missing"},
       {NewArgs(project, kTiny / "images", "--map " + Q(dir / "no-map")), "no-map"},
-      {NewArgs(project, dir / "frames", "--mapper colmap --video " + Q(dir / "not-a-video.mp4")), "not-a-video.mp4"},
+      {NewArgs(project, dir / "frames", "--mapper colmap --video " + Q(dir / "not-a-video.mp4")),
+       "not-a-video.mp4"},
       {NewArgs(project, kTiny / "images", ""), "--map PATH"},
-      {"new " + Q(project) + " --model " + Q(dir / "none.ifc") + " --images " + Q(kTiny / "images") + " --map " +
-           Q(kTiny / "map/colmap"),
+      {"new " + Q(project) + " --model " + Q(dir / "none.ifc") + " --images " +
+           Q(kTiny / "images") + " --map " + Q(kTiny / "map/colmap"),
        "none.ifc"},
   };
   for (const Case& c : cases) {
@@ -119,7 +127,9 @@ TEST(CliNew, BadInputGivesAClearMessageAndNoProject) {
 
   // A project is not replaced without --force; clicks naming a keyframe the map lacks leave the
   // project as it was.
-  ASSERT_EQ(Plumbline(NewArgs(project, kTiny / "images", "--map " + Q(kTiny / "map/colmap"))).exit_code, 0);
+  ASSERT_EQ(
+      Plumbline(NewArgs(project, kTiny / "images", "--map " + Q(kTiny / "map/colmap"))).exit_code,
+      0);
   CliRun r = Plumbline(NewArgs(project, kTiny / "images", "--map " + Q(kTiny / "map/colmap")));
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("already exists"), std::string::npos) << r.err;
@@ -127,7 +137,8 @@ TEST(CliNew, BadInputGivesAClearMessageAndNoProject) {
   const std::string before((std::istreambuf_iterator<char>(in)), {});
   r = Plumbline("register " + Q(project) + " --clicks " + Q(ClicksFile(dir, "kf_9999.jpg")));
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("kf_9999.jpg, which no keyframe of the map shows"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("kf_9999.jpg, which no keyframe of the map shows"), std::string::npos)
+      << r.err;
   std::ifstream again(project, std::ios::binary);
   EXPECT_EQ(std::string((std::istreambuf_iterator<char>(again)), {}), before);
 }
@@ -165,7 +176,8 @@ TEST(CliProject, SurvivesBeingMovedWithItsSiteAndCanBeRelinked) {
 // Registration errors of COLMAP's map of the tiny site against the truth, through
 // `register SITE --map` (keyframes matched by image name).
 json ErrorsOfMap(const fs::path& map, const fs::path& dir) {
-  const CliRun r = Plumbline("register " + Q(kTiny) + " --map " + Q(map) + " --out " + Q(dir / "check.plumbline"));
+  const CliRun r = Plumbline("register " + Q(kTiny) + " --map " + Q(map) + " --out " +
+                             Q(dir / "check.plumbline"));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   return r.exit_code == 0 ? Json(r.out)["ground_truth"] : json();
 }
@@ -179,7 +191,8 @@ TEST(CliColmap, FromThePhotosAloneWithTheRealColmap) {
   EXPECT_EQ(j["colmap"]["models"].size(), 1u);
   EXPECT_EQ(j["colmap"]["models"][0]["images"], 20);
   EXPECT_TRUE(j["colmap"]["images_left_out"].empty());
-  EXPECT_NE(r.err.find("COLMAP: images registered"), std::string::npos) << r.err;  // progress on stderr
+  EXPECT_NE(r.err.find("COLMAP: images registered"), std::string::npos)
+      << r.err;  // progress on stderr
   EXPECT_TRUE(fs::exists(dir / "tiny.colmap/map.json"));
   r = Plumbline("register " + Q(project) + " --clicks " + Q(ClicksFile(dir)));
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -203,7 +216,8 @@ TEST(CliColmap, FromAShortVideo) {
   const fs::path dir = Fresh("video");
   const fs::path video = dir / "flight.avi";
   {
-    cv::VideoWriter writer(video.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 5, cv::Size(640, 360));
+    cv::VideoWriter writer(video.string(), cv::VideoWriter::fourcc('M', 'J', 'P', 'G'), 5,
+                           cv::Size(640, 360));
     ASSERT_TRUE(writer.isOpened());
     for (int k = 0; k < 20; ++k) {
       char name[32];
@@ -215,7 +229,8 @@ TEST(CliColmap, FromAShortVideo) {
     }
   }
   const fs::path project = dir / "video.plumbline";
-  CliRun r = Plumbline(NewArgs(project, dir / "frames", "--video " + Q(video) + " --every 2 --mapper colmap --threads 2"));
+  CliRun r = Plumbline(NewArgs(project, dir / "frames",
+                               "--video " + Q(video) + " --every 2 --mapper colmap --threads 2"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   json j = Json(r.out);
   EXPECT_EQ(j["images"]["checked"].get<int>(), j["map"]["keyframes"].get<int>());

@@ -36,12 +36,15 @@ void WriteSplitMap(const fs::path& dir) {
     if (k >= 10) in_b.insert(map->keyframes[k].id);
   }
   const plumbline::Sim3d other_from_map(
-      1.7, Eigen::Quaterniond(Eigen::AngleAxisd(-1.1, Eigen::Vector3d(0.2, -0.4, 1).normalized())), Eigen::Vector3d(-3, 5, 1));
-  for (auto& k : b.keyframes) k.cam_from_world = plumbline::TransformPose(k.cam_from_world, other_from_map);
+      1.7, Eigen::Quaterniond(Eigen::AngleAxisd(-1.1, Eigen::Vector3d(0.2, -0.4, 1).normalized())),
+      Eigen::Vector3d(-3, 5, 1));
+  for (auto& k : b.keyframes)
+    k.cam_from_world = plumbline::TransformPose(k.cam_from_world, other_from_map);
   for (const MapPoint& p : map->points) {
     MapPoint pa = p, pb = p;
     pa.observations.clear(), pb.observations.clear();
-    for (const Observation& ob : p.observations) (in_b.count(ob.keyframe_id) ? pb : pa).observations.push_back(ob);
+    for (const Observation& ob : p.observations)
+      (in_b.count(ob.keyframe_id) ? pb : pa).observations.push_back(ob);
     pb.position = other_from_map * p.position;
     for (MapPoint* q : {&pa, &pb}) {
       if (q->observations.size() < 2) continue;
@@ -57,8 +60,10 @@ void WriteSplitMap(const fs::path& dir) {
     for (const auto& k : part.keyframes) images.push_back(k.image);
     models.push_back({{"folder", "models/" + std::to_string(m)}, {"images", images}});
   }
-  std::ofstream(dir / "map.json") << json{{"format", "plumbline-colmap-maps"}, {"models", models},
-                                          {"images_left_out", json::array()}}.dump(1);
+  std::ofstream(dir / "map.json") << json{
+      {"format", "plumbline-colmap-maps"},
+      {"models", models},
+      {"images_left_out", json::array()}}.dump(1);
 }
 
 TEST(CliPlace, ASplitReconstructionsOtherModelIsPlacedByClicksOfItsOwn) {
@@ -67,8 +72,8 @@ TEST(CliPlace, ASplitReconstructionsOtherModelIsPlacedByClicksOfItsOwn) {
   fs::create_directories(dir);
   WriteSplitMap(dir / "map");
   const fs::path project = dir / "tiny.plumbline";
-  CliRun r = Plumbline("new " + Q(project) + " --model " + Q(kTiny / "cad/model.glb") + " --images " +
-                       Q(kTiny / "images") + " --map " + Q(dir / "map"));
+  CliRun r = Plumbline("new " + Q(project) + " --model " + Q(kTiny / "cad/model.glb") +
+                       " --images " + Q(kTiny / "images") + " --map " + Q(dir / "map"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   json j = json::parse(r.out);
   EXPECT_EQ(j["map"]["keyframes"], 20) << "both models kept";
@@ -78,15 +83,19 @@ TEST(CliPlace, ASplitReconstructionsOtherModelIsPlacedByClicksOfItsOwn) {
   std::ifstream truth_in(kTiny / "ground_truth.json");
   const json truth = json::parse(truth_in);
   const fs::path first_clicks = dir / "first.json";
-  std::ofstream(first_clicks) << json{{"image", "kf_0000.jpg"}, {"cad_points", truth["clicks"]["cad_points"]},
-                                      {"pixels", truth["clicks"]["pixels"]}}.dump(1);
+  std::ofstream(first_clicks) << json{
+      {"image", "kf_0000.jpg"},
+      {"cad_points", truth["clicks"]["cad_points"]},
+      {"pixels",
+       truth["clicks"]["pixels"]}}.dump(1);
   r = Plumbline("register " + Q(project) + " --clicks " + Q(first_clicks));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   j = json::parse(r.out);
   EXPECT_EQ(j["map_parts"], 2);
   EXPECT_EQ(j["registered_part_keyframes"], 10);
   // The other model is excluded (or re-localised by the model, when it can tell).
-  const int excluded = j["keyframe_check"]["excluded"], relocalised = j["keyframe_check"]["relocalised"];
+  const int excluded = j["keyframe_check"]["excluded"],
+            relocalised = j["keyframe_check"]["relocalised"];
   EXPECT_EQ(excluded + relocalised, 10) << j["keyframe_check"].dump(1);
 
   if (excluded > 0) {
@@ -111,7 +120,8 @@ TEST(CliPlace, ASplitReconstructionsOtherModelIsPlacedByClicksOfItsOwn) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(json::parse(r.out)["keyframe_check"]["excluded"], 0) << r.out;
   ASSERT_EQ(Plumbline("planes " + Q(project)).exit_code, 0);
-  r = Plumbline("inspect " + Q(project) + " --quiet --truth " + Q(kTiny) + " --out " + Q(dir / "inspection"));
+  r = Plumbline("inspect " + Q(project) + " --quiet --truth " + Q(kTiny) + " --out " +
+                Q(dir / "inspection"));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json views = json::parse(r.out)["truth"]["views"];
   EXPECT_EQ(views["top_view_truly_whole"], views["seen_whole"]) << views.dump(1);

@@ -81,7 +81,8 @@ TEST(CliSynth, BadConfigExits2AndWritesNothing) {
   r = Plumbline("synth --preset tiny --set bay_width_m=1 --out " + out);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bay_width_m"), std::string::npos) << r.err;
-  r = Plumbline("synth --preset tiny --model " + std::string(SCRATCH_DIR) + "/missing.ifc --out " + out);
+  r = Plumbline("synth --preset tiny --model " + std::string(SCRATCH_DIR) + "/missing.ifc --out " +
+                out);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("missing.ifc"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(out));
@@ -128,7 +129,8 @@ TEST(CliRegister, TinySiteReportsTheContractAndSavesAProject) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["method"], "refined");
-  for (const char* k : {"scale", "rotation_wxyz", "translation"}) EXPECT_TRUE(j["cad_from_map"].contains(k)) << k;
+  for (const char* k : {"scale", "rotation_wxyz", "translation"})
+    EXPECT_TRUE(j["cad_from_map"].contains(k)) << k;
   EXPECT_TRUE(j["timings_ms"].contains("total"));
   EXPECT_TRUE(j.contains("residuals"));
   for (const char* m : {"paper", "refined"})
@@ -150,20 +152,26 @@ TEST(CliRegister, BadInputExits2AndLeavesTheProjectUntouched) {
   const std::string project = ExistingProject();
   const std::string before = ReadAll(project);
   ASSERT_FALSE(before.empty());
-  auto clicks_file = [](const std::string& name, const std::string& pixels, const std::string& points) {
+  auto clicks_file = [](const std::string& name, const std::string& pixels,
+                        const std::string& points) {
     const std::string path = std::string(SCRATCH_DIR) + "/" + name;
-    std::ofstream(path) << "{\"keyframe\": 0, \"pixels\": " << pixels << ", \"cad_points\": " << points << "}";
+    std::ofstream(path) << "{\"keyframe\": 0, \"pixels\": " << pixels
+                        << ", \"cad_points\": " << points << "}";
     return path;
   };
   const std::string square = "[[1,3,0],[3,3,0],[3,1,0],[1,1,0]]";
   const std::vector<std::pair<std::string, std::string>> cases = {
-      {clicks_file("collinear.json", "[[100,100],[200,100],[300,100],[400,100]]", "[[1,3,0],[2,3,0],[3,3,0],[4,3,0]]"), "collinear"},
-      {clicks_file("repeated.json", "[[100,100],[100,100],[300,200],[100,200]]", square), "same pixel"},
+      {clicks_file("collinear.json", "[[100,100],[200,100],[300,100],[400,100]]",
+                   "[[1,3,0],[2,3,0],[3,3,0],[4,3,0]]"),
+       "collinear"},
+      {clicks_file("repeated.json", "[[100,100],[100,100],[300,200],[100,200]]", square),
+       "same pixel"},
       {clicks_file("outside.json", "[[100,100],[200,100],[200,900],[100,200]]", square), "outside"},
       {clicks_file("three.json", "[[100,100],[200,100],[200,200]]", square), "exactly 4"},
   };
   for (const auto& [file, expect] : cases) {
-    const CliRun r = Plumbline(std::string("register ") + TINY_SITE + " --clicks " + file + " --out " + project);
+    const CliRun r =
+        Plumbline(std::string("register ") + TINY_SITE + " --clicks " + file + " --out " + project);
     EXPECT_EQ(r.exit_code, 2) << file;
     EXPECT_NE(r.err.find("error"), std::string::npos) << r.err;
     if (expect != "collinear") {
@@ -215,26 +223,30 @@ TEST(CliQuery, ElementRayAndPointFollowTheContract) {
   CliRun r = Plumbline("query " + project + " --element " + name + " --top 3");
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   auto j = nlohmann::json::parse(r.out);
-  for (const char* k : {"hit", "element", "snapped_vertex", "nearest_map_point", "source_keyframe", "views"})
+  for (const char* k :
+       {"hit", "element", "snapped_vertex", "nearest_map_point", "source_keyframe", "views"})
     EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_EQ(j["element"]["name"], name);
   EXPECT_EQ(j["element"]["type"], "IfcWindow");
   EXPECT_EQ(j["element"]["guid"].get<std::string>().size(), 22u);
   ASSERT_GE(j["views"].size(), 1u);
   EXPECT_LE(j["views"].size(), 3u);
-  for (const char* k : {"keyframe", "image", "score", "visible_fraction"}) EXPECT_TRUE(j["views"][0].contains(k)) << k;
+  for (const char* k : {"keyframe", "image", "score", "visible_fraction"})
+    EXPECT_TRUE(j["views"][0].contains(k)) << k;
   EXPECT_TRUE(fs::exists(j["views"][0]["image"].get<std::string>()));
 
   double c[3] = {0, 0, 0};
   for (int i = 0; i < 4; ++i)
     for (int a = 0; a < 3; ++a) c[a] += w["design_corners"][i][a].get<double>() / 4;
-  const std::string ray = std::to_string(c[0]) + "," + std::to_string(c[1]) + "," + std::to_string(c[2] + 8) + ",0,0,-1";
+  const std::string ray = std::to_string(c[0]) + "," + std::to_string(c[1]) + "," +
+                          std::to_string(c[2] + 8) + ",0,0,-1";
   r = Plumbline("query " + project + " --ray " + ray);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["element"]["name"], name);
   EXPECT_NEAR(j["hit"]["distance_m"].get<double>(), 8.0 + 0.12, 0.05);  // the recessed glass
-  const std::string point = std::to_string(c[0]) + "," + std::to_string(c[1]) + "," + std::to_string(c[2]);
+  const std::string point =
+      std::to_string(c[0]) + "," + std::to_string(c[1]) + "," + std::to_string(c[2]);
   r = Plumbline("query " + project + " --point " + point);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(nlohmann::json::parse(r.out)["element"]["name"], name);
@@ -253,13 +265,16 @@ TEST(CliQuery, ErrorsAreJsonWithExit2) {
   expect_error(Plumbline("query " + project + " --element IfcWindow_nope"), "no element");
   expect_error(Plumbline("query " + project + " --ray 1,2,3"), "--ray");
   expect_error(Plumbline("query " + project), "exactly one");
-  expect_error(Plumbline("query " + std::string(SCRATCH_DIR) + "/missing.plumbline --element x"), "missing.plumbline");
+  expect_error(Plumbline("query " + std::string(SCRATCH_DIR) + "/missing.plumbline --element x"),
+               "missing.plumbline");
   // A project whose schema is older than this build.
   const std::string old = std::string(SCRATCH_DIR) + "/old-schema.plumbline";
   fs::copy_file(project, old, fs::copy_options::overwrite_existing);
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(old.c_str(), &db), SQLITE_OK);
-  ASSERT_EQ(sqlite3_exec(db, "UPDATE meta SET value = '0' WHERE key = 'schema_version'", nullptr, nullptr, nullptr), SQLITE_OK);
+  ASSERT_EQ(sqlite3_exec(db, "UPDATE meta SET value = '0' WHERE key = 'schema_version'", nullptr,
+                         nullptr, nullptr),
+            SQLITE_OK);
   sqlite3_close(db);
   expect_error(Plumbline("query " + old + " --element x"), "schema");
 }
@@ -313,7 +328,8 @@ TEST(CliTexture, UsesTheProjectsSavedRegion) {
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open(project.c_str(), &db), SQLITE_OK);
   const std::string sql = "INSERT INTO region VALUES (0, '" + window + "');";
-  ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK) << sqlite3_errmsg(db);
+  ASSERT_EQ(sqlite3_exec(db, sql.c_str(), nullptr, nullptr, nullptr), SQLITE_OK)
+      << sqlite3_errmsg(db);
   sqlite3_close(db);
   CliRun saved = Plumbline("texture " + project + " --out " + out + " --texel-size 0.05");
   ASSERT_EQ(saved.exit_code, 0) << saved.err;
@@ -345,15 +361,18 @@ TEST(CliMeasure, PlaneAndPaperMethodsAndErrors) {
   double width = 0;
   for (const auto& w : truth["windows"])
     if (w["element"] == element) width = w["asbuilt_width_m"];
-  const std::string from = std::to_string(px[0][0].get<double>()) + "," + std::to_string(px[0][1].get<double>());
-  const std::string to = std::to_string(px[1][0].get<double>()) + "," + std::to_string(px[1][1].get<double>());
+  const std::string from =
+      std::to_string(px[0][0].get<double>()) + "," + std::to_string(px[0][1].get<double>());
+  const std::string to =
+      std::to_string(px[1][0].get<double>()) + "," + std::to_string(px[1][1].get<double>());
   CliRun r = Plumbline("measure " + project + " --keyframe 0 --from " + from + " --to " + to);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["method"], "plane");
   EXPECT_NEAR(j["distance_m"].get<double>(), width, 0.02);
   EXPECT_GT(j["sigma_m"].get<double>(), 0.0);
-  r = Plumbline("measure " + project + " --keyframe 0 --from " + from + " --to " + to + " --method paper");
+  r = Plumbline("measure " + project + " --keyframe 0 --from " + from + " --to " + to +
+                " --method paper");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["method"], "paper");
@@ -362,11 +381,15 @@ TEST(CliMeasure, PlaneAndPaperMethodsAndErrors) {
   r = Plumbline("measure " + project + " --keyframe 0 --from -10,5 --to " + to);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("outside"), std::string::npos) << r.err;
-  EXPECT_EQ(Plumbline("measure " + project + " --keyframe 999 --from " + from + " --to " + to).exit_code, 2);
+  EXPECT_EQ(
+      Plumbline("measure " + project + " --keyframe 999 --from " + from + " --to " + to).exit_code,
+      2);
   EXPECT_EQ(Plumbline("measure " + project + " --keyframe 0 --from 1,2,3 --to " + to).exit_code, 2);
   // --snap: clicks 1.5 px off the true corners come back to them (detected corners first).
-  const std::string off_from = std::to_string(px[0][0].get<double>() + 1.5) + "," + std::to_string(px[0][1].get<double>() - 1.5);
-  r = Plumbline("measure " + project + " --keyframe 0 --from " + off_from + " --to " + to + " --snap");
+  const std::string off_from = std::to_string(px[0][0].get<double>() + 1.5) + "," +
+                               std::to_string(px[0][1].get<double>() - 1.5);
+  r = Plumbline("measure " + project + " --keyframe 0 --from " + off_from + " --to " + to +
+                " --snap");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   j = nlohmann::json::parse(r.out);
   EXPECT_NEAR(j["from_px"][0].get<double>(), px[0][0].get<double>(), 1.0);
@@ -381,7 +404,8 @@ TEST(CliInspect, FlagsTheWiderWindowsAndWritesJsonAndCsv) {
   const std::string project = RegisteredTinyProject();
   const std::string out = std::string(SCRATCH_DIR) + "/inspect-cli";
   fs::remove_all(out);
-  CliRun r = Plumbline("inspect " + project + " --out " + out + " --truth " + TINY_SITE + " --quiet");
+  CliRun r =
+      Plumbline("inspect " + project + " --out " + out + " --truth " + TINY_SITE + " --quiet");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["measured"].get<int>(), 0);
@@ -402,7 +426,9 @@ TEST(CliInspect, FlagsTheWiderWindowsAndWritesJsonAndCsv) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("no-such.plumbline"), std::string::npos) << r.err;
   EXPECT_EQ(Plumbline("inspect " + project + " --tolerance -1").exit_code, 2);
-  EXPECT_EQ(Plumbline("inspect " + project + " --truth " + std::string(SCRATCH_DIR) + "/no-site").exit_code, 2);
+  EXPECT_EQ(Plumbline("inspect " + project + " --truth " + std::string(SCRATCH_DIR) + "/no-site")
+                .exit_code,
+            2);
 }
 
 }  // namespace
@@ -417,22 +443,28 @@ TEST(CliEval, PaperExperimentOnTheTinySiteFollowsTheContract) {
   EXPECT_EQ(j["windows"], 4);  // the south facade's four windows: the only ones flown
   EXPECT_EQ(j["distances"], 16);
   for (const char* m : {"paper", "plane"})
-    for (const char* k : {"mse_cm2", "mean_width_m", "mean_height_m", "std_width_cm", "std_height_cm", "std_combined_cm"})
+    for (const char* k : {"mse_cm2", "mean_width_m", "mean_height_m", "std_width_cm",
+                          "std_height_cm", "std_combined_cm"})
       EXPECT_TRUE(j["methods"][m].contains(k)) << m << " " << k;
   for (const char* q : {"width", "height"})
-    for (const char* k : {"t", "t_critical", "p_two_tail"}) EXPECT_TRUE(j["t_test"][q].contains(k)) << q << " " << k;
-  for (const char* k : {"sample", "width_height", "interaction"}) EXPECT_TRUE(j["anova"].contains(k)) << k;
+    for (const char* k : {"t", "t_critical", "p_two_tail"})
+      EXPECT_TRUE(j["t_test"][q].contains(k)) << q << " " << k;
+  for (const char* k : {"sample", "width_height", "interaction"})
+    EXPECT_TRUE(j["anova"].contains(k)) << k;
   // The plane method is the more accurate on the same clicks; widths are the built 2.01 m.
-  EXPECT_LT(j["methods"]["plane"]["mse_cm2"].get<double>(), j["methods"]["paper"]["mse_cm2"].get<double>());
+  EXPECT_LT(j["methods"]["plane"]["mse_cm2"].get<double>(),
+            j["methods"]["paper"]["mse_cm2"].get<double>());
   EXPECT_NEAR(j["methods"]["plane"]["mean_width_m"].get<double>(), 2.01168, 0.03);
   EXPECT_TRUE(fs::exists(out + "/figure6.png"));
   // With the magnifier's snap on the plane method's clicks, the same clicks measure better.
-  const CliRun snapped = Plumbline(std::string("eval paper ") + TINY_SITE + " --json --snap --out " + out);
+  const CliRun snapped =
+      Plumbline(std::string("eval paper ") + TINY_SITE + " --json --snap --out " + out);
   ASSERT_EQ(snapped.exit_code, 0) << snapped.err;
   const auto js = nlohmann::json::parse(snapped.out);
   EXPECT_EQ(js["snap_plane_clicks"], true);
   EXPECT_EQ(js["methods"]["paper"]["mse_cm2"], j["methods"]["paper"]["mse_cm2"]);
-  EXPECT_LT(js["methods"]["plane"]["mse_cm2"].get<double>(), j["methods"]["plane"]["mse_cm2"].get<double>());
+  EXPECT_LT(js["methods"]["plane"]["mse_cm2"].get<double>(),
+            j["methods"]["plane"]["mse_cm2"].get<double>());
   // Bad input.
   EXPECT_EQ(Plumbline("eval paper " + std::string(SCRATCH_DIR) + "/no-site").exit_code, 2);
   EXPECT_EQ(Plumbline(std::string("eval paper ") + TINY_SITE + " --click-noise -1").exit_code, 2);

@@ -8,10 +8,10 @@
 #include <string>
 
 #include "plumbline/cad/cad_io.hpp"
+#include "plumbline/inputs/site.hpp"
 #include "plumbline/metric/register_project.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
-#include "plumbline/inputs/site.hpp"
 
 namespace plumbline::testing {
 
@@ -22,7 +22,8 @@ struct RegisteredSite {
   std::unique_ptr<RayCaster> asbuilt_scene;
 };
 
-inline std::unique_ptr<RegisteredSite> RegisterSite(const std::string& dir, bool fit_planes = false) {
+inline std::unique_ptr<RegisteredSite> RegisterSite(const std::string& dir,
+                                                    bool fit_planes = false) {
   auto out = std::make_unique<RegisteredSite>();
   auto site = LoadSite(dir);
   EXPECT_TRUE(site.ok()) << site.error().message;
@@ -40,8 +41,8 @@ inline std::unique_ptr<RegisteredSite> RegisterSite(const std::string& dir, bool
   RegisterProjectOptions options;
   options.check_keyframes = false;
   options.fit_planes = fit_planes;
-  const RegisterProjectReport r =
-      RegisterProject(p, *cad, scene, *ReadClicksJson(site->ground_truth), site->images_dir, options);
+  const RegisterProjectReport r = RegisterProject(
+      p, *cad, scene, *ReadClicksJson(site->ground_truth), site->images_dir, options);
   EXPECT_TRUE(r.success()) << r.registration.message;
   auto db = SpatialDatabase::FromData(std::move(p), std::move(*cad));
   EXPECT_TRUE(db.ok()) << db.error().message;

@@ -87,8 +87,9 @@ TEST(EvalOptionsCheck, TheEvaluationsRefuseBadOptionsWithTheMessage) {
   EdgeLocatorOptions edge;
   edge.smooth_lines = 0;
   const GreyImageView image{grey.data(), 64, 64, nullptr};
-  const std::string thrown = check_test::PreconditionMessage(
-      [&] { (void)LocateStepEdge(image, {10, 10}, {10, 50}, /*bright_left=*/true, edge); });
+  const std::string thrown = check_test::PreconditionMessage([&] {
+    (void)LocateStepEdge(image, {10, 10}, {10, 50}, /*bright_left=*/true, edge);
+  });
   EXPECT_NE(thrown.find("smooth_lines must be >= 1 (got 0)"), std::string::npos) << thrown;
 }
 

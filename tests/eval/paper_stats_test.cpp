@@ -18,10 +18,12 @@ TEST(PaperStats, WelchTTestMatchesScipy) {
 
 TEST(PaperStats, TwoFactorAnovaWithReplicationMatchesScipy) {
   ExperimentReport r;
-  const double cells[2][2][3] = {{{1.0, 1.2, 0.9}, {2.0, 2.3, 2.1}}, {{1.5, 1.4, 1.6}, {2.9, 3.1, 2.8}}};
+  const double cells[2][2][3] = {{{1.0, 1.2, 0.9}, {2.0, 2.3, 2.1}},
+                                 {{1.5, 1.4, 1.6}, {2.9, 3.1, 2.8}}};
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b)
-      for (double v : cells[a][b]) r.samples.push_back({a ? "plane" : "paper", "w", b == 0, v, 1.0});
+      for (double v : cells[a][b])
+        r.samples.push_back({a ? "plane" : "paper", "w", b == 0, v, 1.0});
   ComputeExperimentStatistics(r);
   ASSERT_EQ(r.anova.size(), 4u);
   EXPECT_NEAR(r.anova[0].ss, 1.203333333333334, 1e-12);
@@ -38,8 +40,10 @@ TEST(PaperStats, TwoFactorAnovaWithReplicationMatchesScipy) {
 TEST(PaperStats, MseAndStandardDeviations) {
   ExperimentReport r;
   // Errors +1 cm and -1 cm on widths, +2 cm on heights, for one method.
-  r.samples = {{"plane", "a", true, 2.01, 2.00}, {"plane", "a", true, 1.99, 2.00},
-               {"plane", "a", false, 1.85, 1.83}, {"plane", "b", false, 1.85, 1.83}};
+  r.samples = {{"plane", "a", true, 2.01, 2.00},
+               {"plane", "a", true, 1.99, 2.00},
+               {"plane", "a", false, 1.85, 1.83},
+               {"plane", "b", false, 1.85, 1.83}};
   ComputeExperimentStatistics(r);
   EXPECT_NEAR(r.plane.mse_cm2, (1 + 1 + 4 + 4) / 4.0, 1e-9);
   EXPECT_NEAR(r.plane.mean_width_m, 2.00, 1e-12);

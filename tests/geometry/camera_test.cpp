@@ -61,8 +61,9 @@ TEST(Camera, UndistortPixelMatchesOpenCv) {
   cv::Mat dist = (cv::Mat_<double>(1, 5) << c.k1, c.k2, c.p1, c.p2, c.k3);
   std::vector<cv::Point2d> in = {{10, 10}, {1900, 1070}, {960, 540}, {300, 800}}, out;
   // OpenCV's undistortPoints iterates a fixed 5 times by default; ask for convergence.
-  cv::undistortPoints(in, out, K, dist, cv::noArray(), K,
-                      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-14));
+  cv::undistortPoints(
+      in, out, K, dist, cv::noArray(), K,
+      cv::TermCriteria(cv::TermCriteria::COUNT | cv::TermCriteria::EPS, 100, 1e-14));
   for (size_t i = 0; i < in.size(); ++i) {
     const Eigen::Vector2d u = c.UndistortPixel({in[i].x, in[i].y});
     EXPECT_NEAR(u.x(), out[i].x, 1e-6);

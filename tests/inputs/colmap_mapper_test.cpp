@@ -1,7 +1,7 @@
 // RunColmapMapper against a fake `colmap` (a bash script printing lines captured from real
 // COLMAP 3.8 runs), and once against the real colmap on synthetic photos of a textured plane.
-#include "temp_dir.hpp"
 #include "plumbline/inputs/colmap_mapper.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -174,8 +174,10 @@ TEST(ColmapOptions, CheckNamesTheBadOption) {
   EXPECT_NE(bad([](ColmapOptions& o) { o.min_model_images = 0; }).find("min_model_images"),
             std::string::npos);
   EXPECT_TRUE(bad([](ColmapOptions& o) { o.camera_model = "FULL_OPENCV"; }).empty());
-  EXPECT_NE(bad([](ColmapOptions& o) { o.camera_params = "500;320"; }).find("camera_params"), std::string::npos);
-  EXPECT_NE(bad([](ColmapOptions& o) { o.refine_intrinsics = false; }).find("camera_params"), std::string::npos);
+  EXPECT_NE(bad([](ColmapOptions& o) { o.camera_params = "500;320"; }).find("camera_params"),
+            std::string::npos);
+  EXPECT_NE(bad([](ColmapOptions& o) { o.refine_intrinsics = false; }).find("camera_params"),
+            std::string::npos);
 }
 
 TEST(RunColmapMapper, OneModelWithProgressIndexAndLeftOutImage) {
@@ -298,8 +300,9 @@ TEST(RunColmapMapper, SplitModelsAreOrderedAndSmallOnesDropped) {
   EXPECT_NE(calls.find("exhaustive_matcher --database_path database.db"), std::string::npos);
   EXPECT_NE(calls.find("--SiftExtraction.max_image_size 1600"), std::string::npos);
   EXPECT_NE(calls.find("--ImageReader.camera_params 500,320,180,-0.06,0.012"), std::string::npos);
-  for (const char* flag : {"--Mapper.ba_refine_focal_length 0", "--Mapper.ba_refine_principal_point 0",
-                           "--Mapper.ba_refine_extra_params 0"})
+  for (const char* flag :
+       {"--Mapper.ba_refine_focal_length 0", "--Mapper.ba_refine_principal_point 0",
+        "--Mapper.ba_refine_extra_params 0"})
     EXPECT_NE(calls.find(flag), std::string::npos) << flag;
 }
 

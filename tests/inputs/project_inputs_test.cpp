@@ -9,13 +9,13 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include "temp_dir.hpp"
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/image/image_size.hpp"
-#include "plumbline/slam/map_parts.hpp"
 #include "plumbline/inputs/site.hpp"
 #include "plumbline/project/project_paths.hpp"
 #include "plumbline/slam/map_io.hpp"
+#include "plumbline/slam/map_parts.hpp"
+#include "temp_dir.hpp"
 
 namespace plumbline {
 namespace {
@@ -37,7 +37,9 @@ fs::path CopyImages(const Scratch& s) {
   return to;
 }
 
-ProjectInputs TinyInputs() { return {kTiny / "cad/model.glb", kTiny / "images", kTiny / "map/colmap"}; }
+ProjectInputs TinyInputs() {
+  return {kTiny / "cad/model.glb", kTiny / "images", kTiny / "map/colmap"};
+}
 
 TEST(NewProject, FromTheTinySitesFiles) {
   Scratch s("from-files");
@@ -53,9 +55,12 @@ TEST(NewProject, FromTheTinySitesFiles) {
   EXPECT_GT(r->cad_elements, 20u);
   // Stored relative to the project file (they share the build folder), found again from there.
   EXPECT_FALSE(fs::path(r->project.cad_model).is_absolute()) << r->project.cad_model;
-  EXPECT_EQ(ResolveInputPath(r->project.cad_model, file), fs::absolute(kTiny / "cad/model.glb").lexically_normal());
-  EXPECT_EQ(ResolveInputPath(r->project.images_dir, file), fs::absolute(kTiny / "images").lexically_normal());
-  EXPECT_NE(r->project.cad_fingerprint.find(std::to_string(r->cad_elements) + " elements"), std::string::npos);
+  EXPECT_EQ(ResolveInputPath(r->project.cad_model, file),
+            fs::absolute(kTiny / "cad/model.glb").lexically_normal());
+  EXPECT_EQ(ResolveInputPath(r->project.images_dir, file),
+            fs::absolute(kTiny / "images").lexically_normal());
+  EXPECT_NE(r->project.cad_fingerprint.find(std::to_string(r->cad_elements) + " elements"),
+            std::string::npos);
   // Nothing was written: MakeNewProject only checks and builds.
   EXPECT_FALSE(fs::exists(file));
 }
@@ -71,7 +76,8 @@ TEST(NewProject, MissingImagesAreNamedAndCounted) {
   const Result<NewProjectReport> r = MakeNewProject(in, s / "p.plumbline");
   ASSERT_FALSE(r.ok());
   const std::string& m = r.error().message;
-  EXPECT_NE(m.find("7 of the map's " + std::to_string(map->keyframes.size())), std::string::npos) << m;
+  EXPECT_NE(m.find("7 of the map's " + std::to_string(map->keyframes.size())), std::string::npos)
+      << m;
   EXPECT_NE(m.find(map->keyframes[0].image), std::string::npos) << m;
   EXPECT_NE(m.find(", ..."), std::string::npos) << m;  // five named, two more
   EXPECT_EQ(m.find(map->keyframes[6].image), std::string::npos) << m;
@@ -90,8 +96,10 @@ TEST(NewProject, ImagesOfAnotherSizeAreRefused) {
   in.images_dir = images;
   const Result<NewProjectReport> r = MakeNewProject(in, s / "p.plumbline");
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message.find(map->keyframes[3].image), std::string::npos) << r.error().message;
-  EXPECT_NE(r.error().message.find(std::to_string(img.cols) + "x" + std::to_string(img.rows)), std::string::npos)
+  EXPECT_NE(r.error().message.find(map->keyframes[3].image), std::string::npos)
+      << r.error().message;
+  EXPECT_NE(r.error().message.find(std::to_string(img.cols) + "x" + std::to_string(img.rows)),
+            std::string::npos)
       << r.error().message;
 }
 
@@ -101,7 +109,8 @@ TEST(NewProject, BadInputsNameWhatIsWrong) {
   in.images_dir = s / "no-such-folder";
   Result<NewProjectReport> r = MakeNewProject(in, s / "p.plumbline");
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message.find("no-such-folder: images folder not found"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("no-such-folder: images folder not found"), std::string::npos)
+      << r.error().message;
 
   in = TinyInputs();
   in.model = s / "model.ifc";
@@ -121,7 +130,8 @@ TEST(NewProject, BadInputsNameWhatIsWrong) {
   ASSERT_TRUE(map.ok());
   map->keyframes.resize(1);
   for (MapPoint& p : map->points) {
-    std::erase_if(p.observations, [&](const Observation& o) { return o.keyframe_id != map->keyframes[0].id; });
+    std::erase_if(p.observations,
+                  [&](const Observation& o) { return o.keyframe_id != map->keyframes[0].id; });
     p.reference_keyframe = map->keyframes[0].id;
   }
   std::erase_if(map->points, [](const MapPoint& p) { return p.observations.empty(); });
@@ -146,7 +156,8 @@ TEST(NewProject, APlumblineMapFolderKeepsEveryModelOfASplitReconstruction) {
   for (std::size_t k = 0; k < n; ++k) second[k] = !first[k];
   SlamMap a = SubMap(*whole, first), b = SubMap(*whole, second);
   for (SlamMap* m : {&a, &b})
-    for (std::size_t i = 0; i < m->points.size(); ++i) m->points[i].id = static_cast<std::int64_t>(i) + 1;
+    for (std::size_t i = 0; i < m->points.size(); ++i)
+      m->points[i].id = static_cast<std::int64_t>(i) + 1;
   ASSERT_TRUE(WriteColmapText(a, s / "maps/models/0").ok());
   ASSERT_TRUE(WriteColmapText(b, s / "maps/models/1").ok());
   std::ofstream(s / "maps/map.json")
@@ -160,7 +171,8 @@ TEST(NewProject, APlumblineMapFolderKeepsEveryModelOfASplitReconstruction) {
   EXPECT_EQ(PartCount(KeyframeParts(in->map)), 2);
   ASSERT_EQ(in->notes.size(), 2u);
   EXPECT_NE(in->notes[0].find("1 images are in no"), std::string::npos) << in->notes[0];
-  EXPECT_NE(in->notes[1].find("split into 2 models (10, 10 images), all kept"), std::string::npos) << in->notes[1];
+  EXPECT_NE(in->notes[1].find("split into 2 models (10, 10 images), all kept"), std::string::npos)
+      << in->notes[1];
   // A model folder that is not there is named.
   fs::remove_all(s / "maps/models/1");
   const Result<MapInput> broken = ReadMapInput(s / "maps");
@@ -190,7 +202,8 @@ TEST(Relink, TheSameModelAndImagesAreAcceptedOthersRefused) {
   Result<std::vector<std::string>> r =
       RelinkProject(p, file, {fs::path(PLUMBLINE_SHARED_DIR) / "data/ifc/duplex.ifc", images});
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message.find("not the project's model"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("not the project's model"), std::string::npos)
+      << r.error().message;
   EXPECT_EQ(p.cad_model, before.cad_model);  // nothing changed
   EXPECT_EQ(p.images_dir, before.images_dir);
   // Images that are not the map's are refused too.

@@ -20,8 +20,8 @@ TEST(SiteConfig, PresetsLoadAndValidate) {
 }
 
 TEST(SiteConfig, SetOverridesTypedValuesAndStrings) {
-  auto c = LoadSiteConfig("tiny", {"seed=99", "map_noise=0.004", "name=other",
-                                   "flight_facades=[\"east\"]"});
+  auto c = LoadSiteConfig(
+      "tiny", {"seed=99", "map_noise=0.004", "name=other", "flight_facades=[\"east\"]"});
   ASSERT_TRUE(c.ok()) << c.error().message;
   EXPECT_EQ(c->seed, 99u);
   EXPECT_DOUBLE_EQ(c->map_noise, 0.004);

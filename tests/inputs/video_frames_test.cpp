@@ -1,6 +1,6 @@
 // ExtractVideoFrames on a short synthetic MJPG video with a few heavily blurred frames.
-#include "temp_dir.hpp"
 #include "plumbline/inputs/video_frames.hpp"
+#include "temp_dir.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>

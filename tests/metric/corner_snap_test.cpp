@@ -28,7 +28,8 @@ GrayImage Square(double cx, double cy) {
 
 TEST(CornerSnap, FindsASubPixelCorner) {
   const GrayImage g = Square(30.3, 20.7);
-  for (const Eigen::Vector2d& click : {Eigen::Vector2d(32, 22), Eigen::Vector2d(28.5, 19), Eigen::Vector2d(30, 21)}) {
+  for (const Eigen::Vector2d& click :
+       {Eigen::Vector2d(32, 22), Eigen::Vector2d(28.5, 19), Eigen::Vector2d(30, 21)}) {
     const CornerSnap s = SnapCorner(g, click);
     ASSERT_TRUE(s.ok) << s.error;
     EXPECT_NEAR(s.pixel.x(), 30.3, 0.2);  // cornerSubPix has a ~0.16 px bias on a sharp step
@@ -38,7 +39,7 @@ TEST(CornerSnap, FindsASubPixelCorner) {
 
 TEST(CornerSnap, RefusesEdgesFlatAreasAndTheBorder) {
   const GrayImage g = Square(30.3, 20.7);
-  EXPECT_FALSE(SnapCorner(g, {60, 40}).ok);   // inside the square: flat
+  EXPECT_FALSE(SnapCorner(g, {60, 40}).ok);    // inside the square: flat
   EXPECT_FALSE(SnapCorner(g, {50, 20.7}).ok);  // on the top edge, far from the corner
   EXPECT_FALSE(SnapCorner(g, {2, 2}).ok);      // window leaves the image
   EXPECT_FALSE(SnapCorner(g, {-5, 10}).ok);
@@ -76,9 +77,11 @@ TEST(CornerSnap, SnapsTinySiteWindowCorners) {
     detected += 4 * static_cast<int>(windows.size());
   }
   const double rms = std::sqrt(sum_sq / std::max(1, snapped));
-  std::printf("detected corners %d, clicks snapped to them %d: RMS %.3f px, worst %.3f px; cornerSubPix alone: "
-              "%d snapped, mean error %.3f px (the click was 2.12 px off)\n",
-              detected, snapped, rms, worst, subpix_snapped, subpix_sum / std::max(1, subpix_snapped));
+  std::printf(
+      "detected corners %d, clicks snapped to them %d: RMS %.3f px, worst %.3f px; cornerSubPix "
+      "alone: "
+      "%d snapped, mean error %.3f px (the click was 2.12 px off)\n",
+      detected, snapped, rms, worst, subpix_snapped, subpix_sum / std::max(1, subpix_snapped));
   ASSERT_GT(snapped, 40);
   EXPECT_GE(snapped, detected * 9 / 10);
   EXPECT_LT(rms, 0.7);

@@ -1,7 +1,8 @@
 // plumbline inspect's core (issue 5 item 6) against ground truth: on the tiny site (windows built
 // ~18 cm wider than designed) every window a keyframe sees whole is measured and flagged, its
 // width within 2 cm of the as-built truth; on the same site built to design nothing is flagged;
-// windows no view shows are listed as not measured. The paper site when PLUMBLINE_PAPER_SITE is set.
+// windows no view shows are listed as not measured. The paper site when PLUMBLINE_PAPER_SITE is
+// set.
 #include "plumbline/metric/inspect.hpp"
 
 #include <gtest/gtest.h>
@@ -74,7 +75,8 @@ TEST(Inspect, SiteBuiltToDesignHasNoFlag) {
 
 TEST(Inspect, WritesTheContractJsonAndCsv) {
   const Checked c = InspectSite(TINY_SITE);
-  const std::filesystem::path dir = std::filesystem::path(PLUMBLINE_BINARY_DIR) / "test-scratch" / "inspect";
+  const std::filesystem::path dir =
+      std::filesystem::path(PLUMBLINE_BINARY_DIR) / "test-scratch" / "inspect";
   std::filesystem::remove_all(dir);
   ASSERT_TRUE(WriteInspection(c.report, dir).ok());
   std::ifstream in(dir / "inspection.json");
@@ -82,8 +84,9 @@ TEST(Inspect, WritesTheContractJsonAndCsv) {
   ASSERT_EQ(j["windows"].size(), c.report.windows.size());
   int measured = 0;
   for (const auto& w : j["windows"]) {
-    for (const char* key : {"element", "keyframe", "design_width_m", "design_height_m", "measured_width_m",
-                            "measured_height_m", "deviation_width_m", "deviation_height_m", "flagged"})
+    for (const char* key :
+         {"element", "keyframe", "design_width_m", "design_height_m", "measured_width_m",
+          "measured_height_m", "deviation_width_m", "deviation_height_m", "flagged"})
       EXPECT_TRUE(w.contains(key)) << key;
     if (w["measured"].get<bool>()) {
       ++measured;

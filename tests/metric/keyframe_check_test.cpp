@@ -27,7 +27,8 @@ TEST(KeyframeCheck, EveryRegisteredKeyframeOfTheTinySiteAgrees) {
   for (const KeyframeCheck& c : r.keyframes) {
     EXPECT_LE(c.windows_agreeing, c.windows_expected);
     EXPECT_LE(c.points_on_model, c.points);
-    if (c.state == "agrees" && c.windows_expected >= 2) EXPECT_GE(c.windows_agreeing * 2, c.windows_expected) << c.reason;
+    if (c.state == "agrees" && c.windows_expected >= 2)
+      EXPECT_GE(c.windows_agreeing * 2, c.windows_expected) << c.reason;
   }
 }
 
@@ -61,13 +62,15 @@ TEST(KeyframeCheck, KeyframesOfAGluedFacadeAreExcludedAndLeaveTheQueries) {
   auto db = SpatialDatabase::FromData(p, cad);
   ASSERT_TRUE(db.ok()) << db.error().message;
   KeyframeCheckOptions options;
-  options.trusted_keyframes = {p.map.keyframes[0].id, p.map.keyframes[1].id};  // as register trusts its clicks
+  options.trusted_keyframes = {p.map.keyframes[0].id,
+                               p.map.keyframes[1].id};  // as register trusts its clicks
   const KeyframeCheckReport r = CheckKeyframes(**db, options);
   ASSERT_TRUE(r.error.empty()) << r.error;
   for (std::size_t k = 0; k < n; ++k) {
     const bool is_glued = glued.count(r.keyframes[k].keyframe_id) > 0;
     EXPECT_EQ(r.keyframes[k].state == "excluded", is_glued)
-        << "keyframe " << r.keyframes[k].keyframe_id << ": " << r.keyframes[k].state << ", " << r.keyframes[k].reason;
+        << "keyframe " << r.keyframes[k].keyframe_id << ": " << r.keyframes[k].state << ", "
+        << r.keyframes[k].reason;
   }
   // Kept in the project, the verdicts take the glued keyframes out of every ranked view.
   p.keyframe_checks = r.keyframes;
@@ -79,7 +82,8 @@ TEST(KeyframeCheck, KeyframesOfAGluedFacadeAreExcludedAndLeaveTheQueries) {
     QueryOptions all;
     all.top_k = -1;
     for (const RankedView& v : RankViews(**checked, static_cast<int>(e), all)) {
-      EXPECT_EQ(glued.count(v.keyframe), 0u) << cad.elements[e].name << " ranked excluded keyframe " << v.keyframe;
+      EXPECT_EQ(glued.count(v.keyframe), 0u)
+          << cad.elements[e].name << " ranked excluded keyframe " << v.keyframe;
       ++views;
     }
   }
@@ -94,14 +98,19 @@ TEST(KeyframeCheck, KeyframesOfAGluedFacadeAreExcludedAndLeaveTheQueries) {
   const RelocaliseReport relocalised = RelocaliseExcludedRuns(**db, r, fixed, relocalise);
   ASSERT_TRUE(relocalised.error.empty()) << relocalised.error;
   ASSERT_EQ(relocalised.runs.size(), 1u);
-  EXPECT_TRUE(relocalised.runs[0].relocalised) << relocalised.runs[0].reason << " (" << relocalised.runs[0].hypotheses << " hypotheses)";
+  EXPECT_TRUE(relocalised.runs[0].relocalised)
+      << relocalised.runs[0].reason << " (" << relocalised.runs[0].hypotheses << " hypotheses)";
   EXPECT_EQ(relocalised.keyframes_relocalised, 4);
   for (std::size_t k = n - 4; k < n; ++k) {
     EXPECT_EQ(fixed.keyframe_checks[k].state, "relocalised") << fixed.keyframe_checks[k].reason;
-    EXPECT_LT((fixed.keyframe_cam_from_cad[k].Center() - before.keyframe_cam_from_cad[k].Center()).norm(), 0.10)
+    EXPECT_LT(
+        (fixed.keyframe_cam_from_cad[k].Center() - before.keyframe_cam_from_cad[k].Center()).norm(),
+        0.10)
         << "keyframe " << p.map.keyframes[k].id;
     // From window centres alone (as-built sizes differ from the design): measured 0.52 degrees.
-    EXPECT_LT(RotationAngleDeg(fixed.keyframe_cam_from_cad[k].rotation, before.keyframe_cam_from_cad[k].rotation), 1.0);
+    EXPECT_LT(RotationAngleDeg(fixed.keyframe_cam_from_cad[k].rotation,
+                               before.keyframe_cam_from_cad[k].rotation),
+              1.0);
   }
 }
 

@@ -10,13 +10,13 @@
 #include <set>
 
 #include "plumbline/cad/cad_io.hpp"
+#include "plumbline/eval/site_truth.hpp"
 #include "plumbline/inputs/site.hpp"
 #include "plumbline/metric/keyframe_relocalise.hpp"
 #include "plumbline/metric/register_project.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/slam/map_parts.hpp"
 #include "plumbline/spatial/query.hpp"
-#include "plumbline/eval/site_truth.hpp"
 
 namespace plumbline {
 namespace {
@@ -42,15 +42,18 @@ SplitSite MakeSplitSite() {
   const std::size_t n = s.map.keyframes.size();
   for (std::size_t k = n / 2; k < n; ++k) s.second.insert(s.map.keyframes[k].id);
   // Another frame: turned, scaled and moved.
-  const Sim3d other_from_map(0.6, Eigen::Quaterniond(Eigen::AngleAxisd(0.8, Eigen::Vector3d(0.3, 1, -0.2).normalized())),
-                             Eigen::Vector3d(4, -2, 7));
+  const Sim3d other_from_map(
+      0.6, Eigen::Quaterniond(Eigen::AngleAxisd(0.8, Eigen::Vector3d(0.3, 1, -0.2).normalized())),
+      Eigen::Vector3d(4, -2, 7));
   for (Keyframe& k : s.map.keyframes)
     if (s.second.count(k.id)) k.cam_from_world = TransformPose(k.cam_from_world, other_from_map);
   std::vector<MapPoint> points;
   for (MapPoint p : s.map.points) {
     std::vector<Observation> first, second;
-    for (const Observation& ob : p.observations) (s.second.count(ob.keyframe_id) ? second : first).push_back(ob);
-    // A point both halves saw becomes two, one per model, as two reconstructions triangulate it twice.
+    for (const Observation& ob : p.observations)
+      (s.second.count(ob.keyframe_id) ? second : first).push_back(ob);
+    // A point both halves saw becomes two, one per model, as two reconstructions triangulate it
+    // twice.
     if (!first.empty()) {
       MapPoint a = p;
       a.observations = first;
@@ -75,8 +78,8 @@ ProjectData RegisterAndCheck(const SplitSite& s, RegistrationReport* report) {
   RegistrationInput in{&s.map, &scene, s.site.images_dir, *ReadClicksJson(s.site.ground_truth)};
   *report = RegisterMap(in);
   EXPECT_TRUE(report->success) << report->message;
-  ProjectData p = MakeRegisteredProject(s.map, RecordOfRegistration(*report),
-                                        s.site.dir.string(), s.site.cad_model.string(), s.site.images_dir.string());
+  ProjectData p = MakeRegisteredProject(s.map, RecordOfRegistration(*report), s.site.dir.string(),
+                                        s.site.cad_model.string(), s.site.images_dir.string());
   auto db = SpatialDatabase::FromData(p, s.cad);
   EXPECT_TRUE(db.ok());
   KeyframeCheckOptions check;
@@ -94,7 +97,8 @@ TEST(KeyframePlace, TheClicksRegisterTheirPartAndTheOtherPartIsExcluded) {
   const ProjectData p = RegisterAndCheck(s, &report);
   EXPECT_EQ(report.map_parts, 2);
   EXPECT_EQ(report.part_keyframes, static_cast<int>(s.map.keyframes.size() - s.second.size()));
-  // The registered part is where the truth is (the other part's points did not pull the refinement).
+  // The registered part is where the truth is (the other part's points did not pull the
+  // refinement).
   bool all_found = false;
   const std::vector<Rigid3d> truth = TrueCamFromCadByImage(s.site, p.map, &all_found);
   ASSERT_TRUE(all_found);
@@ -105,7 +109,8 @@ TEST(KeyframePlace, TheClicksRegisterTheirPartAndTheOtherPartIsExcluded) {
       EXPECT_NE(c.reason.find("another part of the map"), std::string::npos) << c.reason;
     } else {
       EXPECT_NE(c.state, "excluded") << c.reason;
-      EXPECT_LT((p.keyframe_cam_from_cad[k].Center() - truth[k].Center()).norm(), 0.03) << "keyframe " << c.keyframe_id;
+      EXPECT_LT((p.keyframe_cam_from_cad[k].Center() - truth[k].Center()).norm(), 0.03)
+          << "keyframe " << c.keyframe_id;
     }
   }
   // Re-localisation either leaves the part excluded or puts it where the truth is; never elsewhere.
@@ -155,11 +160,14 @@ TEST(KeyframePlace, ClicksOfItsOwnPlaceTheOtherPartNextToTheTruth) {
   for (std::size_t k = 0; k < n; ++k) {
     if (!s.second.count(p.map.keyframes[k].id)) continue;
     EXPECT_EQ(p.keyframe_checks[k].state, "relocalised") << p.keyframe_checks[k].reason;
-    worst_centre = std::max(worst_centre, (p.keyframe_cam_from_cad[k].Center() - truth[k].Center()).norm());
-    worst_angle = std::max(worst_angle, RotationAngleDeg(p.keyframe_cam_from_cad[k].rotation, truth[k].rotation));
+    worst_centre =
+        std::max(worst_centre, (p.keyframe_cam_from_cad[k].Center() - truth[k].Center()).norm());
+    worst_angle = std::max(
+        worst_angle, RotationAngleDeg(p.keyframe_cam_from_cad[k].rotation, truth[k].rotation));
   }
-  std::printf("second part placed by its own clicks: worst centre %.1f cm, worst rotation %.3f deg\n",
-              100 * worst_centre, worst_angle);
+  std::printf(
+      "second part placed by its own clicks: worst centre %.1f cm, worst rotation %.3f deg\n",
+      100 * worst_centre, worst_angle);
   EXPECT_LT(worst_centre, 0.05);
   EXPECT_LT(worst_angle, 0.3);
   EXPECT_EQ(r.counts.at("excluded"), 0);
@@ -171,7 +179,8 @@ TEST(KeyframePlace, ClicksOfItsOwnPlaceTheOtherPartNextToTheTruth) {
   int second_views = 0;
   for (std::size_t e = 0; e < s.cad.elements.size(); ++e)
     if (s.cad.elements[e].type == "IfcWindow")
-      for (const RankedView& v : RankViews(**db, static_cast<int>(e), all)) second_views += s.second.count(v.keyframe) > 0;
+      for (const RankedView& v : RankViews(**db, static_cast<int>(e), all))
+        second_views += s.second.count(v.keyframe) > 0;
   EXPECT_GT(second_views, 0);
   // Placed once, the part is no longer excluded: clicking it again is refused.
   EXPECT_FALSE(PlaceByClicks(p, s.cad, scene, clicks).success);

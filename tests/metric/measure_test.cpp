@@ -22,8 +22,9 @@ struct Errors {
   double mse_cm2() const { return distances ? 1e4 * sum_sq / distances : 0; }
 };
 
-Errors MeasureWindows(const testing::RegisteredSite& s, double click_noise_px, const std::string& prefix,
-                      int max_windows, const std::string& method = "plane") {
+Errors MeasureWindows(const testing::RegisteredSite& s, double click_noise_px,
+                      const std::string& prefix, int max_windows,
+                      const std::string& method = "plane") {
   std::mt19937_64 rng(42);
   std::normal_distribution<double> noise(0, 1);
   Errors e;
@@ -43,9 +44,10 @@ Errors MeasureWindows(const testing::RegisteredSite& s, double click_noise_px, c
     // Top and bottom widths, left and right heights, as in the paper's experiment.
     const std::array<std::pair<int, int>, 4> edges = {{{0, 1}, {3, 2}, {0, 3}, {1, 2}}};
     for (int i = 0; i < 4; ++i) {
-      const Measurement m = method == "plane"
-                                ? MeasureOnPlane(*s.db, k, px[edges[i].first], px[edges[i].second])
-                                : MeasurePaper(*s.db, k, image, px[edges[i].first], px[edges[i].second]);
+      const Measurement m =
+          method == "plane"
+              ? MeasureOnPlane(*s.db, k, px[edges[i].first], px[edges[i].second])
+              : MeasurePaper(*s.db, k, image, px[edges[i].first], px[edges[i].second]);
       EXPECT_TRUE(m.ok) << m.error;
       if (!m.ok) continue;
       const double truth = i < 2 ? w.asbuilt_width_m : w.asbuilt_height_m;
@@ -67,8 +69,8 @@ const testing::RegisteredSite& Tiny() {
 
 TEST(MeasurePlane, ExactClicksGiveTheAsBuiltSize) {
   const Errors e = MeasureWindows(Tiny(), 0.0, "IfcWindow", 100);
-  std::printf("tiny, exact clicks: %d distances, MSE %.3f cm^2, max error %.2f cm\n", e.distances, e.mse_cm2(),
-              100 * e.max_abs);
+  std::printf("tiny, exact clicks: %d distances, MSE %.3f cm^2, max error %.2f cm\n", e.distances,
+              e.mse_cm2(), 100 * e.max_abs);
   ASSERT_GE(e.distances, 16);
   EXPECT_LT(e.max_abs, 0.01);  // only the registration is between the clicks and the truth
 }
@@ -77,8 +79,8 @@ TEST(MeasurePlane, OnePixelClickNoiseOnTheTinySite) {
   // 640x360 at f = 500: a pixel is 1.2-2 cm on the facade, so this is a loose bound; the paper
   // preset (1920x1080, f = 1500) carries the 1 cm^2 target.
   const Errors e = MeasureWindows(Tiny(), 1.0, "IfcWindow", 100);
-  std::printf("tiny, 1 px clicks: %d distances, MSE %.3f cm^2, max %.2f cm, mean sigma %.2f cm\n", e.distances,
-              e.mse_cm2(), 100 * e.max_abs, 100 * e.mean_sigma);
+  std::printf("tiny, 1 px clicks: %d distances, MSE %.3f cm^2, max %.2f cm, mean sigma %.2f cm\n",
+              e.distances, e.mse_cm2(), 100 * e.max_abs, 100 * e.mean_sigma);
   EXPECT_LT(e.mse_cm2(), 10.0);
   // The propagated sigma is of the size of the errors.
   EXPECT_GT(e.mean_sigma, 0.3 * std::sqrt(e.sum_sq / e.distances));
@@ -90,13 +92,15 @@ TEST(MeasurePlane, PaperSiteFifteenWindows) {
   if (!dir) GTEST_SKIP() << "set PLUMBLINE_PAPER_SITE to a generated paper site to measure";
   const auto s = testing::RegisterSite(dir, true);
   const Errors e = MeasureWindows(*s, 1.0, "IfcWindow_S", 15);
-  std::printf("paper site, 1 px clicks: %d distances, MSE %.3f cm^2, max %.2f cm, mean sigma %.2f cm\n",
-              e.distances, e.mse_cm2(), 100 * e.max_abs, 100 * e.mean_sigma);
+  std::printf(
+      "paper site, 1 px clicks: %d distances, MSE %.3f cm^2, max %.2f cm, mean sigma %.2f cm\n",
+      e.distances, e.mse_cm2(), 100 * e.max_abs, 100 * e.mean_sigma);
   EXPECT_EQ(e.distances, 60);
   EXPECT_LE(e.mse_cm2(), 1.0);
   const Errors paper = MeasureWindows(*s, 1.0, "IfcWindow_S", 15, "paper");
-  std::printf("paper site, 1 px clicks, the paper's method: %d distances, MSE %.3f cm^2, max %.2f cm\n",
-              paper.distances, paper.mse_cm2(), 100 * paper.max_abs);
+  std::printf(
+      "paper site, 1 px clicks, the paper's method: %d distances, MSE %.3f cm^2, max %.2f cm\n",
+      paper.distances, paper.mse_cm2(), 100 * paper.max_abs);
   EXPECT_EQ(paper.distances, 60);
   EXPECT_GT(paper.mse_cm2(), e.mse_cm2());
 }
@@ -105,8 +109,8 @@ TEST(MeasurePaper, ScaleFromTheNearestDetectedWindow) {
   // Frontal-ish views of windows built 2.01 x 1.83 m, designed 1.83 x 1.83: the paper's method
   // scales by the design height, so heights come out right and widths near the built width.
   const Errors e = MeasureWindows(Tiny(), 0.0, "IfcWindow", 100, "paper");
-  std::printf("tiny, exact clicks, the paper's method: %d distances, MSE %.3f cm^2, max %.2f cm\n", e.distances,
-              e.mse_cm2(), 100 * e.max_abs);
+  std::printf("tiny, exact clicks, the paper's method: %d distances, MSE %.3f cm^2, max %.2f cm\n",
+              e.distances, e.mse_cm2(), 100 * e.max_abs);
   ASSERT_GE(e.distances, 16);
   EXPECT_LT(e.max_abs, 0.15);  // perspective and distortion, uncorrected by design
 }

@@ -137,7 +137,8 @@ TEST(MetricOptionsCheck, TheAlgorithmsRefuseBadOptionsWithTheMessage) {
   detector.max_aspect_ratio = kNan;
   const std::string thrown =
       check_test::PreconditionMessage([&] { (void)DetectWindows(image, detector); });
-  EXPECT_NE(thrown.find("max_aspect_ratio must be a finite number >= 1 (got nan)"), std::string::npos)
+  EXPECT_NE(thrown.find("max_aspect_ratio must be a finite number >= 1 (got nan)"),
+            std::string::npos)
       << thrown;
 }
 

@@ -13,10 +13,10 @@
 #include <cstdlib>
 
 #include "plane_cloud.hpp"
+#include "plumbline/inputs/site.hpp"
 #include "plumbline/planes/plane_fit.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/synth/building.hpp"
-#include "plumbline/inputs/site.hpp"
 
 namespace plumbline {
 namespace {

@@ -83,7 +83,8 @@ TEST(LoadProject, SchemaVersionsThisBuildDoesNotReadSaySoAndWhatToDo) {
   ExecSql(file, "UPDATE meta SET value = '99' WHERE key = 'schema_version';");
   ExpectErrorNaming(LoadProject(file), file, "schema version 99");
   ExpectErrorNaming(LoadProject(file), file,
-                    "is newer than this build reads (" + std::to_string(kProjectSchemaVersion) + "): update plumbline");
+                    "is newer than this build reads (" + std::to_string(kProjectSchemaVersion) +
+                        "): update plumbline");
   ExpectErrorNaming(LoadProject(file), file, "written by plumbline");
   ExecSql(file, "UPDATE meta SET value = '1a' WHERE key = 'schema_version';");
   ExpectErrorNaming(LoadProject(file), file, "not an integer");

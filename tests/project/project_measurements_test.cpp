@@ -32,14 +32,16 @@ TEST(ProjectMeasurements, ComeBackBitForBitInOrder) {
   EXPECT_EQ(back->measurements[1].keyframe_id, 1000000000000);
 }
 
-// A version 2 file is a version 4 file without the measurements and region tables and with '2' in meta.
+// A version 2 file is a version 4 file without the measurements and region tables and with '2' in
+// meta.
 TEST(ProjectMeasurements, AVersion2FileLoadsWithNoneAndSavesAsVersion3) {
   ScratchDir dir;
   const auto file = dir / "v2.plumbline";
   ProjectData project = MakeSyntheticProject(20);
   ASSERT_TRUE(SaveProject(project, file).ok());
   ExecSql(file,
-          "DROP TABLE measurements; DROP TABLE region; UPDATE meta SET value = '2' WHERE key = 'schema_version';");
+          "DROP TABLE measurements; DROP TABLE region; UPDATE meta SET value = '2' WHERE key = "
+          "'schema_version';");
   const Result<ProjectData> v2 = LoadProject(file);
   ASSERT_TRUE(v2.ok()) << v2.error().message;
   EXPECT_EQ(v2->schema_version, 2);

@@ -14,9 +14,12 @@ namespace {
 namespace fs = std::filesystem;
 
 TEST(ProjectPaths, RelativeWhenAFolderIsShared) {
-  EXPECT_EQ(PortableInputPath("/work/sites/tiny/cad/model.glb", "/work/sites/tiny/p.plumbline"), "cad/model.glb");
-  EXPECT_EQ(PortableInputPath("/work/sites/tiny/images", "/work/projects/p.plumbline"), "../sites/tiny/images");
-  EXPECT_EQ(PortableInputPath("/work/sites/./tiny/../tiny/images", "/work/p.plumbline"), "sites/tiny/images");
+  EXPECT_EQ(PortableInputPath("/work/sites/tiny/cad/model.glb", "/work/sites/tiny/p.plumbline"),
+            "cad/model.glb");
+  EXPECT_EQ(PortableInputPath("/work/sites/tiny/images", "/work/projects/p.plumbline"),
+            "../sites/tiny/images");
+  EXPECT_EQ(PortableInputPath("/work/sites/./tiny/../tiny/images", "/work/p.plumbline"),
+            "sites/tiny/images");
   EXPECT_EQ(PortableInputPath("/work/p", "/work/p/p.plumbline"), ".");
 }
 
@@ -27,18 +30,21 @@ TEST(ProjectPaths, AbsoluteWhenOnlyTheRootIsShared) {
 }
 
 TEST(ProjectPaths, ResolvedAgainstTheProjectFile) {
-  EXPECT_EQ(ResolveInputPath("cad/model.glb", "/work/sites/tiny/p.plumbline"), fs::path("/work/sites/tiny/cad/model.glb"));
+  EXPECT_EQ(ResolveInputPath("cad/model.glb", "/work/sites/tiny/p.plumbline"),
+            fs::path("/work/sites/tiny/cad/model.glb"));
   EXPECT_EQ(ResolveInputPath("../images", "/work/projects/p.plumbline"), fs::path("/work/images"));
   EXPECT_EQ(ResolveInputPath("/data/m.ifc", "/work/p.plumbline"), fs::path("/data/m.ifc"));
   EXPECT_EQ(ResolveInputPath("", "/work/p.plumbline"), fs::path());
   // A relative project file resolves against the working folder first.
-  EXPECT_EQ(ResolveInputPath("images", "p.plumbline"), (fs::current_path() / "images").lexically_normal());
+  EXPECT_EQ(ResolveInputPath("images", "p.plumbline"),
+            (fs::current_path() / "images").lexically_normal());
 }
 
 TEST(ProjectPaths, RoundTripThroughAMovedProject) {
   // Stored relative, the input is found again after project and input move together.
   const std::string stored = PortableInputPath("/a/site/cad/model.glb", "/a/site/p.plumbline");
-  EXPECT_EQ(ResolveInputPath(stored, "/b/elsewhere/site/p.plumbline"), fs::path("/b/elsewhere/site/cad/model.glb"));
+  EXPECT_EQ(ResolveInputPath(stored, "/b/elsewhere/site/p.plumbline"),
+            fs::path("/b/elsewhere/site/cad/model.glb"));
 }
 
 TEST(ProjectPaths, MapSourceAndFingerprintAreKept) {
@@ -56,15 +62,19 @@ TEST(ProjectPaths, MapSourceAndFingerprintAreKept) {
 TEST(ProjectPaths, AVersion4FileLoadsWithNoChecksAndSavesAsVersion5) {
   test::ScratchDir dir;
   ProjectData p = test::MakeSyntheticProject(10, /*registered=*/true);
-  for (const Keyframe& k : p.map.keyframes) p.keyframe_checks.push_back({k.id, "agrees", 2, 2, 10, 9, "fine"});
+  for (const Keyframe& k : p.map.keyframes)
+    p.keyframe_checks.push_back({k.id, "agrees", 2, 2, 10, 9, "fine"});
   const fs::path file = dir / "v4.plumbline";
   ASSERT_TRUE(SaveProject(p, file).ok());
   {  // A version 4 file: no keyframe_checks table, '4' in meta.
     sqlite3* db = nullptr;
     ASSERT_EQ(sqlite3_open(file.c_str(), &db), SQLITE_OK);
-    ASSERT_EQ(sqlite3_exec(db, "DROP TABLE keyframe_checks; UPDATE meta SET value = '4' WHERE key = 'schema_version';",
-                           nullptr, nullptr, nullptr),
-              SQLITE_OK);
+    ASSERT_EQ(
+        sqlite3_exec(
+            db,
+            "DROP TABLE keyframe_checks; UPDATE meta SET value = '4' WHERE key = 'schema_version';",
+            nullptr, nullptr, nullptr),
+        SQLITE_OK);
     sqlite3_close(db);
   }
   Result<ProjectData> v4 = LoadProject(file);
@@ -84,7 +94,8 @@ TEST(ProjectPaths, AVersion4FileLoadsWithNoChecksAndSavesAsVersion5) {
   p.keyframe_checks.pop_back();
   const Status refused = SaveProject(p, dir / "bad.plumbline");
   ASSERT_FALSE(refused.ok());
-  EXPECT_NE(refused.error().message.find("one per keyframe"), std::string::npos) << refused.error().message;
+  EXPECT_NE(refused.error().message.find("one per keyframe"), std::string::npos)
+      << refused.error().message;
 }
 
 }  // namespace

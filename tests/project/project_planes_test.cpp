@@ -122,7 +122,8 @@ TEST(ProjectPlanes, AVersion1FileLoadsWithNoPlanesAndSavesAsTheCurrentVersion) {
   EXPECT_EQ(v1->keyframe_cam_from_cad[1].translation, Eigen::Vector3d(1, 2.25, 3));
   EXPECT_EQ(v1->map.cameras[0].k1, -0.125);
 
-  // Saving upgrades: the file is the current version, with the same content and now room for planes.
+  // Saving upgrades: the file is the current version, with the same content and now room for
+  // planes.
   ProjectData upgraded = *v1;
   upgraded.planes.assign(1, ProjectPlane{});
   upgraded.planes[0].inlier_count = 1;

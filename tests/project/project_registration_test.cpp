@@ -30,7 +30,9 @@ TEST(ProjectRegistration, AVersion5FileTakesThemFromItsReport) {
       R"( "translation_sigma_m": 0.0031}})";
   const auto file = dir / "v5.plumbline";
   ASSERT_TRUE(SaveProject(p, file).ok());
-  ExecSql(file, "DROP TABLE registration_details; UPDATE meta SET value = '5' WHERE key = 'schema_version';");
+  ExecSql(
+      file,
+      "DROP TABLE registration_details; UPDATE meta SET value = '5' WHERE key = 'schema_version';");
   Result<ProjectData> v5 = LoadProject(file);
   ASSERT_TRUE(v5.ok()) << v5.error().message;
   EXPECT_EQ(v5->schema_version, 5);
@@ -56,7 +58,9 @@ TEST(ProjectRegistration, AVersion5ReportWithoutThemLeavesThemUnknown) {
   p.registration.report_json = R"({"method": "paper"})";
   const auto file = dir / "v5.plumbline";
   ASSERT_TRUE(SaveProject(p, file).ok());
-  ExecSql(file, "DROP TABLE registration_details; UPDATE meta SET value = '5' WHERE key = 'schema_version';");
+  ExecSql(
+      file,
+      "DROP TABLE registration_details; UPDATE meta SET value = '5' WHERE key = 'schema_version';");
   Result<ProjectData> v5 = LoadProject(file);
   ASSERT_TRUE(v5.ok()) << v5.error().message;
   EXPECT_EQ(v5->registration.scale_sigma_rel, 0);
@@ -71,7 +75,8 @@ TEST(ProjectRegistration, AVersion6FileWithoutTheRowIsRefused) {
   ExecSql(file, "DELETE FROM registration_details;");
   const Result<ProjectData> back = LoadProject(file);
   ASSERT_FALSE(back.ok());
-  EXPECT_NE(back.error().message.find("registration_details"), std::string::npos) << back.error().message;
+  EXPECT_NE(back.error().message.find("registration_details"), std::string::npos)
+      << back.error().message;
 }
 
 }  // namespace

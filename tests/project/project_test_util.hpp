@@ -196,9 +196,12 @@ inline void ExpectProjectsEqual(const ProjectData& want, const ProjectData& got)
   ASSERT_EQ(want.registered, got.registered);
   EXPECT_EQ(want.registration.method, got.registration.method);
   EXPECT_EQ(want.registration.report_json, got.registration.report_json);
-  ExpectSameBits(want.registration.scale_sigma_rel, got.registration.scale_sigma_rel, "scale_sigma_rel");
-  ExpectSameBits(want.registration.rotation_sigma_deg, got.registration.rotation_sigma_deg, "rotation_sigma_deg");
-  ExpectSameBits(want.registration.translation_sigma_m, got.registration.translation_sigma_m, "translation_sigma_m");
+  ExpectSameBits(want.registration.scale_sigma_rel, got.registration.scale_sigma_rel,
+                 "scale_sigma_rel");
+  ExpectSameBits(want.registration.rotation_sigma_deg, got.registration.rotation_sigma_deg,
+                 "rotation_sigma_deg");
+  ExpectSameBits(want.registration.translation_sigma_m, got.registration.translation_sigma_m,
+                 "translation_sigma_m");
   EXPECT_EQ(want.registration.keyframe0, got.registration.keyframe0);
   EXPECT_EQ(want.registration.keyframe1, got.registration.keyframe1);
   const Sim3d &ws = want.registration.cad_from_map, &gs = got.registration.cad_from_map;

@@ -39,9 +39,11 @@ TEST(Horn, RecoversAnExactSimilarity) {
 
 TEST(Horn, FourCoplanarWindowCorners) {
   // The paper's case: four corners of one window (coplanar, a square) define the transform.
-  const Sim3d b_from_a(2.7, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())),
-                       {4, -1, 9});
-  const std::vector<Eigen::Vector3d> a = {{0, 2.73, 0}, {1.83, 2.73, 0}, {1.83, 0.9, 0}, {0, 0.9, 0}};
+  const Sim3d b_from_a(
+      2.7, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())),
+      {4, -1, 9});
+  const std::vector<Eigen::Vector3d> a = {
+      {0, 2.73, 0}, {1.83, 2.73, 0}, {1.83, 0.9, 0}, {0, 0.9, 0}};
   std::vector<Eigen::Vector3d> b;
   for (const auto& p : a) b.push_back(b_from_a * p);
   const auto est = EstimateSimilarityHorn(a, b);
@@ -82,7 +84,8 @@ TEST(Horn, ScaleIsSymmetric) {
   std::normal_distribution<double> noise(0, 0.05);
   const auto a = RandomPoints(rng, 12);
   std::vector<Eigen::Vector3d> b;
-  for (const auto& p : a) b.push_back(3.0 * p + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
+  for (const auto& p : a)
+    b.push_back(3.0 * p + Eigen::Vector3d(noise(rng), noise(rng), noise(rng)));
   const auto ab = EstimateSimilarityHorn(a, b), ba = EstimateSimilarityHorn(b, a);
   ASSERT_TRUE(ab && ba);
   EXPECT_NEAR(ab->scale * ba->scale, 1.0, 1e-12);

@@ -24,7 +24,8 @@ GrayImage Texture(int w, int h, double shift, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0, 1);
   std::vector<std::array<double, 4>> blobs;
-  for (int i = 0; i < 2500; ++i) blobs.push_back({u(rng) * (w + 200) - 100, u(rng) * h, 1.2 + 3 * u(rng), u(rng) * 160 - 80});
+  for (int i = 0; i < 2500; ++i)
+    blobs.push_back({u(rng) * (w + 200) - 100, u(rng) * h, 1.2 + 3 * u(rng), u(rng) * 160 - 80});
   GrayImage img;
   img.width = w;
   img.height = h;
@@ -44,13 +45,14 @@ GrayImage Texture(int w, int h, double shift, std::uint64_t seed) {
 
 TEST(NccMatcher, FindsTheSubpixelShiftAlongTheEpipolarLine) {
   const Camera cam = TestCamera();
-  const double z = 5.0, tx = -0.3;                 // camera 1 is 0.3 m to the right
-  const double disparity = cam.fx * -tx / z;        // 18 px
-  const double frac = 0.37;                         // make the shift sub-pixel
+  const double z = 5.0, tx = -0.3;            // camera 1 is 0.3 m to the right
+  const double disparity = cam.fx * -tx / z;  // 18 px
+  const double frac = 0.37;                   // make the shift sub-pixel
   const GrayImage i0 = Texture(cam.width, cam.height, 0, 1);
   const GrayImage i1 = Texture(cam.width, cam.height, disparity + frac, 1);
   // x1 = x0 - (disparity + frac): the plane is at a depth that gives exactly that disparity.
-  const Rigid3d cam1_from_cam0(Eigen::Quaterniond::Identity(), {tx * (disparity + frac) / disparity, 0, 0});
+  const Rigid3d cam1_from_cam0(Eigen::Quaterniond::Identity(),
+                               {tx * (disparity + frac) / disparity, 0, 0});
   // The pipeline narrows the search to depths of map points near the click; so does the test.
   NccOptions o;
   o.min_depth = z / 2;
@@ -60,7 +62,10 @@ TEST(NccMatcher, FindsTheSubpixelShiftAlongTheEpipolarLine) {
   for (int k = 0; k < 20; ++k) {
     const Eigen::Vector2d p0(60 + 9 * k, 60 + 5 * k);
     const NccMatch m = MatchAlongEpipolar(i0, i1, cam, cam1_from_cam0, p0, o);
-    if (!m.ok) { std::printf("k %d: %s\n", k, m.message.c_str()); continue; }
+    if (!m.ok) {
+      std::printf("k %d: %s\n", k, m.message.c_str());
+      continue;
+    }
     ++good;
     const Eigen::Vector2d err = m.pixel - Eigen::Vector2d(p0.x() - disparity - frac, p0.y());
     EXPECT_LT(err.norm(), 0.4) << k;
@@ -98,7 +103,8 @@ TEST(NccMatcher, RepeatedPatternIsAmbiguous) {
   stripes.pixels.resize(cam.width * cam.height);
   for (int y = 0; y < cam.height; ++y)
     for (int x = 0; x < cam.width; ++x)
-      stripes.pixels[y * cam.width + x] = static_cast<float>(128 + 80 * std::sin(2 * M_PI * x / 12.0) + 10 * std::sin(y * 0.3));
+      stripes.pixels[y * cam.width + x] =
+          static_cast<float>(128 + 80 * std::sin(2 * M_PI * x / 12.0) + 10 * std::sin(y * 0.3));
   const Rigid3d rel(Eigen::Quaterniond::Identity(), {-0.3, 0, 0});
   const NccMatch m = MatchAlongEpipolar(stripes, stripes, cam, rel, {150, 120});
   EXPECT_FALSE(m.ok);

@@ -11,7 +11,8 @@ namespace {
 // directions to fix scale, rotation and translation.
 CadModel Facades() {
   CadModel m;
-  auto quad = [&m](const std::string& name, Eigen::Vector3d a, Eigen::Vector3d b, Eigen::Vector3d c, Eigen::Vector3d d) {
+  auto quad = [&m](const std::string& name, Eigen::Vector3d a, Eigen::Vector3d b, Eigen::Vector3d c,
+                   Eigen::Vector3d d) {
     CadElement e;
     e.name = name;
     e.vertices = {a, b, c, d};
@@ -43,21 +44,26 @@ std::unique_ptr<Scene> MakeScene(double noise_m) {
   s->camera.fx = s->camera.fy = 1500;
   s->camera.cx = 959.5;
   s->camera.cy = 539.5;
-  s->cad_from_map = Sim3d(2.7, Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.2, 1, 0.1).normalized())),
-                          {1.0, -2.0, 3.0});
+  s->cad_from_map = Sim3d(
+      2.7, Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(0.2, 1, 0.1).normalized())),
+      {1.0, -2.0, 3.0});
   const Sim3d map_from_cad = s->cad_from_map.inverse();
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(0, 1);
   std::normal_distribution<double> g(0, noise_m);
   for (int i = 0; i < 6000; ++i) {
     const CadElement& e = s->cad.elements[i % s->cad.elements.size()];
-    const Eigen::Vector3d p = e.vertices[0] + u(rng) * (e.vertices[1] - e.vertices[0]) + u(rng) * (e.vertices[3] - e.vertices[0]);
+    const Eigen::Vector3d p = e.vertices[0] + u(rng) * (e.vertices[1] - e.vertices[0]) +
+                              u(rng) * (e.vertices[3] - e.vertices[0]);
     s->input.points_in_map.push_back(map_from_cad * (p + Eigen::Vector3d(g(rng), g(rng), g(rng))));
   }
   // Clicks: a 1.83 m square on the south wall, seen from 8 m, consistent with the truth.
-  const Rigid3d cam_from_cad(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX())), {-5, 2, 8});
+  const Rigid3d cam_from_cad(Eigen::Quaterniond(Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX())),
+                             {-5, 2, 8});
   s->input.cad_points = {Eigen::Vector3d(4, 2.7, 0), {5.83, 2.7, 0}, {5.83, 0.9, 0}, {4, 0.9, 0}};
-  for (int i = 0; i < 4; ++i) s->input.pixels0[i] = s->input.pixels1[i] = *s->camera.Project(cam_from_cad * s->input.cad_points[i]);
+  for (int i = 0; i < 4; ++i)
+    s->input.pixels0[i] = s->input.pixels1[i] =
+        *s->camera.Project(cam_from_cad * s->input.cad_points[i]);
   s->input.cam0_from_map = s->input.cam1_from_map = TransformPose(cam_from_cad, map_from_cad);
   s->input.camera = &s->camera;
   s->input.scene = s->caster.get();
@@ -70,7 +76,9 @@ TEST(Refine, RecoversFromAFivePercentScaleErrorAndARotatedStart) {
   // Start: Horn-like, anchored at the clicked window, 5 % too small, 1 degree off.
   const Sim3d& truth = s->cad_from_map;
   const double scale = truth.scale * 0.95;
-  const Eigen::Quaterniond q = Eigen::Quaterniond(Eigen::AngleAxisd(1.0 * M_PI / 180, Eigen::Vector3d::UnitY())) * truth.rotation;
+  const Eigen::Quaterniond q =
+      Eigen::Quaterniond(Eigen::AngleAxisd(1.0 * M_PI / 180, Eigen::Vector3d::UnitY())) *
+      truth.rotation;
   const Eigen::Vector3d anchor_cad = truth * s->input.anchor_in_map;
   const Sim3d start(scale, q, anchor_cad - scale * (q * s->input.anchor_in_map));
   const RefineReport r = RefineCadFromMap(s->input, start);
@@ -86,7 +94,8 @@ TEST(Refine, RecoversFromAFivePercentScaleErrorAndARotatedStart) {
 
 TEST(Refine, PointsAwayFromTheModelFailWithAMessage) {
   auto s = MakeScene(0.01);
-  for (auto& p : s->input.points_in_map) p += Eigen::Vector3d(0, 100, 0);  // all 270 m off the model
+  for (auto& p : s->input.points_in_map)
+    p += Eigen::Vector3d(0, 100, 0);  // all 270 m off the model
   const RefineReport r = RefineCadFromMap(s->input, s->cad_from_map);
   EXPECT_FALSE(r.success);
   EXPECT_NE(r.message.find("not near"), std::string::npos) << r.message;

@@ -1,6 +1,6 @@
 // Google Benchmark of the whole registration (P3P, NCC, triangulation, Horn, refinement) on a
-// generated site, with the CAD model, map and BVH loaded once outside the timed loop; image decoding
-// of the two keyframes is inside (it is part of registering).
+// generated site, with the CAD model, map and BVH loaded once outside the timed loop; image
+// decoding of the two keyframes is inside (it is part of registering).
 //
 //   build/tests/registration/register_benchmark --site DIR [benchmark flags]
 //   e.g. --site build/sites/paper --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
@@ -11,9 +11,9 @@
 #include <memory>
 
 #include "plumbline/cad/cad_io.hpp"
+#include "plumbline/inputs/site.hpp"
 #include "plumbline/registration/register.hpp"
 #include "plumbline/slam/map_io.hpp"
-#include "plumbline/inputs/site.hpp"
 
 namespace {
 
@@ -65,8 +65,10 @@ int main(int argc, char** argv) {
   std::string site_dir;
   std::vector<char*> rest = {argv[0]};
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--site") && i + 1 < argc) site_dir = argv[++i];
-    else rest.push_back(argv[i]);
+    if (!std::strcmp(argv[i], "--site") && i + 1 < argc)
+      site_dir = argv[++i];
+    else
+      rest.push_back(argv[i]);
   }
   if (site_dir.empty()) {
     std::cerr << "usage: register_benchmark --site DIR [benchmark flags]\n";

@@ -1,6 +1,6 @@
 // The registration pipeline on the tiny site (ctest fixture synth_generate_tiny).
-#include "plumbline/eval/registration_truth.hpp"
 #include "plumbline/registration/register.hpp"
+#include "plumbline/eval/registration_truth.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,8 +13,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include "plumbline/cad/cad_io.hpp"
-#include "plumbline/slam/map_io.hpp"
 #include "plumbline/inputs/site.hpp"
+#include "plumbline/slam/map_io.hpp"
 
 namespace plumbline {
 namespace {
@@ -62,11 +62,15 @@ TEST(Register, PaperAndRefinedOnTheTinySite) {
     // The NCC match in keyframe 1 lands on the true as-built corner's projection.
     EXPECT_GT(r.matches[i].score, 0.8);
   }
-  const RegistrationErrors paper = CompareWithTruth(r.cad_from_map_paper, f.site.cad_from_map, f.map, f.truth);
-  const RegistrationErrors refined = CompareWithTruth(r.cad_from_map, f.site.cad_from_map, f.map, f.truth);
-  std::printf("tiny site: paper rot %.4f deg centre %.4f m scale %.5f | refined rot %.4f deg centre %.4f m scale %.5f\n",
-              paper.rotation_error_deg, paper.center_error_m, paper.scale_error_rel, refined.rotation_error_deg,
-              refined.center_error_m, refined.scale_error_rel);
+  const RegistrationErrors paper =
+      CompareWithTruth(r.cad_from_map_paper, f.site.cad_from_map, f.map, f.truth);
+  const RegistrationErrors refined =
+      CompareWithTruth(r.cad_from_map, f.site.cad_from_map, f.map, f.truth);
+  std::printf(
+      "tiny site: paper rot %.4f deg centre %.4f m scale %.5f | refined rot %.4f deg centre %.4f m "
+      "scale %.5f\n",
+      paper.rotation_error_deg, paper.center_error_m, paper.scale_error_rel,
+      refined.rotation_error_deg, refined.center_error_m, refined.scale_error_rel);
   // The bar (measured on the paper preset in docs/registration.md); the tiny site's
   // 640x360 images and 4k points must meet it too.
   EXPECT_LT(refined.rotation_error_deg, 0.05);
@@ -89,7 +93,8 @@ TEST(Register, BadClicksFailWithAMessage) {
   // Collinear CAD points and pixels.
   in = Input(f);
   for (int i = 0; i < 4; ++i) {
-    in.clicks.cad_points[i] = f.clicks.cad_points[0] + i * (f.clicks.cad_points[1] - f.clicks.cad_points[0]) / 3.0;
+    in.clicks.cad_points[i] =
+        f.clicks.cad_points[0] + i * (f.clicks.cad_points[1] - f.clicks.cad_points[0]) / 3.0;
     in.clicks.pixels[i] = f.clicks.pixels[0] + i * (f.clicks.pixels[1] - f.clicks.pixels[0]) / 3.0;
   }
   r = RegisterMap(in);
@@ -137,7 +142,6 @@ TEST(Register, CornersNotInKeyframeOneFail) {
   EXPECT_NE(r.message.find("keyframe 1"), std::string::npos) << r.message;
 }
 
-
 // The truth for `map`'s keyframes, matched by image name (the map may be reordered or renumbered).
 std::vector<Rigid3d> TruthByImage(const Fixture& f, const SlamMap& map) {
   std::vector<Rigid3d> truth;
@@ -155,10 +159,13 @@ TEST(Register, SecondKeyframeIsChosenByOverlapAndSaid) {
   // Ranked by shared map points; the clicked keyframe is never its own partner.
   for (std::size_t c = 0; c < r.second_view_candidates.size(); ++c) {
     EXPECT_NE(r.second_view_candidates[c].keyframe, r.keyframe0);
-    if (c) EXPECT_LE(r.second_view_candidates[c].shared_points, r.second_view_candidates[c - 1].shared_points);
+    if (c)
+      EXPECT_LE(r.second_view_candidates[c].shared_points,
+                r.second_view_candidates[c - 1].shared_points);
   }
-  const auto chosen = std::find_if(r.second_view_candidates.begin(), r.second_view_candidates.end(),
-                                   [&](const SecondViewCandidate& c) { return c.keyframe == r.keyframe1; });
+  const auto chosen =
+      std::find_if(r.second_view_candidates.begin(), r.second_view_candidates.end(),
+                   [&](const SecondViewCandidate& c) { return c.keyframe == r.keyframe1; });
   ASSERT_NE(chosen, r.second_view_candidates.end());
   EXPECT_TRUE(chosen->consistent);
   EXPECT_LT(chosen->quad_residual_rel, 0.05);
@@ -178,8 +185,9 @@ TEST(Register, AMapThatIsNotTheSimulatorsRegistersAsWell) {
   Camera second = map.cameras[0];
   second.id = 42;
   map.cameras.push_back(second);
-  const Sim3d world_from_old(2.5, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())),
-                             Eigen::Vector3d(10, -4, 7));
+  const Sim3d world_from_old(
+      2.5, Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized())),
+      Eigen::Vector3d(10, -4, 7));
   std::map<std::int64_t, std::int64_t> new_id;
   for (std::size_t k = 0; k < map.keyframes.size(); ++k) {
     Keyframe& kf = map.keyframes[k];
@@ -203,8 +211,9 @@ TEST(Register, AMapThatIsNotTheSimulatorsRegistersAsWell) {
   ASSERT_TRUE(r.success) << r.message;
   EXPECT_EQ(r.keyframe0, new_id[f.clicks.keyframe]);
   const RegistrationErrors e = CompareKeyframesWithTruth(r.cad_from_map, map, TruthByImage(f, map));
-  std::printf("renumbered map: rot %.4f deg centre %.4f m scale %.5f, second keyframe %lld\n", e.rotation_error_deg,
-              e.center_error_m, e.scale_error_rel, static_cast<long long>(r.keyframe1));
+  std::printf("renumbered map: rot %.4f deg centre %.4f m scale %.5f, second keyframe %lld\n",
+              e.rotation_error_deg, e.center_error_m, e.scale_error_rel,
+              static_cast<long long>(r.keyframe1));
   EXPECT_LT(e.rotation_error_deg, 0.05);
   EXPECT_LT(e.center_error_m, 0.02);
   EXPECT_LT(e.scale_error_rel, 0.002);
@@ -216,7 +225,8 @@ TEST(Register, ClicksNamingAnUnknownKeyframeOrImageSaySo) {
   in.clicks.keyframe = 999;
   RegistrationReport r = RegisterMap(in);
   EXPECT_FALSE(r.success);
-  EXPECT_NE(r.message.find("keyframe 999, which the map does not have"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("keyframe 999, which the map does not have"), std::string::npos)
+      << r.message;
   in.clicks.image = "no_such_image.jpg";
   r = RegisterMap(in);
   EXPECT_FALSE(r.success);
@@ -243,7 +253,8 @@ TEST(Register, ARepeatedCornerAlongTheEpipolarCurveIsResolvedByTheQuadrilateral)
   const Eigen::Vector2d true_px = clean.matches[0].pixel;
   ASSERT_GT((*fake_px - true_px).norm(), 12.0);
 
-  const std::filesystem::path dir = std::filesystem::path(TINY_SITE).parent_path() / "register-repeated";
+  const std::filesystem::path dir =
+      std::filesystem::path(TINY_SITE).parent_path() / "register-repeated";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   for (const auto& e : std::filesystem::directory_iterator(f.site.images_dir))
@@ -252,14 +263,17 @@ TEST(Register, ARepeatedCornerAlongTheEpipolarCurveIsResolvedByTheQuadrilateral)
   const int half = 12;
   // The copy is taken at the true match's sub-pixel position and pasted at whole pixels, so that
   // it looks to the matcher exactly as the true corner did; the true corner is then made noisier.
-  const cv::Point at(static_cast<int>(std::lround(fake_px->x())), static_cast<int>(std::lround(fake_px->y())));
+  const cv::Point at(static_cast<int>(std::lround(fake_px->x())),
+                     static_cast<int>(std::lround(fake_px->y())));
   const cv::Rect to(at.x - half, at.y - half, 2 * half + 1, 2 * half + 1);
-  const cv::Rect from(static_cast<int>(std::lround(true_px.x())) - half, static_cast<int>(std::lround(true_px.y())) - half,
-                      2 * half + 1, 2 * half + 1);
+  const cv::Rect from(static_cast<int>(std::lround(true_px.x())) - half,
+                      static_cast<int>(std::lround(true_px.y())) - half, 2 * half + 1,
+                      2 * half + 1);
   ASSERT_EQ((from & cv::Rect(0, 0, image.cols, image.rows)), from);
   ASSERT_EQ((to & cv::Rect(0, 0, image.cols, image.rows)), to);
   cv::Mat patch;
-  cv::getRectSubPix(image, to.size(), cv::Point2f(static_cast<float>(true_px.x()), static_cast<float>(true_px.y())),
+  cv::getRectSubPix(image, to.size(),
+                    cv::Point2f(static_cast<float>(true_px.x()), static_cast<float>(true_px.y())),
                     patch);
   patch.copyTo(image(to));
   cv::Mat noise(from.size(), CV_16SC3);
@@ -277,13 +291,14 @@ TEST(Register, ARepeatedCornerAlongTheEpipolarCurveIsResolvedByTheQuadrilateral)
   ASSERT_EQ(r.keyframe1, kf1.id);
   // The copy really was the best peak, and the true one was taken.
   for (const NccPeak& p : r.matches[0].peaks)
-    std::printf("peak (%.1f, %.1f) NCC %.3f; fake (%.1f, %.1f), true (%.1f, %.1f)\n", p.pixel.x(), p.pixel.y(), p.score,
-                fake_px->x(), fake_px->y(), true_px.x(), true_px.y());
+    std::printf("peak (%.1f, %.1f) NCC %.3f; fake (%.1f, %.1f), true (%.1f, %.1f)\n", p.pixel.x(),
+                p.pixel.y(), p.score, fake_px->x(), fake_px->y(), true_px.x(), true_px.y());
   ASSERT_GE(r.matches[0].peaks.size(), 2u);
   EXPECT_LT((r.matches[0].peaks[0].pixel - Eigen::Vector2d(at.x, at.y)).norm(), 1.0);
   EXPECT_GT(r.peak_used[0], 0);
   EXPECT_LT((r.matches[0].pixel - true_px).norm(), 1.0);
-  const RegistrationErrors e = CompareWithTruth(r.cad_from_map, f.site.cad_from_map, f.map, f.truth);
+  const RegistrationErrors e =
+      CompareWithTruth(r.cad_from_map, f.site.cad_from_map, f.map, f.truth);
   EXPECT_LT(e.center_error_m, 0.02);
   // With one peak per corner (the paper's matcher) the copy is taken and nothing fits.
   RegistrationOptions paper_like = one;

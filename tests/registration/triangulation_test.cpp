@@ -20,9 +20,12 @@ Camera DistortedCamera() {
 TEST(Triangulation, ExactPixelsGiveTheExactPoint) {
   const Camera cam = DistortedCamera();
   const Rigid3d cam0;  // identity
-  const Rigid3d cam1(Eigen::Quaterniond(Eigen::AngleAxisd(0.15, Eigen::Vector3d::UnitY())), {-1.0, 0.05, 0.1});
-  for (const Eigen::Vector3d X : {Eigen::Vector3d(0.5, -0.3, 6), Eigen::Vector3d(-2, 1, 12), Eigen::Vector3d(3, 1.5, 9)}) {
-    const Triangulated t = TriangulateTwoView(cam, cam0, *cam.Project(cam0 * X), cam1, *cam.Project(cam1 * X));
+  const Rigid3d cam1(Eigen::Quaterniond(Eigen::AngleAxisd(0.15, Eigen::Vector3d::UnitY())),
+                     {-1.0, 0.05, 0.1});
+  for (const Eigen::Vector3d X :
+       {Eigen::Vector3d(0.5, -0.3, 6), Eigen::Vector3d(-2, 1, 12), Eigen::Vector3d(3, 1.5, 9)}) {
+    const Triangulated t =
+        TriangulateTwoView(cam, cam0, *cam.Project(cam0 * X), cam1, *cam.Project(cam1 * X));
     ASSERT_TRUE(t.ok) << t.message;
     EXPECT_LT((t.point_in_world - X).norm(), 1e-9);
     EXPECT_LT(t.reprojection_error_px.maxCoeff(), 1e-6);
@@ -35,7 +38,8 @@ TEST(Triangulation, TooLittleParallaxOrBehindFails) {
   const Rigid3d cam0;
   const Rigid3d cam1(Eigen::Quaterniond::Identity(), {-0.01, 0, 0});  // 1 cm baseline
   const Eigen::Vector3d X(0.2, 0.1, 10);
-  Triangulated t = TriangulateTwoView(cam, cam0, *cam.Project(cam0 * X), cam1, *cam.Project(cam1 * X));
+  Triangulated t =
+      TriangulateTwoView(cam, cam0, *cam.Project(cam0 * X), cam1, *cam.Project(cam1 * X));
   EXPECT_FALSE(t.ok);
   EXPECT_NE(t.message.find("parallax"), std::string::npos);
   // Pixels that only intersect behind the cameras (diverging rays).

@@ -49,7 +49,8 @@ TEST(MapParts, TwoHalvesWithoutSharedPointsAreTwoPartsAndSubMapKeepsOwnPoints) {
   std::set<std::int64_t> ids;
   for (const Keyframe& k : second.keyframes) ids.insert(k.id);
   for (const MapPoint& p : second.points)
-    for (const Observation& ob : p.observations) EXPECT_TRUE(ids.count(ob.keyframe_id)) << "point " << p.id;
+    for (const Observation& ob : p.observations)
+      EXPECT_TRUE(ids.count(ob.keyframe_id)) << "point " << p.id;
   // A point seen by a left-out keyframe is left out: the uncut map's halves share points.
   const SlamMap whole = test::MakeSyntheticMap();
   EXPECT_LT(SubMap(whole, {false, false, false, true, true, true}).points.size() +
@@ -63,7 +64,8 @@ TEST(MapParts, MergeRenumbersPointsAndCamerasCalibratedTwice) {
   SlamMap b = SubMap(cut, {false, false, false, true, true, true});
   // COLMAP numbers each model's points from 1 and refines each model's camera on its own.
   for (SlamMap* m : {&a, &b})
-    for (std::size_t i = 0; i < m->points.size(); ++i) m->points[i].id = static_cast<std::int64_t>(i) + 1;
+    for (std::size_t i = 0; i < m->points.size(); ++i)
+      m->points[i].id = static_cast<std::int64_t>(i) + 1;
   b.cameras[0].fx += 2.5;
   auto merged = MergeMaps({a, b});
   ASSERT_TRUE(merged.ok()) << merged.error().message;
@@ -78,15 +80,18 @@ TEST(MapParts, MergeRenumbersPointsAndCamerasCalibratedTwice) {
   for (const Keyframe& k : merged->keyframes) {
     const Camera* cam = merged->FindCamera(k.camera_id);
     ASSERT_NE(cam, nullptr);
-    const bool from_b = std::any_of(b.keyframes.begin(), b.keyframes.end(), [&](const Keyframe& x) { return x.id == k.id; });
+    const bool from_b = std::any_of(b.keyframes.begin(), b.keyframes.end(),
+                                    [&](const Keyframe& x) { return x.id == k.id; });
     const Keyframe& original = *(from_b ? b : a).FindKeyframe(k.id);
     EXPECT_EQ(cam->fx, (from_b ? b : a).FindCamera(original.camera_id)->fx);
   }
-  EXPECT_EQ(PartCount(KeyframeParts(*merged)), PartCount(KeyframeParts(a)) + PartCount(KeyframeParts(b)));
+  EXPECT_EQ(PartCount(KeyframeParts(*merged)),
+            PartCount(KeyframeParts(a)) + PartCount(KeyframeParts(b)));
   // One image in two models is refused.
   auto twice = MergeMaps({a, a});
   ASSERT_FALSE(twice.ok());
-  EXPECT_NE(twice.error().message.find("is in an earlier map too"), std::string::npos) << twice.error().message;
+  EXPECT_NE(twice.error().message.find("is in an earlier map too"), std::string::npos)
+      << twice.error().message;
 }
 
 }  // namespace

@@ -12,8 +12,9 @@ TEST(KdTree, NearestAndRadiusMatchBruteForce) {
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-10, 10);
   std::vector<Eigen::Vector3d> pts;
-  for (int i = 0; i < 5000; ++i) pts.emplace_back(u(rng), u(rng), 0.1 * u(rng));  // flat, like a facade
-  for (int i = 0; i < 50; ++i) pts.push_back(pts[i]);                             // duplicates
+  for (int i = 0; i < 5000; ++i)
+    pts.emplace_back(u(rng), u(rng), 0.1 * u(rng));    // flat, like a facade
+  for (int i = 0; i < 50; ++i) pts.push_back(pts[i]);  // duplicates
   const KdTree tree(pts);
   for (int q = 0; q < 500; ++q) {
     const Eigen::Vector3d p(u(rng), u(rng), u(rng));

@@ -42,7 +42,8 @@ void Build(const fs::path& scratch) {
   const SiteConfig config = BigBuilding();
   std::mt19937_64 rng(config.seed);
   SynthBuilding b = BuildProceduralBuilding(config, rng);
-  std::cerr << "building: " << b.design.elements.size() << " elements, " << b.design.TriangleCount() << " triangles\n";
+  std::cerr << "building: " << b.design.elements.size() << " elements, " << b.design.TriangleCount()
+            << " triangles\n";
   fs::create_directories(scratch);
   // OBJ: assimp 5.2's glTF 2 exporter copies its growing buffer per mesh (minutes at 13k meshes).
   const fs::path cad_file = scratch / "big.obj";
@@ -84,7 +85,9 @@ void Build(const fs::path& scratch) {
     const CadElement& el = b.design.elements[e];
     for (int t = 0; t < static_cast<int>(el.triangles.size()); ++t) {
       const auto& tri = el.triangles[t];
-      area += 0.5 * (el.vertices[tri[1]] - el.vertices[tri[0]]).cross(el.vertices[tri[2]] - el.vertices[tri[0]]).norm();
+      area += 0.5 * (el.vertices[tri[1]] - el.vertices[tri[0]])
+                        .cross(el.vertices[tri[2]] - el.vertices[tri[0]])
+                        .norm();
       tris.emplace_back(e, t);
       cumulative.push_back(area);
     }
@@ -94,14 +97,16 @@ void Build(const fs::path& scratch) {
   const KdTree kf_tree(centres);
   std::uniform_real_distribution<double> u(0, 1);
   for (int i = 0; i < 1000000; ++i) {
-    const size_t t = std::lower_bound(cumulative.begin(), cumulative.end(), u(rng) * area) - cumulative.begin();
+    const size_t t =
+        std::lower_bound(cumulative.begin(), cumulative.end(), u(rng) * area) - cumulative.begin();
     const CadElement& el = b.design.elements[tris[t].first];
     const auto& tri = el.triangles[tris[t].second];
     double a = u(rng), c = u(rng);
     if (a + c > 1) a = 1 - a, c = 1 - c;
     MapPoint mp;
     mp.id = i;
-    mp.position = el.vertices[tri[0]] + a * (el.vertices[tri[1]] - el.vertices[tri[0]]) + c * (el.vertices[tri[2]] - el.vertices[tri[0]]);
+    mp.position = el.vertices[tri[0]] + a * (el.vertices[tri[1]] - el.vertices[tri[0]]) +
+                  c * (el.vertices[tri[2]] - el.vertices[tri[0]]);
     mp.reference_keyframe = kf_tree.Nearest(mp.position)->index;
     mp.observations.push_back({mp.reference_keyframe, Eigen::Vector2d(960, 540)});
     p.map.points.push_back(std::move(mp));
@@ -110,7 +115,8 @@ void Build(const fs::path& scratch) {
   ApplyRegistration(p);
   g_project = scratch / "big.plumbline";
   if (auto s = SaveProject(p, g_project); !s) throw std::runtime_error(s.error().message);
-  std::cerr << "project: " << p.map.keyframes.size() << " keyframes, " << p.map.points.size() << " points\n";
+  std::cerr << "project: " << p.map.keyframes.size() << " keyframes, " << p.map.points.size()
+            << " points\n";
 }
 
 void BM_OpenProject(benchmark::State& state) {
@@ -136,7 +142,8 @@ void BM_QueryRay(benchmark::State& state) {
     const size_t k = pick(rng);
     const Camera& cam = g_db->CameraOf(k);
     const Rigid3d& pose = g_db->project().keyframe_cam_from_cad[k];
-    const Eigen::Vector3d dir = pose.rotation.conjugate() * cam.RayFromPixel({px(rng) * cam.width, px(rng) * cam.height});
+    const Eigen::Vector3d dir =
+        pose.rotation.conjugate() * cam.RayFromPixel({px(rng) * cam.width, px(rng) * cam.height});
     state.ResumeTiming();
     const auto t0 = Clock::now();
     const QueryResult r = QueryRay(*g_db, pose.Center(), dir, o);
@@ -147,8 +154,10 @@ void BM_QueryRay(benchmark::State& state) {
   // Which elements the slowest queries hit, for the docs' discussion of the tail.
   std::sort(slow.rbegin(), slow.rend());
   std::map<std::string, int> tail;
-  for (size_t i = 0; i < std::min<size_t>(slow.size(), slow.size() / 100 + 1); ++i) ++tail[slow[i].second];
-  for (const auto& [type, count] : tail) std::cerr << "slowest 1%: " << count << " x " << (type.empty() ? "miss" : type) << "\n";
+  for (size_t i = 0; i < std::min<size_t>(slow.size(), slow.size() / 100 + 1); ++i)
+    ++tail[slow[i].second];
+  for (const auto& [type, count] : tail)
+    std::cerr << "slowest 1%: " << count << " x " << (type.empty() ? "miss" : type) << "\n";
   std::sort(ms.begin(), ms.end());
   state.counters["p50_ms"] = ms[ms.size() / 2];
   state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
@@ -162,12 +171,15 @@ int main(int argc, char** argv) {
   fs::path scratch = fs::temp_directory_path() / "plumbline-query-benchmark";
   std::vector<char*> rest = {argv[0]};
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--scratch") && i + 1 < argc) scratch = argv[++i];
-    else rest.push_back(argv[i]);
+    if (!std::strcmp(argv[i], "--scratch") && i + 1 < argc)
+      scratch = argv[++i];
+    else
+      rest.push_back(argv[i]);
   }
   const auto t0 = Clock::now();
   Build(scratch);
-  std::cerr << "built the database in " << std::chrono::duration<double>(Clock::now() - t0).count() << " s\n";
+  std::cerr << "built the database in " << std::chrono::duration<double>(Clock::now() - t0).count()
+            << " s\n";
   auto db = SpatialDatabase::Open(g_project);
   if (!db) return std::cerr << db.error().message << "\n", 2;
   g_db = std::move(*db);

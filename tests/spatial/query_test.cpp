@@ -8,12 +8,12 @@
 #include <map>
 #include <optional>
 
+#include "../common/registered_site.hpp"
 #include "plumbline/cad/cad_io.hpp"
+#include "plumbline/inputs/site.hpp"
 #include "plumbline/registration/register.hpp"
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/synth/building.hpp"
-#include "plumbline/inputs/site.hpp"
-#include "../common/registered_site.hpp"
 
 namespace plumbline {
 namespace {
@@ -68,9 +68,10 @@ const Registered& Tiny() {
 
 TEST(Query, TopRankedViewShowsEveryWindowWhole) {
   const Share share = Evaluate(Tiny());
-  std::printf("tiny site: %d windows seen whole by some keyframe; top-ranked view shows %d whole, "
-              "the paper's source keyframe %d\n",
-              share.windows_seen_whole, share.top_view_whole, share.source_keyframe_whole);
+  std::printf(
+      "tiny site: %d windows seen whole by some keyframe; top-ranked view shows %d whole, "
+      "the paper's source keyframe %d\n",
+      share.windows_seen_whole, share.top_view_whole, share.source_keyframe_whole);
   EXPECT_GE(share.windows_seen_whole, 4);  // the south facade's four (only it is flown)
   EXPECT_EQ(share.top_view_whole, share.windows_seen_whole);
 }
@@ -80,17 +81,21 @@ TEST(Query, PaperSiteAcceptance) {
   if (!dir) GTEST_SKIP() << "set PLUMBLINE_PAPER_SITE to a generated paper site to measure";
   const auto s = RegisterSite(dir);
   const Share share = Evaluate(*s);
-  std::printf("paper site: %d windows seen whole by some keyframe; top-ranked view shows %d whole (%.1f %%), "
-              "the paper's source keyframe %d (%.1f %%)\n",
-              share.windows_seen_whole, share.top_view_whole, 100.0 * share.top_view_whole / share.windows_seen_whole,
-              share.source_keyframe_whole, 100.0 * share.source_keyframe_whole / share.windows_seen_whole);
+  std::printf(
+      "paper site: %d windows seen whole by some keyframe; top-ranked view shows %d whole (%.1f "
+      "%%), "
+      "the paper's source keyframe %d (%.1f %%)\n",
+      share.windows_seen_whole, share.top_view_whole,
+      100.0 * share.top_view_whole / share.windows_seen_whole, share.source_keyframe_whole,
+      100.0 * share.source_keyframe_whole / share.windows_seen_whole);
   EXPECT_EQ(share.top_view_whole, share.windows_seen_whole);
 }
 
 TEST(Query, RayThroughAWindowFindsItAndSnapsToAVertex) {
   const Registered& s = Tiny();
   const auto& w = s.site.windows[0];
-  const Eigen::Vector3d centre = 0.25 * (w.design_corners[0] + w.design_corners[1] + w.design_corners[2] + w.design_corners[3]);
+  const Eigen::Vector3d centre = 0.25 * (w.design_corners[0] + w.design_corners[1] +
+                                         w.design_corners[2] + w.design_corners[3]);
   const Eigen::Vector3d eye = centre + Eigen::Vector3d(0.5, 0.3, 8.0);
   const QueryResult q = QueryRay(*s.db, eye, centre - eye);
   ASSERT_TRUE(q.ok) << q.error;
@@ -107,8 +112,9 @@ TEST(Query, RayThroughAWindowFindsItAndSnapsToAVertex) {
   ASSERT_FALSE(q.views.empty());
   EXPECT_TRUE(q.views[0].whole);
   for (size_t i = 1; i < q.views.size(); ++i)
-    EXPECT_TRUE(q.views[i - 1].whole > q.views[i].whole ||
-                (q.views[i - 1].whole == q.views[i].whole && q.views[i - 1].score >= q.views[i].score));
+    EXPECT_TRUE(
+        q.views[i - 1].whole > q.views[i].whole ||
+        (q.views[i - 1].whole == q.views[i].whole && q.views[i - 1].score >= q.views[i].score));
   // By GlobalId too.
   const QueryResult by_guid = QueryElement(*s.db, q.element_guid);
   ASSERT_TRUE(by_guid.ok);

@@ -90,7 +90,8 @@ TEST(GlobalId, DeterministicAndIfcAlphabet) {
   EXPECT_NE(a, synth_detail::MakeGlobalId(2, "IfcWindowS1-01"));
   EXPECT_EQ(a.size(), 22u);
   EXPECT_NE(std::string("0123").find(a[0]), std::string::npos);
-  for (char ch : a) EXPECT_TRUE(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '$');
+  for (char ch : a)
+    EXPECT_TRUE(std::isalnum(static_cast<unsigned char>(ch)) || ch == '_' || ch == '$');
 }
 
 }  // namespace

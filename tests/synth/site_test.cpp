@@ -51,11 +51,13 @@ const TinySite& Tiny() {
 TEST(TinySite, FilesNamedBySiteJsonExist) {
   const Site& s = Tiny().site;
   ASSERT_TRUE(s.has_ground_truth);
-  for (const fs::path& p : {s.cad_model, s.map_colmap / "cameras.txt", s.map_stella, s.asbuilt_model})
+  for (const fs::path& p :
+       {s.cad_model, s.map_colmap / "cameras.txt", s.map_stella, s.asbuilt_model})
     EXPECT_TRUE(fs::exists(p)) << p;
   for (const auto& kf : s.keyframes) EXPECT_TRUE(fs::exists(s.dir / kf.image)) << kf.image;
   EXPECT_GE(s.keyframes.size(), 10u);
-  EXPECT_EQ(s.windows.size(), 2u * 2u * 2u + 2u * 1u * 2u);  // storeys x (bays, side bays) x 2 facades
+  EXPECT_EQ(s.windows.size(),
+            2u * 2u * 2u + 2u * 1u * 2u);  // storeys x (bays, side bays) x 2 facades
 }
 
 TEST(TinySite, CadModelReloadsWithOneElementPerPart) {
@@ -97,7 +99,8 @@ TEST(TinySite, WindowCornersProjectWhereTheRendererDrewThem) {
       for (int i = 0; i < 4; ++i) {
         // Skip corners something else hides (a column or slab in front).
         const Eigen::Vector3d eye = kf.cam_from_cad.Center();
-        if (scene.Occluded(eye, w.asbuilt_corners[i] - eye, 0, (w.asbuilt_corners[i] - eye).norm() - 0.02))
+        if (scene.Occluded(eye, w.asbuilt_corners[i] - eye, 0,
+                           (w.asbuilt_corners[i] - eye).norm() - 0.02))
           continue;
         const Eigen::Vector2d inward = (centroid - px[i]).normalized();
         const auto in = CastPixel(scene, cam, kf.cam_from_cad, px[i] + 0.5 * inward);
@@ -123,7 +126,8 @@ TEST(TinySite, KeyframeImagesAreRendersOfTheAsBuiltAtTheTruePose) {
     RenderOptions o;
     o.supersample = t.site.config.supersample;
     const RenderedView view = RenderView(scene, t.site.camera, kf.cam_from_cad, o);
-    const cv::Mat rendered(view.height, view.width, CV_8UC3, const_cast<std::uint8_t*>(view.bgr.data()));
+    const cv::Mat rendered(view.height, view.width, CV_8UC3,
+                           const_cast<std::uint8_t*>(view.bgr.data()));
     const cv::Mat on_disk = cv::imread((t.site.dir / kf.image).string(), cv::IMREAD_COLOR);
     ASSERT_FALSE(on_disk.empty());
     ASSERT_EQ(on_disk.size(), rendered.size());
@@ -153,23 +157,27 @@ TEST(TinySite, MapPointsHaveTheConfiguredNoise) {
     const Eigen::Vector3d err = t.site.cad_from_map * p.position - t.true_points[p.id];
     sum_sq += (err / (map_noise * depth)).cwiseAbs2();
     // Reprojection in the reference keyframe against the observation there.
-    const auto obs = std::find_if(p.observations.begin(), p.observations.end(),
-                                  [&](const Observation& o) { return o.keyframe_id == p.reference_keyframe; });
+    const auto obs =
+        std::find_if(p.observations.begin(), p.observations.end(),
+                     [&](const Observation& o) { return o.keyframe_id == p.reference_keyframe; });
     ASSERT_NE(obs, p.observations.end());
     const auto px = t.site.camera.Project(ref.cam_from_cad * (t.site.cad_from_map * p.position));
     if (!px) continue;
     reproj_sq += (*px - obs->pixel).squaredNorm();
-    // Per-axis pixel variance of isotropic 3D noise sigma = map_noise * depth (first order, ignoring
-    // the lens distortion's local scale): f^2 map_noise^2 (1 + x_n^2) for u, likewise for v.
+    // Per-axis pixel variance of isotropic 3D noise sigma = map_noise * depth (first order,
+    // ignoring the lens distortion's local scale): f^2 map_noise^2 (1 + x_n^2) for u, likewise for
+    // v.
     const Eigen::Vector2d xn = true_in_cam.head<2>() / depth;
-    predicted_sq += t.site.camera.fx * t.site.camera.fx * map_noise * map_noise * (2 + xn.squaredNorm());
+    predicted_sq +=
+        t.site.camera.fx * t.site.camera.fx * map_noise * map_noise * (2 + xn.squaredNorm());
     ++n;
   }
   ASSERT_GT(n, 1000);
   const Eigen::Vector3d std_per_axis = (sum_sq / n).cwiseSqrt();
-  std::printf("map points %d: normalised 3D error std per axis %.3f %.3f %.3f (expect 1); "
-              "reprojection RMS / predicted %.3f (expect 1)\n",
-              n, std_per_axis.x(), std_per_axis.y(), std_per_axis.z(), std::sqrt(reproj_sq / predicted_sq));
+  std::printf(
+      "map points %d: normalised 3D error std per axis %.3f %.3f %.3f (expect 1); "
+      "reprojection RMS / predicted %.3f (expect 1)\n",
+      n, std_per_axis.x(), std_per_axis.y(), std_per_axis.z(), std::sqrt(reproj_sq / predicted_sq));
   for (int a = 0; a < 3; ++a) EXPECT_NEAR(std_per_axis[a], 1.0, 0.06) << "axis " << a;
   EXPECT_NEAR(std::sqrt(reproj_sq / predicted_sq), 1.0, 0.1);
 }
@@ -185,12 +193,14 @@ TEST(TinySite, TracksAssociateTheSameSurfacePoint) {
   for (const MapPoint& p : t.map.points) {
     multi += p.observations.size() > 1;
     for (const Observation& o : p.observations) {
-      const auto px = t.site.camera.Project(kf_truth.at(o.keyframe_id)->cam_from_cad * t.true_points[p.id]);
+      const auto px =
+          t.site.camera.Project(kf_truth.at(o.keyframe_id)->cam_from_cad * t.true_points[p.id]);
       ASSERT_TRUE(px);
       worst = std::max(worst, (*px - o.pixel).norm());
     }
-    const auto first = std::min_element(p.observations.begin(), p.observations.end(),
-                                        [](auto& a, auto& b) { return a.keyframe_id < b.keyframe_id; });
+    const auto first =
+        std::min_element(p.observations.begin(), p.observations.end(),
+                         [](auto& a, auto& b) { return a.keyframe_id < b.keyframe_id; });
     EXPECT_EQ(first->keyframe_id, p.reference_keyframe);
   }
   EXPECT_LE(worst, t.site.config.association_radius_px + 1e-6);
@@ -209,8 +219,10 @@ TEST(TinySite, MapFrameIsKeyframeZeroAtTheConfiguredScale) {
   const size_t n = t.map.keyframes.size() - 1;
   for (size_t k = 1; k < t.map.keyframes.size(); ++k) {
     const Rigid3d truth = TransformPose(t.site.keyframes[k].cam_from_cad, map_from_cad);
-    const double angle = RotationAngleDeg(truth.rotation, t.map.keyframes[k].cam_from_world.rotation);
-    const double centre = (truth.Center() - t.map.keyframes[k].cam_from_world.Center()).norm() / t.site.config.map_scale;
+    const double angle =
+        RotationAngleDeg(truth.rotation, t.map.keyframes[k].cam_from_world.rotation);
+    const double centre = (truth.Center() - t.map.keyframes[k].cam_from_world.Center()).norm() /
+                          t.site.config.map_scale;
     max_angle = std::max(max_angle, angle);
     max_centre = std::max(max_centre, centre);
     sum_angle_sq += angle * angle;
@@ -222,7 +234,8 @@ TEST(TinySite, MapFrameIsKeyframeZeroAtTheConfiguredScale) {
   // the centre moves by sigma per axis (RMS sigma * sqrt(3)). With ~20 keyframes the RMS estimate
   // scatters by ~16 %: allow 40 %.
   EXPECT_NEAR(std::sqrt(sum_angle_sq / n) / t.site.config.pose_noise_deg, 1.0, 0.4);
-  EXPECT_NEAR(std::sqrt(sum_centre_sq / n) / (std::sqrt(3.0) * t.site.config.pose_noise_m), 1.0, 0.4);
+  EXPECT_NEAR(std::sqrt(sum_centre_sq / n) / (std::sqrt(3.0) * t.site.config.pose_noise_m), 1.0,
+              0.4);
 }
 
 TEST(TinySite, RegistrationClicksSeeTheWindowInKeyframesZeroAndOne) {
@@ -233,8 +246,10 @@ TEST(TinySite, RegistrationClicksSeeTheWindowInKeyframesZeroAndOne) {
   ASSERT_NE(w, t.site.windows.end());
   for (int i = 0; i < 4; ++i) {
     EXPECT_LT((c.cad_points[i] - w->design_corners[i]).norm(), 1e-12);
-    const auto px0 = t.site.camera.Project(t.site.keyframes[0].cam_from_cad * w->asbuilt_corners[i]);
-    const auto px1 = t.site.camera.Project(t.site.keyframes[1].cam_from_cad * w->asbuilt_corners[i]);
+    const auto px0 =
+        t.site.camera.Project(t.site.keyframes[0].cam_from_cad * w->asbuilt_corners[i]);
+    const auto px1 =
+        t.site.camera.Project(t.site.keyframes[1].cam_from_cad * w->asbuilt_corners[i]);
     ASSERT_TRUE(px0 && px1);
     EXPECT_TRUE(t.site.camera.IsInside(*px0) && t.site.camera.IsInside(*px1));
     EXPECT_LT((c.pixels_true[i] - *px0).norm(), 1e-9);
@@ -254,7 +269,8 @@ TEST(TinySite, StellaMapAgreesWithColmapMap) {
   }
 }
 
-// Same config and seed give byte-identical output (a second run, fixture synth_generate_tiny_again).
+// Same config and seed give byte-identical output (a second run, fixture
+// synth_generate_tiny_again).
 TEST(TinySite, GenerationIsDeterministic) {
   const fs::path a = TINY_SITE, b = std::string(TINY_SITE) + "-again";
   int files = 0;
@@ -263,7 +279,8 @@ TEST(TinySite, GenerationIsDeterministic) {
     const fs::path rel = fs::relative(entry.path(), a);
     std::ifstream fa(entry.path(), std::ios::binary), fb(b / rel, std::ios::binary);
     ASSERT_TRUE(fb.good()) << rel;
-    const std::string sa((std::istreambuf_iterator<char>(fa)), {}), sb((std::istreambuf_iterator<char>(fb)), {});
+    const std::string sa((std::istreambuf_iterator<char>(fa)), {}),
+        sb((std::istreambuf_iterator<char>(fb)), {});
     EXPECT_TRUE(sa == sb) << rel << " differs";
     ++files;
   }

@@ -19,9 +19,9 @@ TEST(TextureOptionsCheck, DefaultsAndDocumentedSpecialValuesPass) {
   EXPECT_EQ(CheckMessage(TextureOptions{}), "");
   TextureOptions o;
   o.method = TextureMethod::kPaper;
-  o.blend_bands = 0;               // hard seams
-  o.paper_compose_megapix = 0.6;   // or -1, the default: full size
-  o.image_margin_px = -2;          // a band outside the image counts
+  o.blend_bands = 0;              // hard seams
+  o.paper_compose_megapix = 0.6;  // or -1, the default: full size
+  o.image_margin_px = -2;         // a band outside the image counts
   o.region.elements = {"IfcWallStandardCase_S"};
   EXPECT_EQ(CheckMessage(o), "");
 }

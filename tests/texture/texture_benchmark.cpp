@@ -39,9 +39,17 @@ void BM_Texture(benchmark::State& state, plumbline::TextureMethod method) {
 }  // namespace
 
 BENCHMARK_CAPTURE(BM_Texture, Ortho, plumbline::TextureMethod::kOrtho)
-    ->Arg(2)->ArgName("threads")->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 BENCHMARK_CAPTURE(BM_Texture, Paper, plumbline::TextureMethod::kPaper)
-    ->Arg(2)->ArgName("threads")->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+    ->Arg(2)
+    ->ArgName("threads")
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
 
 int main(int argc, char** argv) {
   // The project is the first argument that is not a --benchmark flag.
@@ -55,7 +63,9 @@ int main(int argc, char** argv) {
   if (g_project.empty())
     if (const char* env = std::getenv("PLUMBLINE_TEXTURE_PROJECT")) g_project = env;
   if (g_project.empty()) {
-    std::fprintf(stderr, "usage: texture_benchmark PROJECT [--benchmark_...] (or PLUMBLINE_TEXTURE_PROJECT)\n");
+    std::fprintf(
+        stderr,
+        "usage: texture_benchmark PROJECT [--benchmark_...] (or PLUMBLINE_TEXTURE_PROJECT)\n");
     return 1;
   }
   benchmark::Initialize(&argc, argv);

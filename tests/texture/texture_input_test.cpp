@@ -15,7 +15,8 @@ TEST(TextureInput, ProjectWithoutPlanesSaysRunPlanes) {
   TextureReport report;
   auto model = TextureRegion(*site->db, {}, &report);
   ASSERT_FALSE(model.ok());
-  EXPECT_NE(model.error().message.find("plumbline planes"), std::string::npos) << model.error().message;
+  EXPECT_NE(model.error().message.find("plumbline planes"), std::string::npos)
+      << model.error().message;
   EXPECT_FALSE(report.success);
   EXPECT_EQ(report.message, model.error().message);
 }
@@ -57,7 +58,8 @@ TEST(TextureInput, UnregisteredProjectIsRefusedOnOpen) {
   project.site_dir = site->dir.string();
   project.cad_model = site->cad_model.string();
   project.images_dir = site->images_dir.string();
-  const auto file = std::filesystem::temp_directory_path() / ("plumbline-unregistered-" + std::to_string(::getpid()) + ".plumbline");
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("plumbline-unregistered-" + std::to_string(::getpid()) + ".plumbline");
   ASSERT_TRUE(SaveProject(project, file).ok());
   auto db = SpatialDatabase::Open(file);
   ASSERT_FALSE(db.ok());

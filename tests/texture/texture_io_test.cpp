@@ -38,22 +38,23 @@ TexturedModel SmallModel() {
   R << 1, 0, 0, 0, -1, 0, 0, 0, -1;  // x right, y down, z into the facade (-z)
   a.plane.cad_from_plane = Rigid3d(Eigen::Quaterniond(R), Eigen::Vector3d(0, 3, 0));
   a.atlas_x = 2, a.atlas_y = 2, a.width_px = 40, a.height_px = 20;
-  a.uv = {Eigen::Vector2d(2 / 64.0, 2 / 32.0), Eigen::Vector2d(42 / 64.0, 2 / 32.0), Eigen::Vector2d(42 / 64.0, 22 / 32.0),
-          Eigen::Vector2d(2 / 64.0, 22 / 32.0)};
+  a.uv = {Eigen::Vector2d(2 / 64.0, 2 / 32.0), Eigen::Vector2d(42 / 64.0, 2 / 32.0),
+          Eigen::Vector2d(42 / 64.0, 22 / 32.0), Eigen::Vector2d(2 / 64.0, 22 / 32.0)};
   TexturedPlane b = a;
   b.plane.plane = 5;
   b.plane.width_m = 0.5;
   b.plane.height_m = 1.5;
   b.plane.cad_from_plane.translation = Eigen::Vector3d(3, 3, 0.25);
   b.atlas_x = 46, b.atlas_y = 1, b.width_px = 10, b.height_px = 30;
-  b.uv = {Eigen::Vector2d(46 / 64.0, 1 / 32.0), Eigen::Vector2d(56 / 64.0, 1 / 32.0), Eigen::Vector2d(56 / 64.0, 31 / 32.0),
-          Eigen::Vector2d(46 / 64.0, 31 / 32.0)};
+  b.uv = {Eigen::Vector2d(46 / 64.0, 1 / 32.0), Eigen::Vector2d(56 / 64.0, 1 / 32.0),
+          Eigen::Vector2d(56 / 64.0, 31 / 32.0), Eigen::Vector2d(46 / 64.0, 31 / 32.0)};
   m.planes = {a, b};
   return m;
 }
 
 fs::path TempDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("plumbline-texture-" + name + "-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("plumbline-texture-" + name + "-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -162,23 +163,29 @@ TEST(TextureIo, HolesAreCutOutOfTheWrittenQuads) {
   wall.plane.holes = {Eigen::AlignedBox2d(Eigen::Vector2d(0.5, 0.25), Eigen::Vector2d(1.0, 0.75))};
   const ChartMesh mesh = MeshOf(wall);
   bool facing = false;
-  EXPECT_NEAR(AreaFacing(mesh.positions, mesh.triangles, wall.plane.outward_normal, &facing), 2.0 - 0.25, 1e-9);
+  EXPECT_NEAR(AreaFacing(mesh.positions, mesh.triangles, wall.plane.outward_normal, &facing),
+              2.0 - 0.25, 1e-9);
   EXPECT_TRUE(facing);
   const Rigid3d plane_from_cad = wall.plane.cad_from_plane.inverse();
   auto uv_of = [&](const Eigen::Vector3d& p) {
     const Eigen::Vector3d q = plane_from_cad * p;
-    return Eigen::Vector2d(wall.uv[0] + q.x() / 2.0 * (wall.uv[1] - wall.uv[0]) + q.y() / 1.0 * (wall.uv[3] - wall.uv[0]));
+    return Eigen::Vector2d(wall.uv[0] + q.x() / 2.0 * (wall.uv[1] - wall.uv[0]) +
+                           q.y() / 1.0 * (wall.uv[3] - wall.uv[0]));
   };
-  for (size_t i = 0; i < mesh.positions.size(); ++i) EXPECT_LT((mesh.uvs[i] - uv_of(mesh.positions[i])).norm(), 1e-12);
+  for (size_t i = 0; i < mesh.positions.size(); ++i)
+    EXPECT_LT((mesh.uvs[i] - uv_of(mesh.positions[i])).norm(), 1e-12);
   for (const auto& f : mesh.triangles) {
-    const Eigen::Vector3d c = plane_from_cad * ((mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]) / 3);
+    const Eigen::Vector3d c =
+        plane_from_cad * ((mesh.positions[f[0]] + mesh.positions[f[1]] + mesh.positions[f[2]]) / 3);
     EXPECT_FALSE(wall.plane.holes[0].contains(c.head<2>())) << "a triangle covers the hole";
   }
   // A hole on the border (a window cut at the rectangle's edge) leaves no sliver triangles.
   TexturedPlane edge = wall;
   edge.plane.holes = {Eigen::AlignedBox2d(Eigen::Vector2d(0.0, 0.0), Eigen::Vector2d(0.4, 1.0))};
   const ChartMesh edge_mesh = MeshOf(edge);
-  EXPECT_NEAR(AreaFacing(edge_mesh.positions, edge_mesh.triangles, wall.plane.outward_normal, &facing), 2.0 - 0.4, 1e-9);
+  EXPECT_NEAR(
+      AreaFacing(edge_mesh.positions, edge_mesh.triangles, wall.plane.outward_normal, &facing),
+      2.0 - 0.4, 1e-9);
   EXPECT_EQ(edge_mesh.triangles.size(), 2u);
   // Without holes: the two triangles of the quad.
   EXPECT_EQ(MeshOf(model.planes[1]).triangles.size(), 2u);
@@ -227,7 +234,8 @@ TEST(TextureIo, ManyOpeningsTake32BitIndices) {
   const aiMesh* m = scene->mMeshes[0];
   std::vector<Eigen::Vector3d> v;
   std::vector<Eigen::Vector3i> t;
-  for (unsigned i = 0; i < m->mNumVertices; ++i) v.emplace_back(m->mVertices[i].x, m->mVertices[i].y, m->mVertices[i].z);
+  for (unsigned i = 0; i < m->mNumVertices; ++i)
+    v.emplace_back(m->mVertices[i].x, m->mVertices[i].y, m->mVertices[i].z);
   for (unsigned f = 0; f < m->mNumFaces; ++f)
     t.emplace_back(m->mFaces[f].mIndices[0], m->mFaces[f].mIndices[1], m->mFaces[f].mIndices[2]);
   bool facing = false;

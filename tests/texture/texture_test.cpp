@@ -5,8 +5,8 @@
 #include <gtest/gtest.h>
 
 #include "../common/registered_site.hpp"
-#include "plumbline/synth/building.hpp"
 #include "plumbline/eval/texture_eval.hpp"
+#include "plumbline/synth/building.hpp"
 
 namespace plumbline {
 namespace {
@@ -78,7 +78,8 @@ TEST(OrthoTexture, ChartsTheSidesOfColumnsAndSlabs) {
       // In front of the south wall (z = 0, outward +z), not inside it.
       for (const auto& c : p.CornersInCad()) EXPECT_GT(c.z(), -0.01) << name;
     }
-    if (name.find("IfcSlab") != std::string::npos && std::abs(p.outward_normal.y()) > 0.999) ++slab_faces;
+    if (name.find("IfcSlab") != std::string::npos && std::abs(p.outward_normal.y()) > 0.999)
+      ++slab_faces;
   }
   EXPECT_GE(column_sides, 2);
   EXPECT_GE(slab_faces, 1);
@@ -111,7 +112,8 @@ TEST(OrthoTexture, MatchesTheAsBuiltFromNovelViews) {
   TextureEvalOptions eval;
   eval.views = 4;
   const TruthViews truth = RenderTruthViews(Tiny().site, *Tiny().asbuilt_scene, eval);
-  const TextureEvalReport q = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *model, eval);
+  const TextureEvalReport q =
+      EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *model, eval);
   // Coverage against the truth (true poses, as-built scene): no holes where a keyframe looks.
   EXPECT_GT(q.truth_seen_texels, 10000);
   EXPECT_GT(q.texel_coverage, 0.995);
@@ -149,12 +151,13 @@ TEST(OrthoTexture, OpensTheWindowsWhereTheyWereBuilt) {
     for (const Eigen::AlignedBox2d& hole : p.plane.holes) {
       ++holes;
       // The nearest as-built window, in this plane's frame, less its frame: the glass opening.
-      const Eigen::Vector3d centre = p.plane.cad_from_plane * Eigen::Vector3d(hole.center().x(), hole.center().y(), 0);
+      const Eigen::Vector3d centre =
+          p.plane.cad_from_plane * Eigen::Vector3d(hole.center().x(), hole.center().y(), 0);
       const SiteWindowTruth* truth = nullptr;
       double nearest = 1e300;
       for (const auto& w : windows) {
-        const Eigen::Vector3d c = 0.25 * (w.asbuilt_corners[0] + w.asbuilt_corners[1] + w.asbuilt_corners[2] +
-                                          w.asbuilt_corners[3]);
+        const Eigen::Vector3d c = 0.25 * (w.asbuilt_corners[0] + w.asbuilt_corners[1] +
+                                          w.asbuilt_corners[2] + w.asbuilt_corners[3]);
         if ((c - centre).norm() < nearest) nearest = (c - centre).norm(), truth = &w;
       }
       ASSERT_NE(truth, nullptr);
@@ -167,8 +170,10 @@ TEST(OrthoTexture, OpensTheWindowsWhereTheyWereBuilt) {
       // Measured: 3.8 mm RMS, 6.6 mm worst over the 16 edges (2 cm texels). The design's edges
       // are 9 cm away on the sides: a hole cut at the design outline fails this.
       for (int a = 0; a < 2; ++a) {
-        EXPECT_NEAR(hole.min()[a], built.min()[a] + inset[a], 0.01) << truth->element << " axis " << a;
-        EXPECT_NEAR(hole.max()[a], built.max()[a] - inset[a], 0.01) << truth->element << " axis " << a;
+        EXPECT_NEAR(hole.min()[a], built.min()[a] + inset[a], 0.01)
+            << truth->element << " axis " << a;
+        EXPECT_NEAR(hole.max()[a], built.max()[a] - inset[a], 0.01)
+            << truth->element << " axis " << a;
       }
       EXPECT_GT(std::abs(hole.min().x() - (designed.min().x() + config.frame_width_m)), 0.05);
     }
@@ -180,16 +185,20 @@ TEST(OrthoTexture, OpensTheWindowsWhereTheyWereBuilt) {
       ++glass;
       // Parallel to the wall, at the recess the CAD gives (measured from the fitted plane, which
       // lies within a few millimetres of the CAD's wall face).
-      EXPECT_NEAR((host_from_cad * p.plane.cad_from_plane.translation).z(), config.glass_recess_m, 3e-3) << name;
+      EXPECT_NEAR((host_from_cad * p.plane.cad_from_plane.translation).z(), config.glass_recess_m,
+                  3e-3)
+          << name;
     } else {
       ++reveals;
       EXPECT_NEAR(std::min(p.plane.width_m, p.plane.height_m), config.glass_recess_m, 3e-3) << name;
     }
     // Every chart of the box faces into it: towards the opening's centre at half depth.
     const Eigen::AlignedBox2d& rect = p.plane.through->rect;
-    const Eigen::Vector3d box_centre = p.plane.through->host_cad_from_plane *
-                                       Eigen::Vector3d(rect.center().x(), rect.center().y(), 0.5 * config.glass_recess_m);
-    const Eigen::Vector3d chart_centre = p.plane.cad_from_plane * Eigen::Vector3d(0.5 * p.plane.width_m, 0.5 * p.plane.height_m, 0);
+    const Eigen::Vector3d box_centre =
+        p.plane.through->host_cad_from_plane *
+        Eigen::Vector3d(rect.center().x(), rect.center().y(), 0.5 * config.glass_recess_m);
+    const Eigen::Vector3d chart_centre =
+        p.plane.cad_from_plane * Eigen::Vector3d(0.5 * p.plane.width_m, 0.5 * p.plane.height_m, 0);
     EXPECT_GT((box_centre - chart_centre).dot(p.plane.outward_normal), 0.02) << name;
   }
   EXPECT_EQ(holes, report.windows_opened);
@@ -213,8 +222,10 @@ TEST(OrthoTexture, OpensTheWindowsWhereTheyWereBuilt) {
   TextureEvalOptions eval;
   eval.views = 4;
   const TruthViews truth = RenderTruthViews(Tiny().site, *Tiny().asbuilt_scene, eval);
-  const auto open_q = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *model, eval);
-  const auto flat_q = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *closed_model, eval);
+  const auto open_q =
+      EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *model, eval);
+  const auto flat_q = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth,
+                                      *closed_model, eval);
   EXPECT_GT(open_q.mean_psnr_db, flat_q.mean_psnr_db + 0.2);
   EXPECT_LT(ClassPixels(open_q, "frame off plane"), ClassPixels(flat_q, "frame off plane") / 2);
   EXPECT_LT(open_q.facade_hole_fraction, 0.01);
@@ -254,8 +265,10 @@ TEST(OrthoTexture, BlendingDoesNotLoseToHardSeams) {
   TextureEvalOptions eval;
   eval.views = 3;
   const TruthViews truth = RenderTruthViews(Tiny().site, *Tiny().asbuilt_scene, eval);
-  const auto qb = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *blended, eval);
-  const auto qr = EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *raw, eval);
+  const auto qb =
+      EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *blended, eval);
+  const auto qr =
+      EvaluateTexture(Tiny().site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *raw, eval);
   EXPECT_GT(qb.mean_psnr_db, qr.mean_psnr_db - 0.3);
 }
 
@@ -273,11 +286,12 @@ TEST(OrthoTexture, ReferenceTexturesBoundTheMethod) {
   eval.views = 3;
   const auto& site = Tiny().site;
   const TruthViews truth = RenderTruthViews(site, *Tiny().asbuilt_scene, eval);
-  const auto reference =
-      RenderReferenceTexture(*model, site, *Tiny().asbuilt_scene, ReferenceTexture::kBestKeyframe, 2);
+  const auto reference = RenderReferenceTexture(*model, site, *Tiny().asbuilt_scene,
+                                                ReferenceTexture::kBestKeyframe, 2);
   EXPECT_EQ(reference.atlas_mask, model->atlas_mask);
   const auto q = EvaluateTexture(site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, *model, eval);
-  const auto r = EvaluateTexture(site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, reference, eval);
+  const auto r =
+      EvaluateTexture(site, Tiny().asbuilt, *Tiny().asbuilt_scene, truth, reference, eval);
   EXPECT_GT(r.pooled_psnr_db, q.pooled_psnr_db);
   EXPECT_LT(r.pooled_psnr_db, 40);
   // The classes split every scored pixel; off-plane surfaces are the worst.
@@ -285,8 +299,10 @@ TEST(OrthoTexture, ReferenceTexturesBoundTheMethod) {
   double worst_off = 99, best_on = 0;
   for (const auto& c : r.classes) {
     if (c.pixels < 1000) continue;
-    if (c.name.find("off plane") != std::string::npos) worst_off = std::min(worst_off, c.psnr_db);
-    else best_on = std::max(best_on, c.psnr_db);
+    if (c.name.find("off plane") != std::string::npos)
+      worst_off = std::min(worst_off, c.psnr_db);
+    else
+      best_on = std::max(best_on, c.psnr_db);
   }
   EXPECT_LT(worst_off, best_on);
 }
@@ -298,8 +314,10 @@ TEST(PaperTexture, StitchesOrSaysWhyNot) {
   ASSERT_FALSE(report.planes.empty());
   for (const auto& p : report.planes) {
     EXPECT_FALSE(p.message.empty()) << "plane " << p.plane;
-    if (p.ok) EXPECT_GT(p.textured_texels, 0) << p.message;
-    else EXPECT_EQ(p.textured_texels, 0) << p.message;
+    if (p.ok)
+      EXPECT_GT(p.textured_texels, 0) << p.message;
+    else
+      EXPECT_EQ(p.textured_texels, 0) << p.message;
   }
   // Coverage() clamps each plane at 1: the paper method's holes must show as less.
   EXPECT_GT(report.Coverage(), 0.0);

@@ -6,9 +6,9 @@
 #include <map>
 
 #include "../common/registered_site.hpp"
+#include "plumbline/eval/texture_eval.hpp"
 #include "plumbline/synth/building.hpp"
 #include "plumbline/texture/texture.hpp"
-#include "plumbline/eval/texture_eval.hpp"
 
 namespace plumbline {
 namespace {
@@ -58,7 +58,8 @@ TEST(ViewAlignment, CancelsAKnownImageShift) {
   const int b = base.alignment.views[2 * base.alignment.views.size() / 3].keyframe;
   ProjectData project = db.project();
   const double angle = 0.003;
-  const std::map<int, Eigen::Vector3d> axes = {{a, Eigen::Vector3d::UnitY()}, {b, -Eigen::Vector3d::UnitX()}};
+  const std::map<int, Eigen::Vector3d> axes = {{a, Eigen::Vector3d::UnitY()},
+                                               {b, -Eigen::Vector3d::UnitX()}};
   std::map<int, Eigen::Vector2d> moved;  // how far each turned keyframe's image moves (pixels)
   for (const auto& [k, axis] : axes) {
     const Rigid3d original = project.keyframe_cam_from_cad[k];
@@ -72,10 +73,12 @@ TEST(ViewAlignment, CancelsAKnownImageShift) {
       for (int gx = 0; gx < 9; ++gx) {
         const Eigen::Vector2d px((gx + 0.5) * camera.width / 9.0, (gy + 0.5) * camera.height / 5.0);
         const Eigen::Vector2d xy = camera.NormalizedFromPixel(px);
-        const Eigen::Vector3d ray = original.rotation.conjugate() * Eigen::Vector3d(xy.x(), xy.y(), 1);
+        const Eigen::Vector3d ray =
+            original.rotation.conjugate() * Eigen::Vector3d(xy.x(), xy.y(), 1);
         const auto hit = db.scene().FirstHit(original.Center(), ray);
         if (!hit) continue;
-        sum += Pixel(camera, project.keyframe_cam_from_cad[k], hit->point) - Pixel(camera, original, hit->point);
+        sum += Pixel(camera, project.keyframe_cam_from_cad[k], hit->point) -
+               Pixel(camera, original, hit->point);
         ++count;
       }
     ASSERT_GT(count, 20);
@@ -104,7 +107,8 @@ TEST(ViewAlignment, CancelsAKnownImageShift) {
     ASSERT_TRUE(after.count(k)) << "keyframe " << k;
     const Eigen::Vector2d expected = moved.count(k) ? Eigen::Vector2d(c - moved[k]) : c;
     EXPECT_LT((after.at(k) - common - expected).norm(), 0.25)
-        << "keyframe " << k << ": " << (after.at(k) - common).transpose() << " expected " << expected.transpose();
+        << "keyframe " << k << ": " << (after.at(k) - common).transpose() << " expected "
+        << expected.transpose();
   }
 }
 
@@ -124,8 +128,10 @@ TEST(ViewAlignment, DoesNotLowerPsnr) {
   eval.views = 4;
   const auto& site = Site();
   const TruthViews truth = RenderTruthViews(site.site, *site.asbuilt_scene, eval);
-  const auto q_off = EvaluateTexture(site.site, site.asbuilt, *site.asbuilt_scene, truth, *plain, eval);
-  const auto q_on = EvaluateTexture(site.site, site.asbuilt, *site.asbuilt_scene, truth, *aligned, eval);
+  const auto q_off =
+      EvaluateTexture(site.site, site.asbuilt, *site.asbuilt_scene, truth, *plain, eval);
+  const auto q_on =
+      EvaluateTexture(site.site, site.asbuilt, *site.asbuilt_scene, truth, *aligned, eval);
   EXPECT_GT(q_on.mean_psnr_db, q_off.mean_psnr_db - 0.05);
   EXPECT_GT(q_on.pooled_psnr_db, q_off.pooled_psnr_db - 0.05);
 }

@@ -31,14 +31,16 @@ Eigen::Vector3d P(double x, double y, double d) { return {x, 3 - y, -d}; }
 
 // A window whose frame outline is [x0, x1] x [y0, y1] (plane frame), frame `fw` wide, with its
 // glass `glass_depth` behind the face (no glass when glass_depth <= 0).
-CadElement Window(const std::string& name, double x0, double y0, double x1, double y1, double fw, double glass_depth) {
+CadElement Window(const std::string& name, double x0, double y0, double x1, double y1, double fw,
+                  double glass_depth) {
   CadElement e;
   e.name = name;
   // The frame's front, facing out (+z): counter-clockwise seen from +z.
   AddQuad(e, P(x0, y1, 0), P(x1, y1, 0), P(x1, y0, 0), P(x0, y0, 0), SynthMaterial::kFrame);
   if (glass_depth > 0)
-    AddQuad(e, P(x0 + fw, y1 - fw, glass_depth), P(x1 - fw, y1 - fw, glass_depth), P(x1 - fw, y0 + fw, glass_depth),
-            P(x0 + fw, y0 + fw, glass_depth), SynthMaterial::kGlass);
+    AddQuad(e, P(x0 + fw, y1 - fw, glass_depth), P(x1 - fw, y1 - fw, glass_depth),
+            P(x1 - fw, y0 + fw, glass_depth), P(x0 + fw, y0 + fw, glass_depth),
+            SynthMaterial::kGlass);
   synth_detail::Finish(e);
   e.type = "IfcWindow";  // Finish takes the type from an IFC-style name; these are plain
   return e;
@@ -47,9 +49,11 @@ CadElement Window(const std::string& name, double x0, double y0, double x1, doub
 // Texture of the wall at 1 cm texels: brick grey 90, the as-built frame [outline] less [outline
 // inset by fw] bright 220, glass 50; each texel the area-weighted mean (sub-texel edges).
 void DrawWindow(cv::Mat& grey, const Eigen::AlignedBox2d& outline, double fw, double texel) {
-  const Eigen::AlignedBox2d glass(outline.min() + Eigen::Vector2d::Constant(fw), outline.max() - Eigen::Vector2d::Constant(fw));
+  const Eigen::AlignedBox2d glass(outline.min() + Eigen::Vector2d::Constant(fw),
+                                  outline.max() - Eigen::Vector2d::Constant(fw));
   auto overlap = [&](const Eigen::AlignedBox2d& b, int i, int j) {
-    const Eigen::AlignedBox2d t(Eigen::Vector2d(i * texel, j * texel), Eigen::Vector2d((i + 1) * texel, (j + 1) * texel));
+    const Eigen::AlignedBox2d t(Eigen::Vector2d(i * texel, j * texel),
+                                Eigen::Vector2d((i + 1) * texel, (j + 1) * texel));
     const Eigen::AlignedBox2d c = b.intersection(t);
     return c.isEmpty() ? 0.0 : c.volume() / (texel * texel);
   };
@@ -57,7 +61,8 @@ void DrawWindow(cv::Mat& grey, const Eigen::AlignedBox2d& outline, double fw, do
     for (int i = 0; i < grey.cols; ++i) {
       const double in_outline = overlap(outline, i, j), in_glass = overlap(glass, i, j);
       if (in_outline <= 0) continue;
-      const double v = (1 - in_outline) * grey.at<std::uint8_t>(j, i) + (in_outline - in_glass) * 220 + in_glass * 50;
+      const double v = (1 - in_outline) * grey.at<std::uint8_t>(j, i) +
+                       (in_outline - in_glass) * 220 + in_glass * 50;
       grey.at<std::uint8_t>(j, i) = cv::saturate_cast<std::uint8_t>(v);
     }
 }
@@ -104,8 +109,11 @@ TEST(WindowOpenings, FindsTheFrameAsBuiltAndLeavesTheOthersClosedWithAReason) {
   EXPECT_NEAR(o.depth_m, 0.12, 1e-9);
 
   ASSERT_EQ(messages.size(), 3u);
-  EXPECT_NE(messages[0].find("sash_solid: its glass face covers the whole frame"), std::string::npos) << messages[0];
-  EXPECT_NE(messages[1].find("no_glass: the CAD has no glass face"), std::string::npos) << messages[1];
+  EXPECT_NE(messages[0].find("sash_solid: its glass face covers the whole frame"),
+            std::string::npos)
+      << messages[0];
+  EXPECT_NE(messages[1].find("no_glass: the CAD has no glass face"), std::string::npos)
+      << messages[1];
   EXPECT_NE(messages[2].find("not_in_texture: frame not found"), std::string::npos) << messages[2];
   EXPECT_LT(messages[2].size(), 200u) << messages[2];
 
@@ -126,22 +134,31 @@ TEST(WindowOpenings, RaysMustEnterThroughTheOpening) {
   // the left (it would cross the frame and the wall), not from behind the wall, and a point in
   // front of the wall is not inside the opening at all.
   const TexturePlane wall = Wall();
-  const TexturePlane::SeenThrough through{wall.cad_from_plane,
-                                          Eigen::AlignedBox2d(Eigen::Vector2d(1.0, 0.5), Eigen::Vector2d(2.0, 2.0))};
+  const TexturePlane::SeenThrough through{
+      wall.cad_from_plane,
+      Eigen::AlignedBox2d(Eigen::Vector2d(1.0, 0.5), Eigen::Vector2d(2.0, 2.0))};
   const Rigid3d host_from_cad = wall.cad_from_plane.inverse();
   const Eigen::Vector3d reveal = P(1.0, 1.25, 0.06);
-  const auto from_right = EntryThroughOpening(through, host_from_cad, P(3.0, 1.25, -4.0), reveal, 0);
+  const auto from_right =
+      EntryThroughOpening(through, host_from_cad, P(3.0, 1.25, -4.0), reveal, 0);
   ASSERT_TRUE(from_right.has_value());
-  // The ray from x = 3 at 4 m out to x = 1 at 6 cm deep crosses the face at x = 1 + 2 * 0.06 / 4.06.
+  // The ray from x = 3 at 4 m out to x = 1 at 6 cm deep crosses the face at x = 1 + 2 * 0.06
+  // / 4.06.
   EXPECT_NEAR(from_right->x(), 1.0 + 2.0 * 0.06 / 4.06, 1e-12);
   EXPECT_NEAR(from_right->y(), 1.25, 1e-12);
-  EXPECT_FALSE(EntryThroughOpening(through, host_from_cad, P(-1.0, 1.25, -4.0), reveal, 0).has_value());
-  EXPECT_FALSE(EntryThroughOpening(through, host_from_cad, P(1.5, 1.25, 4.0), reveal, 0).has_value());
-  EXPECT_FALSE(EntryThroughOpening(through, host_from_cad, P(3.0, 1.25, -4.0), P(1.5, 1.25, -0.01), 0).has_value());
+  EXPECT_FALSE(
+      EntryThroughOpening(through, host_from_cad, P(-1.0, 1.25, -4.0), reveal, 0).has_value());
+  EXPECT_FALSE(
+      EntryThroughOpening(through, host_from_cad, P(1.5, 1.25, 4.0), reveal, 0).has_value());
+  EXPECT_FALSE(
+      EntryThroughOpening(through, host_from_cad, P(3.0, 1.25, -4.0), P(1.5, 1.25, -0.01), 0)
+          .has_value());
   // Straight on, just outside the opening: only with slack.
   const Eigen::Vector3d outside = P(0.997, 1.25, 0.06);
-  EXPECT_FALSE(EntryThroughOpening(through, host_from_cad, P(0.997, 1.25, -4.0), outside, 0).has_value());
-  EXPECT_TRUE(EntryThroughOpening(through, host_from_cad, P(0.997, 1.25, -4.0), outside, 0.005).has_value());
+  EXPECT_FALSE(
+      EntryThroughOpening(through, host_from_cad, P(0.997, 1.25, -4.0), outside, 0).has_value());
+  EXPECT_TRUE(EntryThroughOpening(through, host_from_cad, P(0.997, 1.25, -4.0), outside, 0.005)
+                  .has_value());
 }
 
 }  // namespace

@@ -22,9 +22,11 @@ struct CadLoadOptions {
 };
 
 // Loads a model; one element per meaningful node (IFC: each typed product node, owning the meshes
-// of its descendants; other formats: each node that carries meshes, owning its descendants' meshes).
-// Errors name the file and what is wrong (missing, unreadable, unsupported or malformed, no geometry).
-Result<CadModel> LoadCadModel(const std::filesystem::path& path, const CadLoadOptions& options = {});
+// of its descendants; other formats: each node that carries meshes, owning its descendants'
+// meshes). Errors name the file and what is wrong (missing, unreadable, unsupported or malformed,
+// no geometry).
+Result<CadModel> LoadCadModel(const std::filesystem::path& path,
+                              const CadLoadOptions& options = {});
 
 // Writes a model with one node per element (node name = element name), so that LoadCadModel gives
 // the same elements back. Format from the extension: .glb (glTF 2 binary), .gltf, .obj, .ply.

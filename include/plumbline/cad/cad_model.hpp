@@ -2,8 +2,8 @@
 // (an IfcWindow, a wall, a slab, ...), each with its own triangles, in metres in the CAD frame.
 //
 // CAD frame: the model file's own coordinates, converted to metres. assimp delivers IFC with +Y up;
-// glTF is +Y up by its specification; the synthetic site is generated +Y up, x east, z south. The up
-// axis actually found is recorded in CadModel::up_axis.
+// glTF is +Y up by its specification; the synthetic site is generated +Y up, x east, z south. The
+// up axis actually found is recorded in CadModel::up_axis.
 #pragma once
 
 #include <cstddef>
@@ -20,7 +20,8 @@
 namespace plumbline {
 
 struct CadElement {
-  std::string name;  // node name as in the file, e.g. "IfcWindow_M_Fixed:..._1hOSvn6df7F8_7GcBWlR72"
+  std::string
+      name;  // node name as in the file, e.g. "IfcWindow_M_Fixed:..._1hOSvn6df7F8_7GcBWlR72"
   std::string type;  // "IfcWindow", "IfcWallStandardCase", ...; empty when the name carries no type
   std::string guid;  // IFC GlobalId (22 characters) when the name carries one, else empty
   std::vector<Eigen::Vector3d> vertices;   // unique positions, metres, CAD frame
@@ -36,7 +37,7 @@ struct CadModel {
   std::vector<std::string> materials;  // material names
   Eigen::Vector3d up_axis = Eigen::Vector3d::UnitY();
   std::string up_axis_source = "format default";  // or "file metadata"
-  double metres_per_unit = 1.0;                    // scale applied while loading
+  double metres_per_unit = 1.0;                   // scale applied while loading
 
   std::size_t TriangleCount() const;
   Eigen::AlignedBox3d Bounds() const;

@@ -12,11 +12,11 @@
 namespace plumbline {
 
 struct RayHit {
-  int element = -1;                               // index into CadModel::elements
-  int triangle = -1;                              // index into that element's triangles
+  int element = -1;                                  // index into CadModel::elements
+  int triangle = -1;                                 // index into that element's triangles
   Eigen::Vector3d point = Eigen::Vector3d::Zero();   // CAD frame, metres
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // unit geometric normal, facing the ray origin
-  double distance = 0;                            // along the ray, metres (ray direction normalised)
+  double distance = 0;  // along the ray, metres (ray direction normalised)
   Eigen::Vector2d barycentric = Eigen::Vector2d::Zero();  // Embree's (u, v) on the triangle
 };
 

@@ -30,7 +30,8 @@ struct KeyframeView {
   // From a pose: points move into the camera frame as cam_from_cad * p. `projector`, of the same
   // camera, is needed by the guarded projection only (VisibilityOptions::guard_field_of_view);
   // build it once per camera, its construction undistorts the image corners.
-  KeyframeView(const Rigid3d& cam_from_cad, const Camera& camera, const ImageProjector* projector = nullptr);
+  KeyframeView(const Rigid3d& cam_from_cad, const Camera& camera,
+               const ImageProjector* projector = nullptr);
   // From a pose already expanded to its rotation matrix (the spatial database's per-keyframe
   // geometry): points move as R p + t, bit for bit as the loops that precompute R always did (the
   // quaternion product rounds differently).
@@ -39,7 +40,8 @@ struct KeyframeView {
 
   // p (CAD frame) in the camera frame.
   Eigen::Vector3d InCamera(const Eigen::Vector3d& p_in_cad) const {
-    return R_ ? Eigen::Vector3d(*R_ * p_in_cad + cam_from_cad.translation) : cam_from_cad * p_in_cad;
+    return R_ ? Eigen::Vector3d(*R_ * p_in_cad + cam_from_cad.translation)
+              : cam_from_cad * p_in_cad;
   }
 
   Rigid3d cam_from_cad;
@@ -87,8 +89,8 @@ struct VisibilityResult {
 
 // Stage 1: whether the surface through p with unit outward normal n faces the camera at least as
 // squarely as options.min_cos_grazing: (centre - p) . n >= min_cos_grazing * |centre - p|.
-bool FacesView(const KeyframeView& view, const Eigen::Vector3d& p_in_cad, const Eigen::Vector3d& normal_in_cad,
-               const VisibilityOptions& options);
+bool FacesView(const KeyframeView& view, const Eigen::Vector3d& p_in_cad,
+               const Eigen::Vector3d& normal_in_cad, const VisibilityOptions& options);
 
 // Stage 2: where p falls in the keyframe's image: kYes with its pixel, kBehind (not in front of
 // the camera) or kOutside (outside the guarded field of view, or not margin_px inside the image).
@@ -102,7 +104,9 @@ bool Unoccluded(const RayCaster& scene, const KeyframeView& view, const Eigen::V
 
 // The three stages; stage 1 only with a normal. The options are not checked here, point by point:
 // check them once where they are made from user input.
-VisibilityResult Visibility(const RayCaster& scene, const KeyframeView& view, const Eigen::Vector3d& p_in_cad,
-                            const std::optional<Eigen::Vector3d>& normal_in_cad, const VisibilityOptions& options);
+VisibilityResult Visibility(const RayCaster& scene, const KeyframeView& view,
+                            const Eigen::Vector3d& p_in_cad,
+                            const std::optional<Eigen::Vector3d>& normal_in_cad,
+                            const VisibilityOptions& options);
 
 }  // namespace plumbline

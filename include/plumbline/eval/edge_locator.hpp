@@ -30,16 +30,17 @@ struct GreyImageView {
   const std::uint8_t* valid = nullptr;  // nullptr or width * height: 0 = do not use this pixel
   float at(int x, int y) const { return pixels[static_cast<size_t>(y) * width + x]; }
   bool usable(int x, int y) const {
-    return x >= 0 && y >= 0 && x < width && y < height && (!valid || valid[static_cast<size_t>(y) * width + x]);
+    return x >= 0 && y >= 0 && x < width && y < height &&
+           (!valid || valid[static_cast<size_t>(y) * width + x]);
   }
 };
 
 struct EdgeLocatorOptions {
-  double search_px = 3;        // the crossing is looked for this far either side of the expected line
-  double end_margin = 0.1;     // fraction of the segment skipped at each end (corners)
+  double search_px = 3;     // the crossing is looked for this far either side of the expected line
+  double end_margin = 0.1;  // fraction of the segment skipped at each end (corners)
   double min_end_margin_px = 6;
-  int scan_step_px = 1;        // every n-th row / column
-  double min_step = 30;        // smallest step (sum of the peak's differences), image units
+  int scan_step_px = 1;  // every n-th row / column
+  double min_step = 30;  // smallest step (sum of the peak's differences), image units
   // A difference of either sign outside the peak, or a separate local maximum inside it, above
   // this fraction of the peak's largest difference rejects the scan line.
   double max_rival = 0.35;
@@ -54,7 +55,7 @@ struct EdgeLocatorOptions {
   // (at least half of them located): pixel-scale texture beside the edge (brick grain) moves
   // single crossings by ~0.15 px, waviness and bends are longer than this.
   int smooth_lines = 5;
-  int min_samples = 10;        // fewer located crossings: no figure for this edge
+  int min_samples = 10;  // fewer located crossings: no figure for this edge
 
   // Ok, or an Error naming the field that is out of range and its value.
   Status Check() const;
@@ -75,7 +76,8 @@ struct EdgeScanCounts {
 struct EdgeFit {
   bool ok = false;  // at least min_samples crossings
   std::vector<EdgeSample> samples;
-  Eigen::Vector2d point = Eigen::Vector2d::Zero(), direction = Eigen::Vector2d::UnitX();  // fitted line
+  Eigen::Vector2d point = Eigen::Vector2d::Zero(),
+                  direction = Eigen::Vector2d::UnitX();  // fitted line
   // Perpendicular distances from the fitted line: the largest after averaging over smooth_lines
   // scan lines (the straightness figure), and the largest and RMS of single crossings.
   double max_residual_px = 0, raw_max_residual_px = 0, rms_residual_px = 0;
@@ -90,8 +92,9 @@ struct EdgeFit {
 // `only_lines` (row or column indices, sorted) are used when it is given, so that a second image
 // can be measured on exactly the lines accepted in a first one (EdgeFit::samples' scan indices via
 // ScanLineOf).
-EdgeFit LocateStepEdge(const GreyImageView& image, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
-                       bool bright_left, const EdgeLocatorOptions& options = {},
+EdgeFit LocateStepEdge(const GreyImageView& image, const Eigen::Vector2d& a,
+                       const Eigen::Vector2d& b, bool bright_left,
+                       const EdgeLocatorOptions& options = {},
                        const std::vector<int>* only_lines = nullptr);
 
 // The scan-line index (row for a near-vertical segment, column otherwise) of a sample.
@@ -99,7 +102,7 @@ int ScanLineOf(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const EdgeSam
 
 // Total-least-squares line through points; residuals perpendicular. Returns the line's point and
 // unit direction, and fills max / RMS residual.
-void FitLine(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d* point, Eigen::Vector2d* direction,
-             double* max_residual, double* rms_residual);
+void FitLine(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d* point,
+             Eigen::Vector2d* direction, double* max_residual, double* rms_residual);
 
 }  // namespace plumbline

@@ -27,8 +27,8 @@ struct WindowTruthInput {
 struct ExperimentOptions {
   double click_noise_px = 1.0;
   std::uint64_t seed = 42;
-  int max_windows = 15;          // the paper measured 15 windows
-  std::string element_prefix;    // e.g. "IfcWindow_S" for the south facade; empty = all
+  int max_windows = 15;        // the paper measured 15 windows
+  std::string element_prefix;  // e.g. "IfcWindow_S" for the south facade; empty = all
   // The plane method's clicks go through the magnifier's corner snap (metric/corner_snap.hpp)
   // first, as the workstation does; the paper's method keeps the raw clicks.
   bool snap_plane_clicks = false;
@@ -38,9 +38,9 @@ struct ExperimentOptions {
 };
 
 struct ExperimentSample {
-  std::string method;   // "paper" or "plane"
+  std::string method;  // "paper" or "plane"
   std::string element;
-  bool width = true;    // width (top/bottom edge) or height (left/right edge)
+  bool width = true;  // width (top/bottom edge) or height (left/right edge)
   double measured_m = 0, actual_m = 0;
 };
 
@@ -71,8 +71,10 @@ struct ExperimentReport {
 
 // `true_cam_from_cad` (per keyframe, index-aligned with the project's map) projects the truth
 // corners to make the clicks; the measurements use only the registered database.
-ExperimentReport RunPaperExperiment(const SpatialDatabase& db, const std::vector<WindowTruthInput>& windows,
-                                    const std::vector<Rigid3d>& true_cam_from_cad, const ExperimentOptions& options);
+ExperimentReport RunPaperExperiment(const SpatialDatabase& db,
+                                    const std::vector<WindowTruthInput>& windows,
+                                    const std::vector<Rigid3d>& true_cam_from_cad,
+                                    const ExperimentOptions& options);
 
 // The statistics alone, on given samples (exposed for tests with known answers).
 void ComputeExperimentStatistics(ExperimentReport& report);

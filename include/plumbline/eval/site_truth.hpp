@@ -1,6 +1,6 @@
-// What a synthetic site's ground truth says a keyframe shows (issue 12): which windows its true pose
-// shows whole, and the clicks an engineer would make from that truth. Evaluation only: the product
-// never reads ground truth.
+// What a synthetic site's ground truth says a keyframe shows (issue 12): which windows its true
+// pose shows whole, and the clicks an engineer would make from that truth. Evaluation only: the
+// product never reads ground truth.
 #pragma once
 
 #include <cstdint>

@@ -9,9 +9,9 @@
 #include <vector>
 
 #include "plumbline/cad/ray_caster.hpp"
+#include "plumbline/eval/edge_locator.hpp"
 #include "plumbline/geometry/camera.hpp"
 #include "plumbline/inputs/site.hpp"
-#include "plumbline/eval/edge_locator.hpp"
 #include "plumbline/texture/texture.hpp"
 #include "plumbline/util/result.hpp"
 
@@ -33,7 +33,8 @@ class TexturedModelRenderer {
   ~TexturedModelRenderer();
   // supersample > 1 averages supersample^2 rays per pixel on a regular grid (as the site
   // generator's renderer does); hit, filled and distance are those of the pixel centre.
-  TexturedView Render(const Camera& camera, const Rigid3d& cam_from_cad, int threads = 0, int supersample = 1) const;
+  TexturedView Render(const Camera& camera, const Rigid3d& cam_from_cad, int threads = 0,
+                      int supersample = 1) const;
 
  private:
   const TexturedModel& model_;
@@ -72,9 +73,9 @@ struct ViewQuality {
   std::int64_t facade_pixels = 0;  // the quads hit and the as-built building (not sky, not ground)
   std::int64_t hole_pixels = 0;    // of those, on an untextured texel
   double psnr_db = 0;              // over the textured facade pixels, RGB, peak 255
-  double ssim = 0;                 // grey, 11x11 Gaussian window (sigma 1.5), mean over those pixels
-  int edges = 0;                   // window edges located in the as-built render and the model's
-  double edge_max_dev_px = 0;      // largest deviation of an edge's samples from its fitted line
+  double ssim = 0;             // grey, 11x11 Gaussian window (sigma 1.5), mean over those pixels
+  int edges = 0;               // window edges located in the as-built render and the model's
+  double edge_max_dev_px = 0;  // largest deviation of an edge's samples from its fitted line
   double truth_edge_max_dev_px = 0;  // the same measured on the as-built render (the floor)
 };
 
@@ -117,7 +118,7 @@ struct TextureEvalReport {
 struct TruthViews {
   Camera camera;  // the site camera without lens distortion: straight edges stay straight
   std::vector<Rigid3d> poses;
-  std::vector<std::vector<std::uint8_t>> rgb;  // R G B
+  std::vector<std::vector<std::uint8_t>> rgb;     // R G B
   std::vector<std::vector<std::int32_t>> labels;  // as-built element per pixel, -1 sky
 };
 TruthViews RenderTruthViews(const Site& site, const RayCaster& asbuilt_scene,
@@ -132,11 +133,13 @@ TruthViews RenderTruthViews(const Site& site, const RayCaster& asbuilt_scene,
 //    as-built scene for occlusion), i.e. the truth as those views saw it, warped via the plane.
 // Rendered from novel views, they bound what a planar texture of this texel size can score.
 enum class ReferenceTexture { kOrthographic, kBestKeyframe };
-TexturedModel RenderReferenceTexture(const TexturedModel& layout, const Site& site, const RayCaster& asbuilt_scene,
-                                     ReferenceTexture kind, int supersample = 2, int threads = 0);
+TexturedModel RenderReferenceTexture(const TexturedModel& layout, const Site& site,
+                                     const RayCaster& asbuilt_scene, ReferenceTexture kind,
+                                     int supersample = 2, int threads = 0);
 
-TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt, const RayCaster& asbuilt_scene,
-                                  const TruthViews& truth, const TexturedModel& model,
+TextureEvalReport EvaluateTexture(const Site& site, const CadModel& asbuilt,
+                                  const RayCaster& asbuilt_scene, const TruthViews& truth,
+                                  const TexturedModel& model,
                                   const TextureEvalOptions& options = {});
 
 }  // namespace plumbline

@@ -19,7 +19,8 @@ struct TextureMethodsOptions {
   std::vector<std::string> methods = {"ortho", "paper"};
   TextureOptions texture;   // method and progress are set per method
   TextureEvalOptions eval;  // views_prefix is set per method
-  // When set, each method's model is written there as <method>.glb (and the renders, eval.views_dir).
+  // When set, each method's model is written there as <method>.glb (and the renders,
+  // eval.views_dir).
   std::filesystem::path models_dir;
   // The progress callback for one method's texturing (by its name); empty: none.
   std::function<TextureProgressFn(const std::string& method)> progress_for;

@@ -46,7 +46,8 @@ struct Camera {
   std::string Validate() const;
 
   // The distortion and intrinsics above for any scalar type (double, Ceres jets): ideal normalised
-  // (x, y) -> distorted pixel (u, v). Distort and Project use it, and so do autodiff cost functions.
+  // (x, y) -> distorted pixel (u, v). Distort and Project use it, and so do autodiff cost
+  // functions.
   template <typename T>
   void PixelFromNormalized(const T& x, const T& y, T* u, T* v) const;
   template <typename T>

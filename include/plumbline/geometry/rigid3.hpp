@@ -20,9 +20,12 @@ struct Rigid3d {
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
 
   Rigid3d() = default;
-  Rigid3d(const Eigen::Quaterniond& q, const Eigen::Vector3d& t) : rotation(q.normalized()), translation(t) {}
+  Rigid3d(const Eigen::Quaterniond& q, const Eigen::Vector3d& t)
+      : rotation(q.normalized()), translation(t) {}
 
-  Eigen::Vector3d operator*(const Eigen::Vector3d& x_in_a) const { return rotation * x_in_a + translation; }
+  Eigen::Vector3d operator*(const Eigen::Vector3d& x_in_a) const {
+    return rotation * x_in_a + translation;
+  }
   Rigid3d inverse() const {
     const Eigen::Quaterniond q_inv = rotation.conjugate();
     return Rigid3d(q_inv, -(q_inv * translation));

@@ -30,8 +30,8 @@ struct ColmapProgress {
 };
 
 struct ColmapOptions {
-  std::string program = "colmap";       // looked up on PATH unless it contains a '/'
-  std::string matcher = "sequential";   // "sequential" (video, walk-through) or "exhaustive"
+  std::string program = "colmap";      // looked up on PATH unless it contains a '/'
+  std::string matcher = "sequential";  // "sequential" (video, walk-through) or "exhaustive"
   // A COLMAP model name (SIMPLE_PINHOLE, ..., FULL_OPENCV). RADIAL (one focal length, k1, k2)
   // by default: OPENCV's separate fx and fy are poorly fixed by a flight along one facade (the tiny
   // preset self-calibrated to fx 512 / fy 386 for 500 / 500; RADIAL to f 504.6).
@@ -40,11 +40,11 @@ struct ColmapOptions {
   // order and convention for camera_model (its pixel centres at +0.5); empty = self-calibrate.
   std::string camera_params;
   bool refine_intrinsics = true;  // false: keep camera_params fixed in COLMAP's bundle adjustment
-  bool single_camera = true;            // one camera for all images (one phone, fixed zoom)
-  int threads = 0;                      // 0 = all cores (COLMAP's -1)
-  int max_num_features = 4096;          // per image; matching cost grows with its square
-  int max_image_size = 0;               // longest side COLMAP resizes to; 0 = COLMAP's default
-  int min_model_images = 3;             // models with fewer registered images are dropped
+  bool single_camera = true;      // one camera for all images (one phone, fixed zoom)
+  int threads = 0;                // 0 = all cores (COLMAP's -1)
+  int max_num_features = 4096;    // per image; matching cost grows with its square
+  int max_image_size = 0;         // longest side COLMAP resizes to; 0 = COLMAP's default
+  int min_model_images = 3;       // models with fewer registered images are dropped
   // Both are called on the thread that runs RunColmapMapper (keep that thread off the UI).
   std::function<void(const ColmapProgress&)> progress;
   std::function<bool()> cancelled;  // polled about every 100 ms while COLMAP runs

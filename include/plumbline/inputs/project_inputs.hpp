@@ -25,8 +25,8 @@ std::string CadFingerprint(const CadModel& model);
 // native .json.
 struct MapInput {
   SlamMap map;
-  std::filesystem::path source;     // the file or folder actually read
-  std::vector<std::string> notes;   // for the user: which model was taken, what else is there
+  std::filesystem::path source;    // the file or folder actually read
+  std::vector<std::string> notes;  // for the user: which model was taken, what else is there
 };
 Result<MapInput> ReadMapInput(const std::filesystem::path& path);
 
@@ -54,7 +54,8 @@ struct ProjectInputs {
 };
 
 struct NewProjectReport {
-  ProjectData project;  // unregistered; inputs stored relative to the project file (project_paths.hpp)
+  ProjectData
+      project;  // unregistered; inputs stored relative to the project file (project_paths.hpp)
   std::size_t cad_elements = 0, cad_triangles = 0;
   int images_checked = 0;
   std::vector<std::string> notes;
@@ -63,7 +64,8 @@ struct NewProjectReport {
 // Loads and checks every input (the model loads and has elements with triangles; the map reads
 // and is usable; every keyframe's image is there with its camera's size) and returns the
 // unregistered project that `project_file` will hold. Writes nothing.
-Result<NewProjectReport> MakeNewProject(const ProjectInputs& inputs, const std::filesystem::path& project_file,
+Result<NewProjectReport> MakeNewProject(const ProjectInputs& inputs,
+                                        const std::filesystem::path& project_file,
                                         const InputCheckOptions& options = {});
 
 // An input of a project that is not where it says.
@@ -73,7 +75,8 @@ struct MissingInput {
   std::string Describe() const { return input + " " + path; }
 };
 // The inputs of a project that are not where it says; empty when all are there.
-std::vector<MissingInput> MissingInputs(const ProjectData& project, const std::filesystem::path& project_file);
+std::vector<MissingInput> MissingInputs(const ProjectData& project,
+                                        const std::filesystem::path& project_file);
 
 struct RelinkInputs {
   std::filesystem::path model;       // empty = keep
@@ -84,7 +87,9 @@ struct RelinkInputs {
 // (when the project has one; else its element count is all there is to check) and, for images,
 // CheckImagesAgainstMap. Changes `project` only when every given input passes. Returns what was
 // relinked, for the user.
-Result<std::vector<std::string>> RelinkProject(ProjectData& project, const std::filesystem::path& project_file,
-                                               const RelinkInputs& inputs, const InputCheckOptions& options = {});
+Result<std::vector<std::string>> RelinkProject(ProjectData& project,
+                                               const std::filesystem::path& project_file,
+                                               const RelinkInputs& inputs,
+                                               const InputCheckOptions& options = {});
 
 }  // namespace plumbline

@@ -20,9 +20,10 @@
 namespace plumbline {
 
 struct CornerSnapOptions {
-  int half_window_px = 5;        // cornerSubPix's winSize: an 11 x 11 window
+  int half_window_px = 5;  // cornerSubPix's winSize: an 11 x 11 window
   double max_shift_px = 4;
-  double blur_sigma_px = 0;      // optional Gaussian pre-blur for cornerSubPix       // a snap further than this is refused
+  double blur_sigma_px = 0;  // optional Gaussian pre-blur for cornerSubPix       // a snap further
+                             // than this is refused
   // The structure tensor's smaller eigenvalue, per pixel of the window, over (grey level)^2: below
   // this the window holds an edge or nothing, not a corner.
   double min_corner_strength = 20;
@@ -40,7 +41,8 @@ struct CornerSnap {
 };
 
 // `windows`: the detector's windows on this image, or null to use cornerSubPix alone.
-CornerSnap SnapCorner(const GrayImage& image, const Eigen::Vector2d& click, const CornerSnapOptions& options = {},
+CornerSnap SnapCorner(const GrayImage& image, const Eigen::Vector2d& click,
+                      const CornerSnapOptions& options = {},
                       const std::vector<DetectedWindow>* windows = nullptr);
 
 }  // namespace plumbline

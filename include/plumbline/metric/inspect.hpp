@@ -44,13 +44,13 @@ struct InspectOptions {
 struct WindowInspection {
   std::string element, guid;
   bool measured = false;
-  std::string reason;  // why not measured
+  std::string reason;          // why not measured
   std::int64_t keyframe = -1;  // the best view measured
   std::string image;
   std::vector<std::int64_t> keyframes;  // every view measured
   double design_width_m = 0, design_height_m = 0;
   double measured_width_m = 0, measured_height_m = 0;
-  double sigma_width_m = 0, sigma_height_m = 0;  // one sigma of the mean
+  double sigma_width_m = 0, sigma_height_m = 0;          // one sigma of the mean
   double deviation_width_m = 0, deviation_height_m = 0;  // measured - design
   bool flagged = false;
   std::array<Eigen::Vector2d, 4> corners_px{};  // detected in the best view, TL TR BR BL
@@ -79,14 +79,16 @@ struct InspectionCheck {
   int seen_whole = 0;           // windows the truth says some keyframe shows whole
   int seen_whole_measured = 0;  // of those, measured
   int measured = 0;             // all measured windows
-  int truly_deviating = 0;      // measured windows whose as-built differs from design beyond the tolerance
-  int correct_flags = 0;        // measured windows whose flag agrees with the truth
+  int truly_deviating =
+      0;  // measured windows whose as-built differs from design beyond the tolerance
+  int correct_flags = 0;  // measured windows whose flag agrees with the truth
   int false_flags = 0, missed_flags = 0;
   double max_abs_width_error_m = 0, max_abs_height_error_m = 0;  // measured - as-built
   double rms_width_error_m = 0, rms_height_error_m = 0;
   std::vector<std::string> missed;  // seen whole in truth but not measured
 };
-InspectionCheck CheckInspection(const InspectionReport& report, const std::vector<InspectionTruth>& truth);
+InspectionCheck CheckInspection(const InspectionReport& report,
+                                const std::vector<InspectionTruth>& truth);
 
 // inspection.json ({"windows": [...]} with the contract keys, plus "tolerance_m", "summary") and
 // inspection.csv, written into `dir` (created), each file atomically.

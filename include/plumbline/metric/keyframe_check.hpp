@@ -32,8 +32,8 @@
 namespace plumbline {
 
 struct KeyframeCheckOptions {
-  int min_windows = 2;              // windows shown whole for the window test to decide
-  double min_window_agreement = 0.5;  // agreeing / shown below this: excluded
+  int min_windows = 2;                  // windows shown whole for the window test to decide
+  double min_window_agreement = 0.5;    // agreeing / shown below this: excluded
   double match_centre_fraction = 0.25;  // as InspectOptions
   double match_area_ratio = 1.8;
   double point_distance_m = 0.10;   // a map point this close to a CAD surface is on the model
@@ -61,16 +61,19 @@ struct KeyframeCheckOptions {
 };
 
 struct KeyframeCheckReport {
-  std::vector<KeyframeCheck> keyframes;  // one per keyframe, map order (ProjectData::keyframe_checks)
+  std::vector<KeyframeCheck>
+      keyframes;  // one per keyframe, map order (ProjectData::keyframe_checks)
   int agrees = 0, undecided = 0, excluded = 0;
   int pairs_compared = 0, pairs_agreeing = 0, pairs_disagreeing = 0;  // the views test
-  double median_step_m = 0;                // between consecutive keyframes, CAD frame
-  std::vector<int> run;                    // per keyframe, its run of the flight (views test)
-  std::vector<int> trusted_agreements;     // per keyframe, agreeing pairs with trusted runs but its own
-  std::string error;  // an image that could not be read; keyframes is then empty
+  double median_step_m = 0;  // between consecutive keyframes, CAD frame
+  std::vector<int> run;      // per keyframe, its run of the flight (views test)
+  std::vector<int>
+      trusted_agreements;  // per keyframe, agreeing pairs with trusted runs but its own
+  std::string error;       // an image that could not be read; keyframes is then empty
 };
 
 // Checks every keyframe of `db` (registered); reads every keyframe's image.
-KeyframeCheckReport CheckKeyframes(const SpatialDatabase& db, const KeyframeCheckOptions& options = {});
+KeyframeCheckReport CheckKeyframes(const SpatialDatabase& db,
+                                   const KeyframeCheckOptions& options = {});
 
 }  // namespace plumbline

@@ -24,8 +24,10 @@
 namespace plumbline {
 
 struct RelocaliseOptions {
-  int keyframes_per_run = 3;   // keyframes of a run whose detections seed hypotheses (most detections first)
-  double max_pose_rms_px = 10;  // a detection-to-CAD-window pose must reproject its corners this well
+  int keyframes_per_run =
+      3;  // keyframes of a run whose detections seed hypotheses (most detections first)
+  double max_pose_rms_px =
+      10;  // a detection-to-CAD-window pose must reproject its corners this well
   // Placements verified by the full check: the best distinct ones within score_margin of the best.
   int candidates = 6;
   double score_margin = 3;
@@ -46,7 +48,7 @@ struct RunRelocalisation {
   std::vector<std::int64_t> keyframes;  // the run
   bool relocalised = false;
   int hypotheses = 0;
-  double score = 0, runner_up = 0;      // windows explained minus unexplained, over the run
+  double score = 0, runner_up = 0;  // windows explained minus unexplained, over the run
   std::string reason;
 };
 
@@ -59,8 +61,9 @@ struct RelocaliseReport {
 // Tries every excluded run of `checked` (CheckKeyframes of `project`); a run that is relocalised
 // gets its keyframes' cam_from_cad and its own points' CAD positions moved in `project`, and its
 // checks replaced (state "relocalised"). `db` is the project as checked.
-RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db, const KeyframeCheckReport& checked,
-                                        ProjectData& project, const RelocaliseOptions& options = {});
+RelocaliseReport RelocaliseExcludedRuns(const SpatialDatabase& db,
+                                        const KeyframeCheckReport& checked, ProjectData& project,
+                                        const RelocaliseOptions& options = {});
 
 // What follows every registration (the CLI's register, the window's wizard): `project` (registered,
 // images_dir usable as it is) checked with `check` (trusted: the clicked keyframe and its
@@ -87,7 +90,8 @@ struct ModelCheckReport {
   RegistrationReport registration;
   std::string error;
 };
-ModelCheckReport CheckAgainstModel(ProjectData& project, const CadModel& cad, const KeyframeCheckOptions& check,
+ModelCheckReport CheckAgainstModel(ProjectData& project, const CadModel& cad,
+                                   const KeyframeCheckOptions& check,
                                    const RegistrationAgain& again = {});
 
 }  // namespace plumbline

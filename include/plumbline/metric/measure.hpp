@@ -33,7 +33,7 @@ struct Measurement {
   std::string method;
   double distance_m = 0, sigma_m = 0;
   Eigen::Vector3d from_in_cad = Eigen::Vector3d::Zero(), to_in_cad = Eigen::Vector3d::Zero();
-  std::string element;     // the element whose plane was used
+  std::string element;       // the element whose plane was used
   std::string plane_source;  // "fitted plane" or "CAD face"
 };
 

@@ -11,9 +11,9 @@ namespace plumbline {
 
 // `image` is keyframe `keyframe_index`'s image. Fails when no window is detected, or when the
 // nearest detected window is not a window element of the model.
-Measurement MeasurePaper(const SpatialDatabase& db, std::size_t keyframe_index, const GrayImage& image,
-                         const Eigen::Vector2d& from_px, const Eigen::Vector2d& to_px,
-                         const MeasureOptions& options = {},
+Measurement MeasurePaper(const SpatialDatabase& db, std::size_t keyframe_index,
+                         const GrayImage& image, const Eigen::Vector2d& from_px,
+                         const Eigen::Vector2d& to_px, const MeasureOptions& options = {},
                          const WindowDetectorOptions& detector = {});
 
 }  // namespace plumbline

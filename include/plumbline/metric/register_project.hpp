@@ -49,8 +49,9 @@ struct RegisterProjectReport {
 // the keyframe checks and (fit_planes) the planes; the previous registration's planes are
 // cleared. On failure (report.registration.success false, its message says why) the project is
 // unchanged.
-RegisterProjectReport RegisterProject(ProjectData& project, const CadModel& cad, const RayCaster& scene,
-                                      const RegistrationClicks& clicks, const std::filesystem::path& images_dir,
+RegisterProjectReport RegisterProject(ProjectData& project, const CadModel& cad,
+                                      const RayCaster& scene, const RegistrationClicks& clicks,
+                                      const std::filesystem::path& images_dir,
                                       const RegisterProjectOptions& options = {});
 
 }  // namespace plumbline

@@ -17,8 +17,8 @@ namespace plumbline {
 struct WindowDetectorOptions {
   double min_area_fraction = 0.002;  // of the image area
   double max_area_fraction = 0.5;
-  double approx_epsilon_fraction = 0.02;  // Douglas-Peucker epsilon, of the contour perimeter
-  double min_convexity = 0.9;             // contour area / hull area
+  double approx_epsilon_fraction = 0.02;       // Douglas-Peucker epsilon, of the contour perimeter
+  double min_convexity = 0.9;                  // contour area / hull area
   double max_corner_angle_deviation_deg = 25;  // corners near 90 degrees (in the image)
   // Binarisation ladder: the image is thresholded at every level in [min, max] (grey 0..255) and
   // the outline of each bright component at each level is a candidate frame.
@@ -53,7 +53,8 @@ struct DetectedWindow {
   double width_px = 0;   // mean of the top and bottom edge lengths
 };
 
-std::vector<DetectedWindow> DetectWindows(const GrayImage& image, const WindowDetectorOptions& options = {});
+std::vector<DetectedWindow> DetectWindows(const GrayImage& image,
+                                          const WindowDetectorOptions& options = {});
 
 // The detection that is a CAD window whose outline (TL, TR, BR, BL, distorted pixels) was
 // reprojected into the image: the nearest whose centre is within centre_fraction of the outline's
@@ -62,10 +63,11 @@ std::vector<DetectedWindow> DetectWindows(const GrayImage& image, const WindowDe
 // which the tolerances leave room for; a neighbouring window is a full bay away. Used by inspect,
 // the keyframe check and re-localisation alike.
 const DetectedWindow* MatchOutline(const std::vector<DetectedWindow>& detections,
-                                   const std::array<Eigen::Vector2d, 4>& outline, double centre_fraction,
-                                   double area_ratio);
+                                   const std::array<Eigen::Vector2d, 4>& outline,
+                                   double centre_fraction, double area_ratio);
 // Whether one detected quadrilateral matches the outline by that rule.
-bool OutlineMatches(const std::array<Eigen::Vector2d, 4>& detected, const std::array<Eigen::Vector2d, 4>& outline,
-                    double centre_fraction, double area_ratio);
+bool OutlineMatches(const std::array<Eigen::Vector2d, 4>& detected,
+                    const std::array<Eigen::Vector2d, 4>& outline, double centre_fraction,
+                    double area_ratio);
 
 }  // namespace plumbline

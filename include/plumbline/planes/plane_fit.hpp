@@ -29,10 +29,10 @@ struct PlaneFitOptions {
   double distance_threshold_m = 0.03;  // a point votes for a plane within this distance
   int max_iterations = 1000;           // RANSAC triples per plane (adaptive: fewer when confident)
   double confidence = 0.999;
-  int min_inliers = 100;               // smaller planes (after clustering) are not planes
+  int min_inliers = 100;  // smaller planes (after clustering) are not planes
   int max_planes = 64;
-  double cluster_tolerance_m = 0.5;    // Euclidean clustering of a plane's inliers
-  int threads = 0;                     // 0 = all hardware threads
+  double cluster_tolerance_m = 0.5;  // Euclidean clustering of a plane's inliers
+  int threads = 0;                   // 0 = all hardware threads
   std::uint64_t seed = 1;
 
   // Ok, or an Error naming the field that is out of range and its value.
@@ -40,8 +40,8 @@ struct PlaneFitOptions {
 };
 
 struct PlaneFitReport {
-  std::vector<Plane> planes;    // largest first
-  std::vector<int> point_plane; // per input point: index into planes, or -1 (outlier)
+  std::vector<Plane> planes;     // largest first
+  std::vector<int> point_plane;  // per input point: index into planes, or -1 (outlier)
   int outliers = 0;
   double seconds = 0;
   std::string message;
@@ -55,6 +55,7 @@ struct PlaneFitReport {
 // Non-finite points are outliers. The result depends on the seed only: it is bit-identical for any
 // thread count. Empty, too small or collinear input gives no planes (report.message says why);
 // options out of range throw std::logic_error.
-PlaneFitReport FitPlanes(const std::vector<Eigen::Vector3d>& points, const PlaneFitOptions& options = {});
+PlaneFitReport FitPlanes(const std::vector<Eigen::Vector3d>& points,
+                         const PlaneFitOptions& options = {});
 
 }  // namespace plumbline

@@ -46,8 +46,8 @@ struct ProjectMeasurement {
   std::int64_t keyframe_id = 0;  // a Keyframe::id of the map
   Eigen::Vector2d from_px = Eigen::Vector2d::Zero(), to_px = Eigen::Vector2d::Zero();
   double distance_m = 0, sigma_m = 0;  // one sigma
-  std::string method;   // "plane" or "paper" (metric/measure.hpp)
-  std::string element;  // the CAD element whose plane was used; may be empty
+  std::string method;                  // "plane" or "paper" (metric/measure.hpp)
+  std::string element;                 // the CAD element whose plane was used; may be empty
   std::string created;  // when it was measured, ISO 8601 UTC ("2024-05-01T12:00:00Z")
 };
 
@@ -59,11 +59,11 @@ struct ProjectMeasurement {
 struct KeyframeCheck {
   std::int64_t keyframe_id = 0;
   std::string state;  // "agrees", "undecided" (too little to tell), "excluded" or "relocalised"
-  int windows_expected = 0;   // CAD windows its pose shows whole
-  int windows_agreeing = 0;   // of those, a detected window lies on the projected outline
-  int points = 0;             // map points it observes
-  int points_on_model = 0;    // of those, within the check's distance of a CAD surface
-  std::string reason;         // for the engineer
+  int windows_expected = 0;  // CAD windows its pose shows whole
+  int windows_agreeing = 0;  // of those, a detected window lies on the projected outline
+  int points = 0;            // map points it observes
+  int points_on_model = 0;   // of those, within the check's distance of a CAD surface
+  std::string reason;        // for the engineer
 };
 
 // The registration result kept in the project.
@@ -124,8 +124,9 @@ struct ProjectData {
 
 // A registered project from a map and its registration: the inputs' paths as given, the
 // registration record, and the aligned database (ApplyRegistration).
-ProjectData MakeRegisteredProject(SlamMap map, RegistrationRecord registration, std::string site_dir,
-                                  std::string cad_model, std::string images_dir);
+ProjectData MakeRegisteredProject(SlamMap map, RegistrationRecord registration,
+                                  std::string site_dir, std::string cad_model,
+                                  std::string images_dir);
 
 // Fills keyframe_cam_from_cad (TransformPose of each cam_from_map, metric translation) and
 // point_in_cad (cad_from_map * position, metres) from map and registration.cad_from_map, sets

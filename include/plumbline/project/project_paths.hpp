@@ -9,14 +9,17 @@
 namespace plumbline {
 
 // The string to store for `input` (a file or folder, absolute or relative to the working folder)
-// in a project saved at `project_file`: relative to the project file's folder ("site/cad/model.glb",
+// in a project saved at `project_file`: relative to the project file's folder
+// ("site/cad/model.glb",
 // "../images") when both lie under one folder other than the filesystem root, else absolute.
 // Empty stays empty.
-std::string PortableInputPath(const std::filesystem::path& input, const std::filesystem::path& project_file);
+std::string PortableInputPath(const std::filesystem::path& input,
+                              const std::filesystem::path& project_file);
 
 // A stored input path as a usable one: relative paths are relative to the project file's folder.
 // Empty stays empty.
-std::filesystem::path ResolveInputPath(const std::string& stored, const std::filesystem::path& project_file);
+std::filesystem::path ResolveInputPath(const std::string& stored,
+                                       const std::filesystem::path& project_file);
 
 struct ProjectData;
 // The project's stored inputs (site, model, images, map), read as relative to `from_file`,

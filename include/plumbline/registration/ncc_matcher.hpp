@@ -16,13 +16,13 @@
 namespace plumbline {
 
 struct NccOptions {
-  int patch_radius = 5;             // 11x11 patches, as in the paper
-  double band_px = 4.0;             // half-width of the search band around the epipolar curve
+  int patch_radius = 5;  // 11x11 patches, as in the paper
+  double band_px = 4.0;  // half-width of the search band around the epipolar curve
   // Depth range searched along the click's ray, in map units (0 = from 1e-3 to 1e3 times the
   // baseline). The pipeline narrows it with the depths of map points seen near the click.
   double min_depth = 0, max_depth = 0;
-  double min_score = 0.75;          // weaker best peaks are "no match"
-  double max_second_ratio = 0.92;   // a second peak this close to the best one is "ambiguous"
+  double min_score = 0.75;         // weaker best peaks are "no match"
+  double max_second_ratio = 0.92;  // a second peak this close to the best one is "ambiguous"
   double min_peak_separation_px = 3.0;
   // How many distinct peaks (local maxima at least min_score, min_peak_separation_px apart) to
   // keep in NccMatch::peaks, best first: on a repetitive facade the right one is not always the
@@ -41,11 +41,11 @@ struct NccPeak {
 
 struct NccMatch {
   bool ok = false;
-  std::string message;  // why not, for the user
+  std::string message;                              // why not, for the user
   Eigen::Vector2d pixel = Eigen::Vector2d::Zero();  // in image 1, sub-pixel
-  double score = -1;          // NCC at the best peak (-1..1)
-  double second_score = -1;   // best competing peak outside min_peak_separation_px
-  int candidates = 0;         // pixels evaluated
+  double score = -1;                                // NCC at the best peak (-1..1)
+  double second_score = -1;  // best competing peak outside min_peak_separation_px
+  int candidates = 0;        // pixels evaluated
   // The distinct peaks scoring at least min_score, best first (pixel and score of peaks[0] are
   // the fields above); filled whether or not the best one is ambiguous.
   std::vector<NccPeak> peaks;

@@ -26,10 +26,10 @@ struct PoseFromFourOptions {
 
 struct PoseFromFourReport {
   bool success = false;
-  std::string message;            // why it failed, for the user
-  Rigid3d cam_from_cad;           // refined
-  int p3p_solutions = 0;          // hypotheses considered (all triplets)
-  double fourth_point_error_px = 0;  // of the chosen hypothesis, before refinement
+  std::string message;                   // why it failed, for the user
+  Rigid3d cam_from_cad;                  // refined
+  int p3p_solutions = 0;                 // hypotheses considered (all triplets)
+  double fourth_point_error_px = 0;      // of the chosen hypothesis, before refinement
   std::array<double, 4> residuals_px{};  // after refinement
   double rms_px = 0;
 };

@@ -22,8 +22,8 @@
 namespace plumbline {
 
 struct RefineOptions {
-  int outer_iterations = 6;       // correspondence updates
-  int max_points = 15000;         // map points used (a fixed-seed random subset beyond this)
+  int outer_iterations = 6;  // correspondence updates
+  int max_points = 15000;    // map points used (a fixed-seed random subset beyond this)
   std::uint64_t seed = 1;
   double initial_gate_m = 2.0;    // correspondences farther than the gate are ignored; the gate
   double final_gate_m = 0.15;     // shrinks geometrically from initial to final
@@ -48,8 +48,8 @@ struct RefineOptions {
 };
 
 struct RefineInput {
-  const Camera* camera = nullptr;   // keyframe 0's
-  const Camera* camera1 = nullptr;  // keyframe 1's; null = the same as keyframe 0's
+  const Camera* camera = nullptr;    // keyframe 0's
+  const Camera* camera1 = nullptr;   // keyframe 1's; null = the same as keyframe 0's
   const RayCaster* scene = nullptr;  // the CAD model
   std::vector<Eigen::Vector3d> points_in_map;
   // Optional, index-aligned: each point's depth in its reference keyframe (map units). Monocular
@@ -69,15 +69,15 @@ struct RefineReport {
   std::string message;
   Sim3d cad_from_map;
   int points_used = 0;
-  int inliers = 0;                    // within 3 sigma of a surface at the end
+  int inliers = 0;  // within 3 sigma of a surface at the end
   double median_surface_distance_m = 0;
   double rms_inlier_distance_m = 0;
   double click_rms_px_keyframe0 = 0, click_rms_px_keyframe1 = 0;
   // One-sigma uncertainties from the Ceres covariance at the solution.
   double scale_sigma_rel = 0, rotation_sigma_deg = 0, translation_sigma_m = 0;
   int outer_iterations = 0;
-  int scale_starts = 0;           // starts tried
-  double chosen_scale_factor = 1; // of the start that won, relative to the initial scale
+  int scale_starts = 0;            // starts tried
+  double chosen_scale_factor = 1;  // of the start that won, relative to the initial scale
 };
 
 RefineReport RefineCadFromMap(const RefineInput& input, const Sim3d& initial_cad_from_map,

@@ -63,8 +63,8 @@ struct RegistrationOptions {
 
 struct RegistrationInput {
   const SlamMap* map = nullptr;
-  const RayCaster* cad = nullptr;           // the CAD model's BVH (its model() is the CAD model)
-  std::filesystem::path images_dir;         // keyframe image names are relative to it
+  const RayCaster* cad = nullptr;    // the CAD model's BVH (its model() is the CAD model)
+  std::filesystem::path images_dir;  // keyframe image names are relative to it
   RegistrationClicks clicks;
 };
 
@@ -90,7 +90,8 @@ struct RegistrationReport {
 
 // Runs the pipeline. Expected failures (bad clicks, no match, degenerate geometry, unreadable
 // image) come back as success = false with a message; nothing is written anywhere.
-RegistrationReport RegisterMap(const RegistrationInput& input, const RegistrationOptions& options = {});
+RegistrationReport RegisterMap(const RegistrationInput& input,
+                               const RegistrationOptions& options = {});
 
 // The report as JSON, the shape `plumbline register` prints and a project keeps
 // (RegistrationRecord::report_json): method, cad_from_map(s), keyframes, timings, residuals and,

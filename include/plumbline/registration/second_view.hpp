@@ -30,8 +30,8 @@
 namespace plumbline {
 
 struct SecondViewOptions {
-  int max_candidates = 4;        // keyframes tried
-  int min_shared_points = 8;     // fewer shared map points: not a candidate (when any has more)
+  int max_candidates = 4;     // keyframes tried
+  int min_shared_points = 8;  // fewer shared map points: not a candidate (when any has more)
   // Baseline over the median depth of the clicked keyframe's points: below, depth is poorly fixed;
   // above, the view has changed too much for an 11x11 patch.
   double min_baseline_ratio = 0.02, max_baseline_ratio = 1.0;
@@ -43,9 +43,9 @@ struct SecondViewOptions {
 struct SecondViewCandidate {
   std::int64_t keyframe = 0;
   int shared_points = 0;
-  double baseline_ratio = 0;  // baseline / median depth of the clicked keyframe's points
-  int combinations = 0;       // peak combinations triangulated
-  bool consistent = false;    // some combination forms the CAD quadrilateral
+  double baseline_ratio = 0;     // baseline / median depth of the clicked keyframe's points
+  int combinations = 0;          // peak combinations triangulated
+  bool consistent = false;       // some combination forms the CAD quadrilateral
   double quad_residual_rel = 0;  // of its best consistent combination
   int support = 0;               // other candidates whose solutions agree with it
   std::string message;           // why it failed, when it did
@@ -73,10 +73,10 @@ struct SecondViewChoice {
   bool ok = false;
   std::string message;
   std::vector<SecondViewCandidate> candidates;
-  std::size_t chosen = 0;                     // index into candidates when ok
-  std::array<NccMatch, 4> matches;            // in the chosen keyframe; pixel = the peak used
-  std::array<Triangulated, 4> triangulated;   // map frame
-  std::array<int, 4> peak_used{};             // index into matches[i].peaks; 0 = the best peak
+  std::size_t chosen = 0;                    // index into candidates when ok
+  std::array<NccMatch, 4> matches;           // in the chosen keyframe; pixel = the peak used
+  std::array<Triangulated, 4> triangulated;  // map frame
+  std::array<int, 4> peak_used{};            // index into matches[i].peaks; 0 = the best peak
 };
 
 SecondViewChoice ChooseSecondView(const SecondViewInput& input, const SecondViewOptions& options,

@@ -18,7 +18,7 @@ namespace plumbline {
 
 struct Keyframe {
   std::int64_t id = 0;
-  std::string image;       // image file name or path relative to the map's image folder; may be empty
+  std::string image;  // image file name or path relative to the map's image folder; may be empty
   double timestamp = 0.0;  // seconds
   int camera_id = 0;
   Rigid3d cam_from_world;

@@ -38,7 +38,8 @@ class KdTree {
   };
   int Build(int begin, int end);
   void NearestIn(int node, const Eigen::Vector3d& q, Neighbour& best, double& best_sq) const;
-  void RadiusIn(int node, const Eigen::Vector3d& q, double r_sq, double r, std::vector<int>& out) const;
+  void RadiusIn(int node, const Eigen::Vector3d& q, double r_sq, double r,
+                std::vector<int>& out) const;
 
   std::vector<Eigen::Vector3d> points_;
   std::vector<int> order_;

@@ -40,7 +40,7 @@ struct RankedView {
   double visible_fraction = 0;  // of the face samples: inside the image and unoccluded
   bool whole = false;           // all four corners and every sample visible
   double pixels_per_metre = 0;
-  double viewing_angle_deg = 0; // between the view ray and the face normal
+  double viewing_angle_deg = 0;  // between the view ray and the face normal
 };
 
 // The element's outward face as a rectangle: corners TL, TR, BR, BL seen from outside, normal.
@@ -81,9 +81,9 @@ ElementFace OutwardFace(const CadModel& cad, int element, const Eigen::Vector3d&
 ElementFace OutwardFace(const CadModel& cad, int element);
 // The same, with the database's cached model centre (no pass over the whole model).
 ElementFace OutwardFace(const SpatialDatabase& db, int element);
-std::vector<RankedView> RankViews(const SpatialDatabase& db, int element, const QueryOptions& options,
-                                 bool* exhaustive = nullptr);
-std::vector<RankedView> RankViews(const SpatialDatabase& db, const ElementFace& face, const QueryOptions& options,
-                                 bool* exhaustive = nullptr);
+std::vector<RankedView> RankViews(const SpatialDatabase& db, int element,
+                                  const QueryOptions& options, bool* exhaustive = nullptr);
+std::vector<RankedView> RankViews(const SpatialDatabase& db, const ElementFace& face,
+                                  const QueryOptions& options, bool* exhaustive = nullptr);
 
 }  // namespace plumbline

@@ -36,13 +36,17 @@ class SpatialDatabase {
   const Camera& CameraOf(std::size_t keyframe_index) const;
   // How far (pixels) the lens moves a point at the image border from its pinhole projection, plus
   // a margin: the pinhole culling of click-to-query widens the image by this much.
-  double DistortionSlackPx(std::size_t keyframe_index) const { return slack_px_[camera_index_[keyframe_index]]; }
+  double DistortionSlackPx(std::size_t keyframe_index) const {
+    return slack_px_[camera_index_[keyframe_index]];
+  }
   // cam_from_cad of keyframe k as a matrix and its centre, precomputed for the per-query loops.
   struct KeyframeGeometry {
     Eigen::Matrix3d R;
     Eigen::Vector3d t, centre;
   };
-  const KeyframeGeometry& Geometry(std::size_t keyframe_index) const { return geometry_[keyframe_index]; }
+  const KeyframeGeometry& Geometry(std::size_t keyframe_index) const {
+    return geometry_[keyframe_index];
+  }
   // Whether the keyframe check excluded it (its pose disagrees with the model): it is in no
   // ranked view, so queries, inspection and texturing leave it out.
   bool Excluded(std::size_t keyframe_index) const { return excluded_[keyframe_index]; }
@@ -60,7 +64,8 @@ class SpatialDatabase {
   std::vector<double> slack_px_;  // per camera
   std::filesystem::path images_dir_;
   std::vector<bool> excluded_;
-  Eigen::Vector3d model_centre_ = Eigen::Vector3d::Zero();  // resolved against the project file's folder
+  Eigen::Vector3d model_centre_ =
+      Eigen::Vector3d::Zero();  // resolved against the project file's folder
 };
 
 }  // namespace plumbline

@@ -66,7 +66,8 @@ void Finish(CadElement& e);
 // A flat ground quad of half-size `half_m` at height y, centred on (cx, cz).
 CadElement MakeGround(double cx, double cz, double y, double half_m);
 // The four sides of an axis-aligned footprint x in [x0, x1], z in [z0, z1], ground at y0.
-std::vector<Facade> MakeFacades(double x0, double x1, double z0, double z1, double y0, double height);
+std::vector<Facade> MakeFacades(double x0, double x1, double z0, double z1, double y0,
+                                double height);
 // IFC-style 22-character GlobalId derived deterministically from a seed and a label.
 std::string MakeGlobalId(std::uint64_t seed, const std::string& label);
 }  // namespace synth_detail

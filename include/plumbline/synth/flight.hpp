@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "plumbline/geometry/rigid3.hpp"
-#include "plumbline/synth/building.hpp"
 #include "plumbline/inputs/site_config.hpp"
+#include "plumbline/synth/building.hpp"
 
 namespace plumbline {
 

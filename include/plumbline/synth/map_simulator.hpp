@@ -10,18 +10,18 @@
 #include <vector>
 
 #include "plumbline/cad/ray_caster.hpp"
+#include "plumbline/inputs/site_config.hpp"
 #include "plumbline/slam/slam_map.hpp"
 #include "plumbline/synth/renderer.hpp"
-#include "plumbline/inputs/site_config.hpp"
 
 namespace plumbline {
 
 struct SimulatedMap {
-  SlamMap map;                                  // map frame (keyframe 0 = identity, map units)
-  std::vector<Eigen::Vector3d> points_in_cad;   // true position of map.points[i], CAD frame
-  std::vector<double> reference_depth_m;        // depth of the point in its reference keyframe
-  Sim3d cad_from_map;                           // the truth the registration must recover
-  std::vector<Rigid3d> true_cam_from_cad;       // per keyframe
+  SlamMap map;                                 // map frame (keyframe 0 = identity, map units)
+  std::vector<Eigen::Vector3d> points_in_cad;  // true position of map.points[i], CAD frame
+  std::vector<double> reference_depth_m;       // depth of the point in its reference keyframe
+  Sim3d cad_from_map;                          // the truth the registration must recover
+  std::vector<Rigid3d> true_cam_from_cad;      // per keyframe
 };
 
 class MapSimulator {

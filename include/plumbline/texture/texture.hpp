@@ -8,7 +8,8 @@
 //    between views are blended with multi-band blending (cv::detail::MultiBandBlender).
 //  - "paper": the paper's approach, every 10th keyframe seeing the plane stitched by cv::Stitcher
 //    (SCANS mode) and the mosaic mapped onto the plane rectangle by a homography fitted to feature
-//    matches between the mosaic and the stitched keyframes, whose pixels the poses put on the plane.
+//    matches between the mosaic and the stitched keyframes, whose pixels the poses put on the
+//    plane.
 //
 // Like a Ceres solve: Options in, a Report out (success, per-plane counts, timing, a message); a
 // progress callback lets a window show a bar while this runs on a worker thread.
@@ -30,8 +31,8 @@ enum class TextureMethod { kOrtho, kPaper };
 const char* TextureMethodName(TextureMethod method);
 bool ParseTextureMethod(const std::string& name, TextureMethod* method);
 
-// Called from the calling thread as work progresses: stage ("planes", "align", "ortho", "stitch", "windows", "atlas"),
-// items done, items in the stage.
+// Called from the calling thread as work progresses: stage ("planes", "align", "ortho", "stitch",
+// "windows", "atlas"), items done, items in the stage.
 using TextureProgressFn = std::function<void(const std::string& stage, int done, int total)>;
 
 struct TextureOptions {
@@ -56,7 +57,7 @@ struct TextureOptions {
   // A texel hidden from every view by a CAD element standing at most this far proud of the plane
   // (a slab edge, a column without a fitted plane) shows that element's front face; 0 = a hole.
   double proud_reach_m = 0.6;
-  int blend_bands = 5;             // multi-band levels (blur of 2^bands texels); 0 = hard seams
+  int blend_bands = 5;  // multi-band levels (blur of 2^bands texels); 0 = hard seams
   // Each texel is the mean of texel_samples^2 bilinear samples over its square (a box prefilter);
   // 1 = one bilinear sample at its centre. On the paper site 2 gains 0.04 dB for 30% more time
   // (docs/texture.md): the keyframes' pixels are already about a texel, so the default is 1.
@@ -77,7 +78,7 @@ struct TextureOptions {
   // (right, down, left, up) and, up to this many in all, its next most-overlapping views (farther
   // away, larger angles: 5 and 8 measured worse than 3 on the paper site, docs/texture.md).
   int align_partners = 3;
-  int align_patches_per_pair = 2;  // 1 measured worse, 3 no better
+  int align_patches_per_pair = 2;        // 1 measured worse, 3 no better
   double align_max_view_angle_deg = 60;  // obliquer views are too blurred on the facade to measure
   // Also roll and scale per keyframe (4 parameters, not 2). Fits the pair measurements better
   // (residual 0.02 instead of 0.19 px) but scored 0.2 dB lower on the paper site: off by default.
@@ -87,10 +88,10 @@ struct TextureOptions {
   std::int64_t image_cache_bytes = std::int64_t{2} << 30;
 
   // Paper.
-  int paper_stride = 10;                // every n-th keyframe of the plane (paper section 5.6)
-  double paper_min_visible = 0.25;      // fraction of the plane a keyframe must see to count
-  double paper_confidence = 0.3;        // cv::Stitcher pano confidence threshold (its default: 1)
-  double paper_compose_megapix = -1;    // cv::Stitcher compositing resolution; -1 = full size
+  int paper_stride = 10;              // every n-th keyframe of the plane (paper section 5.6)
+  double paper_min_visible = 0.25;    // fraction of the plane a keyframe must see to count
+  double paper_confidence = 0.3;      // cv::Stitcher pano confidence threshold (its default: 1)
+  double paper_compose_megapix = -1;  // cv::Stitcher compositing resolution; -1 = full size
 
   // Window openings (ortho): each CAD window on a textured wall plane whose glass the CAD has is
   // found as built in the wall's texture (the frame's outer edges, searched this far around the
@@ -133,13 +134,15 @@ struct ViewAlignmentReport {
   int pairs_used = 0;        // keyframe pairs with at least one accepted patch
   int patches_measured = 0;  // patch measurements that converged (last pass)
   int patches_used = 0;      // of those, kept by the robust solve
-  double median_shift_px = 0, max_shift_px = 0;  // |correction| at the principal point, aligned views
-  double residual_rms_px = 0;                    // kept measurements after the solve, image pixels
+  double median_shift_px = 0,
+         max_shift_px = 0;     // |correction| at the principal point, aligned views
+  double residual_rms_px = 0;  // kept measurements after the solve, image pixels
   double seconds = 0;
   struct View {
     int keyframe = -1;
-    double dx_px = 0, dy_px = 0;       // correction at the principal point
-    double scale_px = 0, roll_px = 0;  // similarity part (align_similarity): px at unit normalised radius
+    double dx_px = 0, dy_px = 0;  // correction at the principal point
+    double scale_px = 0,
+           roll_px = 0;  // similarity part (align_similarity): px at unit normalised radius
   };
   std::vector<View> views;  // the aligned keyframes
 };
@@ -162,8 +165,8 @@ struct TextureReport {
 // One textured plane: where its chart lies in the atlas.
 struct TexturedPlane {
   TexturePlane plane;
-  int atlas_x = 0, atlas_y = 0;      // chart top-left in the atlas, pixels
-  int width_px = 0, height_px = 0;   // chart size: texel (i, j) covers plane x in [i, i+1) * texel
+  int atlas_x = 0, atlas_y = 0;     // chart top-left in the atlas, pixels
+  int width_px = 0, height_px = 0;  // chart size: texel (i, j) covers plane x in [i, i+1) * texel
   // Texture coordinates (glTF convention: origin at the atlas' top-left, v downwards) of the
   // rectangle's corners, in CornersInCad() order, at the chart's outer texel edges.
   std::array<Eigen::Vector2d, 4> uv;

@@ -1,6 +1,7 @@
 // Writes a TexturedModel as glTF 2.0 binary (.glb: the atlas embedded as PNG) or as Wavefront
-// OBJ + MTL + PNG. Both put one mesh per plane (named "plane_<index into ProjectData::planes>"), one
-// material with the atlas as its base-colour / diffuse texture, CAD-frame metres (+Y up, as glTF).
+// OBJ + MTL + PNG. Both put one mesh per plane (named "plane_<index into ProjectData::planes>"),
+// one material with the atlas as its base-colour / diffuse texture, CAD-frame metres (+Y up, as
+// glTF).
 #pragma once
 
 #include <filesystem>

@@ -32,8 +32,9 @@ struct TexturePlane {
   Rigid3d cad_from_plane;
   Eigen::Vector3d outward_normal = Eigen::Vector3d::UnitZ();  // CAD frame, towards the cameras
   double width_m = 0, height_m = 0;
-  std::vector<int> elements;  // CAD elements with faces on the plane (indices into CadModel::elements)
-  double face_area_m2 = 0;    // area of those faces
+  std::vector<int>
+      elements;  // CAD elements with faces on the plane (indices into CadModel::elements)
+  double face_area_m2 = 0;  // area of those faces
   // Keyframes (indices into map.keyframes) whose view of the rectangle passed the frustum test,
   // in capture order: the only views texturing looks at.
   std::vector<int> keyframes;
@@ -95,6 +96,7 @@ struct RegionOptions {
 // largest seen area first. Errors (user input): a project without fitted
 // planes, a region entry that names no element, a region whose elements lie on no fitted plane,
 // and no plane seen by any keyframe.
-Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db, const RegionOptions& options = {});
+Result<std::vector<TexturePlane>> FindTexturePlanes(const SpatialDatabase& db,
+                                                    const RegionOptions& options = {});
 
 }  // namespace plumbline

@@ -22,7 +22,7 @@ struct Error {
 template <class T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : v_(std::move(value)) {}  // NOLINT: implicit by design
+  Result(T value) : v_(std::move(value)) {}      // NOLINT: implicit by design
   Result(Error error) : v_(std::move(error)) {}  // NOLINT
 
   bool ok() const { return std::holds_alternative<T>(v_); }
@@ -44,7 +44,8 @@ class [[nodiscard]] Result {
 
  private:
   T& checked() {
-    if (!ok()) throw std::logic_error("Result::value() called on an error: " + std::get<Error>(v_).message);
+    if (!ok())
+      throw std::logic_error("Result::value() called on an error: " + std::get<Error>(v_).message);
     return std::get<T>(v_);
   }
   std::variant<T, Error> v_;
@@ -67,8 +68,8 @@ namespace detail {
 }  // namespace plumbline
 
 // Precondition check for programmer errors; throws std::logic_error with file:line.
-#define PLUMBLINE_CHECK(cond, ...)                                                   \
-  do {                                                                               \
-    if (!(cond)) ::plumbline::detail::CheckFailed(__FILE__, __LINE__, #cond,         \
-                                                  ::std::string{__VA_ARGS__});       \
+#define PLUMBLINE_CHECK(cond, ...)                                                             \
+  do {                                                                                         \
+    if (!(cond))                                                                               \
+      ::plumbline::detail::CheckFailed(__FILE__, __LINE__, #cond, ::std::string{__VA_ARGS__}); \
   } while (0)
