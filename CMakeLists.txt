@@ -43,6 +43,7 @@ add_subdirectory(src/util)
 add_subdirectory(src/geometry)
 add_subdirectory(src/image)
 add_subdirectory(src/cad)
+add_subdirectory(src/bcf)
 add_subdirectory(src/slam)
 add_subdirectory(src/inputs)
 add_subdirectory(src/synth)
@@ -53,15 +54,17 @@ add_subdirectory(src/spatial)
 add_subdirectory(src/texture)
 add_subdirectory(src/metric)
 add_subdirectory(src/eval)
+add_subdirectory(src/report)
 add_subdirectory(src/cli)
 add_subdirectory(src/app)
 
 # The layering, as built: docs/data-model.md, tests/style (module_graph.cmake).
 include(scripts/module_graph.cmake)
 plumbline_write_module_graph(
-  plumbline_util plumbline_geometry plumbline_image plumbline_cad plumbline_slam plumbline_inputs
+  plumbline_util plumbline_geometry plumbline_image plumbline_cad plumbline_bcf plumbline_slam plumbline_inputs
   plumbline_synth plumbline_registration plumbline_project plumbline_planes plumbline_spatial
-  plumbline_texture plumbline_metric plumbline_eval plumbline plumbline_app_core plumbline-app)
+  plumbline_texture plumbline_metric plumbline_eval plumbline_report plumbline plumbline_app_core
+  plumbline-app)
 
 if(PLUMBLINE_BUILD_TESTS)
   enable_testing()

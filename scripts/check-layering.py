@@ -16,13 +16,13 @@ LAYERS = [
     ["plumbline_util"],
     ["plumbline_geometry"],
     ["plumbline_image"],
-    ["plumbline_cad", "plumbline_slam"],
+    ["plumbline_cad", "plumbline_bcf", "plumbline_slam"],
     ["plumbline_project"],
     ["plumbline_inputs"],
     ["plumbline_registration", "plumbline_planes"],
     ["plumbline_spatial"],
     ["plumbline_texture", "plumbline_metric", "plumbline_synth"],
-    ["plumbline_eval", "plumbline_app_core"],
+    ["plumbline_eval", "plumbline_report", "plumbline_app_core"],
     ["plumbline", "plumbline-app"],
 ]
 EVALUATION = {"plumbline_synth", "plumbline_eval"}

@@ -10,6 +10,7 @@ PACKAGES=(
   xvfb xauth libgl1-mesa-dri
   colmap ccache
   python3 clang-format
+  libzip-dev libpugixml-dev libxml2-utils
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

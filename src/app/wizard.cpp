@@ -6,12 +6,10 @@
 #include "plumbline/cad/cad_io.hpp"
 #include "plumbline/inputs/project_inputs.hpp"
 #include "plumbline/inputs/site.hpp"
-#include "plumbline/metric/keyframe_relocalise.hpp"
 #include "plumbline/metric/measure.hpp"
 #include "plumbline/metric/register_project.hpp"
 #include "plumbline/project/project_paths.hpp"
 #include "plumbline/slam/map_io.hpp"
-#include "plumbline/spatial/project_planes.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
 
 namespace plumbline::app {

@@ -16,6 +16,7 @@ int RunEval(int argc, char** argv);
 int RunTexture(int argc, char** argv);
 int RunEvalTexture(int argc, char** argv);  // plumbline eval texture ...
 int RunInspect(int argc, char** argv);
+int RunReport(int argc, char** argv);
 int RunNew(int argc, char** argv);
 int RunRelink(int argc, char** argv);
 int RunMap(int argc, char** argv);

@@ -39,6 +39,8 @@ commands:
                           the paper's experiment (Tables 1-3, Figure 6) on a site with ground truth
   inspect PROJECT [--out DIR] [--tolerance M] [--truth SITE_DIR]
                           every window measured in its best views against the design
+  report PROJECT --out DIR [--formats bcf,html,csv] [--tolerance M] [--bcf-version 2.1|3.0]
+                          the findings as BCF topics (photo, camera, IfcGuid), HTML and CSV
   texture PROJECT --out FILE.glb|FILE.obj [--method ortho|paper] [--region ...] [--texel-size M]
                           the photo-textured as-built model of the region's facade planes
   eval clicks SITE_DIR --image NAME --out FILE
@@ -79,6 +81,7 @@ int main(int argc, char** argv) {
       return plumbline::cli::RunEvalClicks(argc, argv);
     if (command == "eval") return plumbline::cli::RunEval(argc, argv);
     if (command == "inspect") return plumbline::cli::RunInspect(argc, argv);
+    if (command == "report") return plumbline::cli::RunReport(argc, argv);
   } catch (const std::exception& e) {
     // A programmer error (failed check) still gets a message and a non-zero exit, not an abort.
     return plumbline::cli::Fail(command.c_str(), std::string("internal error: ") + e.what());

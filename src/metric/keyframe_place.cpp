@@ -78,6 +78,48 @@ KeyframeCheckOptions CheckAfterPlacing(const ProjectData& project,
   return check;
 }
 
+// The clicked keyframe's index when it is one the check excluded; otherwise why not.
+Result<std::size_t> ExcludedClickedKeyframe(const ProjectData& project,
+                                            const RegistrationClicks& clicks) {
+  if (!project.registered)
+    return Error{"the project is not registered: register it first (plumbline register)"};
+  if (project.keyframe_checks.size() != project.map.keyframes.size())
+    return Error{
+        "the project's keyframes were not checked against the model: register it again without "
+        "--no-check"};
+  const Result<std::int64_t> id = ResolveClickedKeyframe(clicks, project.map);
+  if (!id) return id.error();
+  std::size_t k0 = 0;
+  while (project.map.keyframes[k0].id != *id) ++k0;
+  const KeyframeCheck& c0 = project.keyframe_checks[k0];
+  if (c0.state != "excluded") {
+    int excluded = 0;
+    for (const KeyframeCheck& c : project.keyframe_checks) excluded += c.state == "excluded";
+    return Error{"keyframe " + std::to_string(*id) + " (" + project.map.keyframes[k0].image +
+                 ") is not excluded (" + c0.state +
+                 "): place moves keyframes the check excluded, and this project has " +
+                 std::to_string(excluded) + (excluded ? "; click in one of them" : "")};
+  }
+  return k0;
+}
+
+// Marks the placed group's keyframes "relocalised", keeping the new check's reason.
+void MarkPlaced(const std::vector<std::size_t>& group, const KeyframeCheckReport& again,
+                std::int64_t clicked_id, int points_moved, ProjectData& moved) {
+  for (std::size_t k : group) {
+    KeyframeCheck c = again.keyframes[k];
+    c.state = "relocalised";
+    char buf[200];
+    std::snprintf(
+        buf, sizeof buf,
+        "placed with its group of %zu keyframes by clicks of its own in keyframe %lld (refined "
+        "registration of the group, %d points); then: ",
+        group.size(), static_cast<long long>(clicked_id), points_moved);
+    c.reason = buf + again.keyframes[k].reason;
+    moved.keyframe_checks[k] = c;
+  }
+}
+
 }  // namespace
 
 std::vector<std::int64_t> RegistrationKeyframes(const RegistrationRecord& registration) {
@@ -96,30 +138,15 @@ PlaceReport PlaceByClicks(ProjectData& project, const CadModel& cad, const RayCa
   };
   if (Status s = o.Check(); !s) return fail(s.error().message);
   const std::size_t n = project.map.keyframes.size();
-  if (!project.registered)
-    return fail("the project is not registered: register it first (plumbline register)");
-  if (project.keyframe_checks.size() != n)
-    return fail(
-        "the project's keyframes were not checked against the model: register it again without "
-        "--no-check");
-  const Result<std::int64_t> id = ResolveClickedKeyframe(clicks, project.map);
-  if (!id) return fail(id.error().message);
-  std::size_t k0 = 0;
-  while (project.map.keyframes[k0].id != *id) ++k0;
-  const KeyframeCheck& c0 = project.keyframe_checks[k0];
-  if (c0.state != "excluded") {
-    int excluded = 0;
-    for (const KeyframeCheck& c : project.keyframe_checks) excluded += c.state == "excluded";
-    return fail("keyframe " + std::to_string(*id) + " (" + project.map.keyframes[k0].image +
-                ") is not excluded (" + c0.state +
-                "): place moves keyframes the check excluded, and this project has " +
-                std::to_string(excluded) + (excluded ? "; click in one of them" : ""));
-  }
+  const Result<std::size_t> clicked = ExcludedClickedKeyframe(project, clicks);
+  if (!clicked) return fail(clicked.error().message);
+  const std::size_t k0 = *clicked;
+  const std::int64_t clicked_id = project.map.keyframes[k0].id;
   const std::vector<std::size_t> group = ExcludedGroup(project, k0);
   for (std::size_t k : group) r.keyframes.push_back(project.map.keyframes[k].id);
   if (group.size() < 2)
     return fail(
-        "keyframe " + std::to_string(*id) +
+        "keyframe " + std::to_string(clicked_id) +
         " shares map points with no other excluded keyframe: one image "
         "cannot be registered on its own (the NCC matching needs a second keyframe of its group)");
 
@@ -150,18 +177,7 @@ PlaceReport PlaceByClicks(ProjectData& project, const CadModel& cad, const RayCa
     return fail("placed by these clicks, " + std::to_string(still) + " of the group's " +
                 std::to_string(group.size()) + " keyframes still disagree with the model (" +
                 disagreeing + "); the project is unchanged");
-  for (std::size_t k : group) {
-    KeyframeCheck c = again.keyframes[k];
-    c.state = "relocalised";
-    char buf[200];
-    std::snprintf(
-        buf, sizeof buf,
-        "placed with its group of %zu keyframes by clicks of its own in keyframe %lld (refined "
-        "registration of the group, %d points); then: ",
-        group.size(), static_cast<long long>(*id), r.points_moved);
-    c.reason = buf + again.keyframes[k].reason;
-    moved.keyframe_checks[k] = c;
-  }
+  MarkPlaced(group, again, clicked_id, r.points_moved, moved);
   project = std::move(moved);
   r.counts = {{"agrees", 0}, {"undecided", 0}, {"excluded", 0}, {"relocalised", 0}};
   for (const KeyframeCheck& c : project.keyframe_checks) ++r.counts[c.state];

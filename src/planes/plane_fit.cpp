@@ -72,18 +72,6 @@ std::optional<Plane> FinishPlane(const std::vector<Eigen::Vector3d>& points,
   return plane;
 }
 
-void CheckOptions(const PlaneFitOptions& o) {
-  PLUMBLINE_CHECK(o.distance_threshold_m > 0 && std::isfinite(o.distance_threshold_m),
-                  "distance_threshold_m must be positive");
-  PLUMBLINE_CHECK(o.max_iterations >= 1, "max_iterations must be at least 1");
-  PLUMBLINE_CHECK(o.confidence > 0 && o.confidence < 1, "confidence must be in (0, 1)");
-  PLUMBLINE_CHECK(o.min_inliers >= 3, "a plane needs at least 3 points");
-  PLUMBLINE_CHECK(o.max_planes >= 0, "max_planes must not be negative");
-  PLUMBLINE_CHECK(o.cluster_tolerance_m > 0 && std::isfinite(o.cluster_tolerance_m),
-                  "cluster_tolerance_m must be positive");
-  PLUMBLINE_CHECK(o.threads >= 0, "threads must not be negative (0 = all)");
-}
-
 // The original indices of each patch's points, patch by patch in voter order.
 std::vector<std::vector<int>> PatchMembers(const PointPool& pool, const std::vector<int>& voters,
                                            const std::vector<int>& label, int patches) {
@@ -142,7 +130,6 @@ PlaneFitReport FitPlanes(const std::vector<Eigen::Vector3d>& points,
                          const PlaneFitOptions& options) {
   const Status valid = options.Check();
   PLUMBLINE_CHECK(valid.ok(), valid.error().message);
-  CheckOptions(options);
   const auto start = std::chrono::steady_clock::now();
   const float threshold = static_cast<float>(options.distance_threshold_m);
   PlaneFitReport report;

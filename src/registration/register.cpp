@@ -266,8 +266,6 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
     return r;
   };
   if (const Status s = o.Check(); !s) return fail(s.error().message);
-  if (o.method != "paper" && o.method != "refined")
-    return fail("unknown method '" + o.method + "' (paper, refined)");
   const SlamMap& whole = *in.map;
   if (whole.keyframes.size() < 2)
     return fail("the map has fewer than 2 keyframes: registration needs two");

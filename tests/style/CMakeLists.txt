@@ -15,3 +15,6 @@ add_test(NAME style_function_length
           --allow ${CMAKE_CURRENT_SOURCE_DIR}/long-functions.allow --root ${CMAKE_SOURCE_DIR}
           ${PLUMBLINE_CORE_DIRS}
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+
+# The checked-in .clang-format (Google, 100 columns) holds for src/, include/ and tests/.
+add_test(NAME style_format COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/check-format.sh ${CMAKE_SOURCE_DIR})

@@ -1,0 +1,126 @@
+// The snapshot camera: a centred pinhole that BCF viewers reproduce exactly.
+#include "plumbline/report/snapshot_camera.hpp"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+namespace plumbline {
+namespace {
+
+Camera DroneCamera() {
+  Camera c;  // the paper preset's proportions (1920 x 1080, a ~40 degree vertical field)
+  c.width = 1920;
+  c.height = 1080;
+  c.fx = c.fy = 1480;
+  c.cx = 965.5;
+  c.cy = 537.25;
+  c.k1 = -0.08;
+  c.k2 = 0.02;
+  return c;
+}
+
+Rigid3d SomePose() {
+  return Rigid3d(
+      Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d(0.2, 1, 0.1).normalized())),
+      Eigen::Vector3d(0.5, -1.2, 14));
+}
+
+TEST(SnapshotCamera, Bcf21PadsANarrowPhotoOutToFortyFiveDegrees) {
+  const Result<SnapshotView> v = PlanSnapshot(DroneCamera(), {1500, BcfVersion::k2_1});
+  ASSERT_TRUE(v.ok()) << v.error().message;
+  EXPECT_TRUE(v->padded);
+  EXPECT_GE(v->VerticalFovDeg(), 45);
+  EXPECT_LT(v->VerticalFovDeg(), 45.1);
+  EXPECT_LE(std::max(v->width, v->height), 1500);
+  // The photo sits centred, padded equally above and below.
+  EXPECT_EQ(v->photo_y0, v->height - v->photo_y1);
+  const double photo_fov =
+      2 * std::atan((v->photo_y1 - v->photo_y0) / (2 * v->focal_px)) * 180 / M_PI;
+  EXPECT_GT(photo_fov, 38);
+  EXPECT_LT(photo_fov, 41);
+}
+
+TEST(SnapshotCamera, Bcf30KeepsTheTrueAngle) {
+  const Result<SnapshotView> v = PlanSnapshot(DroneCamera(), {1500, BcfVersion::k3_0});
+  ASSERT_TRUE(v.ok());
+  EXPECT_FALSE(v->padded);
+  EXPECT_LT(v->VerticalFovDeg(), 41);
+  EXPECT_EQ(v->photo_y0, 0);
+  EXPECT_EQ(v->photo_y1, v->height);
+  EXPECT_EQ(v->width, 1500);
+}
+
+TEST(SnapshotCamera, TheCentredRectangleLiesInsideThePhoto) {
+  const Camera c = DroneCamera();
+  const SnapshotView v = *PlanSnapshot(c, {4000, BcfVersion::k3_0});
+  // Every border pixel of the snapshot samples the photo (no black edge) ...
+  for (int u = 0; u < v.width; u += 7)
+    for (int row : {0, v.height - 1}) {
+      const Eigen::Vector2d xy = (Eigen::Vector2d(u, row) - v.Centre()) / v.focal_px;
+      const auto p = c.Project(Eigen::Vector3d(xy.x(), xy.y(), 1));
+      ASSERT_TRUE(p && c.IsInside(*p)) << u << "," << row;
+    }
+  // ... and it is nearly the largest such: 1 % larger would leave the photo somewhere.
+  bool outside = false;
+  for (int u = 0; u < v.width; u += 7)
+    for (int row : {0, v.height - 1}) {
+      const Eigen::Vector2d xy = 1.01 * (Eigen::Vector2d(u, row) - v.Centre()) / v.focal_px;
+      const auto p = c.Project(Eigen::Vector3d(xy.x(), xy.y(), 1));
+      outside |= !p || !c.IsInside(*p);
+    }
+  for (int row = 0; row < v.height; row += 7)
+    for (int u : {0, v.width - 1}) {
+      const Eigen::Vector2d xy = 1.01 * (Eigen::Vector2d(u, row) - v.Centre()) / v.focal_px;
+      const auto p = c.Project(Eigen::Vector3d(xy.x(), xy.y(), 1));
+      outside |= !p || !c.IsInside(*p);
+    }
+  EXPECT_TRUE(outside);
+}
+
+TEST(SnapshotCamera, TheBcfCameraAloneReproducesTheSnapshot) {
+  const Camera c = DroneCamera();
+  const Rigid3d cam_from_cad = SomePose();
+  Eigen::Matrix3d yup_to_zup;
+  yup_to_zup << 1, 0, 0, 0, 0, -1, 0, 1, 0;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> uni(-1, 1);
+  for (BcfVersion version : {BcfVersion::k2_1, BcfVersion::k3_0})
+    for (const Eigen::Matrix3d& ifc_from_cad :
+         {Eigen::Matrix3d(Eigen::Matrix3d::Identity()), yup_to_zup}) {
+      const SnapshotView v = *PlanSnapshot(c, {1500, version});
+      const BcfPerspectiveCamera bcf = BcfCameraOf(cam_from_cad, ifc_from_cad, v);
+      EXPECT_NEAR(bcf.aspect_ratio, double(v.width) / v.height, 1e-12);
+      for (int i = 0; i < 200; ++i) {
+        const Eigen::Vector3d p_cam(4 * uni(rng), 3 * uni(rng), 10 + 5 * uni(rng));
+        const Eigen::Vector3d p_cad = cam_from_cad.inverse() * p_cam;
+        const auto through_bcf = ProjectThroughBcf(bcf, v.width, v.height, ifc_from_cad * p_cad);
+        ASSERT_TRUE(through_bcf.has_value());
+        EXPECT_NEAR((*through_bcf - v.Pixel(p_cam)).norm(), 0, 1e-6);
+      }
+      // Behind the camera: no pixel.
+      EXPECT_FALSE(
+          ProjectThroughBcf(bcf, v.width, v.height,
+                            ifc_from_cad * (cam_from_cad.inverse() * Eigen::Vector3d(0, 0, -3)))
+              .has_value());
+    }
+}
+
+TEST(SnapshotCamera, PhotoPixelsMapThroughTheUndistortion) {
+  const Camera c = DroneCamera();
+  const SnapshotView v = *PlanSnapshot(c, {1500, BcfVersion::k2_1});
+  const Eigen::Vector3d p_cam(1.5, -0.7, 9);
+  const Eigen::Vector2d photo = *c.Project(p_cam);
+  EXPECT_NEAR((SnapshotPixelOfPhotoPixel(c, v, photo) - v.Pixel(p_cam)).norm(), 0, 1e-6);
+}
+
+TEST(SnapshotCamera, BadInputsGetMessages) {
+  Camera bad = DroneCamera();
+  bad.fx = 0;
+  EXPECT_FALSE(PlanSnapshot(bad, {}).ok());
+  EXPECT_FALSE(PlanSnapshot(DroneCamera(), {4, BcfVersion::k2_1}).ok());
+}
+
+}  // namespace
+}  // namespace plumbline
