@@ -10,7 +10,7 @@ PACKAGES=(
   xvfb xauth libgl1-mesa-dri
   colmap ccache
   python3 clang-format
-  libzip-dev libpugixml-dev libxml2-utils
+  libzip-dev libpugixml-dev libxml2-utils chromium
 )
 missing=()
 for p in "${PACKAGES[@]}"; do

@@ -9,6 +9,8 @@
 
 #include "args.hpp"
 #include "commands.hpp"
+#include "plumbline/eval/bcf_truth.hpp"
+#include "plumbline/inputs/site.hpp"
 #include "plumbline/report/report.hpp"
 
 namespace plumbline::cli {
@@ -49,9 +51,10 @@ void Usage() {
 
 int RunReport(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2,
-                         {"--out", "--formats", "--tolerance", "--author", "--bcf-version"},
-                         {"--help", "--quiet", "--all"}, &args);
+  if (auto e =
+          ParseArgs(argc, argv, 2,
+                    {"--out", "--formats", "--tolerance", "--author", "--bcf-version", "--truth"},
+                    {"--help", "--quiet", "--all"}, &args);
       !e.empty())
     return Fail("report", e);
   if (args.Has("--help") || args.positional.size() != 1) {
@@ -108,6 +111,20 @@ int RunReport(int argc, char** argv) {
   j["html"] = r.html.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.html.string());
   j["csv"] = r.csv.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.csv.string());
   if (!r.note.empty()) j["note"] = r.note;
+  if (auto t = args.Get("--truth"); t && !r.bcf.empty()) {
+    Result<Site> site = LoadSite(*t);
+    if (!site) return Fail("report", site.error().message);
+    Result<BcfArchive> written = ReadBcf(r.bcf);
+    if (!written)
+      return Fail("report", "reading back " + r.bcf.string() + ": " + written.error().message);
+    const BcfCameraTruth c =
+        CheckBcfAgainstTruth(*written, inspection, **db, *site, options.findings.snapshot);
+    j["truth"] = {{"topics_checked", c.topics},
+                  {"corners", c.corners},
+                  {"camera_rms_px", c.rms_px},
+                  {"camera_max_px", c.max_px},
+                  {"problems", c.problems}};
+  }
   std::cout << j.dump(2) << "\n";
   return 0;
 }

@@ -73,6 +73,7 @@ Row RowOf(const WindowInspection& w) {
         w.sigma_width_m,
         w.sigma_height_m,
         w.keyframe};
+  r.image = fs::path(w.image).filename().string();  // the folder is the project's images
   r.status = !w.measured ? "not measured" : w.flagged ? "flagged" : "within tolerance";
   return r;
 }
@@ -222,7 +223,7 @@ Status WriteHtmlReport(const fs::path& dir, const ReportSummary& s,
        << Html(s.site) << " &ndash; as-built inspection</title>\n<style>" << kStyle
        << "</style></head><body>\n<h1>" << Html(s.site) << ": as-built window inspection</h1>\n"
        << "<div class=\"meta\">Model " << Html(s.cad_model) << " &middot; " << Html(s.created)
-       << " &middot; " << Html(s.author) << " &middot; plumbline</div>\n"
+       << " &middot; by " << Html(s.author) << " &middot; made with plumbline</div>\n"
        << SummaryHtml(s, inspection)
        << "<table><thead><tr><th>Best view</th><th data-col=\"1\">Window</th>"
           "<th data-col=\"2\">Design W &times; H (m)</th><th data-col=\"3\">Measured W &times; H "

@@ -136,3 +136,28 @@ std::optional<Eigen::Vector2d> ProjectThroughBcf(const BcfPerspectiveCamera& cam
 }
 
 }  // namespace plumbline
+
+namespace plumbline {
+
+BcfPerspectiveCamera BcfCameraLookingAt(const Eigen::AlignedBox3d& box,
+                                        const Eigen::Vector3d& model_centre,
+                                        double field_of_view_deg, double aspect_ratio) {
+  const Eigen::Vector3d centre = box.center(), size = box.sizes();
+  // The element faces across its thinner horizontal extent, outwards from the model's centre.
+  Eigen::Vector3d normal =
+      size.x() < size.y() ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  if (normal.dot(centre - model_centre) < 0) normal = -normal;
+  const double half_fov = field_of_view_deg / 2 * std::numbers::pi / 180;
+  const double extent = std::max({size.z(), size.x() / aspect_ratio, size.y() / aspect_ratio});
+  // Half the field's height covers the element: distance = extent / tan(half fov).
+  const double distance = std::max(extent, 0.1) / std::tan(half_fov) + size.head<2>().minCoeff();
+  BcfPerspectiveCamera c;
+  c.viewpoint = centre + distance * normal;
+  c.direction = -normal;
+  c.up = Eigen::Vector3d::UnitZ();
+  c.field_of_view_deg = field_of_view_deg;
+  c.aspect_ratio = aspect_ratio;
+  return c;
+}
+
+}  // namespace plumbline

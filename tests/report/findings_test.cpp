@@ -8,6 +8,8 @@
 #include <map>
 
 #include <gtest/gtest.h>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 
 #include "../common/registered_site.hpp"
 #include "plumbline/bcf/ifc_guid.hpp"
@@ -188,6 +190,50 @@ TEST_F(Findings, NothingFlaggedOrNowhereToWriteGetsAMessage) {
   const ReportResult bad = WriteReport(*site_->db, *inspection_, "tiny.plumbline", file / "out", o);
   EXPECT_FALSE(bad.ok);
   EXPECT_NE(bad.error.find("plumbline_report_test_file"), std::string::npos) << bad.error;
+}
+
+// The report opens in a real browser: Debian's headless Chromium renders index.html (its script
+// run, its crops loaded from images/) to a PNG that is not blank, and its DOM holds the table.
+TEST_F(Findings, HtmlReportRendersInChromium) {
+  const fs::path out = fs::temp_directory_path() / "plumbline_report_test_chromium";
+  fs::remove_all(out);
+  ReportOptions o;
+  o.site_name = "tiny";
+  o.bcf = false;
+  const ReportResult r = WriteReport(*site_->db, *inspection_, "tiny.plumbline", out, o);
+  ASSERT_TRUE(r.ok) << r.error;
+  const std::string browser =
+      std::system("command -v chromium > /dev/null 2>&1") == 0 ? "chromium" : "chromium-browser";
+  const std::string common = browser +
+                             " --headless --no-sandbox --disable-gpu --hide-scrollbars "
+                             "--window-size=1280,1200 ";
+  const fs::path png = out / "screenshot.png", dom = out / "dom.html";
+  const std::string url = "file://" + fs::absolute(r.html).string();
+  ASSERT_EQ(std::system((common + "--screenshot=" + png.string() + " '" + url + "' > " +
+                         (out / "chromium.log").string() + " 2>&1")
+                            .c_str()),
+            0)
+      << "chromium failed; see " << (out / "chromium.log");
+  ASSERT_EQ(
+      std::system((common + "--dump-dom '" + url + "' > " + dom.string() + " 2>/dev/null").c_str()),
+      0);
+  const cv::Mat shot = cv::imread(png.string(), cv::IMREAD_GRAYSCALE);
+  ASSERT_FALSE(shot.empty());
+  EXPECT_EQ(shot.cols, 1280);
+  cv::Scalar mean, stddev;
+  cv::meanStdDev(shot, mean, stddev);
+  EXPECT_GT(stddev[0], 20) << "a blank page";  // text, borders and the crops
+  // The crops drew: a dark window pane (the crops' glass) appears in the first column.
+  double darkest = 255;
+  cv::minMaxLoc(shot(cv::Rect(0, 0, 200, shot.rows)), &darkest);
+  EXPECT_LT(darkest, 90);
+  std::ifstream in(dom);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t rows = 0;
+  for (std::size_t at = text.find("<tbody>"); (at = text.find("<tr", at + 1)) != std::string::npos;)
+    ++rows;
+  EXPECT_EQ(rows, inspection_->windows.size());
+  EXPECT_NE(text.find("flagged"), std::string::npos);
 }
 
 }  // namespace

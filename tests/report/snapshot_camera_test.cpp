@@ -124,3 +124,56 @@ TEST(SnapshotCamera, BadInputsGetMessages) {
 
 }  // namespace
 }  // namespace plumbline
+
+#include "plumbline/cad/cad_io.hpp"
+#include "plumbline/cad/ifc_text.hpp"
+
+namespace plumbline {
+namespace {
+
+// The BCF test-case model (shared/data/README.md): a camera written for its one IfcWindow looks at
+// that window, in the file's own coordinates (millimetres in the file, metres in BCF).
+TEST(SnapshotCamera, ACameraWrittenForArchitecturalLooksAtItsWindow) {
+  const char* path = PLUMBLINE_SHARED_DIR "/data/bcf/examples/Architectural.ifc";
+  const Result<CadModel> model = LoadCadModel(path);
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  const auto index = model->FindElement("3fk360iVDEdvsphxoNSy5M");
+  ASSERT_TRUE(index.has_value());
+  const CadElement& window = model->elements[*index];
+  EXPECT_EQ(window.type, "IfcWindow");
+  const Eigen::Matrix3d ifc_from_cad = IfcFromCad(*model);
+  Eigen::AlignedBox3d box, all;
+  for (const Eigen::Vector3d& v : window.vertices) box.extend(ifc_from_cad * v);
+  for (const CadElement& e : model->elements)
+    for (const Eigen::Vector3d& v : e.vertices) all.extend(ifc_from_cad * v);
+  const BcfPerspectiveCamera camera = BcfCameraLookingAt(box, all.center(), 50, 4.0 / 3);
+  const int width = 1000, height = 750;
+  // Every vertex of the window lands in the image, around its centre ...
+  Eigen::AlignedBox2d seen;
+  for (const Eigen::Vector3d& v : window.vertices) {
+    const auto p = ProjectThroughBcf(camera, width, height, ifc_from_cad * v);
+    ASSERT_TRUE(p.has_value());
+    seen.extend(*p);
+  }
+  EXPECT_GE(seen.min().minCoeff(), 0);
+  EXPECT_LE(seen.max().x(), width - 1);
+  EXPECT_LE(seen.max().y(), height - 1);
+  EXPECT_NEAR(seen.center().x(), (width - 1) / 2.0, 0.1 * width);
+  EXPECT_NEAR(seen.center().y(), (height - 1) / 2.0, 0.1 * height);
+  EXPECT_GT(seen.sizes().y(), 0.3 * height);  // it fills the view, not a speck
+  // ... and so does the window's placement as the IFC text gives it (metres), independently of
+  // assimp: the camera is in the file's own frame.
+  const Result<IfcTextFacts> facts = ReadIfcText(path);
+  ASSERT_TRUE(facts.ok()) << facts.error().message;
+  const Eigen::Vector3d origin =
+      facts->products.at("3fk360iVDEdvsphxoNSy5M").world_from_product.translation();
+  // The origin lies 0.12 m from the window's geometry (the authoring tool's insertion point, off
+  // the frame); a frame mistaken by assimp's Y-up rotation would put it metres away.
+  EXPECT_LT(box.exteriorDistance(origin), 0.2) << origin.transpose();
+  const auto p = ProjectThroughBcf(camera, width, height, origin);
+  ASSERT_TRUE(p.has_value());
+  EXPECT_TRUE(p->x() >= 0 && p->x() < width && p->y() >= 0 && p->y() < height) << p->transpose();
+}
+
+}  // namespace
+}  // namespace plumbline

@@ -13,6 +13,7 @@
 #include <optional>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "plumbline/bcf/bcf.hpp"
 #include "plumbline/geometry/camera.hpp"
@@ -59,5 +60,17 @@ BcfPerspectiveCamera BcfCameraOf(const Rigid3d& cam_from_cad, const Eigen::Matri
 // behind the camera. The check that the exported camera is the photo's camera uses this alone.
 std::optional<Eigen::Vector2d> ProjectThroughBcf(const BcfPerspectiveCamera& camera, int width,
                                                  int height, const Eigen::Vector3d& p_in_ifc);
+
+}  // namespace plumbline
+
+namespace plumbline {
+
+// A BCF camera for an element without a photo: in front of it (on the side away from the model's
+// centre, across its thinnest horizontal extent), level, looking at its centre from where it fills
+// about half of `field_of_view_deg`; in the IFC world frame through ifc_from_cad. Up is the IFC
+// frame's +Z.
+BcfPerspectiveCamera BcfCameraLookingAt(const Eigen::AlignedBox3d& element_box_in_ifc,
+                                        const Eigen::Vector3d& model_centre_in_ifc,
+                                        double field_of_view_deg, double aspect_ratio);
 
 }  // namespace plumbline
