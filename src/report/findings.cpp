@@ -89,6 +89,32 @@ std::string DeviationPhrase(const WindowInspection& w, double tolerance_m) {
   return out + " than designed";
 }
 
+BcfTopic ElementTopic(const CadModel& model, std::size_t element, const std::string& title,
+                      const std::string& description, const FindingsOptions& o) {
+  const CadElement& e = model.elements.at(element);
+  const Eigen::Matrix3d ifc_from_cad = IfcFromCad(model);
+  Eigen::AlignedBox3d box, all;
+  for (const Eigen::Vector3d& v : e.vertices) box.extend(ifc_from_cad * v);
+  for (const CadElement& other : model.elements)
+    for (const Eigen::Vector3d& v : other.vertices) all.extend(ifc_from_cad * v);
+  BcfTopic t;
+  const std::string key = e.guid.empty() ? e.name : e.guid;
+  t.guid =
+      UuidString(NameUuid("plumbline element topic/" + model.source + "/" + key + "/" + title));
+  t.title = title.empty() ? DisplayName(e.name) + ": check" : title;
+  t.description = description;
+  t.creation_date = o.creation_date.empty() ? UtcNow() : o.creation_date;
+  t.creation_author = o.author;
+  t.labels = {"plumbline"};
+  t.ifc_file = std::filesystem::path(model.source).filename().string();
+  BcfViewpoint v;
+  v.guid = UuidString(NameUuid(t.guid + "/viewpoint"));
+  if (IsIfcGlobalId(e.guid)) v.selection = {e.guid};
+  if (!box.isEmpty()) v.camera = BcfCameraLookingAt(box, all.center(), 50, 4.0 / 3);
+  t.viewpoints = {v};
+  return t;
+}
+
 FindingsReport MakeFindings(const SpatialDatabase& db, const InspectionReport& inspection,
                             const IfcTextFacts* ifc, const FindingsOptions& o) {
   FindingsReport r;

@@ -177,3 +177,52 @@ TEST(SnapshotCamera, ACameraWrittenForArchitecturalLooksAtItsWindow) {
 
 }  // namespace
 }  // namespace plumbline
+
+#include <fstream>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "plumbline/report/findings.hpp"
+
+namespace plumbline {
+namespace {
+
+// The IfcGuid of each topic is the IFC file's IfcWindow GlobalId, exactly: topics for every window
+// of the duplex and of Architectural.ifc, written to a .bcfzip and read back, select the GlobalIds
+// that the file's own IFCWINDOW lines carry (read here with a regular expression, not assimp).
+void ExpectTopicsSelectTheFilesWindowIds(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string s = text.str();
+  std::set<std::string> in_file;
+  const std::regex window(R"(IFCWINDOW\('([0-9A-Za-z_$]{22})')");
+  for (auto it = std::sregex_iterator(s.begin(), s.end(), window); it != std::sregex_iterator();
+       ++it)
+    in_file.insert((*it)[1]);
+  ASSERT_FALSE(in_file.empty());
+  const Result<CadModel> model = LoadCadModel(path);
+  ASSERT_TRUE(model.ok()) << model.error().message;
+  BcfArchive archive{BcfVersion::k2_1, {}};
+  FindingsOptions o;
+  o.creation_date = "2026-12-22T10:00:00Z";
+  for (std::size_t e = 0; e < model->elements.size(); ++e)
+    if (model->elements[e].type == "IfcWindow")
+      archive.topics.push_back(ElementTopic(*model, e, "", "test", o));
+  const std::filesystem::path zip = std::filesystem::temp_directory_path() / "plumbline_ids.bcfzip";
+  ASSERT_TRUE(WriteBcfZip(archive, zip).ok());
+  const Result<BcfArchive> back = ReadBcf(zip);
+  ASSERT_TRUE(back.ok()) << back.error().message;
+  std::set<std::string> selected;
+  for (const BcfTopic& t : back->topics) selected.insert(t.viewpoints.at(0).selection.at(0));
+  EXPECT_EQ(selected, in_file) << path;
+}
+
+TEST(ElementTopics, SelectTheIfcFilesWindowGlobalIds) {
+  ExpectTopicsSelectTheFilesWindowIds(PLUMBLINE_SHARED_DIR "/data/ifc/duplex.ifc");
+  ExpectTopicsSelectTheFilesWindowIds(PLUMBLINE_SHARED_DIR "/data/bcf/examples/Architectural.ifc");
+}
+
+}  // namespace
+}  // namespace plumbline

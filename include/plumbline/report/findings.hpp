@@ -50,6 +50,12 @@ std::string DeviationPhrase(const WindowInspection& w, double tolerance_m);
 FindingsReport MakeFindings(const SpatialDatabase& db, const InspectionReport& inspection,
                             const IfcTextFacts* ifc, const FindingsOptions& options);
 
+// A topic about one element without a photo (an element the engineer marks in the model, a
+// window no keyframe shows): the element selected by its GlobalId, a camera in front of it
+// (BcfCameraLookingAt, 50 degrees, 4:3), no snapshot. `title` empty: "<display name>: check".
+BcfTopic ElementTopic(const CadModel& model, std::size_t element, const std::string& title,
+                      const std::string& description, const FindingsOptions& options);
+
 // The current time as xs:dateTime in UTC, "2026-12-22T10:00:00Z".
 std::string UtcNow();
 
