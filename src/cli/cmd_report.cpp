@@ -54,7 +54,7 @@ int RunReport(int argc, char** argv) {
   if (auto e =
           ParseArgs(argc, argv, 2,
                     {"--out", "--formats", "--tolerance", "--author", "--bcf-version", "--truth"},
-                    {"--help", "--quiet", "--all"}, &args);
+                    {"--help", "--quiet", "--all", "--measurements"}, &args);
       !e.empty())
     return Fail("report", e);
   if (args.Has("--help") || args.positional.size() != 1) {
@@ -75,6 +75,7 @@ int RunReport(int argc, char** argv) {
     options.findings.snapshot.version = *version;
   }
   options.findings.include_within_tolerance = args.Has("--all");
+  options.measurements = args.Has("--measurements");
   InspectOptions inspect;
   if (auto t = args.Get("--tolerance"))
     if (!ParseDouble(*t, &inspect.tolerance_m))

@@ -89,6 +89,55 @@ std::string DeviationPhrase(const WindowInspection& w, double tolerance_m) {
   return out + " than designed";
 }
 
+Result<std::vector<BcfTopic>> MeasurementTopics(const SpatialDatabase& db,
+                                                const FindingsOptions& o) {
+  if (Status s = o.Check(); !s) return s.error();
+  const ProjectData& project = db.project();
+  const Eigen::Matrix3d ifc_from_cad = IfcFromCad(db.cad());
+  std::vector<BcfTopic> topics;
+  for (const ProjectMeasurement& m : project.measurements) {
+    const auto k = KeyframeIndex(project.map, m.keyframe_id);
+    if (!k)
+      return Error{"measurement " + std::to_string(m.id) + ": its keyframe is not in the map"};
+    const Camera& camera = db.CameraOf(*k);
+    const Result<SnapshotView> view = PlanSnapshot(camera, o.snapshot);
+    if (!view) return view.error();
+    SnapshotOutline segment;
+    segment.points_px = {SnapshotPixelOfPhotoPixel(camera, *view, m.from_px),
+                         SnapshotPixelOfPhotoPixel(camera, *view, m.to_px)};
+    segment.rgb = {255, 200, 0};
+    const Result<SnapshotPngs> pngs = RenderSnapshot(db.ImagePath(*k), camera, *view, {segment});
+    if (!pngs) return Error{"measurement " + std::to_string(m.id) + ": " + pngs.error().message};
+    const std::string image = std::filesystem::path(project.map.keyframes[*k].image).filename();
+    const auto element = m.element.empty() ? std::nullopt : db.cad().FindElement(m.element);
+    BcfTopic t;
+    t.guid = UuidString(NameUuid("plumbline measurement/" + project.cad_fingerprint + "/" +
+                                 std::to_string(m.id) + "/" + m.created));
+    t.title = "Measured " + Metres(m.distance_m) + " \u00b1 " + Metres(m.sigma_m) + " m" +
+              (m.element.empty() ? "" : " on " + DisplayName(m.element));
+    t.description = "Measured by the engineer in keyframe " + std::to_string(m.keyframe_id) + " (" +
+                    image + ") from pixel (" + Metres(m.from_px.x()) + ", " +
+                    Metres(m.from_px.y()) + ") to (" + Metres(m.to_px.x()) + ", " +
+                    Metres(m.to_px.y()) + "), " + m.method + " method, on " + m.created +
+                    ". The snapshot is that photo, undistorted; yellow: the measured segment.";
+    t.topic_type = "Information";
+    t.creation_date = o.creation_date.empty() ? UtcNow() : o.creation_date;
+    t.creation_author = o.author;
+    t.labels = {"plumbline", "measurement"};
+    t.ifc_file = std::filesystem::path(project.cad_model).filename().string();
+    BcfViewpoint v;
+    v.guid = UuidString(NameUuid(t.guid + "/viewpoint"));
+    v.snapshot_file = "snapshot.png";
+    v.snapshot_png = pngs->snapshot;
+    if (element && IsIfcGlobalId(db.cad().elements[*element].guid))
+      v.selection = {db.cad().elements[*element].guid};
+    v.camera = BcfCameraOf(project.keyframe_cam_from_cad[*k], ifc_from_cad, *view);
+    t.viewpoints = {v};
+    topics.push_back(std::move(t));
+  }
+  return topics;
+}
+
 BcfTopic ElementTopic(const CadModel& model, std::size_t element, const std::string& title,
                       const std::string& description, const FindingsOptions& o) {
   const CadElement& e = model.elements.at(element);
@@ -153,7 +202,7 @@ FindingsReport MakeFindings(const SpatialDatabase& db, const InspectionReport& i
     t.creation_author = o.author;
     t.labels = {"plumbline", "as-built dimensions"};
     t.ifc_file = std::filesystem::path(project.cad_model).filename().string();
-    if (ifc) t.ifc_project = ifc->project_guid;
+    if (ifc && IsIfcGlobalId(ifc->project_guid)) t.ifc_project = ifc->project_guid;
     BcfViewpoint v;
     v.guid = UuidString(NameUuid(t.guid + "/viewpoint"));
     v.snapshot_file = "snapshot.png";

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "plumbline/bcf/ifc_guid.hpp"
 #include "plumbline/project/project_paths.hpp"
 #include "plumbline/report/html_report.hpp"
 #include "plumbline/util/files.hpp"
@@ -67,6 +68,14 @@ ReportResult WriteReport(const SpatialDatabase& db, const InspectionReport& insp
     for (const Finding& f : findings.findings)
       if (f.window->flagged || o.findings.include_within_tolerance)
         archive.topics.push_back(f.topic);
+    if (o.measurements) {
+      Result<std::vector<BcfTopic>> kept = MeasurementTopics(db, fo);
+      if (!kept) return fail(kept.error().message);
+      for (BcfTopic& t : *kept) {
+        if (ifc && IsIfcGlobalId(ifc->project_guid)) t.ifc_project = ifc->project_guid;
+        archive.topics.push_back(std::move(t));
+      }
+    }
     if (archive.topics.empty()) {
       r.note = "no window is flagged at a tolerance of " + std::to_string(inspection.tolerance_m) +
                " m (" + std::to_string(inspection.measured) + " measured, " +

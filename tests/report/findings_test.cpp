@@ -236,5 +236,37 @@ TEST_F(Findings, HtmlReportRendersInChromium) {
   EXPECT_NE(text.find("flagged"), std::string::npos);
 }
 
+TEST_F(Findings, KeptMeasurementsBecomeTopics) {
+  ProjectData project = site_->db->project();
+  const CadModel cad = site_->db->cad();
+  const WindowInspection* w = nullptr;
+  for (const WindowInspection& x : inspection_->windows)
+    if (x.measured) w = w ? w : &x;
+  ASSERT_NE(w, nullptr);
+  ProjectMeasurement m;
+  m.id = 7;
+  m.keyframe_id = w->keyframe;
+  m.from_px = w->corners_px[0];
+  m.to_px = w->corners_px[1];
+  m.distance_m = w->measured_width_m;
+  m.sigma_m = w->sigma_width_m;
+  m.method = "plane";
+  m.element = w->element;
+  m.created = "2026-12-22T09:00:00Z";
+  project.measurements = {m};
+  auto db = SpatialDatabase::FromData(std::move(project), cad);
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  const Result<std::vector<BcfTopic>> topics = MeasurementTopics(**db, FindingsOptions{});
+  ASSERT_TRUE(topics.ok()) << topics.error().message;
+  ASSERT_EQ(topics->size(), 1u);
+  const BcfTopic& t = topics->front();
+  EXPECT_EQ(t.topic_type, "Information");
+  EXPECT_NE(t.title.find("Measured "), std::string::npos) << t.title;
+  EXPECT_EQ(t.viewpoints.at(0).selection, std::vector<std::string>{w->guid});
+  EXPECT_FALSE(t.viewpoints.at(0).snapshot_png.empty());
+  const fs::path zip = fs::temp_directory_path() / "plumbline_measurement.bcfzip";
+  EXPECT_TRUE(WriteBcfZip({BcfVersion::k3_0, *topics}, zip).ok());
+}
+
 }  // namespace
 }  // namespace plumbline

@@ -50,6 +50,12 @@ std::string DeviationPhrase(const WindowInspection& w, double tolerance_m);
 FindingsReport MakeFindings(const SpatialDatabase& db, const InspectionReport& inspection,
                             const IfcTextFacts* ifc, const FindingsOptions& options);
 
+// One topic per measurement the engineer kept in the project (`ProjectData::measurements`): its
+// keyframe's photo as snapshot with the measured segment drawn, that keyframe's camera, the
+// measured element selected. Fails when a keyframe image cannot be read.
+Result<std::vector<BcfTopic>> MeasurementTopics(const SpatialDatabase& db,
+                                                const FindingsOptions& options);
+
 // A topic about one element without a photo (an element the engineer marks in the model, a
 // window no keyframe shows): the element selected by its GlobalId, a camera in front of it
 // (BcfCameraLookingAt, 50 degrees, 4:3), no snapshot. `title` empty: "<display name>: check".

@@ -13,6 +13,8 @@ namespace plumbline {
 
 struct ReportOptions {
   bool bcf = true, html = true, csv = true;
+  // Also a BCF topic per measurement kept in the project (MeasurementTopics).
+  bool measurements = false;
   FindingsOptions findings;  // author, date, BCF version (findings.snapshot.version), ...
   // The site's name: the BCF file's stem and the report's title.
   std::string site_name = "site";
