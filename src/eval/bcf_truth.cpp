@@ -3,17 +3,10 @@
 #include <cmath>
 
 #include "plumbline/cad/ifc_text.hpp"
+#include "plumbline/report/snapshot_image.hpp"
 
 namespace plumbline {
 namespace {
-
-std::pair<int, int> PngSize(const std::vector<std::uint8_t>& png) {
-  if (png.size() < 24) return {0, 0};
-  auto be32 = [&png](int at) {
-    return png[at] << 24 | png[at + 1] << 16 | png[at + 2] << 8 | png[at + 3];
-  };
-  return {be32(16), be32(20)};
-}
 
 const WindowInspection* ByGuid(const InspectionReport& inspection, const std::string& guid) {
   for (const WindowInspection& w : inspection.windows)

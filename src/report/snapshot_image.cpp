@@ -85,4 +85,13 @@ Result<SnapshotPngs> RenderSnapshot(const std::filesystem::path& photo, const Ca
   return out;
 }
 
+std::pair<int, int> PngSize(const std::vector<std::uint8_t>& png) {
+  static const std::uint8_t kSignature[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (png.size() < 24 || !std::equal(kSignature, kSignature + 8, png.begin())) return {0, 0};
+  auto be32 = [&png](int at) {
+    return png[at] << 24 | png[at + 1] << 16 | png[at + 2] << 8 | png[at + 3];
+  };
+  return {be32(16), be32(20)};
+}
+
 }  // namespace plumbline

@@ -14,6 +14,7 @@
 #include "../common/registered_site.hpp"
 #include "plumbline/bcf/ifc_guid.hpp"
 #include "plumbline/report/report.hpp"
+#include "plumbline/report/snapshot_image.hpp"
 
 namespace plumbline {
 namespace {
@@ -55,15 +56,6 @@ class Findings : public ::testing::Test {
 };
 testing::RegisteredSite* Findings::site_ = nullptr;
 InspectionReport* Findings::inspection_ = nullptr;
-
-// Width and height of a PNG from its IHDR chunk.
-std::pair<int, int> PngSize(const std::vector<std::uint8_t>& png) {
-  if (png.size() < 24) return {0, 0};
-  auto be32 = [&png](int at) {
-    return png[at] << 24 | png[at + 1] << 16 | png[at + 2] << 8 | png[at + 3];
-  };
-  return {be32(16), be32(20)};
-}
 
 TEST_F(Findings, TheBcfCameraIsThePhotosCamera) {
   const SpatialDatabase& db = *site_->db;

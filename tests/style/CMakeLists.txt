@@ -7,8 +7,8 @@ add_test(NAME style_layering
 
 # Core libraries: everything but the CLI and the window. A function listed in
 # long-functions.allow may keep its current length until it is split, and no longer.
-set(PLUMBLINE_CORE_DIRS util geometry image cad slam inputs synth registration project planes spatial
-    texture metric eval)
+set(PLUMBLINE_CORE_DIRS util geometry image cad bcf slam inputs synth registration project planes spatial
+    texture metric eval report)
 list(TRANSFORM PLUMBLINE_CORE_DIRS PREPEND src/)
 add_test(NAME style_function_length
   COMMAND ${Python3_EXECUTABLE} ${CMAKE_SOURCE_DIR}/scripts/long-functions.py --limit 80

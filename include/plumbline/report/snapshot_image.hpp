@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -31,5 +32,8 @@ Result<SnapshotPngs> RenderSnapshot(const std::filesystem::path& photo, const Ca
                                     const SnapshotView& view,
                                     const std::vector<SnapshotOutline>& outlines,
                                     int crop_max_side_px = 480);
+
+// Width and height of a PNG from its IHDR chunk; (0, 0) when the bytes are not a PNG.
+std::pair<int, int> PngSize(const std::vector<std::uint8_t>& png);
 
 }  // namespace plumbline
