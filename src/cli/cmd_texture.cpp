@@ -162,6 +162,128 @@ const std::vector<std::string> kTextureValueKeys = {
     "--out",   "--method",        "--region",    "--texel-size", "--threads",
     "--bands", "--texel-samples", "--cad-faces", "--align",      "--windows"};
 
+// Fills the options of `eval texture` (those of `texture`, --views, --supersample, --methods,
+// --out, --quiet); empty or an error message.
+std::string ParseEvalTextureOptions(const Args& args, TextureMethodsOptions* eval) {
+  TextureOptions options;
+  if (auto e = ParseTextureOptions(args, &options); !e.empty()) return e;
+  eval->texture = options;
+  for (const std::string& e :
+       {IntOption(args, "--views", 1, 1000, "1 .. 1000", &eval->eval.views),
+        IntOption(args, "--supersample", 1, 8, "1 .. 8", &eval->eval.supersample)})
+    if (!e.empty()) return e;
+  if (auto m = args.Get("--methods")) eval->methods = CommaList({*m});
+  if (auto s = eval->Check(); !s) return s.error().message;
+  eval->eval.threads = options.threads;
+  if (auto dir = args.Get("--out")) eval->eval.views_dir = *dir, eval->models_dir = *dir;
+  if (!args.Has("--quiet")) {
+    eval->progress_for = [](const std::string& method) { return StderrProgress(method); };
+    eval->log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  }
+  return "";
+}
+
+// One method's texturing report and quality figures, per view and per class too.
+json MethodEvaluationJson(const MethodEvaluation& e) {
+  const TextureEvalReport& q = e.quality;
+  json views = json::array();
+  for (const auto& v : q.views)
+    views.push_back({{"psnr_db", v.psnr_db},
+                     {"ssim", v.ssim},
+                     {"facade_pixels", v.facade_pixels},
+                     {"hole_pixels", v.hole_pixels},
+                     {"edges", v.edges},
+                     {"edge_max_dev_px", v.edge_max_dev_px},
+                     {"truth_edge_max_dev_px", v.truth_edge_max_dev_px}});
+  json class_json = json::array();
+  for (const auto& c : q.classes)
+    class_json.push_back({{"class", c.name}, {"pixels", c.pixels}, {"psnr_db", c.psnr_db}});
+  return {{"method", e.method},
+          {"texture", ReportJson(e.texture)},
+          {"mean_psnr_db", q.mean_psnr_db},
+          {"pooled_psnr_db", q.pooled_psnr_db},
+          {"classes", class_json},
+          {"mean_ssim", q.mean_ssim},
+          {"facade_hole_fraction", q.facade_hole_fraction},
+          {"texel_coverage", q.texel_coverage},
+          {"truth_seen_texels", q.truth_seen_texels},
+          {"truth_edges", q.truth_edges},
+          {"edges", q.edges},
+          {"edge_max_dev_px", q.edge_max_dev_px},
+          {"edge_p95_dev_px", q.edge_p95_dev_px},
+          {"edge_median_dev_px", q.edge_median_dev_px},
+          {"edge_median_rms_px", q.edge_median_rms_px},
+          {"edges_within_1px", q.edges_within_1px},
+          {"edge_offset_median_px", q.edge_offset_median_px},
+          {"edge_offset_p95_px", q.edge_offset_p95_px},
+          {"truth_edge_max_dev_px", q.truth_edge_max_dev_px},
+          {"truth_edge_p95_dev_px", q.truth_edge_p95_dev_px},
+          {"truth_edge_median_dev_px", q.truth_edge_median_dev_px},
+          {"truth_edge_median_rms_px", q.truth_edge_median_rms_px},
+          {"views", views}};
+}
+
+// `eval texture --json`: the site, the project and every method.
+json EvaluationsJson(const std::string& site, const std::string& project,
+                     const std::vector<MethodEvaluation>& evaluations) {
+  json results = json::array();
+  for (const MethodEvaluation& e : evaluations) results.push_back(MethodEvaluationJson(e));
+  return json{{"site", site}, {"project", project}, {"methods", results}};
+}
+
+// One method's row of the Markdown table.
+std::string TableRow(const MethodEvaluation& e) {
+  const TextureReport& report = e.texture;
+  const TextureEvalReport& q = e.quality;
+  int failed = 0;
+  for (const auto& p : report.planes) failed += p.ok ? 0 : 1;
+  char row[768];
+  std::snprintf(row, sizeof row,
+                "| %s | %.1f | %zu (%d failed) | %.2f / %.2f | %.3f | %.2f%% | %.2f%% | %d / %d "
+                "| %.2f / %.2f / %.2f | "
+                "%.2f | %.1f%% | %.2f / %.2f | %.2f / %.2f / %.2f |\n",
+                e.method.c_str(), report.seconds, report.planes.size(), failed, q.mean_psnr_db,
+                q.pooled_psnr_db, q.mean_ssim, 100 * q.facade_hole_fraction, 100 * q.texel_coverage,
+                q.edges, q.truth_edges, q.edge_max_dev_px, q.edge_p95_dev_px, q.edge_median_dev_px,
+                q.edge_median_rms_px, 100 * q.edges_within_1px, q.edge_offset_median_px,
+                q.edge_offset_p95_px, q.truth_edge_max_dev_px, q.truth_edge_p95_dev_px,
+                q.truth_edge_median_dev_px);
+  return row;
+}
+
+// One method's line of PSNR by class with each class's share of the scored pixels.
+std::string ClassesLine(const MethodEvaluation& e) {
+  const TextureEvalReport& q = e.quality;
+  std::ostringstream classes;
+  classes << e.method << ":";
+  std::int64_t class_total = 0;
+  for (const auto& c : q.classes) class_total += c.pixels;
+  char row[768];
+  for (const auto& c : q.classes) {
+    std::snprintf(row, sizeof row, "  %s %.2f dB (%.1f%%)", c.name.c_str(), c.psnr_db,
+                  100.0 * c.pixels / std::max<std::int64_t>(1, class_total));
+    classes << row;
+  }
+  classes << "\n";
+  return classes.str();
+}
+
+// `eval texture` without --json: a Markdown table of the methods, then PSNR by class.
+std::string EvaluationsTable(const std::vector<MethodEvaluation>& evaluations) {
+  std::ostringstream table, classes;
+  table << "| method | texturing s | planes | PSNR dB (mean of views / pooled) | SSIM | facade "
+           "holes | "
+           "texel coverage | edges (located / in truth) | edge max / p95 / median px | edge median "
+           "RMS px | "
+           "edges < 1 px | edge offset median / p95 px | as-built (floor) max / p95 / median px |\n"
+           "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const MethodEvaluation& e : evaluations) {
+    table << TableRow(e);
+    classes << ClassesLine(e);
+  }
+  return table.str() + "\nPSNR by as-built surface (share of scored pixels):\n" + classes.str();
+}
+
 }  // namespace
 
 int RunTexture(int argc, char** argv) {
@@ -241,105 +363,15 @@ int RunEvalTexture(int argc, char** argv) {
                  "  --out DIR keeps the models (<method>.glb) and the renders\n";
     return args.Has("--help") ? 0 : 1;
   }
-  TextureOptions options;
-  if (auto e = ParseTextureOptions(args, &options); !e.empty()) return Fail("eval", e);
   TextureMethodsOptions eval;
-  eval.texture = options;
-  for (const std::string& e :
-       {IntOption(args, "--views", 1, 1000, "1 .. 1000", &eval.eval.views),
-        IntOption(args, "--supersample", 1, 8, "1 .. 8", &eval.eval.supersample)})
-    if (!e.empty()) return Fail("eval", e);
-  if (auto m = args.Get("--methods")) eval.methods = CommaList({*m});
-  if (auto s = eval.Check(); !s) return Fail("eval", s.error().message);
-  eval.eval.threads = options.threads;
-  if (auto dir = args.Get("--out")) eval.eval.views_dir = *dir, eval.models_dir = *dir;
-  if (!args.Has("--quiet")) {
-    eval.progress_for = [](const std::string& method) { return StderrProgress(method); };
-    eval.log = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
-  }
+  if (auto e = ParseEvalTextureOptions(args, &eval); !e.empty()) return Fail("eval", e);
   auto evaluations = EvaluateTextureMethods(args.positional[0], args.positional[1], eval);
   if (!evaluations) return Fail("eval", evaluations.error().message);
-
-  json results = json::array();
-  std::ostringstream table, classes;
-  table << "| method | texturing s | planes | PSNR dB (mean of views / pooled) | SSIM | facade "
-           "holes | "
-           "texel coverage | edges (located / in truth) | edge max / p95 / median px | edge median "
-           "RMS px | "
-           "edges < 1 px | edge offset median / p95 px | as-built (floor) max / p95 / median px |\n"
-           "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-  for (const MethodEvaluation& e : *evaluations) {
-    const std::string& name = e.method;
-    const TextureReport& report = e.texture;
-    const TextureEvalReport& q = e.quality;
-    json views = json::array();
-    for (const auto& v : q.views)
-      views.push_back({{"psnr_db", v.psnr_db},
-                       {"ssim", v.ssim},
-                       {"facade_pixels", v.facade_pixels},
-                       {"hole_pixels", v.hole_pixels},
-                       {"edges", v.edges},
-                       {"edge_max_dev_px", v.edge_max_dev_px},
-                       {"truth_edge_max_dev_px", v.truth_edge_max_dev_px}});
-    json class_json = json::array();
-    for (const auto& c : q.classes)
-      class_json.push_back({{"class", c.name}, {"pixels", c.pixels}, {"psnr_db", c.psnr_db}});
-    results.push_back({{"method", name},
-                       {"texture", ReportJson(report)},
-                       {"mean_psnr_db", q.mean_psnr_db},
-                       {"pooled_psnr_db", q.pooled_psnr_db},
-                       {"classes", class_json},
-                       {"mean_ssim", q.mean_ssim},
-                       {"facade_hole_fraction", q.facade_hole_fraction},
-                       {"texel_coverage", q.texel_coverage},
-                       {"truth_seen_texels", q.truth_seen_texels},
-                       {"truth_edges", q.truth_edges},
-                       {"edges", q.edges},
-                       {"edge_max_dev_px", q.edge_max_dev_px},
-                       {"edge_p95_dev_px", q.edge_p95_dev_px},
-                       {"edge_median_dev_px", q.edge_median_dev_px},
-                       {"edge_median_rms_px", q.edge_median_rms_px},
-                       {"edges_within_1px", q.edges_within_1px},
-                       {"edge_offset_median_px", q.edge_offset_median_px},
-                       {"edge_offset_p95_px", q.edge_offset_p95_px},
-                       {"truth_edge_max_dev_px", q.truth_edge_max_dev_px},
-                       {"truth_edge_p95_dev_px", q.truth_edge_p95_dev_px},
-                       {"truth_edge_median_dev_px", q.truth_edge_median_dev_px},
-                       {"truth_edge_median_rms_px", q.truth_edge_median_rms_px},
-                       {"views", views}});
-    int failed = 0;
-    for (const auto& p : report.planes) failed += p.ok ? 0 : 1;
-    char row[768];
-    std::snprintf(row, sizeof row,
-                  "| %s | %.1f | %zu (%d failed) | %.2f / %.2f | %.3f | %.2f%% | %.2f%% | %d / %d "
-                  "| %.2f / %.2f / %.2f | "
-                  "%.2f | %.1f%% | %.2f / %.2f | %.2f / %.2f / %.2f |\n",
-                  name.c_str(), report.seconds, report.planes.size(), failed, q.mean_psnr_db,
-                  q.pooled_psnr_db, q.mean_ssim, 100 * q.facade_hole_fraction,
-                  100 * q.texel_coverage, q.edges, q.truth_edges, q.edge_max_dev_px,
-                  q.edge_p95_dev_px, q.edge_median_dev_px, q.edge_median_rms_px,
-                  100 * q.edges_within_1px, q.edge_offset_median_px, q.edge_offset_p95_px,
-                  q.truth_edge_max_dev_px, q.truth_edge_p95_dev_px, q.truth_edge_median_dev_px);
-    table << row;
-    classes << name << ":";
-    std::int64_t class_total = 0;
-    for (const auto& c : q.classes) class_total += c.pixels;
-    for (const auto& c : q.classes) {
-      std::snprintf(row, sizeof row, "  %s %.2f dB (%.1f%%)", c.name.c_str(), c.psnr_db,
-                    100.0 * c.pixels / std::max<std::int64_t>(1, class_total));
-      classes << row;
-    }
-    classes << "\n";
-  }
   if (args.Has("--json"))
-    std::cout << json{{"site", args.positional[0]},
-                      {"project", args.positional[1]},
-                      {"methods", results}}
-                     .dump(2)
+    std::cout << EvaluationsJson(args.positional[0], args.positional[1], *evaluations).dump(2)
               << "\n";
   else
-    std::cout << table.str() << "\nPSNR by as-built surface (share of scored pixels):\n"
-              << classes.str();
+    std::cout << EvaluationsTable(*evaluations);
   return 0;
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <Eigen/Eigenvalues>
 
@@ -14,6 +15,126 @@ namespace {
 // Its image test stays its own: its far edge, width - 1 - margin, counts as inside, where the
 // visibility test's (Camera::IsInside's) does not.
 const VisibilityOptions kSampleOcclusion{.occlusion_margin_m = 0.02};
+
+// RankViews' face samples: an n x n grid over the face (corners included), a centimetre in front
+// of it so that the element's own geometry does not occlude them.
+struct FaceSamples {
+  std::vector<Eigen::Vector3d> points;
+  int n = 0;
+  // The grid's four corners are the face's corners: a "whole" view needs every one of them.
+  bool IsCorner(size_t s) const {
+    return s == 0 || s == static_cast<size_t>(n - 1) || s == points.size() - n ||
+           s == points.size() - 1;
+  }
+};
+
+FaceSamples SampleFace(const ElementFace& face, int n) {
+  FaceSamples samples;
+  samples.n = n;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double a = double(i) / (n - 1), b = double(j) / (n - 1);
+      const Eigen::Vector3d top = face.corners[0] + a * (face.corners[1] - face.corners[0]);
+      const Eigen::Vector3d bottom = face.corners[3] + a * (face.corners[2] - face.corners[3]);
+      samples.points.push_back(top + b * (bottom - top) + 0.01 * face.normal);
+    }
+  return samples;
+}
+
+// A keyframe that may see the face, with an upper bound of its score.
+struct ViewCandidate {
+  size_t k = 0;
+  double pixels_per_metre = 0, cos_angle = 0, upper_score = 0;
+  bool potential_whole = false;
+};
+
+// Phase 1 for keyframe k, pinhole projections only, on an image widened by the most the lens
+// moves a border point (so the bound holds for any distortion): which samples can be inside, a
+// score bound. Nullopt when none can be.
+std::optional<ViewCandidate> BoundView(const SpatialDatabase& db, const ElementFace& face,
+                                       const FaceSamples& samples, size_t k) {
+  const auto& g = db.Geometry(k);
+  const Camera& cam = db.CameraOf(k);
+  const Eigen::Vector3d to_face = face.centre - g.centre;
+  // Cheap rejections first: behind the camera, seeing the face from behind.
+  if ((g.R * face.centre + g.t).z() <= 0 || to_face.dot(face.normal) >= 0) return std::nullopt;
+  const double sx = db.DistortionSlackPx(k), sy = sx;
+  ViewCandidate cand;
+  cand.k = k;
+  int inside = 0;
+  bool corners_in = true;
+  for (size_t s = 0; s < samples.points.size(); ++s) {
+    const Eigen::Vector3d p = g.R * samples.points[s] + g.t;
+    const bool in = p.z() > 0 && [&] {
+      const double u = cam.fx * p.x() / p.z() + cam.cx, v = cam.fy * p.y() / p.z() + cam.cy;
+      return u >= -sx && v >= -sy && u <= cam.width - 1 + sx && v <= cam.height - 1 + sy;
+    }();
+    inside += in;
+    if (samples.IsCorner(s) && !in) corners_in = false;
+  }
+  if (inside == 0) return std::nullopt;
+  cand.pixels_per_metre = cam.fx / to_face.norm();
+  cand.cos_angle = std::clamp(-to_face.normalized().dot(face.normal), 0.0, 1.0);
+  cand.potential_whole = corners_in && inside == static_cast<int>(samples.points.size());
+  cand.upper_score =
+      double(inside) / samples.points.size() * cand.pixels_per_metre * cand.cos_angle;
+  return cand;
+}
+
+// The candidates of every keyframe not excluded, whole-capable first, then by upper bound.
+std::vector<ViewCandidate> BoundViews(const SpatialDatabase& db, const ElementFace& face,
+                                      const FaceSamples& samples) {
+  std::vector<ViewCandidate> candidates;
+  for (size_t k = 0; k < db.project().map.keyframes.size(); ++k) {
+    if (db.Excluded(k)) continue;
+    if (const auto cand = BoundView(db, face, samples, k)) candidates.push_back(*cand);
+  }
+  std::sort(candidates.begin(), candidates.end(),
+            [](const ViewCandidate& a, const ViewCandidate& b) {
+              if (a.potential_whole != b.potential_whole) return a.potential_whole;
+              if (a.upper_score != b.upper_score) return a.upper_score > b.upper_score;
+              return a.k < b.k;
+            });
+  return candidates;
+}
+
+// Whether key (whole a, score a) ranks before (whole b, score b).
+bool Better(bool wa, double sa, bool wb, double sb) { return wa != wb ? wa : sa > sb; }
+
+// Phase 2 for one candidate: the samples inside the image by the margin and unoccluded. Nullopt
+// when none is visible.
+std::optional<RankedView> EvaluateView(const SpatialDatabase& db, const FaceSamples& samples,
+                                       const ViewCandidate& c, double image_margin_px) {
+  const auto& g = db.Geometry(c.k);
+  const Camera& cam = db.CameraOf(c.k);
+  const KeyframeView view(g.R, g.t, g.centre, cam);
+  int visible = 0;
+  bool corners_ok = true;
+  for (size_t s = 0; s < samples.points.size(); ++s) {
+    const auto px = cam.Project(g.R * samples.points[s] + g.t);
+    const bool in = px && px->x() >= image_margin_px && px->y() >= image_margin_px &&
+                    px->x() <= cam.width - 1 - image_margin_px &&
+                    px->y() <= cam.height - 1 - image_margin_px;
+    if (!in) {
+      if (samples.IsCorner(s)) corners_ok = false;
+      continue;
+    }
+    if (Unoccluded(db.scene(), view, samples.points[s], kSampleOcclusion))
+      ++visible;
+    else if (samples.IsCorner(s))
+      corners_ok = false;
+  }
+  if (visible == 0) return std::nullopt;
+  RankedView v;
+  v.keyframe = db.project().map.keyframes[c.k].id;
+  v.image = db.ImagePath(c.k).string();
+  v.visible_fraction = double(visible) / samples.points.size();
+  v.whole = corners_ok && visible == static_cast<int>(samples.points.size());
+  v.pixels_per_metre = c.pixels_per_metre;
+  v.viewing_angle_deg = std::acos(c.cos_angle) * 180 / M_PI;
+  v.score = v.visible_fraction * v.pixels_per_metre * c.cos_angle;
+  return v;
+}
 
 }  // namespace
 
@@ -70,74 +191,17 @@ std::vector<RankedView> RankViews(const SpatialDatabase& db, const ElementFace& 
   const Status valid = o.Check();  // no message channel: bad options are the caller's error
   PLUMBLINE_CHECK(valid.ok(), valid.error().message);
   if (exhaustive) *exhaustive = true;
-  const int n = std::max(2, o.samples_per_side);
-  // Face samples (corners included), a centimetre in front of the face so that the element's own
-  // geometry does not occlude them.
-  std::vector<Eigen::Vector3d> samples;
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      const double a = double(i) / (n - 1), b = double(j) / (n - 1);
-      const Eigen::Vector3d top = face.corners[0] + a * (face.corners[1] - face.corners[0]);
-      const Eigen::Vector3d bottom = face.corners[3] + a * (face.corners[2] - face.corners[3]);
-      samples.push_back(top + b * (bottom - top) + 0.01 * face.normal);
-    }
-  // The grid's four corners are the face's corners: a "whole" view needs every one of them.
-  auto is_corner = [&](size_t s) {
-    return s == 0 || s == static_cast<size_t>(n - 1) || s == samples.size() - n ||
-           s == samples.size() - 1;
-  };
-  const auto& kfs = db.project().map.keyframes;
-  struct Candidate {
-    size_t k = 0;
-    double pixels_per_metre = 0, cos_angle = 0, upper_score = 0;
-    bool potential_whole = false;
-  };
-  std::vector<Candidate> candidates;
-  for (size_t k = 0; k < kfs.size(); ++k) {
-    if (db.Excluded(k)) continue;
-    const auto& g = db.Geometry(k);
-    const Camera& cam = db.CameraOf(k);
-    const Eigen::Vector3d to_face = face.centre - g.centre;
-    // Cheap rejections first: behind the camera, seeing the face from behind.
-    if ((g.R * face.centre + g.t).z() <= 0 || to_face.dot(face.normal) >= 0) continue;
-    // Phase 1, pinhole projections only, on an image widened by the most the lens moves a border
-    // point (so the bound holds for any distortion): which samples can be inside, a score bound.
-    const double sx = db.DistortionSlackPx(k), sy = sx;
-    Candidate cand;
-    cand.k = k;
-    int inside = 0;
-    bool corners_in = true;
-    for (size_t s = 0; s < samples.size(); ++s) {
-      const Eigen::Vector3d p = g.R * samples[s] + g.t;
-      const bool in = p.z() > 0 && [&] {
-        const double u = cam.fx * p.x() / p.z() + cam.cx, v = cam.fy * p.y() / p.z() + cam.cy;
-        return u >= -sx && v >= -sy && u <= cam.width - 1 + sx && v <= cam.height - 1 + sy;
-      }();
-      inside += in;
-      if (is_corner(s) && !in) corners_in = false;
-    }
-    if (inside == 0) continue;
-    cand.pixels_per_metre = cam.fx / to_face.norm();
-    cand.cos_angle = std::clamp(-to_face.normalized().dot(face.normal), 0.0, 1.0);
-    cand.potential_whole = corners_in && inside == static_cast<int>(samples.size());
-    cand.upper_score = double(inside) / samples.size() * cand.pixels_per_metre * cand.cos_angle;
-    candidates.push_back(cand);
-  }
+  const FaceSamples samples = SampleFace(face, std::max(2, o.samples_per_side));
+  const std::vector<ViewCandidate> candidates = BoundViews(db, face, samples);
 
   // Phase 2, occlusion rays in order of the upper bound (whole-capable views first), stopping once
   // the top_k views found so far beat every remaining candidate's bound: at site scale most
   // candidates never need a ray.
-  std::sort(candidates.begin(), candidates.end(), [](const Candidate& a, const Candidate& b) {
-    if (a.potential_whole != b.potential_whole) return a.potential_whole;
-    if (a.upper_score != b.upper_score) return a.upper_score > b.upper_score;
-    return a.k < b.k;
-  });
-  auto better = [](bool wa, double sa, bool wb, double sb) { return wa != wb ? wa : sa > sb; };
   std::vector<RankedView> views;
   std::vector<std::pair<bool, double>> best;  // the top_k final keys so far, best first
   const size_t k_max = o.top_k >= 0 ? static_cast<size_t>(o.top_k) : candidates.size();
   int evaluated = 0;
-  for (const Candidate& c : candidates) {
+  for (const ViewCandidate& c : candidates) {
     if (k_max == 0) break;
     if (o.max_evaluations > 0 && evaluated >= o.max_evaluations) {
       if (exhaustive) *exhaustive = false;
@@ -145,40 +209,14 @@ std::vector<RankedView> RankViews(const SpatialDatabase& db, const ElementFace& 
     }
     ++evaluated;
     if (best.size() >= k_max &&
-        !better(c.potential_whole, c.upper_score, best.back().first, best.back().second))
+        !Better(c.potential_whole, c.upper_score, best.back().first, best.back().second))
       break;
-    const auto& g = db.Geometry(c.k);
-    const Camera& cam = db.CameraOf(c.k);
-    const KeyframeView view(g.R, g.t, g.centre, cam);
-    int visible = 0;
-    bool corners_ok = true;
-    for (size_t s = 0; s < samples.size(); ++s) {
-      const auto px = cam.Project(g.R * samples[s] + g.t);
-      const bool in = px && px->x() >= o.image_margin_px && px->y() >= o.image_margin_px &&
-                      px->x() <= cam.width - 1 - o.image_margin_px &&
-                      px->y() <= cam.height - 1 - o.image_margin_px;
-      if (!in) {
-        if (is_corner(s)) corners_ok = false;
-        continue;
-      }
-      if (Unoccluded(db.scene(), view, samples[s], kSampleOcclusion))
-        ++visible;
-      else if (is_corner(s))
-        corners_ok = false;
-    }
-    if (visible == 0) continue;
-    RankedView v;
-    v.keyframe = kfs[c.k].id;
-    v.image = db.ImagePath(c.k).string();
-    v.visible_fraction = double(visible) / samples.size();
-    v.whole = corners_ok && visible == static_cast<int>(samples.size());
-    v.pixels_per_metre = c.pixels_per_metre;
-    v.viewing_angle_deg = std::acos(c.cos_angle) * 180 / M_PI;
-    v.score = v.visible_fraction * v.pixels_per_metre * c.cos_angle;
-    views.push_back(v);
-    best.emplace_back(v.whole, v.score);
+    const std::optional<RankedView> v = EvaluateView(db, samples, c, o.image_margin_px);
+    if (!v) continue;
+    views.push_back(*v);
+    best.emplace_back(v->whole, v->score);
     std::sort(best.begin(), best.end(), [&](const auto& a, const auto& b) {
-      return better(a.first, a.second, b.first, b.second);
+      return Better(a.first, a.second, b.first, b.second);
     });
     if (best.size() > k_max) best.pop_back();
   }

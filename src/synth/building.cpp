@@ -102,6 +102,103 @@ std::array<Vector3d, 4> Corners(const Local& L, const Opening& o) {
   return {L(o.s0, o.y1, 0), L(o.s1, o.y1, 0), L(o.s1, o.y0, 0), L(o.s0, o.y0, 0)};
 }
 
+// An element's name: type, label and a GlobalId derived from the seed.
+std::string ElementName(const SiteConfig& c, const std::string& type, const std::string& label) {
+  return type + "_" + label + "_" + synth_detail::MakeGlobalId(c.seed, type + label);
+}
+
+void AddBoth(CadElement e_design, CadElement e_built, SynthBuilding* b) {
+  Finish(e_design);
+  Finish(e_built);
+  b->design.elements.push_back(std::move(e_design));
+  b->asbuilt.elements.push_back(std::move(e_built));
+}
+
+// The window of one bay as designed and as built (its opening od / ob), and its truth.
+void AddWindowPair(const SiteConfig& c, const Facade& f, const std::string& label,
+                   const Opening& od, const Opening& ob, SynthBuilding* b) {
+  const Local L{f};
+  CadElement wd, wb;
+  wd.name = wb.name = ElementName(c, "IfcWindow", label);
+  AddWindow(wd, L, od, c);
+  AddWindow(wb, L, ob, c);
+  WindowTruth t;
+  t.element = wd.name;
+  t.facade = f.name;
+  t.design_corners = Corners(L, od);
+  t.asbuilt_corners = Corners(L, ob);
+  t.design_width_m = od.s1 - od.s0;
+  t.design_height_m = od.y1 - od.y0;
+  t.asbuilt_width_m = ob.s1 - ob.s0;
+  t.asbuilt_height_m = ob.y1 - ob.y0;
+  t.normal = f.normal;
+  b->windows.push_back(t);
+  AddBoth(std::move(wd), std::move(wb), b);
+}
+
+// One storey's wall of facade f with a window in each of its first `window_bays` bays (design and
+// as built, the latter deviating by draws from dev).
+void AddStorey(const SiteConfig& c, const Facade& f, const std::string& tag, int storey,
+               int window_bays, std::normal_distribution<double>& dev, std::mt19937_64& rng,
+               SynthBuilding* b) {
+  const Local L{f};
+  const double y0 = storey * c.storey_height_m;
+  const double y1 = (storey + 1) * c.storey_height_m - c.slab_thickness_m;
+  std::vector<Opening> design_openings, built_openings;
+  for (int bay = 0; bay < window_bays; ++bay) {
+    const double sc = (bay + 0.5) * c.bay_width_m, sill = y0 + c.sill_height_m;
+    const Opening od{sc - c.window_design_width_m / 2, sc + c.window_design_width_m / 2, sill,
+                     sill + c.window_design_height_m};
+    // Built: wider as in the paper, plus a per-window deviation of size and position.
+    const double w = c.window_asbuilt_width_m + c.window_deviation_m * dev(rng);
+    const double h = c.window_asbuilt_height_m + c.window_deviation_m * dev(rng);
+    const double s_off = c.window_deviation_m * dev(rng), y_off = c.window_deviation_m * dev(rng);
+    const Opening ob{sc + s_off - w / 2, sc + s_off + w / 2, sill + y_off, sill + y_off + h};
+    design_openings.push_back(od);
+    built_openings.push_back(ob);
+
+    char label[32];
+    std::snprintf(label, sizeof label, "%s%d-%02d", tag.c_str(), storey + 1, bay + 1);
+    AddWindowPair(c, f, label, od, ob, b);
+  }
+  CadElement wall_d, wall_b;
+  wall_d.name = wall_b.name =
+      ElementName(c, "IfcWallStandardCase", tag + std::to_string(storey + 1));
+  AddWallWithOpenings(wall_d, L, f.length_m, y0, y1, c.wall_thickness_m, design_openings);
+  AddWallWithOpenings(wall_b, L, f.length_m, y0, y1, c.wall_thickness_m, built_openings);
+  AddBoth(std::move(wall_d), std::move(wall_b), b);
+}
+
+// Columns on every bay line of facade f (the right end is the next facade's left end).
+void AddColumns(const SiteConfig& c, const Facade& f, const std::string& tag, int bays,
+                double height, SynthBuilding* b) {
+  const Local L{f};
+  for (int k = 0; k < bays; ++k) {
+    CadElement col;
+    char label[32];
+    std::snprintf(label, sizeof label, "%s%02d", tag.c_str(), k);
+    col.name = ElementName(c, "IfcColumn", label);
+    const double s = k * c.bay_width_m, half = c.column_size_m / 2;
+    AddLocalBox(col, L, s - half, s + half, 0, height, -c.column_proud_m,
+                c.column_size_m - c.column_proud_m, SynthMaterial::kConcrete);
+    AddBoth(col, col, b);
+  }
+}
+
+// Floor slabs above each storey (the roof is the last), overhanging the walls.
+void AddSlabs(const SiteConfig& c, double lx, double lz, SynthBuilding* b) {
+  for (int k = 1; k <= c.storeys; ++k) {
+    CadElement slab;
+    slab.name = ElementName(c, "IfcSlab", "L" + std::to_string(k));
+    const Facade& s = b->facades[0];
+    const Local L{s};
+    const double o = c.slab_overhang_m + c.column_proud_m;
+    AddLocalBox(slab, L, -o, lx + o, k * c.storey_height_m - c.slab_thickness_m,
+                k * c.storey_height_m, -o, lz + o, SynthMaterial::kConcrete);
+    AddBoth(slab, slab, b);
+  }
+}
+
 }  // namespace
 
 SynthBuilding BuildProceduralBuilding(const SiteConfig& c, std::mt19937_64& rng) {
@@ -115,87 +212,16 @@ SynthBuilding BuildProceduralBuilding(const SiteConfig& c, std::mt19937_64& rng)
     m->up_axis_source = "synthetic (+Y up)";
   }
   std::normal_distribution<double> dev(0.0, 1.0);
-  auto name = [&](const std::string& type, const std::string& label) {
-    return type + "_" + label + "_" + synth_detail::MakeGlobalId(c.seed, type + label);
-  };
-  auto add_both = [&](CadElement e_design, CadElement e_built) {
-    Finish(e_design);
-    Finish(e_built);
-    b.design.elements.push_back(std::move(e_design));
-    b.asbuilt.elements.push_back(std::move(e_built));
-  };
-
   for (const Facade& f : b.facades) {
-    const Local L{f};
     const bool has_windows = std::find(c.window_facades.begin(), c.window_facades.end(), f.name) !=
                              c.window_facades.end();
     const int bays = static_cast<int>(std::lround(f.length_m / c.bay_width_m));
     const std::string tag(1, static_cast<char>(std::toupper(f.name[0])));
-    for (int storey = 0; storey < c.storeys; ++storey) {
-      const double y0 = storey * c.storey_height_m;
-      const double y1 = (storey + 1) * c.storey_height_m - c.slab_thickness_m;
-      std::vector<Opening> design_openings, built_openings;
-      for (int bay = 0; bay < bays && has_windows; ++bay) {
-        const double sc = (bay + 0.5) * c.bay_width_m, sill = y0 + c.sill_height_m;
-        const Opening od{sc - c.window_design_width_m / 2, sc + c.window_design_width_m / 2, sill,
-                         sill + c.window_design_height_m};
-        // Built: wider as in the paper, plus a per-window deviation of size and position.
-        const double w = c.window_asbuilt_width_m + c.window_deviation_m * dev(rng);
-        const double h = c.window_asbuilt_height_m + c.window_deviation_m * dev(rng);
-        const double s_off = c.window_deviation_m * dev(rng),
-                     y_off = c.window_deviation_m * dev(rng);
-        const Opening ob{sc + s_off - w / 2, sc + s_off + w / 2, sill + y_off, sill + y_off + h};
-        design_openings.push_back(od);
-        built_openings.push_back(ob);
-
-        char label[32];
-        std::snprintf(label, sizeof label, "%s%d-%02d", tag.c_str(), storey + 1, bay + 1);
-        CadElement wd, wb;
-        wd.name = wb.name = name("IfcWindow", label);
-        AddWindow(wd, L, od, c);
-        AddWindow(wb, L, ob, c);
-        WindowTruth t;
-        t.element = wd.name;
-        t.facade = f.name;
-        t.design_corners = Corners(L, od);
-        t.asbuilt_corners = Corners(L, ob);
-        t.design_width_m = od.s1 - od.s0;
-        t.design_height_m = od.y1 - od.y0;
-        t.asbuilt_width_m = ob.s1 - ob.s0;
-        t.asbuilt_height_m = ob.y1 - ob.y0;
-        t.normal = f.normal;
-        b.windows.push_back(t);
-        add_both(std::move(wd), std::move(wb));
-      }
-      CadElement wall_d, wall_b;
-      wall_d.name = wall_b.name = name("IfcWallStandardCase", tag + std::to_string(storey + 1));
-      AddWallWithOpenings(wall_d, L, f.length_m, y0, y1, c.wall_thickness_m, design_openings);
-      AddWallWithOpenings(wall_b, L, f.length_m, y0, y1, c.wall_thickness_m, built_openings);
-      add_both(std::move(wall_d), std::move(wall_b));
-    }
-    // Columns on every bay line of this facade (the right end is the next facade's left end).
-    for (int k = 0; k < bays; ++k) {
-      CadElement col;
-      char label[32];
-      std::snprintf(label, sizeof label, "%s%02d", tag.c_str(), k);
-      col.name = name("IfcColumn", label);
-      const double s = k * c.bay_width_m, half = c.column_size_m / 2;
-      AddLocalBox(col, L, s - half, s + half, 0, height, -c.column_proud_m,
-                  c.column_size_m - c.column_proud_m, SynthMaterial::kConcrete);
-      add_both(col, col);
-    }
+    for (int storey = 0; storey < c.storeys; ++storey)
+      AddStorey(c, f, tag, storey, has_windows ? bays : 0, dev, rng, &b);
+    AddColumns(c, f, tag, bays, height, &b);
   }
-  // Floor slabs above each storey (the roof is the last), overhanging the walls.
-  for (int k = 1; k <= c.storeys; ++k) {
-    CadElement slab;
-    slab.name = name("IfcSlab", "L" + std::to_string(k));
-    const Facade& s = b.facades[0];
-    const Local L{s};
-    const double o = c.slab_overhang_m + c.column_proud_m;
-    AddLocalBox(slab, L, -o, lx + o, k * c.storey_height_m - c.slab_thickness_m,
-                k * c.storey_height_m, -o, lz + o, SynthMaterial::kConcrete);
-    add_both(slab, slab);
-  }
+  AddSlabs(c, lx, lz, &b);
   b.asbuilt.elements.push_back(synth_detail::MakeGround(lx / 2, -lz / 2, 0.0, 150.0));
   return b;
 }

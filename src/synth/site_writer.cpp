@@ -91,6 +91,144 @@ Status WriteJpeg(const fs::path& path, const RenderedView& view, int quality) {
   return WriteFileAtomic(path, std::string(bytes.begin(), bytes.end()));
 }
 
+void ReportProgress(const SynthOptions& options, const std::string& stage, int done, int total) {
+  if (options.progress) options.progress(stage, done, total);
+}
+
+// The empty `<out_dir>.partial` folder (with images/) the site is written into; an error when
+// out_dir holds something and overwrite is off, or the folder cannot be made.
+Result<fs::path> MakePartialFolder(const fs::path& out_dir, bool overwrite) {
+  std::error_code ec;
+  if (fs::exists(out_dir, ec) && !overwrite && !fs::is_empty(out_dir, ec))
+    return Error{out_dir.string() + ": exists and is not empty (use --force to replace it)"};
+  const fs::path tmp = out_dir.string() + ".partial";
+  fs::remove_all(tmp, ec);
+  fs::create_directories(tmp / "images", ec);
+  if (ec) return Error{tmp.string() + ": cannot create: " + ec.message()};
+  return tmp;
+}
+
+// The building, its flight, the as-built scene and the window the registration clicks are on.
+// The scene refers to building.asbuilt (RayCaster keeps a reference), so a plan is never moved.
+struct SitePlan {
+  SynthBuilding building;
+  std::vector<FlightPose> flight;
+  std::unique_ptr<RayCaster> scene;
+  int reg_window = -1;
+};
+
+// The engineer registers on an element built to plan: make its as-built equal the design.
+void BuildToDesign(const SiteConfig& config, int window, SynthBuilding* building) {
+  WindowTruth& w = building->windows[window];
+  const auto i = building->design.FindElement(w.element);
+  const auto j = building->asbuilt.FindElement(w.element);
+  building->asbuilt.elements[*j] = building->design.elements[*i];
+  if (config.model.empty() == false) {  // model materials differ from synth materials
+    auto& e = building->asbuilt.elements[*j];
+    e.triangle_material.assign(e.triangles.size(), static_cast<int>(SynthMaterial::kFrame));
+  }
+  w.asbuilt_corners = w.design_corners;
+  w.asbuilt_width_m = w.design_width_m;
+  w.asbuilt_height_m = w.design_height_m;
+}
+
+Status PlanSite(const SiteConfig& config, const Camera& camera, std::mt19937_64& rng,
+                SitePlan* plan) {
+  if (config.model.empty()) {
+    plan->building = BuildProceduralBuilding(config, rng);
+  } else {
+    auto b = BuildFromModel(config, rng);
+    if (!b) return b.error();
+    plan->building = std::move(*b);
+  }
+  plan->flight = PlanFlight(config, plan->building.facades);
+  if (plan->flight.size() < 2) return Error{"config: the flight has fewer than 2 keyframes"};
+
+  plan->scene = std::make_unique<RayCaster>(plan->building.asbuilt);
+  plan->reg_window = ChooseRegistrationWindow(plan->building, *plan->scene, camera, plan->flight);
+  if (plan->reg_window < 0)
+    return Error{
+        "config: no window is seen whole by keyframes 0 and 1; move the first pass "
+        "(pass_standoff_m, pass_height_m, flight_margin_m)"};
+  if (config.registration_window_as_designed) {
+    BuildToDesign(config, plan->reg_window, &plan->building);
+    plan->scene = std::make_unique<RayCaster>(plan->building.asbuilt);
+  }
+  return Ok{};
+}
+
+Status ExportCadFiles(const SynthBuilding& building, const fs::path& tmp) {
+  for (const auto& [model, name] :
+       {std::pair{&building.design, "cad/model.glb"}, std::pair{&building.design, "cad/model.obj"},
+        std::pair{&building.asbuilt, "truth/asbuilt.glb"}}) {
+    if (auto s = ExportCadModel(*model, tmp / name); !s) return s.error();
+  }
+  return Ok{};
+}
+
+// Renders each keyframe, writes it as images/kf_NNNN.jpg and hands it to the map simulator.
+Status RenderKeyframes(const SiteConfig& config, const SynthOptions& options,
+                       const RayCaster& scene, const Camera& camera,
+                       const std::vector<FlightPose>& flight, const fs::path& tmp,
+                       MapSimulator* simulator) {
+  RenderOptions render_options;
+  render_options.supersample = config.supersample;
+  render_options.threads = options.threads;
+  const int n = static_cast<int>(flight.size());
+  for (int k = 0; k < n; ++k) {
+    ReportProgress(options, "keyframes", k, n);
+    const RenderedView view = RenderView(scene, camera, flight[k].cam_from_cad, render_options);
+    char name[32];
+    std::snprintf(name, sizeof name, "kf_%04d.jpg", k);
+    if (auto s = WriteJpeg(tmp / "images" / name, view, config.jpeg_quality); !s) return s.error();
+    simulator->AddKeyframe(name, flight[k].timestamp, flight[k].cam_from_cad, view);
+  }
+  ReportProgress(options, "keyframes", n, n);
+  return Ok{};
+}
+
+// Registration clicks: the user clicks the design corners on the model and the as-built
+// corners in keyframe 0 (with click noise).
+SiteClicks SimulateClicks(const SiteConfig& config, const Camera& camera,
+                          const FlightPose& keyframe0, const WindowTruth& rw,
+                          std::mt19937_64& rng) {
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  SiteClicks clicks;
+  clicks.element = rw.element;
+  clicks.keyframe = 0;
+  for (int i = 0; i < 4; ++i) {
+    clicks.cad_points[i] = rw.design_corners[i];
+    clicks.pixels_true[i] = *camera.Project(keyframe0.cam_from_cad * rw.asbuilt_corners[i]);
+    clicks.pixels[i] =
+        clicks.pixels_true[i] + config.click_noise_px * Eigen::Vector2d(gauss(rng), gauss(rng));
+  }
+  return clicks;
+}
+
+Status WriteTruthFiles(const SiteConfig& config, const Camera& camera, const SimulatedMap& sim,
+                       const std::vector<FlightPose>& flight, const SynthBuilding& building,
+                       const SiteClicks& clicks, const fs::path& tmp) {
+  const json truth = GroundTruthJson(config, camera, sim, flight, building, clicks);
+  if (auto s = WriteFileAtomic(tmp / "ground_truth.json", truth.dump(1)); !s) return s.error();
+  if (auto s = WriteFileAtomic(tmp / "truth" / "map_points.json", TrueMapPointsJson(sim).dump());
+      !s)
+    return s.error();
+  if (auto s = WriteFileAtomic(tmp / "config.json", SiteConfigToJson(config)); !s) return s.error();
+  if (auto s = WriteFileAtomic(tmp / "site.json", SiteIndexJson(config).dump(2)); !s)
+    return s.error();
+  return Ok{};
+}
+
+// Move into place: the old site (if replacing) goes only once the new one is complete.
+Status MoveIntoPlace(const fs::path& tmp, const fs::path& out_dir) {
+  std::error_code ec;
+  if (fs::exists(out_dir, ec)) fs::remove_all(out_dir, ec);
+  if (out_dir.has_parent_path()) fs::create_directories(out_dir.parent_path(), ec);
+  fs::rename(tmp, out_dir, ec);
+  if (ec) return Error{out_dir.string() + ": cannot move the new site into place: " + ec.message()};
+  return Ok{};
+}
+
 }  // namespace
 
 Result<SynthReport> GenerateSite(const SiteConfig& config, const fs::path& out_dir,
@@ -100,15 +238,11 @@ Result<SynthReport> GenerateSite(const SiteConfig& config, const fs::path& out_d
   if (const std::string why = ValidateSiteConfig(config); !why.empty())
     return Error{"config: " + why};
   auto progress = [&](const std::string& stage, int done, int total) {
-    if (options.progress) options.progress(stage, done, total);
+    ReportProgress(options, stage, done, total);
   };
-  std::error_code ec;
-  if (fs::exists(out_dir, ec) && !options.overwrite && !fs::is_empty(out_dir, ec))
-    return Error{out_dir.string() + ": exists and is not empty (use --force to replace it)"};
-  const fs::path tmp = out_dir.string() + ".partial";
-  fs::remove_all(tmp, ec);
-  fs::create_directories(tmp / "images", ec);
-  if (ec) return Error{tmp.string() + ": cannot create: " + ec.message()};
+  auto partial = MakePartialFolder(out_dir, options.overwrite);
+  if (!partial) return partial.error();
+  const fs::path tmp = *partial;
   // Removes the partial folder on any early return.
   struct Cleanup {
     fs::path dir;
@@ -121,63 +255,19 @@ Result<SynthReport> GenerateSite(const SiteConfig& config, const fs::path& out_d
 
   std::mt19937_64 rng(config.seed);
   progress("building", 0, 1);
-  SynthBuilding building;
-  if (config.model.empty()) {
-    building = BuildProceduralBuilding(config, rng);
-  } else {
-    auto b = BuildFromModel(config, rng);
-    if (!b) return b.error();
-    building = std::move(*b);
-  }
   const Camera camera = MakeCamera(config);
-  const std::vector<FlightPose> flight = PlanFlight(config, building.facades);
-  if (flight.size() < 2) return Error{"config: the flight has fewer than 2 keyframes"};
-
-  auto scene = std::make_unique<RayCaster>(building.asbuilt);
-  const int reg_window = ChooseRegistrationWindow(building, *scene, camera, flight);
-  if (reg_window < 0)
-    return Error{
-        "config: no window is seen whole by keyframes 0 and 1; move the first pass "
-        "(pass_standoff_m, pass_height_m, flight_margin_m)"};
-  if (config.registration_window_as_designed) {
-    // The engineer registers on an element built to plan: make its as-built equal the design.
-    WindowTruth& w = building.windows[reg_window];
-    const auto i = building.design.FindElement(w.element);
-    const auto j = building.asbuilt.FindElement(w.element);
-    building.asbuilt.elements[*j] = building.design.elements[*i];
-    if (config.model.empty() == false) {  // model materials differ from synth materials
-      auto& e = building.asbuilt.elements[*j];
-      e.triangle_material.assign(e.triangles.size(), static_cast<int>(SynthMaterial::kFrame));
-    }
-    w.asbuilt_corners = w.design_corners;
-    w.asbuilt_width_m = w.design_width_m;
-    w.asbuilt_height_m = w.design_height_m;
-    scene = std::make_unique<RayCaster>(building.asbuilt);
-  }
+  SitePlan plan;
+  if (auto s = PlanSite(config, camera, rng, &plan); !s) return s.error();
   progress("building", 1, 1);
 
   progress("cad export", 0, 1);
-  for (const auto& [model, name] :
-       {std::pair{&building.design, "cad/model.glb"}, std::pair{&building.design, "cad/model.obj"},
-        std::pair{&building.asbuilt, "truth/asbuilt.glb"}}) {
-    if (auto s = ExportCadModel(*model, tmp / name); !s) return s.error();
-  }
+  if (auto s = ExportCadFiles(plan.building, tmp); !s) return s.error();
   progress("cad export", 1, 1);
 
-  MapSimulator simulator(config, *scene, camera);
-  RenderOptions render_options;
-  render_options.supersample = config.supersample;
-  render_options.threads = options.threads;
-  const int n = static_cast<int>(flight.size());
-  for (int k = 0; k < n; ++k) {
-    progress("keyframes", k, n);
-    const RenderedView view = RenderView(*scene, camera, flight[k].cam_from_cad, render_options);
-    char name[32];
-    std::snprintf(name, sizeof name, "kf_%04d.jpg", k);
-    if (auto s = WriteJpeg(tmp / "images" / name, view, config.jpeg_quality); !s) return s.error();
-    simulator.AddKeyframe(name, flight[k].timestamp, flight[k].cam_from_cad, view);
-  }
-  progress("keyframes", n, n);
+  MapSimulator simulator(config, *plan.scene, camera);
+  if (auto s = RenderKeyframes(config, options, *plan.scene, camera, plan.flight, tmp, &simulator);
+      !s)
+    return s.error();
 
   progress("map", 0, 1);
   SimulatedMap sim = simulator.Finish(rng);
@@ -185,42 +275,19 @@ Result<SynthReport> GenerateSite(const SiteConfig& config, const fs::path& out_d
   if (auto s = WriteStellaMsgpack(sim.map, tmp / "map" / "map.msg"); !s) return s.error();
   progress("map", 1, 1);
 
-  // Registration clicks: the user clicks the design corners on the model and the as-built
-  // corners in keyframe 0 (with click noise).
-  std::normal_distribution<double> gauss(0.0, 1.0);
-  SiteClicks clicks;
-  const WindowTruth& rw = building.windows[reg_window];
-  clicks.element = rw.element;
-  clicks.keyframe = 0;
-  for (int i = 0; i < 4; ++i) {
-    clicks.cad_points[i] = rw.design_corners[i];
-    clicks.pixels_true[i] = *camera.Project(flight[0].cam_from_cad * rw.asbuilt_corners[i]);
-    clicks.pixels[i] =
-        clicks.pixels_true[i] + config.click_noise_px * Eigen::Vector2d(gauss(rng), gauss(rng));
-  }
-
-  const json truth = GroundTruthJson(config, camera, sim, flight, building, clicks);
-  if (auto s = WriteFileAtomic(tmp / "ground_truth.json", truth.dump(1)); !s) return s.error();
-  if (auto s = WriteFileAtomic(tmp / "truth" / "map_points.json", TrueMapPointsJson(sim).dump());
-      !s)
+  const SiteClicks clicks =
+      SimulateClicks(config, camera, plan.flight[0], plan.building.windows[plan.reg_window], rng);
+  if (auto s = WriteTruthFiles(config, camera, sim, plan.flight, plan.building, clicks, tmp); !s)
     return s.error();
-  if (auto s = WriteFileAtomic(tmp / "config.json", SiteConfigToJson(config)); !s) return s.error();
-  if (auto s = WriteFileAtomic(tmp / "site.json", SiteIndexJson(config).dump(2)); !s)
-    return s.error();
-
-  // Move into place: the old site (if replacing) goes only once the new one is complete.
-  if (fs::exists(out_dir, ec)) fs::remove_all(out_dir, ec);
-  if (out_dir.has_parent_path()) fs::create_directories(out_dir.parent_path(), ec);
-  fs::rename(tmp, out_dir, ec);
-  if (ec) return Error{out_dir.string() + ": cannot move the new site into place: " + ec.message()};
+  if (auto s = MoveIntoPlace(tmp, out_dir); !s) return s.error();
   cleanup.keep = true;
 
   SynthReport report;
-  report.keyframes = n;
+  report.keyframes = static_cast<int>(plan.flight.size());
   report.map_points = sim.map.points.size();
   report.observations = sim.map.ObservationCount();
-  report.windows = static_cast<int>(building.windows.size());
-  report.cad_triangles = building.design.TriangleCount();
+  report.windows = static_cast<int>(plan.building.windows.size());
+  report.cad_triangles = plan.building.design.TriangleCount();
   report.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   return report;

@@ -156,6 +156,168 @@ std::vector<KeyframeView> KeyframeViews(const SpatialDatabase& db,
   return views;
 }
 
+// A horizontal face's x axis: along the edge whose direction gives the smallest bounding
+// rectangle (a side of the slab, not the diagonal of its two triangles).
+Eigen::Vector3d HorizontalFaceRight(const FaceGroup& group) {
+  const Eigen::Vector3d& n = group.normal;
+  double best_area = 1e300;
+  Eigen::Vector3d right = n.unitOrthogonal();
+  for (const auto& t : group.triangles)
+    for (int a = 0; a < 3; ++a) {
+      Eigen::Vector3d edge = t[(a + 1) % 3] - t[a];
+      edge -= edge.dot(n) * n;
+      if (edge.norm() < 1e-6) continue;
+      const Eigen::Vector3d ex = edge.normalized(), ey = ex.cross(n);
+      double u0 = 1e300, u1 = -1e300, w0 = 1e300, w1 = -1e300;
+      for (const auto& s : group.triangles)
+        for (const auto& v : s) {
+          u0 = std::min(u0, v.dot(ex));
+          u1 = std::max(u1, v.dot(ex));
+          w0 = std::min(w0, v.dot(ey));
+          w1 = std::max(w1, v.dot(ey));
+        }
+      const double area = (u1 - u0) * (w1 - w0);
+      if (area < best_area * (1 - 1e-9) || (area < best_area * (1 + 1e-9) && u1 - u0 > (w1 - w0) &&
+                                            std::abs(ex.x()) > std::abs(right.x()))) {
+        best_area = std::min(best_area, area);
+        right = ex;
+      }
+    }
+  return right;
+}
+
+// A face's chart axes: y down the face along -up, x = outward x down; a horizontal face's x
+// along its bounding rectangle's side.
+void FaceAxes(const FaceGroup& group, const Eigen::Vector3d& up, Eigen::Vector3d* right_out,
+              Eigen::Vector3d* down_out) {
+  const Eigen::Vector3d& n = group.normal;
+  Eigen::Vector3d down = -(up - up.dot(n) * n), right;
+  if (down.norm() < 0.1) {
+    right = HorizontalFaceRight(group);
+    down = right.cross(n);
+  } else {
+    down.normalize();
+    right = n.cross(down);
+  }
+  *right_out = right;
+  *down_out = down;
+}
+
+// A face's triangles in its (right, down) coordinates from the plane's point nearest the CAD
+// origin, with their bounding box.
+struct FlatFace {
+  Eigen::Vector3d origin;
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  std::vector<std::array<Eigen::Vector2d, 3>> flat;
+};
+
+FlatFace FlattenFace(const FaceGroup& group, const Eigen::Vector3d& right,
+                     const Eigen::Vector3d& down) {
+  FlatFace face;
+  face.origin = group.offset * group.normal;
+  for (const auto& t : group.triangles) {
+    std::array<Eigen::Vector2d, 3> f;
+    for (int a = 0; a < 3; ++a) {
+      const Eigen::Vector3d d = t[a] - face.origin;
+      f[a] = Eigen::Vector2d(d.dot(right), d.dot(down));
+      face.x0 = std::min(face.x0, f[a].x());
+      face.x1 = std::max(face.x1, f[a].x());
+      face.y0 = std::min(face.y0, f[a].y());
+      face.y1 = std::max(face.y1, f[a].y());
+    }
+    face.flat.push_back(f);
+  }
+  return face;
+}
+
+// Whether some keyframe sees a face point, and whether a textured plane's quad hides it.
+struct FacePointTest {
+  const SpatialDatabase& db;
+  const std::vector<TexturePlane>& planes;
+  const std::vector<Rigid3d>& plane_from_cad;
+  const std::vector<KeyframeView>& views;
+  const VisibilityOptions& visibility;
+  int keyframe_count = 0;
+
+  // Behind a textured plane's rectangle (strictly inside it, so that a column's side is not behind
+  // the column's front it meets at the edge): the quad hides it in the model.
+  bool BehindAPlane(const Eigen::Vector3d& p) const {
+    const double tol = 0.02;
+    for (size_t i = 0; i < planes.size(); ++i) {
+      const Eigen::Vector3d q = plane_from_cad[i] * p;
+      if (q.z() > tol && q.x() > tol && q.x() < planes[i].width_m - tol && q.y() > tol &&
+          q.y() < planes[i].height_m - tol)
+        return true;
+    }
+    return false;
+  }
+  bool Seen(const Eigen::Vector3d& p, const Eigen::Vector3d& n) const {
+    for (int k = 0; k < keyframe_count; ++k)
+      if (Visibility(db.scene(), views[k], p, n, visibility).visible()) return true;
+    return false;
+  }
+};
+
+// Which cells of the face's nx x ny grid (cell metres square) some keyframe sees.
+std::vector<std::uint8_t> SeenCells(const FacePointTest& test, const FlatFace& face,
+                                    const Eigen::Vector3d& n, const Eigen::Vector3d& right,
+                                    const Eigen::Vector3d& down, double cell, int nx, int ny) {
+  const double x0 = face.x0, x1 = face.x1, y0 = face.y0, y1 = face.y1;
+  const auto& flat = face.flat;
+  const Eigen::Vector3d& origin = face.origin;
+  std::vector<std::uint8_t> seen_cell(static_cast<size_t>(nx) * ny, 0);
+  ParallelFor(ny, 0, [&](int j) {
+    for (int i = 0; i < nx; ++i) {
+      const Eigen::Vector2d c(x0 + std::min((i + 0.5) * cell, x1 - x0),
+                              y0 + std::min((j + 0.5) * cell, y1 - y0));
+      if (std::none_of(flat.begin(), flat.end(), [&](const auto& t) { return InTriangle(c, t); }))
+        continue;
+      const Eigen::Vector3d p = origin + c.x() * right + c.y() * down;
+      if (!test.BehindAPlane(p) && test.Seen(p, n)) seen_cell[static_cast<size_t>(j) * nx + i] = 1;
+    }
+  });
+  return seen_cell;
+}
+
+// One face group's charts: its seen cells split into rectangles, each kept when large enough and
+// some keyframe's frustum reaches it.
+void AddFaceCharts(const SpatialDatabase& db, const RegionOptions& options,
+                   const FacePointTest& test, int e, const FaceGroup& group,
+                   const Eigen::Vector3d& up, std::vector<TexturePlane>* charts) {
+  const Eigen::Vector3d& n = group.normal;
+  Eigen::Vector3d right, down;
+  FaceAxes(group, up, &right, &down);
+  const FlatFace face = FlattenFace(group, right, down);
+  const Eigen::Vector3d& origin = face.origin;
+  const double x0 = face.x0, x1 = face.x1, y0 = face.y0, y1 = face.y1;
+  if (!((x1 - x0) * (y1 - y0) >= options.min_face_area_m2)) return;
+  const double cell =
+      std::max(options.cad_face_grid_m,
+               std::sqrt((x1 - x0) * (y1 - y0) / std::max(1, options.cad_face_max_grid_cells)));
+  const int nx = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cell)));
+  const int ny = std::max(1, static_cast<int>(std::ceil((y1 - y0) / cell)));
+  const std::vector<std::uint8_t> seen_cell = SeenCells(test, face, n, right, down, cell, nx, ny);
+  for (const CellRect& r : SplitSeenCells(seen_cell, nx, ny)) {
+    const double seen_area = r.count * cell * cell;
+    if (seen_area < options.min_face_area_m2) continue;
+    const double cx0 = x0 + r.i0 * cell, cx1 = std::min(x1, x0 + r.i1 * cell);
+    const double cy0 = y0 + r.j0 * cell, cy1 = std::min(y1, y0 + r.j1 * cell);
+    // Slivers (a frame's edge a centimetre or two proud of the wall) add nothing a render
+    // shows.
+    if (std::min(cx1 - cx0, cy1 - cy0) < options.cad_face_min_width_m) continue;
+    TexturePlane tp;
+    tp.outward_normal = n;
+    tp.elements = {e};
+    tp.face_area_m2 = seen_area;
+    tp.cad_from_plane = CadFromPlane(right, down, n, origin + cx0 * right + cy0 * down);
+    tp.width_m = cx1 - cx0;
+    tp.height_m = cy1 - cy0;
+    tp.keyframes = FrustumKeyframes(db, tp, options.frustum_samples_per_side);
+    if (tp.keyframes.empty()) continue;
+    charts->push_back(std::move(tp));
+  }
+}
+
 }  // namespace
 
 Rigid3d CadFromPlane(const Eigen::Vector3d& right, const Eigen::Vector3d& down,
@@ -207,117 +369,12 @@ std::vector<TexturePlane> FindCadFaceCharts(const SpatialDatabase& db, const Reg
                                      .min_cos_grazing = cos_min};
   std::vector<Rigid3d> plane_from_cad;
   for (const auto& p : planes) plane_from_cad.push_back(p.cad_from_plane.inverse());
-
-  // Behind a textured plane's rectangle (strictly inside it, so that a column's side is not behind
-  // the column's front it meets at the edge): the quad hides it in the model.
-  auto behind_a_plane = [&](const Eigen::Vector3d& p) {
-    const double tol = 0.02;
-    for (size_t i = 0; i < planes.size(); ++i) {
-      const Eigen::Vector3d q = plane_from_cad[i] * p;
-      if (q.z() > tol && q.x() > tol && q.x() < planes[i].width_m - tol && q.y() > tol &&
-          q.y() < planes[i].height_m - tol)
-        return true;
-    }
-    return false;
-  };
-  auto seen = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& n) {
-    for (int k = 0; k < keyframe_count; ++k)
-      if (Visibility(db.scene(), views[k], p, n, visibility).visible()) return true;
-    return false;
-  };
+  const FacePointTest test{db, planes, plane_from_cad, views, visibility, keyframe_count};
 
   std::vector<TexturePlane> charts;
-  for (int e : elements) {
-    for (const FaceGroup& group : GroupFaces(cad, e, covered)) {
-      const Eigen::Vector3d& n = group.normal;
-      Eigen::Vector3d down = -(up - up.dot(n) * n), right;
-      if (down.norm() < 0.1) {
-        // A horizontal face: x along the edge whose direction gives the smallest bounding
-        // rectangle (a side of the slab, not the diagonal of its two triangles).
-        double best_area = 1e300;
-        right = n.unitOrthogonal();
-        for (const auto& t : group.triangles)
-          for (int a = 0; a < 3; ++a) {
-            Eigen::Vector3d edge = t[(a + 1) % 3] - t[a];
-            edge -= edge.dot(n) * n;
-            if (edge.norm() < 1e-6) continue;
-            const Eigen::Vector3d ex = edge.normalized(), ey = ex.cross(n);
-            double u0 = 1e300, u1 = -1e300, w0 = 1e300, w1 = -1e300;
-            for (const auto& s : group.triangles)
-              for (const auto& v : s) {
-                u0 = std::min(u0, v.dot(ex));
-                u1 = std::max(u1, v.dot(ex));
-                w0 = std::min(w0, v.dot(ey));
-                w1 = std::max(w1, v.dot(ey));
-              }
-            const double area = (u1 - u0) * (w1 - w0);
-            if (area < best_area * (1 - 1e-9) ||
-                (area < best_area * (1 + 1e-9) && u1 - u0 > (w1 - w0) &&
-                 std::abs(ex.x()) > std::abs(right.x()))) {
-              best_area = std::min(best_area, area);
-              right = ex;
-            }
-          }
-        down = right.cross(n);
-      } else {
-        down.normalize();
-        right = n.cross(down);
-      }
-      const Eigen::Vector3d origin = group.offset * n;
-      double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
-      std::vector<std::array<Eigen::Vector2d, 3>> flat;
-      for (const auto& t : group.triangles) {
-        std::array<Eigen::Vector2d, 3> f;
-        for (int a = 0; a < 3; ++a) {
-          const Eigen::Vector3d d = t[a] - origin;
-          f[a] = Eigen::Vector2d(d.dot(right), d.dot(down));
-          x0 = std::min(x0, f[a].x());
-          x1 = std::max(x1, f[a].x());
-          y0 = std::min(y0, f[a].y());
-          y1 = std::max(y1, f[a].y());
-        }
-        flat.push_back(f);
-      }
-      if (!((x1 - x0) * (y1 - y0) >= options.min_face_area_m2)) continue;
-      const double cell =
-          std::max(options.cad_face_grid_m,
-                   std::sqrt((x1 - x0) * (y1 - y0) / std::max(1, options.cad_face_max_grid_cells)));
-      const int nx = std::max(1, static_cast<int>(std::ceil((x1 - x0) / cell)));
-      const int ny = std::max(1, static_cast<int>(std::ceil((y1 - y0) / cell)));
-      // Which cells some keyframe sees.
-      std::vector<std::uint8_t> seen_cell(static_cast<size_t>(nx) * ny, 0);
-      ParallelFor(ny, 0, [&](int j) {
-        for (int i = 0; i < nx; ++i) {
-          const Eigen::Vector2d c(x0 + std::min((i + 0.5) * cell, x1 - x0),
-                                  y0 + std::min((j + 0.5) * cell, y1 - y0));
-          if (std::none_of(flat.begin(), flat.end(),
-                           [&](const auto& t) { return InTriangle(c, t); }))
-            continue;
-          const Eigen::Vector3d p = origin + c.x() * right + c.y() * down;
-          if (!behind_a_plane(p) && seen(p, n)) seen_cell[static_cast<size_t>(j) * nx + i] = 1;
-        }
-      });
-      for (const CellRect& r : SplitSeenCells(seen_cell, nx, ny)) {
-        const double seen_area = r.count * cell * cell;
-        if (seen_area < options.min_face_area_m2) continue;
-        const double cx0 = x0 + r.i0 * cell, cx1 = std::min(x1, x0 + r.i1 * cell);
-        const double cy0 = y0 + r.j0 * cell, cy1 = std::min(y1, y0 + r.j1 * cell);
-        // Slivers (a frame's edge a centimetre or two proud of the wall) add nothing a render
-        // shows.
-        if (std::min(cx1 - cx0, cy1 - cy0) < options.cad_face_min_width_m) continue;
-        TexturePlane tp;
-        tp.outward_normal = n;
-        tp.elements = {e};
-        tp.face_area_m2 = seen_area;
-        tp.cad_from_plane = CadFromPlane(right, down, n, origin + cx0 * right + cy0 * down);
-        tp.width_m = cx1 - cx0;
-        tp.height_m = cy1 - cy0;
-        tp.keyframes = FrustumKeyframes(db, tp, options.frustum_samples_per_side);
-        if (tp.keyframes.empty()) continue;
-        charts.push_back(std::move(tp));
-      }
-    }
-  }
+  for (int e : elements)
+    for (const FaceGroup& group : GroupFaces(cad, e, covered))
+      AddFaceCharts(db, options, test, e, group, up, &charts);
   std::stable_sort(charts.begin(), charts.end(), [](const TexturePlane& a, const TexturePlane& b) {
     return a.face_area_m2 > b.face_area_m2;
   });

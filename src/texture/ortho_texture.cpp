@@ -10,9 +10,14 @@
 //  3. seams: each view is fed to a multi-band blender with its label region as mask and, around it,
 //     its own samples where it sees the facade (the mosaic elsewhere), so that the blended bands
 //     never mix in a column that hides the wall from that view.
+#include <algorithm>
 #include <cmath>
+#include <mutex>
 #include <numbers>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 #include <opencv2/stitching/detail/blenders.hpp>
@@ -131,6 +136,277 @@ std::vector<View> ViewsOf(const SpatialDatabase& db, const TexturePlane& plane,
   return views;
 }
 
+// Whether a view sees a texel point. A chart inside a window opening (its glass or a reveal) is
+// seen only along rays that enter the wall's plane through the opening, unblocked by the CAD up to
+// there; the CAD is the design, its window narrower than the one found in the texture, and would
+// hide the reveals inside its wall.
+struct TexelVisibility {
+  const RayCaster& scene;
+  const TexturePlane& plane;
+  std::optional<Rigid3d> host_from_cad;  // for a chart seen through an opening
+  double occlusion_margin_m = 0;         // at the ray's entry into the opening
+
+  bool operator()(const View& v, const Eigen::Vector3d& p, double margin_m) const {
+    // Rays entering up to 5 mm outside the opening count: the opening is found to a few
+    // millimetres (3 mm RMS on the paper site), and the reveals' texels next to the wall face
+    // would otherwise go unseen (texel coverage 99.87% with a 2 mm margin inside, 99.98% so).
+    constexpr double kOpeningSlackM = 0.005;
+    if (!host_from_cad) return Unoccluded(scene, v, p, margin_m);
+    const auto entry =
+        EntryThroughOpening(*plane.through, *host_from_cad, v.view.centre, p, kOpeningSlackM);
+    if (!entry) return false;
+    return Unoccluded(
+        scene, v, plane.through->host_cad_from_plane * Eigen::Vector3d(entry->x(), entry->y(), 0),
+        occlusion_margin_m);
+  }
+};
+
+TexelVisibility VisibilityOf(const RayCaster& scene, const TexturePlane& plane,
+                             double occlusion_margin_m) {
+  TexelVisibility visible{scene, plane, std::nullopt, occlusion_margin_m};
+  if (plane.through) visible.host_from_cad = plane.through->host_cad_from_plane.inverse();
+  return visible;
+}
+
+// What every stage of OrthoTexture reads about the plane it textures.
+struct OrthoInputs {
+  const TexturePlane& plane;
+  const TextureOptions& options;
+  const RayCaster& scene;
+  const TexelGrid& grid;
+  const std::vector<View>& views;
+  const TexelVisibility& visible;
+  double cos_min = 1;      // of options.max_view_angle_deg
+  double cos_grazing = 1;  // of options.cad_face_grazing_angle_deg
+  double margin_px = 0;    // options.image_margin_px
+};
+
+// The label pass's outcome.
+struct TexelLabels {
+  cv::Mat labels;            // CV_16S: per texel its view (index into views), -1 for none
+  cv::Mat offset;            // CV_32F: metres along the outward normal of the texel's sample point
+  std::int64_t proxied = 0;  // texels labelled at a proud CAD face's front (offset > 0)
+};
+
+// The best-scoring view that sees p within cos_limit and unoccluded by margin_m, or -1. Occlusion
+// rays are cast best view first, so a texel usually costs one ray. scored: scratch space.
+int BestView(const OrthoInputs& in, const Eigen::Vector3d& p, double margin_m, double cos_limit,
+             std::vector<std::pair<double, int>>* scored) {
+  const int view_count = static_cast<int>(in.views.size());
+  Eigen::Vector2d px;
+  scored->clear();
+  for (int v = 0; v < view_count; ++v)
+    if (const double s = ViewScore(in.views[v], in.grid, p, cos_limit, in.margin_px, &px); s > 0)
+      scored->emplace_back(s, v);
+  // Best first; the first unoccluded view wins.
+  while (!scored->empty()) {
+    auto best = std::max_element(scored->begin(), scored->end());
+    if (in.visible(in.views[best->second], p, margin_m)) return best->second;
+    *best = scored->back();
+    scored->pop_back();
+  }
+  return -1;
+}
+
+// Texel (i, j)'s view, or -1. Where it shows a proud CAD face, *offset_m takes how far its sample
+// point moved out along the normal and *proxied counts it.
+int LabelTexel(const OrthoInputs& in, int i, int j, std::vector<std::pair<double, int>>* scored,
+               float* offset_m, std::int64_t* proxied) {
+  const TexelGrid& grid = in.grid;
+  const TextureOptions& options = in.options;
+  const Eigen::Vector3d p = grid.Centre(i, j);
+  int v = BestView(in, p, options.occlusion_margin_m, in.cos_min, scored);
+  // A CAD face chart (a column's side) is often seen only edge-on by a drone flying along the
+  // facade: a texel no view sees within max_view_angle_deg takes the best grazing view. So
+  // do the reveals of a window opening (plane -1 too), which every view sees obliquely.
+  if (v < 0 && in.plane.plane < 0 && in.cos_grazing < in.cos_min)
+    v = BestView(in, p, options.occlusion_margin_m, in.cos_grazing, scored);
+  if (v < 0 && options.proud_reach_m > 0 && !in.plane.through) {
+    if (const auto hit =
+            in.scene.FirstHit(p + 0.005 * grid.outward, grid.outward, 0, options.proud_reach_m)) {
+      const float along = static_cast<float>(hit->distance + 0.005 + 0.002);
+      v = BestView(in, p + along * grid.outward, 0.004, in.cos_min, scored);
+      if (v >= 0) {
+        *offset_m = along;
+        (*proxied)++;
+      }
+    }
+  }
+  return v;
+}
+
+// 1. Labels. A texel that no view sees because a CAD element stands proud of the plane in front
+// of it (a slab edge or a column with no fitted plane of its own) takes the colour of that
+// element's front face: its sample point moves out along the normal to the face, so that the
+// planar model shows the proud face where it stands instead of a hole.
+TexelLabels LabelTexels(const OrthoInputs& in) {
+  const TexelGrid& grid = in.grid;
+  TexelLabels out;
+  out.labels = cv::Mat(grid.height, grid.width, CV_16S, cv::Scalar(-1));
+  out.offset = cv::Mat(grid.height, grid.width, CV_32F, cv::Scalar(0));
+  std::vector<std::int64_t> proxied_rows(grid.height, 0);
+  ParallelFor(grid.height, in.options.threads, [&](int j) {
+    std::vector<std::pair<double, int>> scored;
+    scored.reserve(in.views.size());
+    std::int16_t* row = out.labels.ptr<std::int16_t>(j);
+    float* row_offset = out.offset.ptr<float>(j);
+    for (int i = 0; i < grid.width; ++i)
+      row[i] = static_cast<std::int16_t>(
+          LabelTexel(in, i, j, &scored, &row_offset[i], &proxied_rows[j]));
+  });
+  for (auto n : proxied_rows) out.proxied += n;
+  return out;
+}
+
+// Where texel (i, j) is sampled: its centre, moved out to a proud face's front where labelled so.
+Eigen::Vector3d SamplePoint(const TexelGrid& grid, const cv::Mat& offset, int i, int j) {
+  return Eigen::Vector3d(grid.Centre(i, j) + offset.at<float>(j, i) * grid.outward);
+}
+
+// Each view's label region (*region, per view), for sampling and the blender; returns the views
+// that label any texel.
+std::vector<int> LabelRegions(const cv::Mat& labels, int view_count,
+                              std::vector<cv::Rect>* region) {
+  region->assign(view_count, cv::Rect());
+  std::vector<std::int64_t> count(view_count, 0);
+  for (int j = 0; j < labels.rows; ++j) {
+    const std::int16_t* row = labels.ptr<std::int16_t>(j);
+    for (int i = 0; i < labels.cols; ++i)
+      if (row[i] >= 0) {
+        (*region)[row[i]] |= cv::Rect(i, j, 1, 1);
+        count[row[i]]++;
+      }
+  }
+  std::vector<int> used;
+  for (int v = 0; v < view_count; ++v)
+    if (count[v] > 0) used.push_back(v);
+  return used;
+}
+
+// 2. The hard mosaic, one view at a time (its image decoded once); grey where no view labels a
+// texel. Errors: an unreadable keyframe image.
+Result<cv::Mat> HardMosaic(const OrthoInputs& in, const TexelLabels& labels,
+                           const std::vector<cv::Rect>& region, const std::vector<int>& used,
+                           KeyframeImageCache& images) {
+  const TexelGrid& grid = in.grid;
+  cv::Mat mosaic(grid.height, grid.width, CV_8UC3, cv::Scalar::all(128));
+  std::string load_error;
+  std::mutex load_mutex;
+  ParallelFor(static_cast<int>(used.size()), in.options.threads, [&](int u) {
+    const int v = used[u];
+    auto image = images.Get(in.views[v].keyframe);
+    if (!image) {
+      std::lock_guard<std::mutex> lock(load_mutex);
+      load_error = image.error().message;
+      return;
+    }
+    const cv::Mat& img = **image;
+    const cv::Rect r = region[v];
+    for (int j = r.y; j < r.y + r.height; ++j) {
+      const std::int16_t* row = labels.labels.ptr<std::int16_t>(j);
+      cv::Vec3b* dst = mosaic.ptr<cv::Vec3b>(j);
+      for (int i = r.x; i < r.x + r.width; ++i) {
+        if (row[i] != v) continue;
+        const Eigen::Vector3d p = SamplePoint(grid, labels.offset, i, j);
+        Eigen::Vector2d px =
+            ProjectIntoView(in.views[v].view, p, {.margin_px = in.margin_px}).pixel;
+        const cv::Vec3f c = SampleTexel(img, in.views[v], grid, p, px, in.options.texel_samples);
+        dst[i] = cv::Vec3b(cv::saturate_cast<uchar>(c[0]), cv::saturate_cast<uchar>(c[1]),
+                           cv::saturate_cast<uchar>(c[2]));
+      }
+    }
+  });
+  if (!load_error.empty()) return Error{load_error};
+  return mosaic;
+}
+
+// The blender's levels: a reveal is a dozen texels wide, so fewer bands than the walls get.
+int BandsFor(const TexturePlane& plane, const TexelGrid& grid, int blend_bands) {
+  int bands = blend_bands;
+  while (plane.through && bands > 0 && (2 << bands) > std::min(grid.width, grid.height)) --bands;
+  return bands;
+}
+
+// One view's input to the multi-band blender, over rect.
+struct SeamFeed {
+  cv::Mat bgr;   // CV_16SC3
+  cv::Mat mask;  // CV_8U, 255 on the view's label region
+  cv::Rect rect;
+};
+
+// View v's feed over feed->rect: its mosaic texels where it won them, its own samples where it
+// sees the facade (so that the blended bands never mix in a column that hides the wall from it),
+// the hole-filled context elsewhere.
+void FillSeamFeed(const OrthoInputs& in, const TexelLabels& labels, const cv::Mat& mosaic,
+                  const cv::Mat& context, int v, const cv::Mat& img, SeamFeed* out) {
+  const TexelGrid& grid = in.grid;
+  const cv::Rect r = out->rect;
+  cv::Mat feed(r.size(), CV_16SC3), mask(r.size(), CV_8U, cv::Scalar(0));
+  Eigen::Vector2d px;
+  for (int j = r.y; j < r.y + r.height; ++j) {
+    const std::int16_t* row = labels.labels.ptr<std::int16_t>(j);
+    const cv::Vec3b* mos = mosaic.ptr<cv::Vec3b>(j);
+    const cv::Vec3b* ctx = context.ptr<cv::Vec3b>(j);
+    cv::Vec3s* dst = feed.ptr<cv::Vec3s>(j - r.y);
+    std::uint8_t* m = mask.ptr<std::uint8_t>(j - r.y);
+    for (int i = r.x; i < r.x + r.width; ++i) {
+      if (row[i] == v) {
+        dst[i - r.x] = cv::Vec3s(mos[i][0], mos[i][1], mos[i][2]);
+        m[i - r.x] = 255;
+        continue;
+      }
+      const Eigen::Vector3d p = SamplePoint(grid, labels.offset, i, j);
+      const double margin_m =
+          labels.offset.at<float>(j, i) > 0 ? 0.004 : in.options.occlusion_margin_m;
+      if (ViewScore(in.views[v], grid, p, in.cos_min, in.margin_px, &px) > 0 &&
+          in.visible(in.views[v], p, margin_m)) {
+        const cv::Vec3f c = SampleTexel(img, in.views[v], grid, p, px, in.options.texel_samples);
+        dst[i - r.x] = cv::Vec3s(static_cast<short>(c[0] + 0.5f), static_cast<short>(c[1] + 0.5f),
+                                 static_cast<short>(c[2] + 0.5f));
+      } else {
+        dst[i - r.x] = cv::Vec3s(ctx[i][0], ctx[i][1], ctx[i][2]);
+      }
+    }
+  }
+  out->bgr = feed;
+  out->mask = mask;
+}
+
+// Per used view its feed, covering its region grown by the blur's reach.
+std::vector<SeamFeed> SeamFeeds(const OrthoInputs& in, const TexelLabels& labels,
+                                const std::vector<cv::Rect>& region, const std::vector<int>& used,
+                                const cv::Mat& mosaic, const cv::Mat& context, int bands,
+                                KeyframeImageCache& images) {
+  const int reach = (1 << bands) + 2;
+  const cv::Rect whole(0, 0, in.grid.width, in.grid.height);
+  std::vector<SeamFeed> feeds(used.size());
+  ParallelFor(static_cast<int>(used.size()), in.options.threads, [&](int u) {
+    const int v = used[u];
+    const cv::Rect r = cv::Rect(region[v].x - reach, region[v].y - reach,
+                                region[v].width + 2 * reach, region[v].height + 2 * reach) &
+                       whole;
+    feeds[u].rect = r;
+    auto image = images.Get(in.views[v].keyframe);
+    if (!image) return;  // reported by step 2 already
+    FillSeamFeed(in, labels, mosaic, context, v, **image, &feeds[u]);
+  });
+  return feeds;
+}
+
+// The feeds blended over whole (CV_16SC3); the feeds are released as they go in.
+cv::Mat BlendFeeds(std::vector<SeamFeed>* feeds, int bands, const cv::Rect& whole) {
+  cv::detail::MultiBandBlender blender(false, bands);
+  blender.prepare(whole);
+  for (SeamFeed& feed : *feeds) {
+    blender.feed(feed.bgr, feed.mask, feed.rect.tl());
+    feed.bgr.release();
+    feed.mask.release();
+  }
+  cv::Mat blended, blended_mask;
+  blender.blend(blended, blended_mask);
+  return blended;
+}
+
 }  // namespace
 
 void CountSeenTexels(const SpatialDatabase& db, const TexturePlane& plane,
@@ -181,196 +457,46 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
 
   std::vector<ImageProjector> projectors;
   const std::vector<View> views = ViewsOf(db, plane, &projectors, corrections);
-  const int view_count = static_cast<int>(views.size());
+  const TexelVisibility visible = VisibilityOf(db.scene(), plane, options.occlusion_margin_m);
   const double cos_min = std::cos(options.max_view_angle_deg * std::numbers::pi / 180);
   const double cos_grazing = std::cos(options.cad_face_grazing_angle_deg * std::numbers::pi / 180);
-  const double margin_px = options.image_margin_px;
-  const RayCaster& scene = db.scene();
-  // A chart inside a window opening (its glass or a reveal) is seen only along rays that enter the
-  // wall's plane through the opening, unblocked by the CAD up to there; the CAD is the design, its
-  // window narrower than the one found in the texture, and would hide the reveals inside its wall.
-  std::optional<Rigid3d> host_from_cad;
-  if (plane.through) host_from_cad = plane.through->host_cad_from_plane.inverse();
-  // Rays entering up to 5 mm outside the opening count: the opening is found to a few
-  // millimetres (3 mm RMS on the paper site), and the reveals' texels next to the wall face would
-  // otherwise go unseen (texel coverage 99.87% with a 2 mm margin inside, 99.98% so).
-  constexpr double kOpeningSlackM = 0.005;
-  auto visible = [&](const View& v, const Eigen::Vector3d& p, double margin_m) {
-    if (!host_from_cad) return Unoccluded(scene, v, p, margin_m);
-    const auto entry =
-        EntryThroughOpening(*plane.through, *host_from_cad, v.view.centre, p, kOpeningSlackM);
-    if (!entry) return false;
-    return Unoccluded(
-        scene, v, plane.through->host_cad_from_plane * Eigen::Vector3d(entry->x(), entry->y(), 0),
-        options.occlusion_margin_m);
-  };
+  const OrthoInputs in{.plane = plane,
+                       .options = options,
+                       .scene = db.scene(),
+                       .grid = grid,
+                       .views = views,
+                       .visible = visible,
+                       .cos_min = cos_min,
+                       .cos_grazing = cos_grazing,
+                       .margin_px = options.image_margin_px};
 
-  // 1. Labels. A texel that no view sees because a CAD element stands proud of the plane in front
-  // of it (a slab edge or a column with no fitted plane of its own) takes the colour of that
-  // element's front face: its sample point moves out along the normal to the face, so that the
-  // planar model shows the proud face where it stands instead of a hole.
-  cv::Mat labels(grid.height, grid.width, CV_16S, cv::Scalar(-1));
-  cv::Mat offset(grid.height, grid.width, CV_32F,
-                 cv::Scalar(0));  // metres along the outward normal
-  std::vector<std::int64_t> proxied_rows(grid.height, 0);
-  ParallelFor(grid.height, options.threads, [&](int j) {
-    std::vector<std::pair<double, int>> scored;
-    scored.reserve(view_count);
-    std::int16_t* row = labels.ptr<std::int16_t>(j);
-    float* row_offset = offset.ptr<float>(j);
-    Eigen::Vector2d px;
-    auto best_view = [&](const Eigen::Vector3d& p, double margin_m, double cos_limit) {
-      scored.clear();
-      for (int v = 0; v < view_count; ++v)
-        if (const double s = ViewScore(views[v], grid, p, cos_limit, margin_px, &px); s > 0)
-          scored.emplace_back(s, v);
-      // Best first; the first unoccluded view wins.
-      while (!scored.empty()) {
-        auto best = std::max_element(scored.begin(), scored.end());
-        if (visible(views[best->second], p, margin_m)) return best->second;
-        *best = scored.back();
-        scored.pop_back();
-      }
-      return -1;
-    };
-    for (int i = 0; i < grid.width; ++i) {
-      const Eigen::Vector3d p = grid.Centre(i, j);
-      int v = best_view(p, options.occlusion_margin_m, cos_min);
-      // A CAD face chart (a column's side) is often seen only edge-on by a drone flying along the
-      // facade: a texel no view sees within max_view_angle_deg takes the best grazing view. So
-      // do the reveals of a window opening (plane -1 too), which every view sees obliquely.
-      if (v < 0 && plane.plane < 0 && cos_grazing < cos_min)
-        v = best_view(p, options.occlusion_margin_m, cos_grazing);
-      if (v < 0 && options.proud_reach_m > 0 && !plane.through) {
-        if (const auto hit =
-                scene.FirstHit(p + 0.005 * grid.outward, grid.outward, 0, options.proud_reach_m)) {
-          const float along = static_cast<float>(hit->distance + 0.005 + 0.002);
-          v = best_view(p + along * grid.outward, 0.004, cos_min);
-          if (v >= 0) {
-            row_offset[i] = along;
-            proxied_rows[j]++;
-          }
-        }
-      }
-      row[i] = static_cast<std::int16_t>(v);
-    }
-  });
-  auto sample_point = [&](int i, int j) {
-    return Eigen::Vector3d(grid.Centre(i, j) + offset.at<float>(j, i) * grid.outward);
-  };
-
-  // Each view's label region, for sampling and the blender.
-  std::vector<cv::Rect> region(view_count);
-  std::vector<std::int64_t> count(view_count, 0);
-  for (int j = 0; j < grid.height; ++j) {
-    const std::int16_t* row = labels.ptr<std::int16_t>(j);
-    for (int i = 0; i < grid.width; ++i)
-      if (row[i] >= 0) {
-        region[row[i]] |= cv::Rect(i, j, 1, 1);
-        count[row[i]]++;
-      }
-  }
-  std::vector<int> used;
-  for (int v = 0; v < view_count; ++v)
-    if (count[v] > 0) used.push_back(v);
+  // 1. Labels, and each view's label region for sampling and the blender.
+  const TexelLabels labels = LabelTexels(in);
+  std::vector<cv::Rect> region;
+  const std::vector<int> used =
+      LabelRegions(labels.labels, static_cast<int>(views.size()), &region);
   out.report.views_used = static_cast<int>(used.size());
-  out.mask = cv::Mat(labels >= 0);
+  out.mask = cv::Mat(labels.labels >= 0);
   out.report.textured_texels = cv::countNonZero(out.mask);
-  std::int64_t proxied = 0;
-  for (auto n : proxied_rows) proxied += n;
-  out.report.seen_texels = out.report.textured_texels - proxied;
+  out.report.seen_texels = out.report.textured_texels - labels.proxied;
 
-  // 2. The hard mosaic, one view at a time (its image decoded once).
-  cv::Mat mosaic(grid.height, grid.width, CV_8UC3, cv::Scalar::all(128));
-  std::string load_error;
-  std::mutex load_mutex;
-  ParallelFor(static_cast<int>(used.size()), options.threads, [&](int u) {
-    const int v = used[u];
-    auto image = images.Get(views[v].keyframe);
-    if (!image) {
-      std::lock_guard<std::mutex> lock(load_mutex);
-      load_error = image.error().message;
-      return;
-    }
-    const cv::Mat& img = **image;
-    const cv::Rect r = region[v];
-    for (int j = r.y; j < r.y + r.height; ++j) {
-      const std::int16_t* row = labels.ptr<std::int16_t>(j);
-      cv::Vec3b* dst = mosaic.ptr<cv::Vec3b>(j);
-      for (int i = r.x; i < r.x + r.width; ++i) {
-        if (row[i] != v) continue;
-        const Eigen::Vector3d p = sample_point(i, j);
-        Eigen::Vector2d px = ProjectIntoView(views[v].view, p, {.margin_px = margin_px}).pixel;
-        const cv::Vec3f c = SampleTexel(img, views[v], grid, p, px, options.texel_samples);
-        dst[i] = cv::Vec3b(cv::saturate_cast<uchar>(c[0]), cv::saturate_cast<uchar>(c[1]),
-                           cv::saturate_cast<uchar>(c[2]));
-      }
-    }
-  });
-  if (!load_error.empty()) return Error{load_error};
-  // A reveal is a dozen texels wide: fewer bands than the walls get.
-  int bands = options.blend_bands;
-  while (plane.through && bands > 0 && (2 << bands) > std::min(grid.width, grid.height)) --bands;
+  // 2. The hard mosaic.
+  const Result<cv::Mat> mosaic = HardMosaic(in, labels, region, used, images);
+  if (!mosaic) return mosaic.error();
+  const int bands = BandsFor(plane, grid, options.blend_bands);
   if (bands <= 0 || used.size() <= 1) {
-    out.bgr = mosaic;
+    out.bgr = *mosaic;
     return out;
   }
 
   // 3. Multi-band seams. Each view's feed covers its region grown by the blur's reach.
-  const cv::Mat context = FillHoles(mosaic, out.mask);
-  const int reach = (1 << bands) + 2;
+  const cv::Mat context = FillHoles(*mosaic, out.mask);
+  std::vector<SeamFeed> feeds =
+      SeamFeeds(in, labels, region, used, *mosaic, context, bands, images);
   const cv::Rect whole(0, 0, grid.width, grid.height);
-  std::vector<cv::Mat> feeds(used.size()), feed_masks(used.size());
-  std::vector<cv::Rect> feed_rects(used.size());
-  ParallelFor(static_cast<int>(used.size()), options.threads, [&](int u) {
-    const int v = used[u];
-    const cv::Rect r = cv::Rect(region[v].x - reach, region[v].y - reach,
-                                region[v].width + 2 * reach, region[v].height + 2 * reach) &
-                       whole;
-    feed_rects[u] = r;
-    auto image = images.Get(views[v].keyframe);
-    if (!image) return;  // reported by step 2 already
-    const cv::Mat& img = **image;
-    cv::Mat feed(r.size(), CV_16SC3), mask(r.size(), CV_8U, cv::Scalar(0));
-    Eigen::Vector2d px;
-    for (int j = r.y; j < r.y + r.height; ++j) {
-      const std::int16_t* row = labels.ptr<std::int16_t>(j);
-      const cv::Vec3b* mos = mosaic.ptr<cv::Vec3b>(j);
-      const cv::Vec3b* ctx = context.ptr<cv::Vec3b>(j);
-      cv::Vec3s* dst = feed.ptr<cv::Vec3s>(j - r.y);
-      std::uint8_t* m = mask.ptr<std::uint8_t>(j - r.y);
-      for (int i = r.x; i < r.x + r.width; ++i) {
-        if (row[i] == v) {
-          dst[i - r.x] = cv::Vec3s(mos[i][0], mos[i][1], mos[i][2]);
-          m[i - r.x] = 255;
-          continue;
-        }
-        const Eigen::Vector3d p = sample_point(i, j);
-        const double margin_m = offset.at<float>(j, i) > 0 ? 0.004 : options.occlusion_margin_m;
-        if (ViewScore(views[v], grid, p, cos_min, margin_px, &px) > 0 &&
-            visible(views[v], p, margin_m)) {
-          const cv::Vec3f c = SampleTexel(img, views[v], grid, p, px, options.texel_samples);
-          dst[i - r.x] = cv::Vec3s(static_cast<short>(c[0] + 0.5f), static_cast<short>(c[1] + 0.5f),
-                                   static_cast<short>(c[2] + 0.5f));
-        } else {
-          dst[i - r.x] = cv::Vec3s(ctx[i][0], ctx[i][1], ctx[i][2]);
-        }
-      }
-    }
-    feeds[u] = feed;
-    feed_masks[u] = mask;
-  });
-  cv::detail::MultiBandBlender blender(false, bands);
-  blender.prepare(whole);
-  for (size_t u = 0; u < used.size(); ++u) {
-    blender.feed(feeds[u], feed_masks[u], feed_rects[u].tl());
-    feeds[u].release();
-    feed_masks[u].release();
-  }
-  cv::Mat blended, blended_mask;
-  blender.blend(blended, blended_mask);
+  const cv::Mat blended = BlendFeeds(&feeds, bands, whole);
   blended(whole).convertTo(out.bgr, CV_8UC3);
-  mosaic.copyTo(out.bgr, ~out.mask);  // holes stay grey
+  mosaic->copyTo(out.bgr, ~out.mask);  // holes stay grey
   return out;
 }
 

@@ -9,7 +9,9 @@
 // homography through all such pairs maps the mosaic onto the plane's texel grid (warpPerspective).
 // SCANS mode is the stitcher's affine model, meant for flat scenes such as a facade.
 #include <cmath>
+#include <optional>
 #include <sstream>
+#include <string>
 
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
@@ -59,6 +61,139 @@ cv::Mat CameraMatrix(const Camera& c) {
   return (cv::Mat_<double>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
 }
 
+// The plane's keyframes (capture order) that see enough of it to stitch.
+std::vector<int> SeeingKeyframes(const SpatialDatabase& db, const TexturePlane& plane,
+                                 const TextureOptions& options) {
+  std::vector<int> seeing;
+  for (int k : plane.keyframes)
+    if (VisibleFraction(db, plane, k) >= options.paper_min_visible) seeing.push_back(k);
+  return seeing;
+}
+
+// The chosen keyframes' images undistorted (the stitcher assumes pinhole images).
+Result<std::vector<cv::Mat>> UndistortedImages(const SpatialDatabase& db,
+                                               const std::vector<int>& chosen,
+                                               KeyframeImageCache& images) {
+  std::vector<cv::Mat> undistorted;
+  for (int k : chosen) {
+    auto image = images.Get(k);
+    if (!image) return image.error();
+    const Camera& c = db.CameraOf(k);
+    cv::Mat u;
+    const cv::Mat distortion = (cv::Mat_<double>(1, 5) << c.k1, c.k2, c.p1, c.p2, c.k3);
+    cv::undistort(**image, u, CameraMatrix(c), distortion);
+    undistorted.push_back(u);
+  }
+  return undistorted;
+}
+
+// The mosaic of the undistorted keyframes (one keyframe is its own mosaic); nullopt when stitched,
+// else why the stitcher failed.
+std::optional<std::string> StitchMosaic(const std::vector<cv::Mat>& undistorted,
+                                        const TextureOptions& options, cv::Mat* pano) {
+  if (undistorted.size() == 1) {
+    *pano = undistorted[0];
+    return std::nullopt;
+  }
+  try {
+    cv::Ptr<cv::Stitcher> stitcher = cv::Stitcher::create(cv::Stitcher::SCANS);
+    // The default 1.0 keeps only pairs the matcher is sure of; keyframes ten apart overlap
+    // little.
+    stitcher->setPanoConfidenceThresh(options.paper_confidence);
+    if (options.paper_compose_megapix > 0)
+      stitcher->setCompositingResol(options.paper_compose_megapix);
+    const cv::Stitcher::Status status = stitcher->stitch(undistorted, *pano);
+    if (status != cv::Stitcher::OK)
+      return std::string("cv::Stitcher failed on ") + std::to_string(undistorted.size()) +
+             " keyframes: " + StitcherStatusName(status);
+  } catch (const cv::Exception& e) {
+    return std::string("cv::Stitcher threw: ") + e.what();
+  }
+  return std::nullopt;
+}
+
+// The texel coordinates of keyframe pixel px (undistorted): its ray from the registered pose to
+// the plane, kept when the CAD model's first hit is the plane's surface inside the rectangle.
+std::optional<cv::Point2f> TexelOfPixel(const SpatialDatabase& db, const TexturePlane& plane,
+                                        const Rigid3d& plane_from_cad, const Camera& cam,
+                                        const SpatialDatabase::KeyframeGeometry& g,
+                                        const cv::Point2f& px, double texel) {
+  const Eigen::Vector3d n = plane.outward_normal, plane_point = plane.cad_from_plane.translation;
+  const Eigen::Vector3d ray_in_cad =
+      g.R.transpose() * Eigen::Vector3d((px.x - cam.cx) / cam.fx, (px.y - cam.cy) / cam.fy, 1);
+  const double denom = n.dot(ray_in_cad);
+  if (std::abs(denom) < 1e-9) return std::nullopt;
+  const double t = n.dot(plane_point - g.centre) / denom;
+  if (!(t > 0)) return std::nullopt;
+  const auto hit = db.scene().FirstHit(g.centre, ray_in_cad);
+  const double ray_norm = ray_in_cad.norm();
+  if (!hit || std::abs(hit->distance - t * ray_norm) > 0.05)
+    return std::nullopt;  // not the plane's surface
+  const Eigen::Vector3d p_in_plane = plane_from_cad * (g.centre + t * ray_in_cad);
+  if (p_in_plane.x() < 0 || p_in_plane.y() < 0 || p_in_plane.x() > plane.width_m ||
+      p_in_plane.y() > plane.height_m)
+    return std::nullopt;
+  return cv::Point2f(static_cast<float>(p_in_plane.x() / texel - 0.5),
+                     static_cast<float>(p_in_plane.y() / texel - 0.5));
+}
+
+// Mosaic pixels and the texel coordinates they show, through the stitched keyframes' poses.
+struct MosaicMatches {
+  std::vector<cv::Point2f> from_pano, to_texel;
+};
+
+MosaicMatches MatchMosaicToPlane(const SpatialDatabase& db, const TexturePlane& plane,
+                                 const std::vector<int>& chosen,
+                                 const std::vector<cv::Mat>& undistorted, const cv::Mat& pano,
+                                 double texel) {
+  cv::Ptr<cv::ORB> orb = cv::ORB::create(4000);
+  cv::Mat pano_grey;
+  cv::cvtColor(pano, pano_grey, cv::COLOR_BGR2GRAY);
+  std::vector<cv::KeyPoint> pano_keys;
+  cv::Mat pano_desc;
+  cv::Ptr<cv::ORB> pano_orb = cv::ORB::create(static_cast<int>(4000 * chosen.size()));
+  pano_orb->detectAndCompute(pano_grey, cv::noArray(), pano_keys, pano_desc);
+  MosaicMatches matches;
+  const Rigid3d plane_from_cad = plane.cad_from_plane.inverse();
+  cv::BFMatcher matcher(cv::NORM_HAMMING);
+  for (size_t c = 0; c < chosen.size() && !pano_desc.empty(); ++c) {
+    cv::Mat grey;
+    cv::cvtColor(undistorted[c], grey, cv::COLOR_BGR2GRAY);
+    std::vector<cv::KeyPoint> keys;
+    cv::Mat desc;
+    orb->detectAndCompute(grey, cv::noArray(), keys, desc);
+    if (desc.empty()) continue;
+    std::vector<std::vector<cv::DMatch>> knn;
+    matcher.knnMatch(desc, pano_desc, knn, 2);
+    const Camera& cam = db.CameraOf(chosen[c]);
+    const auto& g = db.Geometry(chosen[c]);
+    for (const auto& m : knn) {
+      if (m.size() < 2 || m[0].distance > 0.75f * m[1].distance) continue;
+      const cv::Point2f px = keys[m[0].queryIdx].pt;
+      const auto to_texel = TexelOfPixel(db, plane, plane_from_cad, cam, g, px, texel);
+      if (!to_texel) continue;
+      matches.from_pano.push_back(pano_keys[m[0].trainIdx].pt);
+      matches.to_texel.push_back(*to_texel);
+    }
+  }
+  return matches;
+}
+
+// The mosaic's valid pixels warped onto the texel grid; untextured texels stay mid grey.
+void WarpMosaic(const cv::Mat& pano, const cv::Mat& texel_from_pano, PlaneTexture* out) {
+  cv::Mat pano_valid;
+  cv::Mat any_channel;
+  cv::cvtColor(pano, any_channel, cv::COLOR_BGR2GRAY);
+  pano_valid = any_channel > 0;
+  cv::erode(pano_valid, pano_valid, cv::Mat(), cv::Point(-1, -1), 2);
+  cv::warpPerspective(pano, out->bgr, texel_from_pano, out->bgr.size(), cv::INTER_LINEAR,
+                      cv::BORDER_CONSTANT, cv::Scalar::all(128));
+  cv::warpPerspective(pano_valid, out->mask, texel_from_pano, out->mask.size(), cv::INTER_NEAREST,
+                      cv::BORDER_CONSTANT, cv::Scalar(0));
+  out->bgr.setTo(cv::Scalar::all(128), ~out->mask);
+  out->report.textured_texels = cv::countNonZero(out->mask);
+}
+
 }  // namespace
 
 Result<PlaneTexture> PaperTexture(const SpatialDatabase& db, const TexturePlane& plane,
@@ -80,110 +215,31 @@ Result<PlaneTexture> PaperTexture(const SpatialDatabase& db, const TexturePlane&
     return out;
   };
 
-  std::vector<int> seeing;
-  for (int k : plane.keyframes)
-    if (VisibleFraction(db, plane, k) >= options.paper_min_visible) seeing.push_back(k);
+  const std::vector<int> seeing = SeeingKeyframes(db, plane, options);
   std::vector<int> chosen;
   for (size_t i = 0; i < seeing.size(); i += std::max(1, options.paper_stride))
     chosen.push_back(seeing[i]);
   if (chosen.empty()) return fail("no keyframe sees enough of the plane to stitch");
   out.report.views_used = static_cast<int>(chosen.size());
 
-  std::vector<cv::Mat> undistorted;
-  for (int k : chosen) {
-    auto image = images.Get(k);
-    if (!image) return image.error();
-    const Camera& c = db.CameraOf(k);
-    cv::Mat u;
-    const cv::Mat distortion = (cv::Mat_<double>(1, 5) << c.k1, c.k2, c.p1, c.p2, c.k3);
-    cv::undistort(**image, u, CameraMatrix(c), distortion);
-    undistorted.push_back(u);
-  }
+  auto undistorted = UndistortedImages(db, chosen, images);
+  if (!undistorted) return undistorted.error();
   cv::Mat pano;
-  if (undistorted.size() == 1) {
-    pano = undistorted[0];
-  } else {
-    try {
-      cv::Ptr<cv::Stitcher> stitcher = cv::Stitcher::create(cv::Stitcher::SCANS);
-      // The default 1.0 keeps only pairs the matcher is sure of; keyframes ten apart overlap
-      // little.
-      stitcher->setPanoConfidenceThresh(options.paper_confidence);
-      if (options.paper_compose_megapix > 0)
-        stitcher->setCompositingResol(options.paper_compose_megapix);
-      const cv::Stitcher::Status status = stitcher->stitch(undistorted, pano);
-      if (status != cv::Stitcher::OK)
-        return fail(std::string("cv::Stitcher failed on ") + std::to_string(chosen.size()) +
-                    " keyframes: " + StitcherStatusName(status));
-    } catch (const cv::Exception& e) {
-      return fail(std::string("cv::Stitcher threw: ") + e.what());
-    }
-  }
+  if (auto why = StitchMosaic(*undistorted, options, &pano)) return fail(*why);
 
-  // Mosaic pixels <-> texel coordinates, through the stitched keyframes' poses.
-  cv::Ptr<cv::ORB> orb = cv::ORB::create(4000);
-  cv::Mat pano_grey;
-  cv::cvtColor(pano, pano_grey, cv::COLOR_BGR2GRAY);
-  std::vector<cv::KeyPoint> pano_keys;
-  cv::Mat pano_desc;
-  cv::Ptr<cv::ORB> pano_orb = cv::ORB::create(static_cast<int>(4000 * chosen.size()));
-  pano_orb->detectAndCompute(pano_grey, cv::noArray(), pano_keys, pano_desc);
-  std::vector<cv::Point2f> from_pano, to_texel;
-  const Rigid3d plane_from_cad = plane.cad_from_plane.inverse();
-  const Eigen::Vector3d n = plane.outward_normal, plane_point = plane.cad_from_plane.translation;
-  cv::BFMatcher matcher(cv::NORM_HAMMING);
-  for (size_t c = 0; c < chosen.size() && !pano_desc.empty(); ++c) {
-    cv::Mat grey;
-    cv::cvtColor(undistorted[c], grey, cv::COLOR_BGR2GRAY);
-    std::vector<cv::KeyPoint> keys;
-    cv::Mat desc;
-    orb->detectAndCompute(grey, cv::noArray(), keys, desc);
-    if (desc.empty()) continue;
-    std::vector<std::vector<cv::DMatch>> knn;
-    matcher.knnMatch(desc, pano_desc, knn, 2);
-    const Camera& cam = db.CameraOf(chosen[c]);
-    const auto& g = db.Geometry(chosen[c]);
-    for (const auto& m : knn) {
-      if (m.size() < 2 || m[0].distance > 0.75f * m[1].distance) continue;
-      const cv::Point2f px = keys[m[0].queryIdx].pt;
-      const Eigen::Vector3d ray_in_cad =
-          g.R.transpose() * Eigen::Vector3d((px.x - cam.cx) / cam.fx, (px.y - cam.cy) / cam.fy, 1);
-      const double denom = n.dot(ray_in_cad);
-      if (std::abs(denom) < 1e-9) continue;
-      const double t = n.dot(plane_point - g.centre) / denom;
-      if (!(t > 0)) continue;
-      const auto hit = db.scene().FirstHit(g.centre, ray_in_cad);
-      const double ray_norm = ray_in_cad.norm();
-      if (!hit || std::abs(hit->distance - t * ray_norm) > 0.05)
-        continue;  // not the plane's surface
-      const Eigen::Vector3d p_in_plane = plane_from_cad * (g.centre + t * ray_in_cad);
-      if (p_in_plane.x() < 0 || p_in_plane.y() < 0 || p_in_plane.x() > plane.width_m ||
-          p_in_plane.y() > plane.height_m)
-        continue;
-      from_pano.push_back(pano_keys[m[0].trainIdx].pt);
-      to_texel.emplace_back(static_cast<float>(p_in_plane.x() / texel - 0.5),
-                            static_cast<float>(p_in_plane.y() / texel - 0.5));
-    }
-  }
+  const MosaicMatches matches = MatchMosaicToPlane(db, plane, chosen, *undistorted, pano, texel);
+  const std::vector<cv::Point2f>& from_pano = matches.from_pano;
   if (from_pano.size() < 8)
     return fail("too few feature matches between the mosaic and the plane (" +
                 std::to_string(from_pano.size()) + ")");
   cv::Mat inliers;
-  const cv::Mat texel_from_pano = cv::findHomography(from_pano, to_texel, cv::RANSAC, 4.0, inliers);
+  const cv::Mat texel_from_pano =
+      cv::findHomography(from_pano, matches.to_texel, cv::RANSAC, 4.0, inliers);
   if (texel_from_pano.empty() || cv::countNonZero(inliers) < 8)
     return fail("no homography from the mosaic to the plane (" + std::to_string(from_pano.size()) +
                 " matches)");
 
-  cv::Mat pano_valid;
-  cv::Mat any_channel;
-  cv::cvtColor(pano, any_channel, cv::COLOR_BGR2GRAY);
-  pano_valid = any_channel > 0;
-  cv::erode(pano_valid, pano_valid, cv::Mat(), cv::Point(-1, -1), 2);
-  cv::warpPerspective(pano, out.bgr, texel_from_pano, out.bgr.size(), cv::INTER_LINEAR,
-                      cv::BORDER_CONSTANT, cv::Scalar::all(128));
-  cv::warpPerspective(pano_valid, out.mask, texel_from_pano, out.mask.size(), cv::INTER_NEAREST,
-                      cv::BORDER_CONSTANT, cv::Scalar(0));
-  out.bgr.setTo(cv::Scalar::all(128), ~out.mask);
-  out.report.textured_texels = cv::countNonZero(out.mask);
+  WarpMosaic(pano, texel_from_pano, &out);
   std::ostringstream msg;
   msg << chosen.size() << " of " << seeing.size() << " keyframes stitched, mosaic " << pano.cols
       << "x" << pano.rows << ", homography from " << cv::countNonZero(inliers) << "/"

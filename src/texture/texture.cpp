@@ -40,9 +40,145 @@ double TextureReport::Coverage() const {
   return seen > 0 ? static_cast<double>(textured) / seen : 1.0;
 }
 
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+void Progress(const TextureOptions& options, const char* stage, int done, int total) {
+  if (options.progress) options.progress(stage, done, total);
+}
+
+// True when the caller asked to stop; the report then carries the message TextureRegion returns.
+bool Cancelled(const TextureOptions& options, TextureReport& r) {
+  if (!options.cancelled || !options.cancelled()) return false;
+  r.message = texture_detail::kCancelledMessage;
+  return true;
+}
+
+// One texture per plane by the chosen method, timed, its report appended to r.planes.
+Status TextureEachPlane(const SpatialDatabase& db, const std::vector<TexturePlane>& planes,
+                        const TextureOptions& options, KeyframeImageCache& images,
+                        const texture_detail::ViewCorrections* corrected, TextureReport& r,
+                        std::vector<PlaneTexture>* textures) {
+  const char* stage = options.method == TextureMethod::kOrtho ? "ortho" : "stitch";
+  for (size_t p = 0; p < planes.size(); ++p) {
+    Progress(options, stage, static_cast<int>(p), static_cast<int>(planes.size()));
+    if (Cancelled(options, r)) return Error{r.message};
+    const auto plane_start = Clock::now();
+    const TexturePlane& plane = planes[p];
+    auto texture = options.method == TextureMethod::kOrtho
+                       ? texture_detail::OrthoTexture(db, plane, options, images, corrected)
+                       : texture_detail::PaperTexture(db, plane, options, images);
+    if (!texture) {
+      r.message = texture.error().message;
+      return texture.error();
+    }
+    if (options.method == TextureMethod::kPaper)
+      texture_detail::CountSeenTexels(db, plane, options, texture->mask, 4,
+                                      &texture->report.seen_texels,
+                                      &texture->report.textured_texels);
+    texture->report.seconds = std::chrono::duration<double>(Clock::now() - plane_start).count();
+    r.planes.push_back(texture->report);
+    textures->push_back(std::move(*texture));
+  }
+  Progress(options, stage, static_cast<int>(planes.size()), static_cast<int>(planes.size()));
+  return Ok{};
+}
+
+// The window openings found in the walls' finished textures, each with its host plane's index.
+std::vector<std::pair<size_t, texture_detail::WindowOpening>> FindOpenings(
+    const SpatialDatabase& db, const std::vector<TexturePlane>& planes,
+    const std::vector<PlaneTexture>& textures, const TextureOptions& options, TextureReport& r) {
+  std::vector<std::pair<size_t, texture_detail::WindowOpening>> openings;
+  for (size_t p = 0; p < planes.size(); ++p)
+    if (planes[p].plane >= 0)
+      for (auto& o : texture_detail::FindWindowOpenings(db.cad(), planes[p], textures[p].bgr,
+                                                        textures[p].mask, options,
+                                                        &r.windows_considered, &r.window_messages))
+        openings.emplace_back(p, std::move(o));
+  return openings;
+}
+
+// An opening's charts textured in order; stops after the glass (the first) when nothing shows it.
+Status TextureOpeningCharts(const SpatialDatabase& db, const std::vector<TexturePlane>& charts,
+                            const TextureOptions& options, KeyframeImageCache& images,
+                            const texture_detail::ViewCorrections* corrected, TextureReport& r,
+                            std::vector<PlaneTexture>* charts_textured) {
+  for (const TexturePlane& chart : charts) {
+    const auto chart_start = Clock::now();
+    auto texture = texture_detail::OrthoTexture(db, chart, options, images, corrected);
+    if (!texture) {
+      r.message = texture.error().message;
+      return texture.error();
+    }
+    texture->report.seconds = std::chrono::duration<double>(Clock::now() - chart_start).count();
+    charts_textured->push_back(std::move(*texture));
+    if (charts_textured->size() == 1 && (*charts_textured)[0].report.textured_texels == 0)
+      break;  // the glass
+  }
+  return Ok{};
+}
+
+// Window openings: found in the walls' finished textures, then their glass and reveals textured.
+// A window whose glass no keyframe sees through the opening stays closed (a grey box would
+// replace a wall texture that shows it).
+Status OpenWindows(const SpatialDatabase& db, const TextureOptions& options,
+                   KeyframeImageCache& images, const texture_detail::ViewCorrections* corrected,
+                   TextureReport& r, std::vector<TexturePlane>* planes,
+                   std::vector<PlaneTexture>* textures) {
+  auto openings = FindOpenings(db, *planes, *textures, options, r);
+  std::vector<TexturePlane> insert_planes;
+  std::vector<PlaneTexture> insert_textures;
+  for (size_t i = 0; i < openings.size(); ++i) {
+    Progress(options, "windows", static_cast<int>(i), static_cast<int>(openings.size()));
+    if (Cancelled(options, r)) return Error{r.message};
+    const auto& [host, o] = openings[i];
+    const std::string& element = db.cad().elements[o.element].name;
+    std::vector<TexturePlane> charts = texture_detail::OpeningCharts(
+        db, (*planes)[host], o, r.windows_opened, options.region.frustum_samples_per_side);
+    std::vector<PlaneTexture> charts_textured;
+    if (Status s =
+            TextureOpeningCharts(db, charts, options, images, corrected, r, &charts_textured);
+        !s)
+      return s.error();
+    if (charts_textured.empty() || charts_textured[0].report.textured_texels == 0) {
+      r.window_messages.push_back((element.empty() ? "(unnamed window)" : element) +
+                                  ": no keyframe sees its glass through the opening");
+      continue;
+    }
+    (*planes)[host].holes.push_back(o.hole);
+    ++r.windows_opened;
+    for (size_t c = 0; c < charts.size(); ++c) {
+      insert_textures.push_back(std::move(charts_textured[c]));
+      insert_planes.push_back(std::move(charts[c]));
+    }
+  }
+  Progress(options, "windows", static_cast<int>(openings.size()),
+           static_cast<int>(openings.size()));
+  for (size_t i = 0; i < insert_planes.size(); ++i) {
+    r.planes.push_back(insert_textures[i].report);
+    textures->push_back(std::move(insert_textures[i]));
+    planes->push_back(std::move(insert_planes[i]));
+  }
+  return Ok{};
+}
+
+// The atlas's size, success and the one-line summary.
+void SummarizeReport(const TexturedModel& model, const TextureOptions& options, TextureReport& r) {
+  r.atlas_width = model.atlas_width;
+  r.atlas_height = model.atlas_height;
+  r.success = true;
+  int failed = 0;
+  for (const auto& p : r.planes) failed += p.ok ? 0 : 1;
+  r.message = std::to_string(r.planes.size()) + " planes textured (" +
+              TextureMethodName(options.method) + ")" +
+              (failed ? ", " + std::to_string(failed) + " without texture" : "");
+}
+
+}  // namespace
+
 Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOptions& options,
                                     TextureReport* report) {
-  using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   TextureReport local;
   TextureReport& r = report ? *report : local;
@@ -54,16 +190,8 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
   }
   PLUMBLINE_CHECK(options.texel_size_m > 0 && std::isfinite(options.texel_size_m),
                   "texel size must be positive");
-  auto progress = [&](const char* stage, int done, int total) {
-    if (options.progress) options.progress(stage, done, total);
-  };
-  auto cancelled = [&] {
-    if (!options.cancelled || !options.cancelled()) return false;
-    r.message = texture_detail::kCancelledMessage;
-    return true;
-  };
 
-  progress("planes", 0, 1);
+  Progress(options, "planes", 0, 1);
   // CAD face charts are the ortho method's: the paper's stitches fitted planes only.
   RegionOptions region = options.region;
   if (options.method != TextureMethod::kOrtho) region.cad_face_charts = false;
@@ -72,7 +200,7 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
     r.message = planes.error().message;
     return planes.error();
   }
-  progress("planes", 1, 1);
+  Progress(options, "planes", 1, 1);
 
   KeyframeImageCache images(db, options.image_cache_bytes);
   // Photometric view alignment: one image-space correction per keyframe, for every ortho chart.
@@ -87,98 +215,21 @@ Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOpti
   }
   const texture_detail::ViewCorrections* corrected = corrections ? &*corrections : nullptr;
   std::vector<PlaneTexture> textures;
-  const char* stage = options.method == TextureMethod::kOrtho ? "ortho" : "stitch";
-  for (size_t p = 0; p < planes->size(); ++p) {
-    progress(stage, static_cast<int>(p), static_cast<int>(planes->size()));
-    if (cancelled()) return Error{r.message};
-    const auto plane_start = Clock::now();
-    const TexturePlane& plane = (*planes)[p];
-    auto texture = options.method == TextureMethod::kOrtho
-                       ? texture_detail::OrthoTexture(db, plane, options, images, corrected)
-                       : texture_detail::PaperTexture(db, plane, options, images);
-    if (!texture) {
-      r.message = texture.error().message;
-      return texture.error();
-    }
-    if (options.method == TextureMethod::kPaper)
-      texture_detail::CountSeenTexels(db, plane, options, texture->mask, 4,
-                                      &texture->report.seen_texels,
-                                      &texture->report.textured_texels);
-    texture->report.seconds = std::chrono::duration<double>(Clock::now() - plane_start).count();
-    r.planes.push_back(texture->report);
-    textures.push_back(std::move(*texture));
-  }
-  progress(stage, static_cast<int>(planes->size()), static_cast<int>(planes->size()));
+  if (Status s = TextureEachPlane(db, *planes, options, images, corrected, r, &textures); !s)
+    return s.error();
+  if (options.method == TextureMethod::kOrtho && options.window_openings)
+    if (Status s = OpenWindows(db, options, images, corrected, r, &*planes, &textures); !s)
+      return s.error();
 
-  // Window openings: found in the walls' finished textures, then their glass and reveals textured.
-  // A window whose glass no keyframe sees through the opening stays closed (a grey box would
-  // replace a wall texture that shows it).
-  if (options.method == TextureMethod::kOrtho && options.window_openings) {
-    std::vector<std::pair<size_t, texture_detail::WindowOpening>> openings;
-    for (size_t p = 0; p < planes->size(); ++p)
-      if ((*planes)[p].plane >= 0)
-        for (auto& o : texture_detail::FindWindowOpenings(
-                 db.cad(), (*planes)[p], textures[p].bgr, textures[p].mask, options,
-                 &r.windows_considered, &r.window_messages))
-          openings.emplace_back(p, std::move(o));
-    std::vector<TexturePlane> insert_planes;
-    std::vector<PlaneTexture> insert_textures;
-    for (size_t i = 0; i < openings.size(); ++i) {
-      progress("windows", static_cast<int>(i), static_cast<int>(openings.size()));
-      if (cancelled()) return Error{r.message};
-      const auto& [host, o] = openings[i];
-      const std::string& element = db.cad().elements[o.element].name;
-      std::vector<TexturePlane> charts = texture_detail::OpeningCharts(
-          db, (*planes)[host], o, r.windows_opened, options.region.frustum_samples_per_side);
-      std::vector<PlaneTexture> charts_textured;
-      for (const TexturePlane& chart : charts) {
-        const auto chart_start = Clock::now();
-        auto texture = texture_detail::OrthoTexture(db, chart, options, images, corrected);
-        if (!texture) {
-          r.message = texture.error().message;
-          return texture.error();
-        }
-        texture->report.seconds = std::chrono::duration<double>(Clock::now() - chart_start).count();
-        charts_textured.push_back(std::move(*texture));
-        if (charts_textured.size() == 1 && charts_textured[0].report.textured_texels == 0)
-          break;  // the glass
-      }
-      if (charts_textured.empty() || charts_textured[0].report.textured_texels == 0) {
-        r.window_messages.push_back((element.empty() ? "(unnamed window)" : element) +
-                                    ": no keyframe sees its glass through the opening");
-        continue;
-      }
-      (*planes)[host].holes.push_back(o.hole);
-      ++r.windows_opened;
-      for (size_t c = 0; c < charts.size(); ++c) {
-        insert_textures.push_back(std::move(charts_textured[c]));
-        insert_planes.push_back(std::move(charts[c]));
-      }
-    }
-    progress("windows", static_cast<int>(openings.size()), static_cast<int>(openings.size()));
-    for (size_t i = 0; i < insert_planes.size(); ++i) {
-      r.planes.push_back(insert_textures[i].report);
-      textures.push_back(std::move(insert_textures[i]));
-      planes->push_back(std::move(insert_planes[i]));
-    }
-  }
-
-  if (cancelled()) return Error{r.message};
-  progress("atlas", 0, 1);
+  if (Cancelled(options, r)) return Error{r.message};
+  Progress(options, "atlas", 0, 1);
   auto model = texture_detail::PackAtlas(*planes, textures, options);
   if (!model) {
     r.message = model.error().message;
     return model.error();
   }
-  progress("atlas", 1, 1);
-  r.atlas_width = model->atlas_width;
-  r.atlas_height = model->atlas_height;
-  r.success = true;
-  int failed = 0;
-  for (const auto& p : r.planes) failed += p.ok ? 0 : 1;
-  r.message = std::to_string(r.planes.size()) + " planes textured (" +
-              TextureMethodName(options.method) + ")" +
-              (failed ? ", " + std::to_string(failed) + " without texture" : "");
+  Progress(options, "atlas", 1, 1);
+  SummarizeReport(*model, options, r);
   r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return model;
 }

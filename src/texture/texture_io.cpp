@@ -34,6 +34,157 @@ void PadTo4(std::vector<std::uint8_t>* buffer, std::uint8_t fill) {
 // plane_<fitted plane>, face_<CAD face chart>, window_<n>_<part> (TexturePlane::ChartName).
 std::string PlaneName(const TexturedPlane& p) { return p.plane.ChartName(); }
 
+constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963, kFloat = 5126,
+              kUnsignedShort = 5123, kUnsignedInt = 5125;
+
+// The BIN chunk as it grows and the glTF arrays that point into it.
+struct GlbParts {
+  std::vector<std::uint8_t> bin;
+  json buffer_views = json::array(), accessors = json::array(), meshes = json::array(),
+       nodes = json::array();
+
+  // A buffer view of bin[offset, offset + length); target 0: none (the image). Its index.
+  int AddView(size_t offset, size_t length, int target) {
+    json v = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}};
+    if (target) v["target"] = target;
+    buffer_views.push_back(v);
+    return static_cast<int>(buffer_views.size()) - 1;
+  }
+};
+
+// Where one chart's vertex attributes and indices lie in the BIN chunk, and its bounds.
+struct ChartBytes {
+  int count = 0;  // vertices
+  size_t positions = 0, normals = 0, uvs = 0, indices = 0, index_bytes = 0;
+  bool wide = false;  // 32-bit indices
+  Eigen::Vector3f lo, hi;
+};
+
+// Appends a chart's positions, normals, texture coordinates and indices to bin, padded to 4.
+ChartBytes AppendChartBytes(const ChartMesh& mesh, const Eigen::Vector3f& normal,
+                            std::vector<std::uint8_t>* bin_out) {
+  std::vector<std::uint8_t>& bin = *bin_out;
+  ChartBytes b;
+  const int count = static_cast<int>(mesh.positions.size());
+  b.count = count;
+  Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = Eigen::Vector3f::Constant(-1e30f);
+  b.positions = bin.size();
+  for (const auto& c : mesh.positions) {
+    const Eigen::Vector3f f = c.cast<float>();
+    lo = lo.cwiseMin(f);
+    hi = hi.cwiseMax(f);
+    Append(&bin, f.data(), 12);
+  }
+  b.lo = lo;
+  b.hi = hi;
+  b.normals = bin.size();
+  for (int i = 0; i < count; ++i) Append(&bin, normal.data(), 12);
+  b.uvs = bin.size();
+  for (const auto& uv : mesh.uvs) {
+    const Eigen::Vector2f f = uv.cast<float>();
+    Append(&bin, f.data(), 8);
+  }
+  b.indices = bin.size();
+  // Counter-clockwise seen from outside: glTF's front face (MeshOf). A wall's grid grows with the
+  // square of its openings' edges (a hundred windows: ~64k vertices), so 32-bit indices when
+  // 16 bits do not reach.
+  const bool wide = count > 65535;
+  b.wide = wide;
+  for (const Eigen::Vector3i& t : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      if (wide) {
+        const std::uint32_t idx = static_cast<std::uint32_t>(t[k]);
+        Append(&bin, &idx, 4);
+      } else {
+        const std::uint16_t idx = static_cast<std::uint16_t>(t[k]);
+        Append(&bin, &idx, 2);
+      }
+    }
+  b.index_bytes = bin.size() - b.indices;
+  PadTo4(&bin, 0);
+  return b;
+}
+
+// One chart as a glTF mesh and node: its buffer views, four accessors, one primitive.
+void AppendChart(const TexturedPlane& plane, GlbParts* parts) {
+  const ChartMesh mesh = MeshOf(plane);
+  const Eigen::Vector3f normal = plane.plane.outward_normal.cast<float>();
+  const ChartBytes b = AppendChartBytes(mesh, normal, &parts->bin);
+  const int count = b.count;
+  const Eigen::Vector3f &lo = b.lo, &hi = b.hi;
+  const int pv = parts->AddView(b.positions, 12 * count, kArrayBuffer),
+            nv = parts->AddView(b.normals, 12 * count, kArrayBuffer);
+  const int tv = parts->AddView(b.uvs, 8 * count, kArrayBuffer),
+            iv = parts->AddView(b.indices, b.index_bytes, kElementArrayBuffer);
+  json& accessors = parts->accessors;
+  const int a0 = static_cast<int>(accessors.size());
+  accessors.push_back({{"bufferView", pv},
+                       {"componentType", kFloat},
+                       {"count", count},
+                       {"type", "VEC3"},
+                       {"min", {lo.x(), lo.y(), lo.z()}},
+                       {"max", {hi.x(), hi.y(), hi.z()}}});
+  accessors.push_back(
+      {{"bufferView", nv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC3"}});
+  accessors.push_back(
+      {{"bufferView", tv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC2"}});
+  accessors.push_back({{"bufferView", iv},
+                       {"componentType", b.wide ? kUnsignedInt : kUnsignedShort},
+                       {"count", 3 * mesh.triangles.size()},
+                       {"type", "SCALAR"}});
+  parts->meshes.push_back(
+      {{"name", PlaneName(plane)},
+       {"primitives",
+        {{{"attributes", {{"POSITION", a0}, {"NORMAL", a0 + 1}, {"TEXCOORD_0", a0 + 2}}},
+          {"indices", a0 + 3},
+          {"material", 0}}}}});
+  parts->nodes.push_back(
+      {{"name", PlaneName(plane)}, {"mesh", static_cast<int>(parts->meshes.size()) - 1}});
+}
+
+// The JSON chunk: one scene of every node, one material textured by the atlas image.
+json GltfJson(const GlbParts& parts, int image_view) {
+  json scene_nodes = json::array();
+  for (size_t i = 0; i < parts.nodes.size(); ++i) scene_nodes.push_back(i);
+  return {
+      {"asset", {{"version", "2.0"}, {"generator", "plumbline texture"}}},
+      {"scene", 0},
+      {"scenes", {{{"name", "textured as-built model"}, {"nodes", scene_nodes}}}},
+      {"nodes", parts.nodes},
+      {"meshes", parts.meshes},
+      {"materials",
+       {{{"name", "atlas"},
+         {"pbrMetallicRoughness",
+          {{"baseColorTexture", {{"index", 0}}},
+           {"metallicFactor", 0.0},
+           {"roughnessFactor", 1.0}}},
+         {"doubleSided", true}}}},
+      {"samplers",
+       {{{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}}}},
+      {"textures", {{{"sampler", 0}, {"source", 0}}}},
+      {"images", {{{"name", "atlas"}, {"bufferView", image_view}, {"mimeType", "image/png"}}}},
+      {"buffers", {{{"byteLength", parts.bin.size()}}}},
+      {"bufferViews", parts.buffer_views},
+      {"accessors", parts.accessors},
+  };
+}
+
+// The GLB container: 12-byte header, the JSON chunk (text padded to 4), the BIN chunk.
+std::vector<std::uint8_t> GlbBytes(const std::string& text, const std::vector<std::uint8_t>& bin) {
+  std::vector<std::uint8_t> glb;
+  auto u32 = [&](std::uint32_t v) { Append(&glb, &v, 4); };
+  u32(0x46546C67);  // "glTF"
+  u32(2);
+  u32(static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
+  u32(static_cast<std::uint32_t>(text.size()));
+  u32(0x4E4F534A);  // "JSON"
+  Append(&glb, text.data(), text.size());
+  u32(static_cast<std::uint32_t>(bin.size()));
+  u32(0x004E4942);  // "BIN\0"
+  Append(&glb, bin.data(), bin.size());
+  return glb;
+}
+
 }  // namespace
 
 Result<std::vector<std::uint8_t>> EncodeAtlasPng(const TexturedModel& model) {
@@ -54,123 +205,17 @@ Result<std::vector<std::uint8_t>> EncodeAtlasPng(const TexturedModel& model) {
 Status WriteGlb(const TexturedModel& model, const fs::path& file) {
   auto png = EncodeAtlasPng(model);
   if (!png) return Error{file.string() + ": " + png.error().message};
-  std::vector<std::uint8_t> bin;
-  json buffer_views = json::array(), accessors = json::array(), meshes = json::array(),
-       nodes = json::array();
-  auto add_view = [&](size_t offset, size_t length, int target) {
-    json v = {{"buffer", 0}, {"byteOffset", offset}, {"byteLength", length}};
-    if (target) v["target"] = target;
-    buffer_views.push_back(v);
-    return static_cast<int>(buffer_views.size()) - 1;
-  };
-  constexpr int kArrayBuffer = 34962, kElementArrayBuffer = 34963, kFloat = 5126,
-                kUnsignedShort = 5123, kUnsignedInt = 5125;
-  for (const TexturedPlane& plane : model.planes) {
-    const ChartMesh mesh = MeshOf(plane);
-    const int count = static_cast<int>(mesh.positions.size());
-    const Eigen::Vector3f normal = plane.plane.outward_normal.cast<float>();
-    Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e30f), hi = Eigen::Vector3f::Constant(-1e30f);
-    const size_t positions = bin.size();
-    for (const auto& c : mesh.positions) {
-      const Eigen::Vector3f f = c.cast<float>();
-      lo = lo.cwiseMin(f);
-      hi = hi.cwiseMax(f);
-      Append(&bin, f.data(), 12);
-    }
-    const size_t normals = bin.size();
-    for (int i = 0; i < count; ++i) Append(&bin, normal.data(), 12);
-    const size_t uvs = bin.size();
-    for (const auto& uv : mesh.uvs) {
-      const Eigen::Vector2f f = uv.cast<float>();
-      Append(&bin, f.data(), 8);
-    }
-    const size_t indices = bin.size();
-    // Counter-clockwise seen from outside: glTF's front face (MeshOf). A wall's grid grows with the
-    // square of its openings' edges (a hundred windows: ~64k vertices), so 32-bit indices when
-    // 16 bits do not reach.
-    const bool wide = count > 65535;
-    for (const Eigen::Vector3i& t : mesh.triangles)
-      for (int k = 0; k < 3; ++k) {
-        if (wide) {
-          const std::uint32_t idx = static_cast<std::uint32_t>(t[k]);
-          Append(&bin, &idx, 4);
-        } else {
-          const std::uint16_t idx = static_cast<std::uint16_t>(t[k]);
-          Append(&bin, &idx, 2);
-        }
-      }
-    const size_t index_bytes = bin.size() - indices;
-    PadTo4(&bin, 0);
-    const int pv = add_view(positions, 12 * count, kArrayBuffer),
-              nv = add_view(normals, 12 * count, kArrayBuffer);
-    const int tv = add_view(uvs, 8 * count, kArrayBuffer),
-              iv = add_view(indices, index_bytes, kElementArrayBuffer);
-    const int a0 = static_cast<int>(accessors.size());
-    accessors.push_back({{"bufferView", pv},
-                         {"componentType", kFloat},
-                         {"count", count},
-                         {"type", "VEC3"},
-                         {"min", {lo.x(), lo.y(), lo.z()}},
-                         {"max", {hi.x(), hi.y(), hi.z()}}});
-    accessors.push_back(
-        {{"bufferView", nv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC3"}});
-    accessors.push_back(
-        {{"bufferView", tv}, {"componentType", kFloat}, {"count", count}, {"type", "VEC2"}});
-    accessors.push_back({{"bufferView", iv},
-                         {"componentType", wide ? kUnsignedInt : kUnsignedShort},
-                         {"count", 3 * mesh.triangles.size()},
-                         {"type", "SCALAR"}});
-    meshes.push_back(
-        {{"name", PlaneName(plane)},
-         {"primitives",
-          {{{"attributes", {{"POSITION", a0}, {"NORMAL", a0 + 1}, {"TEXCOORD_0", a0 + 2}}},
-            {"indices", a0 + 3},
-            {"material", 0}}}}});
-    nodes.push_back({{"name", PlaneName(plane)}, {"mesh", static_cast<int>(meshes.size()) - 1}});
-  }
-  const size_t image_offset = bin.size();
-  Append(&bin, png->data(), png->size());
-  const int image_view = add_view(image_offset, png->size(), 0);
-  PadTo4(&bin, 0);
+  GlbParts parts;
+  for (const TexturedPlane& plane : model.planes) AppendChart(plane, &parts);
+  const size_t image_offset = parts.bin.size();
+  Append(&parts.bin, png->data(), png->size());
+  const int image_view = parts.AddView(image_offset, png->size(), 0);
+  PadTo4(&parts.bin, 0);
 
-  json scene_nodes = json::array();
-  for (size_t i = 0; i < nodes.size(); ++i) scene_nodes.push_back(i);
-  const json gltf = {
-      {"asset", {{"version", "2.0"}, {"generator", "plumbline texture"}}},
-      {"scene", 0},
-      {"scenes", {{{"name", "textured as-built model"}, {"nodes", scene_nodes}}}},
-      {"nodes", nodes},
-      {"meshes", meshes},
-      {"materials",
-       {{{"name", "atlas"},
-         {"pbrMetallicRoughness",
-          {{"baseColorTexture", {{"index", 0}}},
-           {"metallicFactor", 0.0},
-           {"roughnessFactor", 1.0}}},
-         {"doubleSided", true}}}},
-      {"samplers",
-       {{{"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 33071}, {"wrapT", 33071}}}},
-      {"textures", {{{"sampler", 0}, {"source", 0}}}},
-      {"images", {{{"name", "atlas"}, {"bufferView", image_view}, {"mimeType", "image/png"}}}},
-      {"buffers", {{{"byteLength", bin.size()}}}},
-      {"bufferViews", buffer_views},
-      {"accessors", accessors},
-  };
+  const json gltf = GltfJson(parts, image_view);
   std::string text = gltf.dump();
   while (text.size() % 4) text.push_back(' ');
-
-  std::vector<std::uint8_t> glb;
-  auto u32 = [&](std::uint32_t v) { Append(&glb, &v, 4); };
-  u32(0x46546C67);  // "glTF"
-  u32(2);
-  u32(static_cast<std::uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
-  u32(static_cast<std::uint32_t>(text.size()));
-  u32(0x4E4F534A);  // "JSON"
-  Append(&glb, text.data(), text.size());
-  u32(static_cast<std::uint32_t>(bin.size()));
-  u32(0x004E4942);  // "BIN\0"
-  Append(&glb, bin.data(), bin.size());
-  return WriteBytes(file, glb);
+  return WriteBytes(file, GlbBytes(text, parts.bin));
 }
 
 Status WriteObj(const TexturedModel& model, const fs::path& file) {

@@ -1,14 +1,14 @@
 // Photometric per-keyframe alignment (view_alignment.hpp). Per large plane: a coarse footprint of
 // each candidate view (which cells of a grid over the rectangle it sees on the facade surface),
 // pairs of views with their most-overlapping partners in each direction, one to a few square
-// patches per pair where both see the surface; both views are resampled into each patch
-// (bilinear, grey, half a texel per sample) and their shift measured by masked Lucas-Kanade
-// (translation; gain and bias normalised out). Then one least-squares solve over all planes'
-// measurements, robustified by dropping the outliers once.
+// patches per pair where both see the surface (view_alignment_patches.cpp); both views are
+// resampled into each patch (bilinear, grey, half a texel per sample) and their shift measured by
+// masked Lucas-Kanade (translation; gain and bias normalised out). Then one least-squares solve
+// over all planes' measurements, robustified by dropping the outliers once
+// (view_alignment_solve.cpp).
 #include "view_alignment.hpp"
 
 #include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <mutex>
@@ -19,7 +19,6 @@
 #include <vector>
 
 #include <Eigen/Dense>
-#include <Eigen/SparseCholesky>
 #include <opencv2/imgproc.hpp>
 
 #include "plane_texture.hpp"
@@ -27,37 +26,15 @@
 #include "plumbline/geometry/image_projector.hpp"
 #include "plumbline/image/bilinear.hpp"
 #include "plumbline/util/parallel.hpp"
+#include "view_alignment_stages.hpp"
 
 namespace plumbline::texture_detail {
-namespace {
+namespace alignment {
 
-constexpr int kCellsPerPatch = 4;  // footprint grid: a patch spans 4 x 4 cells
-constexpr int kMaskStride = 16;    // samples per surface test inside a patch
-constexpr double kSurfaceMarginM =
-    0.05;  // a ray's first CAD hit this close to the plane point sees it
-constexpr double kPriorWeight = 0.01;    // per parameter, against one measurement's unit weight
-constexpr double kMinCorrelation = 0.5;  // normalised cross-correlation of the aligned patches
-constexpr double kMaxShiftSamples = 4;   // a larger measured shift did not converge
-constexpr double kMinValidFraction =
-    0.25;                              // of a patch's samples seen on the surface by both views
-constexpr double kMinIsotropy = 0.05;  // smaller / larger eigenvalue of the gradients' tensor
-constexpr double kOutlierFactor = 3;   // residual over this times the median is dropped
-constexpr int kMaxLkIterations = 20;
-constexpr double kLkStepSamples = 0.005;  // converged when a step is below this
-// Samples this close to where a view does not see the surface are not measured on: the as-built
-// deviates from the design by centimetres (its window openings are wider than the CAD's).
-constexpr double kClearanceM = 0.2;
-
-struct PlaneFrame {
-  Eigen::Vector3d origin, right, down, outward;
-  Eigen::Vector3d At(double x, double y) const { return origin + x * right + y * down; }
-};
-
-// Whether view v sees the facade surface at plane point p: on the outer side within cos_min, inside
-// the image by margin_px, and the first CAD hit on its ray near p (neither occluded nor looking
-// into an opening, whose glass and reveals lie off the plane and move with parallax).
 bool SeesSurface(const RayCaster& scene, const KeyframeView& v, const PlaneFrame& f,
                  const Eigen::Vector3d& p, double cos_min, double margin_px) {
+  // A ray's first CAD hit this close to the plane point sees it.
+  constexpr double kSurfaceMarginM = 0.05;
   const VisibilityOptions in_view{.margin_px = margin_px, .min_cos_grazing = cos_min};
   if (!FacesView(v, p, f.outward, in_view) || !ProjectIntoView(v, p, in_view).visible())
     return false;
@@ -68,6 +45,31 @@ bool SeesSurface(const RayCaster& scene, const KeyframeView& v, const PlaneFrame
   const auto hit = scene.FirstHit(v.centre, -to_camera / d, 0, d + kSurfaceMarginM);
   return hit && hit->distance > d - kSurfaceMarginM;
 }
+
+PatchGeometry PatchGeometryOf(const TextureOptions& options) {
+  PatchGeometry g;
+  g.cos_min = std::cos(options.align_max_view_angle_deg * std::numbers::pi / 180);
+  g.sample = 0.5 * options.texel_size_m;
+  g.n = std::max(32, static_cast<int>(std::lround(options.align_patch_m / g.sample)));
+  g.patch_m = g.n * g.sample;
+  g.cell = g.patch_m / kCellsPerPatch;
+  return g;
+}
+
+namespace {
+
+constexpr int kMaskStride = 16;          // samples per surface test inside a patch
+constexpr double kMinCorrelation = 0.5;  // normalised cross-correlation of the aligned patches
+constexpr double kMaxShiftSamples = 4;   // a larger measured shift did not converge
+constexpr double kMinValidFraction =
+    0.25;                              // of a patch's samples seen on the surface by both views
+constexpr double kMinIsotropy = 0.05;  // smaller / larger eigenvalue of the gradients' tensor
+constexpr int kMaxLkIterations = 20;
+constexpr double kLkStepSamples = 0.005;  // converged when a step is below this
+// Samples this close to where a view does not see the surface are not measured on: the as-built
+// deviates from the design by centimetres (its window openings are wider than the CAD's).
+constexpr double kClearanceM = 0.2;
+constexpr int kChunk = 16;  // jobs measured between progress reports and cancellation checks
 
 // The pixel of p through the field-of-view guard alone: the linearisation at a patch centre may
 // reach past the image border.
@@ -187,177 +189,216 @@ std::optional<Eigen::Vector2d> MeasureShift(const cv::Mat& a_in, const cv::Mat& 
   return t;
 }
 
-// A patch of a pair of views to measure on.
-struct Job {
-  int plane = -1;         // into the planes measured on
-  int u = -1, v = -1;     // into views
-  double x0 = 0, y0 = 0;  // plane metres, top-left
+// What every patch measurement of one pass reads.
+struct MeasureInputs {
+  const RayCaster& scene;
+  const std::vector<KeyframeView>& views;  // per keyframe
+  const std::vector<PlaneFrame>& frames;   // per Job::plane
+  const ViewCorrections& corrections;      // applied while measuring
+  const PatchGeometry& geometry;
 };
 
-// One accepted measurement: O_u(x) ~ O_v(x + s) at plane point x.
-struct Measurement {
-  int u = -1, v = -1;
-  Eigen::Vector2d s_m = Eigen::Vector2d::Zero();  // plane metres (x right, y down)
-  Eigen::Vector2d px_u = Eigen::Vector2d::Zero(),
-                  px_v = Eigen::Vector2d::Zero();  // the centre's pixels
-  Eigen::Matrix2d Jinv_u = Eigen::Matrix2d::Identity(),
-                  Jinv_v = Eigen::Matrix2d::Identity();  // d plane / d pixel
-  double pixels_per_m = 1;
-};
+// The shift (samples) of job's patch from view u to view v, both rendered with their corrections
+// and smoothed; nullopt where too few samples are seen on the surface by both or MeasureShift
+// finds none.
+std::optional<Eigen::Vector2d> MeasurePatchShift(const cv::Mat& image_u, const cv::Mat& image_v,
+                                                 const Job& job, const MeasureInputs& in) {
+  const PlaneFrame& f = in.frames[job.plane];
+  const double sample = in.geometry.sample;
+  const int n = in.geometry.n;
+  cv::Mat grey_u, grey_v, mask_u, mask_v;
+  RenderPatch(image_u, in.views[job.u], in.corrections.keyframes[job.u], f, in.scene, job.x0,
+              job.y0, sample, n, in.geometry.cos_min, &grey_u, &mask_u);
+  RenderPatch(image_v, in.views[job.v], in.corrections.keyframes[job.v], f, in.scene, job.x0,
+              job.y0, sample, n, in.geometry.cos_min, &grey_v, &mask_v);
+  // Smoothing widens Gauss-Newton's reach and averages the JPEG noise; the mask shrinks by
+  // the blur's reach and the largest shift so that no sample outside either view counts.
+  cv::GaussianBlur(grey_u, grey_u, cv::Size(7, 7), 1.0);
+  cv::GaussianBlur(grey_v, grey_v, cv::Size(7, 7), 1.0);
+  cv::Mat mask = mask_u & mask_v;
+  cv::erode(mask, mask, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(7, 7)));
+  const int border = static_cast<int>(kMaxShiftSamples) + 4;
+  mask(cv::Rect(0, 0, n, border)) = 0;
+  mask(cv::Rect(0, n - border, n, border)) = 0;
+  mask(cv::Rect(0, 0, border, n)) = 0;
+  mask(cv::Rect(n - border, 0, border, n)) = 0;
+  if (cv::countNonZero(mask) < kMinValidFraction * n * n) return std::nullopt;
+  double rho = 0;
+  return MeasureShift(grey_u, grey_v, mask, &rho);
+}
 
-Eigen::Matrix<double, 2, Eigen::Dynamic> Basis(const Eigen::Vector2d& px, const ViewCorrection& c,
-                                               int dim) {
-  Eigen::Matrix<double, 2, Eigen::Dynamic> B =
-      Eigen::Matrix<double, 2, Eigen::Dynamic>::Zero(2, dim);
-  B(0, 0) = B(1, 1) = 1;
-  if (dim == 4) {
-    const Eigen::Vector2d q = (px - c.principal_px) / c.focal_px;
-    B(0, 2) = q.x(), B(0, 3) = -q.y();
-    B(1, 2) = q.y(), B(1, 3) = q.x();
+// The linearisation at the patch centre: registered pixels and d pixel / d plane point of both
+// views into *meas; false where a view's projection there is guarded off or degenerate.
+bool LineariseAtCentre(const Job& job, const std::vector<KeyframeView>& views, const PlaneFrame& f,
+                       double patch_m, Measurement* meas) {
+  const double cx = job.x0 + 0.5 * patch_m, cy = job.y0 + 0.5 * patch_m, h = 0.01;
+  double scale_sum = 0;
+  for (int side = 0; side < 2; ++side) {
+    const KeyframeView& v = views[side == 0 ? job.u : job.v];
+    auto project = [&](double x, double y) { return ProjectGuarded(v, f.At(x, y)); };
+    const auto c = project(cx, cy), xp = project(cx + h, cy), xm = project(cx - h, cy),
+               yp = project(cx, cy + h), ym = project(cx, cy - h);
+    if (!c || !xp || !xm || !yp || !ym) return false;
+    Eigen::Matrix2d J;
+    J.col(0) = (*xp - *xm) / (2 * h);
+    J.col(1) = (*yp - *ym) / (2 * h);
+    if (std::abs(J.determinant()) < 1e-6) return false;
+    (side == 0 ? meas->px_u : meas->px_v) = *c;
+    (side == 0 ? meas->Jinv_u : meas->Jinv_v) = J.inverse();
+    scale_sum += std::sqrt(std::abs(J.determinant()));
   }
-  return B;
+  meas->pixels_per_m = 0.5 * scale_sum;
+  return true;
+}
+
+std::optional<Measurement> MeasureJob(const cv::Mat& image_u, const cv::Mat& image_v,
+                                      const Job& job, const MeasureInputs& in) {
+  const auto t = MeasurePatchShift(image_u, image_v, job, in);
+  if (!t) return std::nullopt;
+  Measurement meas;
+  meas.u = job.u;
+  meas.v = job.v;
+  meas.s_m = *t * in.geometry.sample;
+  if (!LineariseAtCentre(job, in.views, in.frames[job.plane], in.geometry.patch_m, &meas))
+    return std::nullopt;
+  return meas;
+}
+
+void ReportProgress(const TextureOptions& options, int done, int total) {
+  if (options.progress) options.progress("align", done, total);
+}
+
+int ChunkCount(const std::vector<Job>& jobs) {
+  return (static_cast<int>(jobs.size()) + kChunk - 1) / kChunk;
+}
+
+// Every job measured (nullopt where it gave no measurement), kChunk jobs at a time between
+// progress reports and cancellation checks. Errors: an unreadable image; cancelled.
+Result<std::vector<std::optional<Measurement>>> MeasurePass(const std::vector<Job>& jobs,
+                                                            const MeasureInputs& in,
+                                                            const TextureOptions& options,
+                                                            KeyframeImageCache& images, int pass,
+                                                            int passes) {
+  const int chunks = ChunkCount(jobs);
+  std::vector<std::optional<Measurement>> measured(jobs.size());
+  std::string load_error;
+  std::mutex load_mutex;
+  for (int chunk = 0; chunk < chunks; ++chunk) {
+    ReportProgress(options, pass * chunks + chunk, passes * chunks);
+    if (options.cancelled && options.cancelled()) return Error{kCancelledMessage};
+    const int first = chunk * kChunk,
+              last = std::min<int>(first + kChunk, static_cast<int>(jobs.size()));
+    ParallelFor(last - first, options.threads, [&](int i) {
+      const Job& job = jobs[first + i];
+      auto image_u = images.Get(job.u);
+      auto image_v = images.Get(job.v);
+      if (!image_u || !image_v) {
+        std::lock_guard<std::mutex> lock(load_mutex);
+        load_error = (!image_u ? image_u : image_v).error().message;
+        return;
+      }
+      measured[first + i] = MeasureJob(**image_u, **image_v, job, in);
+    });
+    if (!load_error.empty()) return Error{load_error};
+  }
+  return measured;
+}
+
+// Every keyframe's view through its camera's projector (one per keyframe in *projectors, which
+// must not grow afterwards) and its zero correction about the camera's principal point.
+ViewCorrections KeyframeViewsOf(const SpatialDatabase& db, int keyframe_count,
+                                std::vector<ImageProjector>* projectors,
+                                std::vector<KeyframeView>* views) {
+  ViewCorrections corrections;
+  corrections.keyframes.resize(keyframe_count);
+  projectors->reserve(keyframe_count);
+  for (int k = 0; k < keyframe_count; ++k) {
+    const Camera& camera = db.CameraOf(k);
+    projectors->emplace_back(camera);
+    const auto& g = db.Geometry(k);
+    views->emplace_back(g.R, g.t, g.centre, camera, &projectors->back());
+    corrections.keyframes[k].principal_px = Eigen::Vector2d(camera.cx, camera.cy);
+    corrections.keyframes[k].focal_px = 0.5 * (camera.fx + camera.fy);
+  }
+  return corrections;
+}
+
+// The new corrections from a pass's solution; views without a kept measurement get none.
+// *kept and *view_aligned: the measurements kept and the views they align. Returns the kept
+// measurements' residual RMS (px).
+double ApplySolution(const std::vector<Measurement>& all, const Solution& s, int dim,
+                     ViewCorrections* corrections, std::vector<Measurement>* kept,
+                     std::vector<char>* view_aligned) {
+  std::fill(view_aligned->begin(), view_aligned->end(), 0);
+  kept->clear();
+  for (size_t i = 0; i < all.size(); ++i)
+    if (s.keep[i]) {
+      kept->push_back(all[i]);
+      (*view_aligned)[all[i].u] = (*view_aligned)[all[i].v] = 1;
+    }
+  double sum_sq = 0;
+  int count = 0;
+  for (size_t i = 0; i < all.size(); ++i)
+    if (s.keep[i]) sum_sq += s.residual[i] * s.residual[i], ++count;
+  const double residual_rms_px = count ? std::sqrt(sum_sq / count) : 0;
+  for (int k = 0; k < static_cast<int>(corrections->keyframes.size()); ++k) {
+    ViewCorrection& c = corrections->keyframes[k];
+    c.shift_px.setZero();
+    c.scale_px = c.roll_px = 0;
+    if (s.slot[k] < 0 || !(*view_aligned)[k]) continue;
+    const Eigen::VectorXd p = s.theta.segment(s.slot[k] * dim, dim);
+    c.shift_px = p.head<2>();
+    if (dim == 4) c.scale_px = p[2], c.roll_px = p[3];
+  }
+  return residual_rms_px;
+}
+
+// The report's counts and shift statistics from the last pass.
+void FillReport(const std::vector<Measurement>& kept, const std::vector<char>& view_aligned,
+                const ViewCorrections& corrections, ViewAlignmentReport* r) {
+  std::set<std::pair<int, int>> pairs_used;
+  for (const auto& m : kept) pairs_used.emplace(m.u, m.v);
+  r->patches_used = static_cast<int>(kept.size());
+  r->pairs_used = static_cast<int>(pairs_used.size());
+  std::vector<double> shifts;
+  for (int k = 0; k < static_cast<int>(view_aligned.size()); ++k)
+    if (view_aligned[k]) {
+      const ViewCorrection& c = corrections.keyframes[k];
+      r->views.push_back({k, c.shift_px.x(), c.shift_px.y(), c.scale_px, c.roll_px});
+      shifts.push_back(c.shift_px.norm());
+    }
+  r->views_aligned = static_cast<int>(shifts.size());
+  if (!shifts.empty()) {
+    std::sort(shifts.begin(), shifts.end());
+    r->median_shift_px = shifts[shifts.size() / 2];
+    r->max_shift_px = shifts.back();
+  }
 }
 
 }  // namespace
+}  // namespace alignment
 
 Result<ViewCorrections> AlignViews(const SpatialDatabase& db,
                                    const std::vector<TexturePlane>& planes,
                                    const TextureOptions& options, KeyframeImageCache& images,
                                    ViewAlignmentReport* report) {
+  using namespace alignment;
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   ViewAlignmentReport local;
   ViewAlignmentReport& r = report ? *report : local;
   r = ViewAlignmentReport{};
   r.ran = true;
-  const auto progress = [&](int done, int total) {
-    if (options.progress) options.progress("align", done, total);
-  };
-
-  const int keyframe_count = static_cast<int>(db.project().keyframe_cam_from_cad.size());
-  ViewCorrections corrections;
-  corrections.keyframes.resize(keyframe_count);
-  std::vector<ImageProjector> projectors;
-  projectors.reserve(keyframe_count);
-  std::vector<KeyframeView> views;
-  for (int k = 0; k < keyframe_count; ++k) {
-    const Camera& camera = db.CameraOf(k);
-    projectors.emplace_back(camera);
-    const auto& g = db.Geometry(k);
-    views.emplace_back(g.R, g.t, g.centre, camera, &projectors.back());
-    corrections.keyframes[k].principal_px = Eigen::Vector2d(camera.cx, camera.cy);
-    corrections.keyframes[k].focal_px = 0.5 * (camera.fx + camera.fy);
-  }
-  const RayCaster& scene = db.scene();
-  const double cos_min = std::cos(options.align_max_view_angle_deg * std::numbers::pi / 180);
-  const double sample = 0.5 * options.texel_size_m;
-  const int n = std::max(32, static_cast<int>(std::lround(options.align_patch_m / sample)));
-  const double patch_m = n * sample, cell = patch_m / kCellsPerPatch;
 
   // Footprints, pairs and patches per plane.
+  const int keyframe_count = static_cast<int>(db.project().keyframe_cam_from_cad.size());
+  std::vector<ImageProjector> projectors;
+  std::vector<KeyframeView> views;
+  ViewCorrections corrections = KeyframeViewsOf(db, keyframe_count, &projectors, &views);
+  const RayCaster& scene = db.scene();
+  const PatchGeometry geometry = PatchGeometryOf(options);
   std::vector<PlaneFrame> frames;
-  std::vector<Job> jobs;
-  for (const TexturePlane& plane : planes) {
-    if (plane.plane < 0 || plane.width_m * plane.height_m < options.align_min_plane_area_m2)
-      continue;
-    const int nx = static_cast<int>(plane.width_m / cell),
-              ny = static_cast<int>(plane.height_m / cell);
-    if (nx < kCellsPerPatch || ny < kCellsPerPatch) continue;
-    const Eigen::Matrix3d R = plane.cad_from_plane.R();
-    const PlaneFrame f{plane.cad_from_plane.translation, R.col(0), R.col(1), plane.outward_normal};
-    const int plane_index = static_cast<int>(frames.size());
-    frames.push_back(f);
-    // Cells are centred in the rectangle (the remainder split on both sides).
-    const double ox = 0.5 * (plane.width_m - nx * cell), oy = 0.5 * (plane.height_m - ny * cell);
-    const int m = static_cast<int>(plane.keyframes.size());
-    std::vector<std::vector<std::uint8_t>> seen(m, std::vector<std::uint8_t>(nx * ny, 0));
-    ParallelFor(m, options.threads, [&](int a) {
-      const KeyframeView& v = views[plane.keyframes[a]];
-      for (int cy = 0; cy < ny; ++cy)
-        for (int cx = 0; cx < nx; ++cx)
-          seen[a][cy * nx + cx] =
-              SeesSurface(scene, v, f, f.At(ox + (cx + 0.5) * cell, oy + (cy + 0.5) * cell),
-                          cos_min, 4)
-                  ? 1
-                  : 0;
-    });
-    // Partners: the most-overlapping view in each direction (right, down, left, up: where the
-    // partner's footprint lies from this one's), then, up to options.align_partners, the
-    // most-overlapping of the rest. Keyframes of one pass overlap most, and without the directions
-    // the passes would never be measured against each other (each pass's shift on the facade left
-    // free: 1-2 px between passes on the paper site). More partners of the same pass are farther
-    // away, seen at a larger angle: on the paper site they made the estimate worse (docs).
-    std::vector<Eigen::Vector2d> centroid(m, Eigen::Vector2d::Zero());
-    for (int a = 0; a < m; ++a) {
-      int count = 0;
-      for (int i = 0; i < nx * ny; ++i)
-        if (seen[a][i]) centroid[a] += Eigen::Vector2d(i % nx, i / nx), ++count;
-      if (count) centroid[a] /= count;
-    }
-    std::set<std::pair<int, int>> pairs;
-    for (int a = 0; a < m; ++a) {
-      std::vector<std::pair<int, int>> overlap;  // (cells, partner)
-      for (int b = 0; b < m; ++b) {
-        if (b == a) continue;
-        int c = 0;
-        for (int i = 0; i < nx * ny; ++i) c += seen[a][i] & seen[b][i];
-        if (c >= kCellsPerPatch * kCellsPerPatch) overlap.emplace_back(c, b);
-      }
-      std::sort(overlap.rbegin(), overlap.rend());
-      std::vector<int> chosen;
-      std::array<bool, 4> sector_taken{};
-      for (const auto& [c, b] : overlap) {
-        const Eigen::Vector2d d = centroid[b] - centroid[a];
-        const int sector =
-            std::abs(d.x()) >= std::abs(d.y()) ? (d.x() >= 0 ? 0 : 2) : (d.y() >= 0 ? 1 : 3);
-        if (!sector_taken[sector]) sector_taken[sector] = true, chosen.push_back(b);
-      }
-      for (const auto& [c, b] : overlap) {
-        if (static_cast<int>(chosen.size()) >= std::max(options.align_partners, 0)) break;
-        if (std::find(chosen.begin(), chosen.end(), b) == chosen.end()) chosen.push_back(b);
-      }
-      for (int b : chosen) pairs.emplace(std::min(a, b), std::max(a, b));
-    }
-    // Patches: positions on a half-patch lattice where both see at least 3/4 of the cells; the
-    // best first, then the farthest from those chosen (roll and scale need spread).
-    constexpr int kMinCells = kCellsPerPatch * kCellsPerPatch * 3 / 4;
-    for (const auto& [a, b] : pairs) {
-      std::vector<std::array<int, 3>> candidates;  // (cells, cx, cy)
-      for (int cy = 0; cy + kCellsPerPatch <= ny; cy += kCellsPerPatch / 2)
-        for (int cx = 0; cx + kCellsPerPatch <= nx; cx += kCellsPerPatch / 2) {
-          int c = 0;
-          for (int y = cy; y < cy + kCellsPerPatch; ++y)
-            for (int x = cx; x < cx + kCellsPerPatch; ++x)
-              c += seen[a][y * nx + x] & seen[b][y * nx + x];
-          if (c >= kMinCells) candidates.push_back({c, cx, cy});
-        }
-      if (candidates.empty()) continue;
-      double mx = 0, my = 0;
-      for (const auto& c : candidates) mx += c[1], my += c[2];
-      mx /= candidates.size(), my /= candidates.size();
-      std::vector<std::array<int, 3>> chosen;
-      auto best =
-          std::max_element(candidates.begin(), candidates.end(), [&](const auto& p, const auto& q) {
-            if (p[0] != q[0]) return p[0] < q[0];
-            return std::hypot(p[1] - mx, p[2] - my) > std::hypot(q[1] - mx, q[2] - my);
-          });
-      chosen.push_back(*best);
-      while (static_cast<int>(chosen.size()) < options.align_patches_per_pair) {
-        double farthest = kCellsPerPatch - 0.5;
-        const std::array<int, 3>* pick = nullptr;
-        for (const auto& c : candidates) {
-          double d = 1e9;
-          for (const auto& h : chosen) d = std::min(d, std::hypot(c[1] - h[1], c[2] - h[2]));
-          if (d > farthest) farthest = d, pick = &c;
-        }
-        if (!pick) break;
-        chosen.push_back(*pick);
-      }
-      for (const auto& c : chosen)
-        jobs.push_back({plane_index, plane.keyframes[a], plane.keyframes[b], ox + c[1] * cell,
-                        oy + c[2] * cell});
-    }
-  }
+  const std::vector<Job> jobs = PlanJobs(scene, views, planes, options, geometry, &frames);
   if (jobs.empty()) {
     r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
     return corrections;
@@ -365,192 +406,23 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db,
 
   const int dim = options.align_similarity ? 4 : 2;
   const int passes = 1 + std::max(0, options.align_iterations);
-  constexpr int kChunk = 16;
-  const int chunks = (static_cast<int>(jobs.size()) + kChunk - 1) / kChunk;
+  const int chunks = ChunkCount(jobs);
   std::vector<Measurement> kept;
   std::vector<char> view_aligned(keyframe_count, 0);
   for (int pass = 0; pass < passes; ++pass) {
-    // Measure, with the corrections of the previous pass applied.
-    std::vector<std::optional<Measurement>> measured(jobs.size());
-    std::string load_error;
-    std::mutex load_mutex;
-    for (int chunk = 0; chunk < chunks; ++chunk) {
-      progress(pass * chunks + chunk, passes * chunks);
-      if (options.cancelled && options.cancelled()) return Error{kCancelledMessage};
-      const int first = chunk * kChunk,
-                last = std::min<int>(first + kChunk, static_cast<int>(jobs.size()));
-      ParallelFor(last - first, options.threads, [&](int i) {
-        const Job& job = jobs[first + i];
-        const PlaneFrame& f = frames[job.plane];
-        auto image_u = images.Get(job.u);
-        auto image_v = images.Get(job.v);
-        if (!image_u || !image_v) {
-          std::lock_guard<std::mutex> lock(load_mutex);
-          load_error = (!image_u ? image_u : image_v).error().message;
-          return;
-        }
-        cv::Mat grey_u, grey_v, mask_u, mask_v;
-        RenderPatch(**image_u, views[job.u], corrections.keyframes[job.u], f, scene, job.x0, job.y0,
-                    sample, n, cos_min, &grey_u, &mask_u);
-        RenderPatch(**image_v, views[job.v], corrections.keyframes[job.v], f, scene, job.x0, job.y0,
-                    sample, n, cos_min, &grey_v, &mask_v);
-        // Smoothing widens Gauss-Newton's reach and averages the JPEG noise; the mask shrinks by
-        // the blur's reach and the largest shift so that no sample outside either view counts.
-        cv::GaussianBlur(grey_u, grey_u, cv::Size(7, 7), 1.0);
-        cv::GaussianBlur(grey_v, grey_v, cv::Size(7, 7), 1.0);
-        cv::Mat mask = mask_u & mask_v;
-        cv::erode(mask, mask, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(7, 7)));
-        const int border = static_cast<int>(kMaxShiftSamples) + 4;
-        mask(cv::Rect(0, 0, n, border)) = 0;
-        mask(cv::Rect(0, n - border, n, border)) = 0;
-        mask(cv::Rect(0, 0, border, n)) = 0;
-        mask(cv::Rect(n - border, 0, border, n)) = 0;
-        if (cv::countNonZero(mask) < kMinValidFraction * n * n) return;
-        double rho = 0;
-        const auto t = MeasureShift(grey_u, grey_v, mask, &rho);
-        if (!t) return;
-        Measurement meas;
-        meas.u = job.u;
-        meas.v = job.v;
-        meas.s_m = *t * sample;
-        // The linearisation at the patch centre: registered pixels and d pixel / d plane point.
-        const double cx = job.x0 + 0.5 * patch_m, cy = job.y0 + 0.5 * patch_m, h = 0.01;
-        double scale_sum = 0;
-        for (int side = 0; side < 2; ++side) {
-          const KeyframeView& v = views[side == 0 ? job.u : job.v];
-          auto project = [&](double x, double y) { return ProjectGuarded(v, f.At(x, y)); };
-          const auto c = project(cx, cy), xp = project(cx + h, cy), xm = project(cx - h, cy),
-                     yp = project(cx, cy + h), ym = project(cx, cy - h);
-          if (!c || !xp || !xm || !yp || !ym) return;
-          Eigen::Matrix2d J;
-          J.col(0) = (*xp - *xm) / (2 * h);
-          J.col(1) = (*yp - *ym) / (2 * h);
-          if (std::abs(J.determinant()) < 1e-6) return;
-          (side == 0 ? meas.px_u : meas.px_v) = *c;
-          (side == 0 ? meas.Jinv_u : meas.Jinv_v) = J.inverse();
-          scale_sum += std::sqrt(std::abs(J.determinant()));
-        }
-        meas.pixels_per_m = 0.5 * scale_sum;
-        measured[first + i] = meas;
-      });
-      if (!load_error.empty()) return Error{load_error};
-    }
-
-    // Solve J_v^-1 e_v(p_v) - J_u^-1 e_u(p_u) = s + J_v^-1 c_v(p_v) - J_u^-1 c_u(p_u) for every
-    // measurement (c: the corrections it was measured with), rows scaled to image pixels, with a
-    // weak prior on every parameter; then once more without the outliers.
+    // Measure, with the corrections of the previous pass applied; then solve.
+    const MeasureInputs inputs{scene, views, frames, corrections, geometry};
+    auto measured = MeasurePass(jobs, inputs, options, images, pass, passes);
+    if (!measured) return measured.error();
     std::vector<Measurement> all;
-    for (auto& m : measured)
+    for (auto& m : *measured)
       if (m) all.push_back(*m);
     r.patches_measured = static_cast<int>(all.size());
-    std::vector<int> slot(keyframe_count, -1);
-    int slots = 0;
-    for (const auto& m : all)
-      for (int k : {m.u, m.v})
-        if (slot[k] < 0) slot[k] = slots++;
-    struct Row {  // A_u theta_u + A_v theta_v = b, image pixels
-      Eigen::Matrix<double, 2, Eigen::Dynamic> A_u, A_v;
-      Eigen::Vector2d b;
-    };
-    std::vector<Row> rows;
-    rows.reserve(all.size());
-    for (const auto& m : all) {
-      const ViewCorrection &cu = corrections.keyframes[m.u], &cv_ = corrections.keyframes[m.v];
-      const double w = m.pixels_per_m;
-      Row row;
-      row.A_u = -w * m.Jinv_u * Basis(m.px_u, cu, dim);
-      row.A_v = w * m.Jinv_v * Basis(m.px_v, cv_, dim);
-      row.b = w * (m.s_m + m.Jinv_v * cv_.At(m.px_v) - m.Jinv_u * cu.At(m.px_u));
-      rows.push_back(std::move(row));
-    }
-    std::vector<char> keep(all.size(), 1);
-    Eigen::VectorXd theta = Eigen::VectorXd::Zero(slots * dim);
-    std::vector<double> residual(all.size(), 0);
-    for (int round = 0; round < 2; ++round) {
-      // Normal equations, sparse: each measurement couples two views only (a site of thousands of
-      // keyframes would not fit a dense matrix).
-      const int n = slots * dim;
-      std::vector<Eigen::Triplet<double>> triplets;
-      triplets.reserve(n + 4 * dim * dim * all.size());
-      for (int k = 0; k < n; ++k) triplets.emplace_back(k, k, kPriorWeight);
-      Eigen::VectorXd g = Eigen::VectorXd::Zero(n);
-      auto add_block = [&](int r0, int c0, const Eigen::MatrixXd& block) {
-        for (int r = 0; r < block.rows(); ++r)
-          for (int c = 0; c < block.cols(); ++c) triplets.emplace_back(r0 + r, c0 + c, block(r, c));
-      };
-      for (size_t i = 0; i < all.size(); ++i) {
-        if (!keep[i]) continue;
-        const int iu = slot[all[i].u] * dim, iv = slot[all[i].v] * dim;
-        const Row& row = rows[i];
-        add_block(iu, iu, row.A_u.transpose() * row.A_u);
-        add_block(iv, iv, row.A_v.transpose() * row.A_v);
-        add_block(iu, iv, row.A_u.transpose() * row.A_v);
-        add_block(iv, iu, row.A_v.transpose() * row.A_u);
-        g.segment(iu, dim) += row.A_u.transpose() * row.b;
-        g.segment(iv, dim) += row.A_v.transpose() * row.b;
-      }
-      Eigen::SparseMatrix<double> H(n, n);
-      H.setFromTriplets(triplets.begin(), triplets.end());  // duplicates are summed
-      Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(H);
-      theta = solver.info() == Eigen::Success ? Eigen::VectorXd(solver.solve(g))
-                                              : Eigen::VectorXd::Zero(n);
-      std::vector<double> kept_residuals;
-      for (size_t i = 0; i < all.size(); ++i) {
-        const Row& row = rows[i];
-        residual[i] = (row.A_u * theta.segment(slot[all[i].u] * dim, dim) +
-                       row.A_v * theta.segment(slot[all[i].v] * dim, dim) - row.b)
-                          .norm();
-        if (keep[i]) kept_residuals.push_back(residual[i]);
-      }
-      if (round == 1 || kept_residuals.empty()) break;
-      std::nth_element(kept_residuals.begin(), kept_residuals.begin() + kept_residuals.size() / 2,
-                       kept_residuals.end());
-      const double limit =
-          std::max(kOutlierFactor * kept_residuals[kept_residuals.size() / 2], 0.05);
-      for (size_t i = 0; i < all.size(); ++i) keep[i] = residual[i] <= limit;
-    }
-    // The new corrections; views without a kept measurement get none.
-    std::fill(view_aligned.begin(), view_aligned.end(), 0);
-    kept.clear();
-    for (size_t i = 0; i < all.size(); ++i)
-      if (keep[i]) {
-        kept.push_back(all[i]);
-        view_aligned[all[i].u] = view_aligned[all[i].v] = 1;
-      }
-    double sum_sq = 0;
-    int count = 0;
-    for (size_t i = 0; i < all.size(); ++i)
-      if (keep[i]) sum_sq += residual[i] * residual[i], ++count;
-    r.residual_rms_px = count ? std::sqrt(sum_sq / count) : 0;
-    for (int k = 0; k < keyframe_count; ++k) {
-      ViewCorrection& c = corrections.keyframes[k];
-      c.shift_px.setZero();
-      c.scale_px = c.roll_px = 0;
-      if (slot[k] < 0 || !view_aligned[k]) continue;
-      const Eigen::VectorXd p = theta.segment(slot[k] * dim, dim);
-      c.shift_px = p.head<2>();
-      if (dim == 4) c.scale_px = p[2], c.roll_px = p[3];
-    }
+    const Solution solution = SolveCorrections(all, corrections, keyframe_count, dim);
+    r.residual_rms_px = ApplySolution(all, solution, dim, &corrections, &kept, &view_aligned);
   }
-  progress(passes * chunks, passes * chunks);
-
-  std::set<std::pair<int, int>> pairs_used;
-  for (const auto& m : kept) pairs_used.emplace(m.u, m.v);
-  r.patches_used = static_cast<int>(kept.size());
-  r.pairs_used = static_cast<int>(pairs_used.size());
-  std::vector<double> shifts;
-  for (int k = 0; k < keyframe_count; ++k)
-    if (view_aligned[k]) {
-      const ViewCorrection& c = corrections.keyframes[k];
-      r.views.push_back({k, c.shift_px.x(), c.shift_px.y(), c.scale_px, c.roll_px});
-      shifts.push_back(c.shift_px.norm());
-    }
-  r.views_aligned = static_cast<int>(shifts.size());
-  if (!shifts.empty()) {
-    std::sort(shifts.begin(), shifts.end());
-    r.median_shift_px = shifts[shifts.size() / 2];
-    r.max_shift_px = shifts.back();
-  }
+  ReportProgress(options, passes * chunks, passes * chunks);
+  FillReport(kept, view_aligned, corrections, &r);
   r.seconds = std::chrono::duration<double>(Clock::now() - start).count();
   return corrections;
 }
