@@ -4,5 +4,9 @@ target_link_libraries(metric_test PRIVATE plumbline_eval plumbline_metric plumbl
 target_compile_definitions(metric_test PRIVATE
   TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny"
   TINY_SITE_ASDESIGNED="${CMAKE_BINARY_DIR}/test-sites/tiny-asdesigned"
+  PAPER_SITE="${PAPER_SITE}"
   PLUMBLINE_BINARY_DIR="${CMAKE_BINARY_DIR}")
-gtest_discover_tests(metric_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
+gtest_discover_tests(metric_test DISCOVERY_TIMEOUT 60 TEST_FILTER "-*PaperSite*"
+  PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
+gtest_discover_tests(metric_test DISCOVERY_TIMEOUT 60 TEST_FILTER "*PaperSite*"
+  PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED paper_site)

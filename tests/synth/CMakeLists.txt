@@ -8,6 +8,14 @@ add_test(NAME synth_generate_tiny_again
 # Both generations set up the same fixture (a list-valued FIXTURES_REQUIRED does not survive
 # gtest_discover_tests' PROPERTIES), so every test that needs the tiny site waits for both.
 set_tests_properties(synth_generate_tiny_again PROPERTIES FIXTURES_SETUP tiny_site TIMEOUT 600)
+# The paper site (issue 15 item 5): the five paper-site acceptance tests run on it in `make test`
+# and CI. Generated once per build folder (minutes on 2 cores); --force only when it is missing or
+# incomplete, so a second `make test` reuses it.
+set(PAPER_SITE ${CMAKE_BINARY_DIR}/test-sites/paper CACHE INTERNAL "")
+add_test(NAME synth_generate_paper
+  COMMAND ${CMAKE_COMMAND} -DPLUMBLINE=$<TARGET_FILE:plumbline> -DOUT=${PAPER_SITE}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/generate_once.cmake)
+set_tests_properties(synth_generate_paper PROPERTIES FIXTURES_SETUP paper_site TIMEOUT 1800)
 # The control for `inspect`: the tiny site with every window built exactly to design.
 add_test(NAME synth_generate_tiny_asdesigned
   COMMAND plumbline synth --preset tiny --out ${TINY_SITE}-asdesigned --force --quiet
