@@ -14,6 +14,10 @@ uniform vec3 u_highlight_color;
 uniform sampler2D u_region_mask;
 uniform int u_region_elements;  // elements the mask covers
 uniform vec3 u_region_tint;
+// The windows' deviation colours after Inspect all (src/app/element_colors.hpp): texel
+// (e % 1024, e / 1024) with alpha 1 replaces element e's colour.
+uniform sampler2D u_element_colors;
+uniform int u_colored_elements;  // elements the texture covers; 0: none coloured
 
 out vec4 frag_color;
 
@@ -24,6 +28,10 @@ void main() {
   }
   float diffuse = abs(dot(normalize(v_normal), u_light_dir_in_cad));
   vec3 color = v_color;
+  if (v_element >= 0 && v_element < u_colored_elements) {
+    vec4 deviation = texelFetch(u_element_colors, ivec2(v_element % 1024, v_element / 1024), 0);
+    if (deviation.a > 0.5) color = deviation.rgb;
+  }
   if (v_element >= 0 && v_element < u_region_elements &&
       texelFetch(u_region_mask, ivec2(v_element % 1024, v_element / 1024), 0).r > 0.5)
     color = mix(color, u_region_tint, 0.65);

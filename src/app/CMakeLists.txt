@@ -9,10 +9,11 @@ add_library(plumbline_app_core STATIC
   frame_timer.cpp image_view.cpp outline.cpp wizard.cpp region_select.cpp fly_camera.cpp
   region_fly_dump.cpp script_region_fly.cpp recent_projects.cpp file_browser.cpp project_opening.cpp
   new_project.cpp project_dialogs_dump.cpp script_project.cpp wizard_place.cpp script_session.cpp
-  script_input.cpp script_view.cpp script_wizard.cpp)
+  script_input.cpp script_view.cpp script_wizard.cpp inspection_view.cpp bcf_view.cpp
+  element_browser.cpp findings_dump.cpp script_inspect.cpp)
 target_include_directories(plumbline_app_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(plumbline_app_core PUBLIC plumbline_spatial plumbline_metric plumbline_registration
-  plumbline_planes plumbline_inputs glm::glm Threads::Threads
+  plumbline_planes plumbline_inputs plumbline_report glm::glm Threads::Threads
   PRIVATE nlohmann_json::nlohmann_json)
 
 # Debian ships the ImGui backends as sources only (shared/BUILD-NOTES.md). The OpenGL backend
@@ -36,7 +37,8 @@ add_executable(plumbline-app
   controller_project.cpp panel_new_project.cpp panel_locate.cpp panel_browser.cpp
   script_player_project.cpp controller_place.cpp script_context.cpp script_player_session.cpp
   script_player_input.cpp script_player_view.cpp script_player_query.cpp
-  script_player_keyframes.cpp script_player_wizard.cpp)
+  script_player_keyframes.cpp script_player_wizard.cpp controller_inspect.cpp controller_bcf.cpp
+  element_colors.cpp panel_inspect.cpp panel_bcf.cpp panel_elements.cpp script_player_inspect.cpp)
 target_link_libraries(plumbline-app PRIVATE plumbline_app_core plumbline_imgui_backends plumbline_texture
   opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json Threads::Threads)
 # Shaders are read at run time: $PLUMBLINE_SHADER_DIR, then shaders/ next to the executable, then

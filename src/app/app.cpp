@@ -13,6 +13,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <utility>
 
 #include "controller.hpp"
 #include "gl_readback.hpp"
@@ -64,6 +65,35 @@ struct Gpu {
   }
 };
 
+// Files dropped on the window since the last frame (GLFW calls back from glfwPollEvents, on the
+// UI thread); each is opened as File > Open... would (a BCF, or a project).
+std::vector<std::string>& DroppedPaths() {
+  static std::vector<std::string> paths;
+  return paths;
+}
+
+void OnDrop(GLFWwindow*, int count, const char** paths) {
+  for (int i = 0; i < count; ++i) DroppedPaths().emplace_back(paths[i]);
+}
+
+void OpenDropped(Controller& c) {
+  for (const std::string& path : std::exchange(DroppedPaths(), {})) c.OpenFile(path);
+}
+
+// The ImGui panels and windows of one frame, back to front.
+void DrawPanels(AppState& state, Controller& controller, const Layout& layout, const Gpu& gpu) {
+  DrawLeftPanel(state, controller, layout);
+  DrawImagePanel(state, controller, layout, gpu.shown.get());
+  DrawViewStrip(state, controller, layout, gpu.thumbnails);
+  DrawStatusBar(state, controller, layout);
+  DrawWizardModelMarkers(state);
+  DrawInspectionLegend(state, layout);
+  DrawNewProjectWindow(state, controller, layout);
+  DrawLocatePrompt(state, controller, layout);
+  DrawOpenWindow(state, controller, layout);
+  DrawErrorBanner(state, layout);
+}
+
 void WriteText(const std::string& path, const std::string& text, Controller& c) {
   std::ofstream out(path, std::ios::trunc);
   out << text << "\n";
@@ -101,6 +131,7 @@ int RunApp(const AppOptions& options) {
   }
   glfwMakeContextCurrent(window);
   glfwSwapInterval(options.vsync ? 1 : 0);
+  glfwSetDropCallback(window, OnDrop);
 
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
@@ -157,6 +188,7 @@ int RunApp(const AppOptions& options) {
       } else {
         glfwWaitEventsTimeout(0.1);  // nothing to animate: sleep until input
       }
+      OpenDropped(controller);
       controller.PollJobs();
       gpu->Sync(state, controller);
 
@@ -174,14 +206,7 @@ int RunApp(const AppOptions& options) {
       state.view3d = layout.view3d;
 
       view_input.Handle(state, controller);
-      DrawLeftPanel(state, controller, layout);
-      DrawImagePanel(state, controller, layout, gpu->shown.get());
-      DrawViewStrip(state, controller, layout, gpu->thumbnails);
-      DrawStatusBar(state, controller, layout);
-      DrawWizardModelMarkers(state);
-      DrawNewProjectWindow(state, controller, layout);
-      DrawLocatePrompt(state, controller, layout);
-      DrawErrorBanner(state, layout);
+      DrawPanels(state, controller, layout, *gpu);
       ImGui::Render();
 
       glViewport(0, 0, fb_w, fb_h);

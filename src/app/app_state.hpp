@@ -12,8 +12,10 @@
 
 #include <Eigen/Core>
 
+#include "element_browser.hpp"
 #include "fly_camera.hpp"
 #include "frame_timer.hpp"
+#include "inspection_state.hpp"
 #include "plumbline/metric/window_detector.hpp"
 #include "plumbline/project/project.hpp"
 #include "plumbline/spatial/query.hpp"
@@ -41,6 +43,7 @@ struct Layers {
   bool outline = true;       // the selected element's outline on the image
   bool windows = false;      // detected windows on the image (metric/window_detector.hpp)
   bool corner_snap = false;  // snap image clicks to a corner (corner_snap_hook.hpp)
+  bool deviation = true;     // windows coloured by deviation after Inspect all
 };
 
 // The keyframe shown in the image panel.
@@ -135,6 +138,12 @@ struct AppState {
   InspectionRegion region;
   Texturing texturing;
   FlyThrough fly;
+
+  // Findings (issue 14): Inspect all and the model coloured by deviation, the exports, a BCF file
+  // read back, the element browser (inspection_state.hpp, element_browser.hpp).
+  InspectAllState inspect;
+  BcfView bcf;
+  ElementBrowser elements;
 
   Layers layers;
   ViewCamera camera;

@@ -13,6 +13,7 @@
 #include "image_loader.hpp"
 #include "jobs.hpp"
 #include "model_mesh.hpp"
+#include "plumbline/report/report.hpp"
 #include "project_opening.hpp"
 #include "texture_job.hpp"
 
@@ -129,6 +130,32 @@ class Controller {
   void EnterFlyThrough();
   void LeaveFlyThrough();
 
+  // Findings (issue 14 item 4; controller_inspect.cpp). InspectAll: InspectWindows on a Job with
+  // the Inspection section's tolerance, progress in state.inspect; then the windows are coloured
+  // by deviation. ExportBcf / ExportReport: WriteReport of the last Inspect all (the BCF alone;
+  // index.html and windows.csv) on a Job, into <project>-report beside the project.
+  void InspectAll();
+  void SetInspectOptions(double tolerance_m, bool bcf_every_measured);
+  void ExportBcf();
+  void ExportReport();
+
+  // BCF read back (issue 14 item 2; controller_bcf.cpp). OpenFile is File > Open... and a file
+  // dropped on the window: a .bcfzip or BCF folder opens as BCF, anything else as a project.
+  // OpenBcf reads it on a Job; its topics are listed (state.bcf), the open project stays.
+  // ChooseBcfTopic selects the element of its viewpoint's first IfcGuid (as a click does: the
+  // ranked photos) and puts the 3D view at the viewpoint's camera (BCF -> CAD frame).
+  void OpenFile(const std::string& path);
+  void OpenBcf(const std::string& path);
+  void ChooseBcfTopic(int index);
+  void CloseBcf();
+
+  // The element browser (issue 14 item 4; controller_bcf.cpp): the search (any part of a name or
+  // GlobalId, as typed), the filter, and a choice, which selects the element as a click does and
+  // points the view at it.
+  void SetElementSearch(std::string text);
+  void SetElementFilter(ElementFilter filter);
+  void ChooseElement(int element);
+
   // The new project window's fields, as typed before Create (controller_project.cpp).
   void SetNewProjectForm(NewProjectForm form);
   // The Region panel's texel size (metres) and method, used by the next StartTexturing.
@@ -173,6 +200,17 @@ class Controller {
   void AdoptSession(std::shared_ptr<const WizardSession> session, ModelMesh mesh,
                     std::string out_path);
   void RememberRecent(const std::string& path);
+  // Findings (controller_inspect.cpp, controller_bcf.cpp): a project opened or closed drops the
+  // last inspection and the chosen topic, and reads its storeys for the element browser.
+  void ResetFindings();
+  void PollFindings();
+  bool FindingsIdle() const;
+  void StartExport(bool bcf);
+  void AdoptInspection(InspectionReport report);
+  void PollBcf();
+  void PollStoreys();
+  void StartStoreys();
+  void RefreshElementGroups();
   std::filesystem::path ImagePathOf(
       int keyframe_index) const;  // the open project's or the wizard's
   int KeyframeCount() const;
@@ -205,6 +243,16 @@ class Controller {
   Job<CreatedProject> create_job_;
   std::shared_ptr<JobProgress> create_progress_;
   Job<ProjectOpening> relink_job_;
+  Job<InspectionReport> inspect_job_;
+  std::shared_ptr<JobProgress> inspect_progress_;
+  Job<ReportResult> export_job_;
+  std::shared_ptr<JobProgress> export_progress_;
+  Job<BcfArchive> bcf_job_;
+  struct Storeys {
+    ElementStoreys storeys;
+    std::string note;
+  };
+  Job<Storeys> storeys_job_;
   // The shown model's edges (CAD frame), kept from its mesh for the wizard's reprojection check.
   std::vector<float> model_edges_;
   // Bumps on every change to the measurements; a save that finishes with the revision it started

@@ -42,6 +42,7 @@ void Controller::CancelProjectJobs() {
   image_to_upload_.reset();
   thumbnails_to_upload_.clear();
   textured_to_upload_.reset();
+  ResetFindings();
 }
 
 void Controller::Adopt(OpenedProject opened) {
@@ -68,6 +69,7 @@ void Controller::Adopt(OpenedProject opened) {
   model_edges_ = opened.mesh.edge_positions;
   mesh_to_upload_ = std::move(opened.mesh);
   AdoptRegion();
+  StartStoreys();
   FitView();
   char text[160];
   std::snprintf(text, sizeof(text), "opened in %.2f s: %zu elements, %zu keyframes, %zu points",
@@ -141,6 +143,7 @@ void Controller::PollJobs() {
   }
   PollTexturing();
   PollProjectJobs();
+  PollFindings();
 }
 
 bool Controller::Idle() const {
@@ -148,7 +151,7 @@ bool Controller::Idle() const {
          !windows_job_.busy() && !save_job_.busy() && !site_job_.busy() && !wizard_job_.busy() &&
          !accept_job_.busy() && !create_job_.busy() && !relink_job_.busy() && !mesh_to_upload_ &&
          !image_to_upload_ && thumbnails_to_upload_.empty() && !texture_job_.busy() &&
-         !textured_to_upload_;
+         !textured_to_upload_ && FindingsIdle();
 }
 
 std::vector<std::string> Controller::BusyLabels() const {
@@ -168,6 +171,8 @@ std::vector<std::string> Controller::BusyLabels() const {
   add(wizard_job_);
   add(accept_job_);
   add(relink_job_);  // the create job has its own progress bar (DrawProjectStatus)
+  add(bcf_job_);     // Inspect all and the exports have theirs (DrawInspectStatus)
+  add(storeys_job_);
   return out;
 }
 

@@ -95,8 +95,9 @@ void Controller::CloseNewProject() {
   NewProjectDialog& n = s_.dialogs.new_project;
   if (n.creating) return CancelCreateProject();
   n.open = false;
-  if (s_.dialogs.browser.field != BrowseField::kLocateModel &&
-      s_.dialogs.browser.field != BrowseField::kLocateImages)
+  const BrowseField field = s_.dialogs.browser.field;
+  if (field != BrowseField::kLocateModel && field != BrowseField::kLocateImages &&
+      field != BrowseField::kOpen)
     s_.dialogs.browser.open = false;
 }
 
@@ -207,6 +208,8 @@ void Controller::BrowserChoose() {
       return Relink("model", *picked);
     case BrowseField::kLocateImages:
       return Relink("images", *picked);
+    case BrowseField::kOpen:
+      return OpenFile(*picked);
   }
   s_.status = std::string(BrowseFieldName(b.field)) + ": " + *picked;
 }

@@ -40,6 +40,8 @@ std::string FolderNote(BrowseField field, const fs::path& folder,
       return "a COLMAP model (binary): Choose takes it";
     return {};
   }
+  if (field == BrowseField::kOpen)
+    return Exists(folder / "bcf.version") ? "a BCF folder (bcf.version): Choose opens it" : "";
   if (IsImagesField(field)) {
     const auto n = std::count_if(entries.begin(), entries.end(),
                                  [](const BrowserEntry& e) { return !e.folder; });
@@ -64,6 +66,8 @@ const char* BrowseFieldName(BrowseField f) {
       return "locate_model";
     case BrowseField::kLocateImages:
       return "locate_images";
+    case BrowseField::kOpen:
+      return "open";
   }
   return "?";
 }
@@ -71,7 +75,7 @@ const char* BrowseFieldName(BrowseField f) {
 std::optional<BrowseField> BrowseFieldFromName(const std::string& name) {
   for (BrowseField f :
        {BrowseField::kModel, BrowseField::kImages, BrowseField::kMap, BrowseField::kProject,
-        BrowseField::kLocateModel, BrowseField::kLocateImages})
+        BrowseField::kLocateModel, BrowseField::kLocateImages, BrowseField::kOpen})
     if (name == BrowseFieldName(f)) return f;
   return std::nullopt;
 }
@@ -82,6 +86,7 @@ const std::vector<std::string>& FieldExtensions(BrowseField f) {
   static const std::vector<std::string> kMaps = {".msg", ".json"};
   static const std::vector<std::string> kImages = {".jpg", ".jpeg", ".png", ".tif", ".tiff"};
   static const std::vector<std::string> kProjects = {".plumbline"};
+  static const std::vector<std::string> kOpenable = {".plumbline", ".bcfzip"};
   switch (f) {
     case BrowseField::kModel:
     case BrowseField::kLocateModel:
@@ -93,6 +98,8 @@ const std::vector<std::string>& FieldExtensions(BrowseField f) {
       return kImages;
     case BrowseField::kProject:
       return kProjects;
+    case BrowseField::kOpen:
+      return kOpenable;
   }
   return kModels;
 }
@@ -192,6 +199,7 @@ std::optional<std::string> BrowserChoose(const FileBrowser& b, const std::string
   if (!b.error.empty()) return std::nullopt;
   if (!b.selected.empty()) return (fs::path(b.folder) / b.selected).string();
   if (FieldTakesFolder(b.field)) return b.folder;
+  if (b.field == BrowseField::kOpen && Exists(fs::path(b.folder) / "bcf.version")) return b.folder;
   if (b.field == BrowseField::kProject) {
     std::string name = fs::path(project_name).filename().string();
     if (name.empty()) name = "project.plumbline";

@@ -16,14 +16,16 @@
 namespace plumbline::app {
 
 // The path field a browser fills.
-enum class BrowseField { kModel, kImages, kMap, kProject, kLocateModel, kLocateImages };
+// kOpen: File > Open... (a project, or BCF read back: a .bcfzip or a folder holding bcf.version).
+enum class BrowseField { kModel, kImages, kMap, kProject, kLocateModel, kLocateImages, kOpen };
 const char* BrowseFieldName(
     BrowseField field);  // "model", "images", "map", "project", "locate_model", ...
 std::optional<BrowseField> BrowseFieldFromName(const std::string& name);
 
 // The file extensions listed for a field (lower case, with the dot): CAD models
 // .ifc .glb .gltf .obj .fbx .dae .ply; maps .msg .json (and folders); images .jpg .jpeg .png .tif
-// .tiff (listed to show what the folder holds; the folder is what is picked); projects .plumbline.
+// .tiff (listed to show what the folder holds; the folder is what is picked); projects .plumbline;
+// File > Open .plumbline and .bcfzip.
 const std::vector<std::string>& FieldExtensions(BrowseField field);
 // Whether Choose picks the folder shown (images, map, locate images) rather than a file.
 bool FieldTakesFolder(BrowseField field);
@@ -61,7 +63,8 @@ bool BrowserClick(FileBrowser& browser, const std::string& name);
 std::optional<std::string> BrowserDoubleClick(FileBrowser& browser, const std::string& name);
 // Choose: the selected file; else, for a field that takes folders, the folder shown; for the
 // project field, the folder shown with `project_name` (the field's current file name, or
-// "project.plumbline"). nullopt when nothing can be picked (a model field with no file selected).
+// "project.plumbline"); for File > Open, a BCF folder shown (it holds bcf.version). nullopt when
+// nothing can be picked (a model field with no file selected).
 std::optional<std::string> BrowserChoose(const FileBrowser& browser,
                                          const std::string& project_name = "");
 

@@ -113,6 +113,21 @@ void ModelPainter::UploadMarker(const AppState& s) {
   marker_->SetFloats(kColor, 3, colors);
 }
 
+void ModelPainter::SetElementTextures(const AppState& s) {
+  // The inspection region, tinted (region_mask.hpp; texture unit 1, ImGui keeps unit 0).
+  region_mask_.Sync(s);
+  region_mask_.Bind(1);
+  mesh_program_->Set("u_region_mask", 1);
+  mesh_program_->Set("u_region_elements", region_mask_.element_count());
+  mesh_program_->Set("u_region_tint",
+                     glm::vec3(kRegionTintRgb[0], kRegionTintRgb[1], kRegionTintRgb[2]));
+  // The windows' deviation colours after Inspect all (element_colors.hpp; texture unit 2).
+  element_colors_.Sync(s);
+  element_colors_.Bind(2);
+  mesh_program_->Set("u_element_colors", 2);
+  mesh_program_->Set("u_colored_elements", element_colors_.element_count());
+}
+
 void ModelPainter::Render(const AppState& s, int framebuffer_height, float scale) {
   const ScreenRect& v = s.view3d;
   const GLint x = static_cast<GLint>(v.x * scale);
@@ -151,13 +166,7 @@ void ModelPainter::Render(const AppState& s, int framebuffer_height, float scale
   mesh_program_->Set(
       "u_highlight_color",
       glm::vec3(kHighlightRgb[0] / 255.0f, kHighlightRgb[1] / 255.0f, kHighlightRgb[2] / 255.0f));
-  // The inspection region, tinted (region_mask.hpp; texture unit 1, ImGui keeps unit 0).
-  region_mask_.Sync(s);
-  region_mask_.Bind(1);
-  mesh_program_->Set("u_region_mask", 1);
-  mesh_program_->Set("u_region_elements", region_mask_.element_count());
-  mesh_program_->Set("u_region_tint",
-                     glm::vec3(kRegionTintRgb[0], kRegionTintRgb[1], kRegionTintRgb[2]));
+  SetElementTextures(s);
   triangles_->Draw(GL_TRIANGLES);
   glDisable(GL_POLYGON_OFFSET_FILL);
 

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "app_state.hpp"
+#include "element_colors.hpp"
 #include "gl_mesh.hpp"
 #include "gl_program.hpp"
 #include "model_mesh.hpp"
@@ -27,13 +28,17 @@ class ModelPainter {
  private:
   void UploadFrustums(const SpatialDatabase& db, int shown_index);
   void UploadMarker(const AppState& state);
+  // The per-element textures mesh.frag reads (the region's tint, the deviation colours), bound
+  // to units 1 and 2 with their uniforms; the mesh program in use.
+  void SetElementTextures(const AppState& state);
 
   std::unique_ptr<GlProgram> mesh_program_, color_program_;
   std::unique_ptr<GlMesh> triangles_, edges_, points_, frustums_, marker_;
   int frustums_shown_ = -2;  // the shown keyframe the frustums were coloured for
   double frustum_depth_m_ = 1;
   bool uploaded_ = false;
-  RegionMask region_mask_;  // the inspection region's tint
+  RegionMask region_mask_;        // the inspection region's tint
+  ElementColors element_colors_;  // the windows' deviation colours after Inspect all
 };
 
 }  // namespace plumbline::app

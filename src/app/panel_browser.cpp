@@ -26,6 +26,8 @@ const char* WhatItChooses(BrowseField f) {
       return "the map (a COLMAP or plumbline map folder, .msg, .json)";
     case BrowseField::kProject:
       return "where to save the project (.plumbline)";
+    case BrowseField::kOpen:
+      return "a project (.plumbline) or BCF (.bcfzip, or a folder holding bcf.version)";
   }
   return "";
 }
@@ -34,6 +36,7 @@ const char* ChooseLabel(const FileBrowser& b) {
   if (!b.selected.empty()) return "Choose";
   if (FieldTakesFolder(b.field)) return "Choose this folder";
   if (b.field == BrowseField::kProject) return "Save in this folder";
+  if (b.field == BrowseField::kOpen) return "Open this BCF folder";
   return "Choose";
 }
 
@@ -86,8 +89,7 @@ void DrawFileBrowser(AppState& s, Controller& c, float list_height) {
     b.last_clicked = *click;
     c.BrowserClick(*click);
   }
-  const bool can_choose = b.error.empty() && (!b.selected.empty() || FieldTakesFolder(b.field) ||
-                                              b.field == BrowseField::kProject);
+  const bool can_choose = BrowserChoose(b).has_value();
   ImGui::BeginDisabled(!can_choose);
   if (ImGui::Button(ChooseLabel(b))) c.BrowserChoose();
   ImGui::EndDisabled();

@@ -20,6 +20,8 @@ void FileMenu(AppState& s, Controller& c) {
   if (!ImGui::BeginMenuBar()) return;
   if (ImGui::BeginMenu("File")) {
     if (ImGui::MenuItem("New project...")) c.ShowNewProject();
+    // A project, or BCF read back (a .bcfzip or a BCF folder); also by a drop on the window.
+    if (ImGui::MenuItem("Open...")) c.Browse(BrowseField::kOpen, s.project_path);
     if (ImGui::BeginMenu("Open recent", !s.dialogs.recent.empty())) {
       std::optional<std::size_t> open;
       for (std::size_t i = 0; i < s.dialogs.recent.size(); ++i) {
@@ -78,10 +80,10 @@ void ProjectSection(AppState& s, Controller& c) {
   }
   ImGui::SetNextItemWidth(-60);
   const bool enter =
-      ImGui::InputTextWithHint("##open", "project file (.plumbline)", &s.open_path_input,
-                               ImGuiInputTextFlags_EnterReturnsTrue);
+      ImGui::InputTextWithHint("##open", "project (.plumbline) or BCF (.bcfzip)",
+                               &s.open_path_input, ImGuiInputTextFlags_EnterReturnsTrue);
   ImGui::SameLine();
-  if (ImGui::Button("Open") || enter) c.OpenProject(s.open_path_input);
+  if (ImGui::Button("Open") || enter) c.OpenFile(s.open_path_input);
   if (ImGui::Button("New project...")) c.ShowNewProject();
   ImGui::SameLine();
   ImGui::BeginDisabled(!s.db || s.saving);
@@ -143,6 +145,7 @@ void SearchAndSelection(AppState& s, Controller& c) {
               q.snapped_vertex.z());
   ImGui::Text("source keyframe %lld, %zu ranked views", static_cast<long long>(q.source_keyframe),
               q.views.size());
+  DrawSelectedWindowFigures(s);
 }
 
 void MeasurementList(AppState& s, Controller& c) {
@@ -201,6 +204,13 @@ void DrawLeftPanel(AppState& s, Controller& c, const Layout& layout) {
   if (s.mode == Mode::kRegister) ImGui::SetNextItemOpen(true);
   if (ImGui::CollapsingHeader("Registration")) DrawRegistrationSection(s, c);
   if (ImGui::CollapsingHeader("Element", ImGuiTreeNodeFlags_DefaultOpen)) SearchAndSelection(s, c);
+  if (ImGui::CollapsingHeader("Inspection", ImGuiTreeNodeFlags_DefaultOpen))
+    DrawInspectSection(s, c);
+  // Open once a BCF is read, so that its topics show.
+  if (s.bcf.archive || s.bcf.opening) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
+  if (ImGui::CollapsingHeader("BCF topics")) DrawBcfSection(s, c);
+  if (ImGui::CollapsingHeader("Element browser", ImGuiTreeNodeFlags_DefaultOpen))
+    DrawElementBrowser(s, c);
   if (ImGui::CollapsingHeader("Region and fly-through", ImGuiTreeNodeFlags_DefaultOpen))
     DrawRegionSection(s, c);
   char title[64];

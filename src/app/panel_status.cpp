@@ -30,6 +30,7 @@ void DrawStatusBar(const AppState& s, const Controller& c, const Layout& layout)
   }
   DrawProjectStatus(s);
   DrawRegionStatus(s);
+  DrawInspectStatus(s);
   char right[128];
   std::snprintf(right, sizeof(right), "%s%s  %.1f ms/frame",
                 s.measurements_unsaved || s.region.unsaved() ? "unsaved  " : "", ModeName(s.mode),

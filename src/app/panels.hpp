@@ -44,5 +44,16 @@ void DrawNewProjectWindow(AppState& state, Controller& controller, const Layout&
 void DrawLocatePrompt(AppState& state, Controller& controller, const Layout& layout);
 void DrawFileBrowser(AppState& state, Controller& controller, float list_height);
 void DrawProjectStatus(const AppState& state);
+// Findings (issue 14; panel_inspect.cpp, panel_bcf.cpp, panel_elements.cpp): the left panel's
+// Inspection section (Inspect all, the legend, Export BCF and Report), a selected window's
+// figures, the deviation legend over the 3D view, the progress in the status bar; the BCF
+// section (topics of a file read back) and File > Open...'s window; the element browser.
+void DrawInspectSection(AppState& state, Controller& controller);
+void DrawSelectedWindowFigures(const AppState& state);
+void DrawInspectionLegend(const AppState& state, const Layout& layout);
+void DrawInspectStatus(const AppState& state);
+void DrawBcfSection(AppState& state, Controller& controller);
+void DrawOpenWindow(AppState& state, Controller& controller, const Layout& layout);
+void DrawElementBrowser(AppState& state, Controller& controller);
 
 }  // namespace plumbline::app

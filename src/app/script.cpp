@@ -6,6 +6,7 @@
 
 #include "script_commands.hpp"
 #include "script_input.hpp"
+#include "script_inspect.hpp"
 #include "script_project.hpp"
 #include "script_region_fly.hpp"
 #include "script_session.hpp"

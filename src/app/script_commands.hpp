@@ -89,7 +89,19 @@ using ScriptCheckFn = std::string (*)(const ScriptCommand& command);
   COMMAND("texture", Args(0, 1, 0, 1), CheckTexture, RunTexture)                                   \
   COMMAND("fly_dt", Args(1, 1, 0, 0), CheckFlyDt, RunFlyDt)                                        \
   COMMAND("fly_speed", Args(1, 1, 0, 0), CheckFlySpeed, RunFlySpeed)                               \
-  COMMAND("fly_to", Args(5, 5, 0, 0), CheckFlyTo, RunFlyTo)
+  COMMAND("fly_to", Args(5, 5, 0, 0), CheckFlyTo, RunFlyTo)                                        \
+  /* Findings: Inspect all, exports, BCF read back, the element browser (script_inspect.hpp, */    \
+  /* script_player_inspect.cpp). */                                                                \
+  COMMAND("inspect_all", Args(0, 1, 0, 0), CheckInspectAll, RunInspectAll)                         \
+  COMMAND("export_bcf", Args(0, 0, 0, 1), CheckExportBcf, RunExportBcf)                            \
+  COMMAND("export_report", kNoArgs, nullptr, RunExportReport)                                      \
+  COMMAND("open_bcf", kRestOfLine, nullptr, RunOpenBcf)                                            \
+  COMMAND("drop", kRestOfLine, nullptr, RunDrop)                                                   \
+  COMMAND("bcf_topic", Args(1, 1, 0, 0), CheckBcfTopic, RunBcfTopic)                               \
+  COMMAND("elements_search", kRestOfLine, nullptr, RunElementsSearch)                              \
+  COMMAND("elements_clear", kNoArgs, nullptr, RunElementsClear)                                    \
+  COMMAND("elements_filter", Args(0, 0, 1, 1), CheckElementsFilter, RunElementsFilter)             \
+  COMMAND("elements_choose", kRestOfLine, nullptr, RunElementsChoose)
 
 // `wizard ACTION [ARG]`: ACTION(word, its argument as the error message lists it, check of the
 // argument count or nullptr, run). The order is the order of that list.

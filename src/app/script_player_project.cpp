@@ -24,7 +24,7 @@ bool BrowserLists(const ScriptCommand& command, const std::string& name, ScriptC
 
 void RunOpen(const ScriptCommand& command, ScriptContext& context) {
   context.controller.SetOpenPathInput(command.args[0]);
-  context.controller.OpenProject(command.args[0]);
+  context.controller.OpenFile(command.args[0]);  // a project, or a BCF (as the Open button)
 }
 
 void RunOpenRecent(const ScriptCommand& command, ScriptContext& context) {

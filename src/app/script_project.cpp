@@ -13,7 +13,7 @@ std::string CheckOpenRecent(const ScriptCommand& c) {
 std::string CheckBrowse(const ScriptCommand& c) {
   if (!BrowseFieldFromName(c.args[0]))
     return "browse: field '" + c.args[0] +
-           "' is not model, images, map, project, locate_model or locate_images";
+           "' is not model, images, map, project, locate_model, locate_images or open";
   return {};
 }
 

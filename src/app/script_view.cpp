@@ -13,6 +13,7 @@ bool Layers::*LayerByName(const std::string& name) {
   if (name == "outline") return &Layers::outline;
   if (name == "windows") return &Layers::windows;
   if (name == "snap") return &Layers::corner_snap;
+  if (name == "deviation") return &Layers::deviation;
   return nullptr;
 }
 

@@ -12,8 +12,8 @@ namespace plumbline::app {
 // mode's word (inspect, measure, register; checked when parsed) as the Mode.
 Mode ModeFromName(const std::string& name);
 
-// toggle's LAYER (points frustums edges outline windows snap) as the member of Layers; nullptr
-// for another name (the player reports it when the command runs).
+// toggle's LAYER (points frustums edges outline windows snap deviation) as the member of Layers;
+// nullptr for another name (the player reports it when the command runs).
 bool Layers::*LayerByName(const std::string& name);
 
 // The checks of script_commands.hpp: empty when the arguments make sense, else why not.

@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "findings_dump.hpp"
 #include "project_dialogs_dump.hpp"
 #include "region_fly_dump.hpp"
 
@@ -206,10 +207,14 @@ std::string DumpStateJson(const AppState& s) {
         {"edges", s.layers.edges},
         {"outline", s.layers.outline},
         {"windows", s.layers.windows},
-        {"corner_snap", s.layers.corner_snap}}},
+        {"corner_snap", s.layers.corner_snap},
+        {"deviation", s.layers.deviation}}},
       {"region", RegionJson(s)},
       {"texturing", TexturingJson(s)},
       {"fly", FlyJson(s)},
+      {"inspection", InspectionJson(s)},
+      {"bcf", BcfJson(s)},
+      {"elements", ElementBrowserJson(s)},
       {"new_project", NewProjectJson(s)},
       {"browser", BrowserJson(s)},
       {"recent_projects", RecentProjectsJson(s)},

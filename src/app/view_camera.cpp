@@ -41,6 +41,18 @@ void ViewCamera::LookAt(const glm::dvec3& centre, const glm::dvec3& outward, dou
   distance_ = std::max(2.0 * radius / std::tan(0.5 * fov_y_rad_), 0.5);
 }
 
+void ViewCamera::SetPose(const glm::dvec3& eye, const glm::dvec3& forward, double fov_y_rad,
+                         double target_distance) {
+  const glm::dvec3 d = -glm::normalize(forward);  // from the target to the eye
+  const double up_part =
+      std::clamp(glm::dot(d, up_), -std::sin(kMaxPitchRad), std::sin(kMaxPitchRad));
+  pitch_rad_ = std::asin(up_part);
+  yaw_rad_ = std::atan2(glm::dot(d, north_), glm::dot(d, east_));
+  fov_y_rad_ = std::clamp(fov_y_rad, 0.05, 2.5);
+  distance_ = std::max(target_distance, 0.05);
+  target_ = eye + distance_ * Forward();
+}
+
 void ViewCamera::Orbit(double dx_px, double dy_px) {
   yaw_rad_ -= dx_px * kOrbitRadPerPx;
   pitch_rad_ = std::clamp(pitch_rad_ + dy_px * kOrbitRadPerPx, -kMaxPitchRad, kMaxPitchRad);

@@ -32,6 +32,12 @@ class ViewCamera {
   // Looks at `centre` along -outward (from the outside of a face), from far enough away that a
   // sphere of `radius` around it fills about half of the view.
   void LookAt(const glm::dvec3& centre, const glm::dvec3& outward, double radius);
+  // Puts the eye at `eye` looking along `forward` (unit or not) with a vertical field of view of
+  // fov_y_rad (a BCF viewpoint's camera), orbiting a target `target_distance` ahead. The orbit
+  // keeps the up axis up: a camera rolled about its view direction is shown unrolled, and one
+  // looking straight up or down is tilted to the orbit's pitch limit.
+  void SetPose(const glm::dvec3& eye, const glm::dvec3& forward, double fov_y_rad,
+               double target_distance);
 
   // Mouse gestures, in screen pixels.
   void Orbit(double dx_px, double dy_px);

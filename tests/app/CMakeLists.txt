@@ -3,7 +3,7 @@
 # --script and checked through --dump-state and --screenshot.
 plumbline_test(app_test
   SOURCES script_test.cpp view_camera_test.cpp model_mesh_test.cpp app_core_test.cpp region_select_test.cpp
-          fly_camera_test.cpp script_region_fly_test.cpp project_dialogs_test.cpp
+          fly_camera_test.cpp script_region_fly_test.cpp project_dialogs_test.cpp findings_test.cpp
   LIBS plumbline_app_core)
 
 # The registered project the GUI tests open: the tiny site (fixture tiny_site), registered and with
@@ -78,3 +78,19 @@ target_compile_definitions(app_place_gui_test PRIVATE
 add_dependencies(app_place_gui_test plumbline-app plumbline)
 gtest_discover_tests(app_place_gui_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site RESOURCE_LOCK xvfb)
+
+# Issue 14 in the window (app_findings_gui_test.cpp): Inspect all colouring the windows by
+# deviation (checked against InspectWindows run in the test and on the screen), the element
+# browser, Export BCF and Report beside the project, the exported BCF read back at its topic's
+# camera, the shared BCF 2.1 example through File > Open, damaged BCF files as messages.
+add_executable(app_findings_gui_test app_findings_gui_test.cpp)
+target_link_libraries(app_findings_gui_test PRIVATE plumbline_report plumbline_project
+  nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs GTest::gtest_main)
+target_compile_definitions(app_findings_gui_test PRIVATE
+  PLUMBLINE_APP="$<TARGET_FILE:plumbline-app>"
+  PLUMBLINE_SHARED_DIR="${PLUMBLINE_SHARED_DIR}"
+  TINY_PROJECT="${APP_TINY_PROJECT}"
+  SCRATCH_DIR="${CMAKE_BINARY_DIR}/test_tmp/app_findings")
+add_dependencies(app_findings_gui_test plumbline-app)
+gtest_discover_tests(app_findings_gui_test DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)

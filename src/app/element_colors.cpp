@@ -1,0 +1,57 @@
+#include "element_colors.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace plumbline::app {
+namespace {
+
+std::uint8_t Byte(float v) {
+  return static_cast<std::uint8_t>(std::lround(255.0f * std::clamp(v, 0.0f, 1.0f)));
+}
+
+}  // namespace
+
+ElementColors::~ElementColors() {
+  if (texture_) glDeleteTextures(1, &texture_);
+}
+
+void ElementColors::Sync(const AppState& s) {
+  const bool shown = s.db && s.inspect.report && s.layers.deviation;
+  if (texture_ && generation_ == s.db_generation && revision_ == s.inspect.revision &&
+      shown_ == shown)
+    return;
+  if (!texture_) glGenTextures(1, &texture_);
+  generation_ = s.db_generation;
+  revision_ = s.inspect.revision;
+  shown_ = shown;
+  element_count_ = shown ? static_cast<int>(s.db->cad().elements.size()) : 0;
+  const int rows = std::max(1, (element_count_ + kElementColorsWidth - 1) / kElementColorsWidth);
+  std::vector<std::uint8_t> rgba(4 * static_cast<std::size_t>(rows) * kElementColorsWidth, 0);
+  if (shown) {
+    for (const WindowColour& w : s.inspect.colouring.windows) {
+      if (w.element < 0 || w.element >= element_count_) continue;
+      std::uint8_t* texel = &rgba[4 * static_cast<std::size_t>(w.element)];
+      for (int i = 0; i < 3; ++i) texel[i] = Byte(w.rgb[i]);
+      texel[3] = 255;
+    }
+  }
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kElementColorsWidth, rows, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               rgba.data());
+  // No mip-maps: texelFetch of level 0 needs a complete texture, which NEAREST without mips is.
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+void ElementColors::Bind(int unit) const {
+  glActiveTexture(GL_TEXTURE0 + unit);
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  glActiveTexture(GL_TEXTURE0);
+}
+
+}  // namespace plumbline::app
