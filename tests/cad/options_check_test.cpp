@@ -7,9 +7,7 @@
 namespace plumbline {
 namespace {
 
-using check_test::CheckMessage;
-using check_test::ExpectEachRefused;
-using check_test::kInf;
+using namespace check_test;  // CheckMessage, ExpectEachRefused, kInf, kNan, ...
 
 TEST(CadLoadOptionsCheck, DefaultsAndAUnitPass) {
   EXPECT_EQ(CheckMessage(CadLoadOptions{}), "");

@@ -14,10 +14,7 @@
 namespace plumbline {
 namespace {
 
-using check_test::CheckMessage;
-using check_test::ExpectEachRefused;
-using check_test::kInf;
-using check_test::kNan;
+using namespace check_test;  // CheckMessage, ExpectEachRefused, kInf, kNan, ...
 
 TEST(MetricOptionsCheck, DefaultsPass) {
   EXPECT_EQ(CheckMessage(WindowDetectorOptions{}), "");

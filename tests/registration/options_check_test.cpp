@@ -9,10 +9,7 @@
 namespace plumbline {
 namespace {
 
-using check_test::CheckMessage;
-using check_test::ExpectEachRefused;
-using check_test::kInf;
-using check_test::kNan;
+using namespace check_test;  // CheckMessage, ExpectEachRefused, kInf, kNan, ...
 
 TEST(RegistrationOptionsCheck, DefaultsPass) {
   EXPECT_EQ(CheckMessage(PoseFromFourOptions{}), "");

@@ -7,10 +7,7 @@
 namespace plumbline {
 namespace {
 
-using check_test::CheckMessage;
-using check_test::ExpectEachRefused;
-using check_test::kInf;
-using check_test::kNan;
+using namespace check_test;  // CheckMessage, ExpectEachRefused, kInf, kNan, ...
 
 TEST(QueryOptionsCheck, DefaultsAndTheSpecialValuesInUsePass) {
   EXPECT_EQ(CheckMessage(QueryOptions{}), "");

@@ -10,8 +10,7 @@
 namespace plumbline {
 namespace {
 
-using check_test::CheckMessage;
-using check_test::ExpectEachRefused;
+using namespace check_test;  // CheckMessage, ExpectEachRefused, kInf, kNan, ...
 
 TEST(SynthOptionsCheck, DefaultsPass) {
   EXPECT_EQ(CheckMessage(RenderOptions{}), "");
