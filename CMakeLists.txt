@@ -11,6 +11,8 @@ endif()
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(PLUMBLINE_BUILD_TESTS "Build the tests" ON)
+# `make fuzz` (issue 15): clang, every target instrumented for libFuzzer with ASan and UBSan.
+option(PLUMBLINE_FUZZ "Build the libFuzzer harnesses (clang only)" OFF)
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -37,6 +39,10 @@ endif()
 set(PLUMBLINE_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The read-only shared/ folder")
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(PLUMBLINE_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Modules, lowest layer first; each target links only what it may use (shared/STYLE.md).
 add_subdirectory(src/util)

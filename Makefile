@@ -9,7 +9,7 @@ export CCACHE_BASEDIR ?= $(CURDIR)
 # The launcher is decided in the recipe, after deps has installed ccache on a fresh machine.
 LAUNCHER = $$(command -v ccache >/dev/null 2>&1 && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
-.PHONY: all deps configure build test demo clean
+.PHONY: all deps configure build test demo clean fuzz
 
 all: build
 
@@ -28,6 +28,18 @@ test: build
 
 demo: build
 	@bash scripts/demo.sh $(BUILD) $(SAMPLE) $(DEMO_OUT)
+
+# Fuzzing (issue 15, docs/reliability.md): clang + libFuzzer + ASan/UBSan in a build folder of its
+# own; each harness runs FUZZ_SECONDS, the table of executions and findings goes to
+# $(FUZZ_BUILD)/fuzz-report.md. Findings are fixed and their inputs added to tests/fuzz/corpus.
+FUZZ_BUILD ?= build-fuzz
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+	  -DCMAKE_CXX_COMPILER=clang++ -DPLUMBLINE_FUZZ=ON $(LAUNCHER) > $(FUZZ_BUILD).configure.log 2>&1 || \
+	  (cat $(FUZZ_BUILD).configure.log; exit 1)
+	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzz_all
+	@bash scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log

@@ -1,0 +1,14 @@
+// A COLMAP binary model: cameras.bin, images.bin, points3D.bin, split at the part marker.
+#include "fuzz_input.hpp"
+#include "plumbline/slam/map_io.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  namespace fz = plumbline::fuzz;
+  const auto parts = fz::Parts(fz::Bytes(data, size), 3);
+  const auto dir = fz::Scratch();
+  fz::WriteBytes(dir / "cameras.bin", parts[0]);
+  fz::WriteBytes(dir / "images.bin", parts[1]);
+  fz::WriteBytes(dir / "points3D.bin", parts[2]);
+  plumbline::fuzz::Note(plumbline::ReadColmapBinary(dir));
+  return 0;
+}
