@@ -13,6 +13,8 @@ if [ ${#names[@]} -eq 0 ]; then
   for f in "$ROOT"/tests/fuzz/fuzz_*.cpp; do n=$(basename "$f" .cpp); names+=("${n#fuzz_}"); done
 fi
 report="$BUILD/fuzz-report.md"
+# Leaks inside third-party libraries (assimp) are suppressed, listed in tests/fuzz/lsan.supp.
+export LSAN_OPTIONS="suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=0"
 {
   echo "| harness | executions | seconds | exec/s | coverage (edges) | corpus | findings |"
   echo "| --- | ---: | ---: | ---: | ---: | ---: | --- |"

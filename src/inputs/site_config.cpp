@@ -100,7 +100,7 @@ Result<SiteConfig> ParseSiteConfig(const std::string& json_text, const std::stri
   json j;
   try {
     j = json::parse(json_text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for a number too large
     return Error{origin + ": not valid JSON: " + e.what()};
   }
   if (!j.is_object()) return Error{origin + ": expected a JSON object of config keys"};

@@ -67,3 +67,19 @@ TEST(SiteConfig, JsonRoundTrip) {
 
 }  // namespace
 }  // namespace plumbline
+
+namespace plumbline {
+namespace {
+
+// Found by fuzzing (tests/fuzz/corpus/synth_config/number-overflow-crash): a number too large for
+// a double made nlohmann's parser throw out_of_range, which escaped and ended the program.
+TEST(SiteConfig, ANumberTooLargeIsAMessageNotACrash) {
+  const Result<SiteConfig> c =
+      ParseSiteConfig("{\"storeys\": 1" + std::string(400, '0') + "}", "c.json");
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().message.find("c.json: not valid JSON"), std::string::npos)
+      << c.error().message;
+}
+
+}  // namespace
+}  // namespace plumbline
