@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "element_texture.hpp"
+
 namespace plumbline::app {
 namespace {
 
@@ -37,21 +39,9 @@ void ElementColors::Sync(const AppState& s) {
       texel[3] = 255;
     }
   }
-  glBindTexture(GL_TEXTURE_2D, texture_);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, kElementColorsWidth, rows, 0, GL_RGBA, GL_UNSIGNED_BYTE,
-               rgba.data());
-  // No mip-maps: texelFetch of level 0 needs a complete texture, which NEAREST without mips is.
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glBindTexture(GL_TEXTURE_2D, 0);
+  UploadElementTexture(texture_, GL_RGBA8, GL_RGBA, kElementColorsWidth, rows, rgba.data());
 }
 
-void ElementColors::Bind(int unit) const {
-  glActiveTexture(GL_TEXTURE0 + unit);
-  glBindTexture(GL_TEXTURE_2D, texture_);
-  glActiveTexture(GL_TEXTURE0);
-}
+void ElementColors::Bind(int unit) const { BindElementTexture(texture_, unit); }
 
 }  // namespace plumbline::app

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "element_texture.hpp"
+
 namespace plumbline::app {
 
 RegionMask::~RegionMask() {
@@ -19,21 +21,9 @@ void RegionMask::Sync(const AppState& s) {
   std::vector<std::uint8_t> mask(static_cast<std::size_t>(rows) * kRegionMaskWidth, 0);
   for (int e : s.region.elements())
     if (e >= 0 && e < element_count_) mask[e] = 255;
-  glBindTexture(GL_TEXTURE_2D, texture_);
-  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
-  glTexImage2D(GL_TEXTURE_2D, 0, GL_R8, kRegionMaskWidth, rows, 0, GL_RED, GL_UNSIGNED_BYTE,
-               mask.data());
-  // No mip-maps: texelFetch of level 0 needs a complete texture, which NEAREST without mips is.
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
-  glBindTexture(GL_TEXTURE_2D, 0);
+  UploadElementTexture(texture_, GL_R8, GL_RED, kRegionMaskWidth, rows, mask.data());
 }
 
-void RegionMask::Bind(int unit) const {
-  glActiveTexture(GL_TEXTURE0 + unit);
-  glBindTexture(GL_TEXTURE_2D, texture_);
-  glActiveTexture(GL_TEXTURE0);
-}
+void RegionMask::Bind(int unit) const { BindElementTexture(texture_, unit); }
 
 }  // namespace plumbline::app
