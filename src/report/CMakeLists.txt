@@ -3,4 +3,4 @@
 add_library(plumbline_report snapshot_camera.cpp snapshot_image.cpp findings.cpp html_report.cpp
   report.cpp)
 target_link_libraries(plumbline_report PUBLIC plumbline_metric plumbline_bcf plumbline_cad
-  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs)
+  PRIVATE opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json)

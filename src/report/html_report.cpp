@@ -137,6 +137,7 @@ std::string SummaryHtml(const ReportSummary& s, const InspectionReport& inspecti
     box(Fixed(g.rotation_sigma_deg, 3) + "&deg;", "rotation &sigma;");
     box(Fixed(g.scale_sigma_rel * 1e6, 0) + " ppm", "scale &sigma;");
   }
+  for (const auto& [label, value] : s.residuals) box(Html(value), Html(label));
   box(std::to_string(s.keyframes - s.keyframes_excluded) + " / " + std::to_string(s.keyframes),
       "keyframes agreeing with the model");
   out << "</div>";

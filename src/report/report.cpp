@@ -1,6 +1,10 @@
 #include "plumbline/report/report.hpp"
 
 #include <algorithm>
+#include <cstdio>
+#include <optional>
+
+#include <nlohmann/json.hpp>
 
 #include "plumbline/bcf/ifc_guid.hpp"
 #include "plumbline/project/project_paths.hpp"
@@ -38,6 +42,34 @@ std::optional<IfcTextFacts> IfcFacts(const ProjectData& project, const fs::path&
     return std::nullopt;
   }
   return std::move(*facts);
+}
+
+std::string Millimetres(double m) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.1f mm", m * 1000);
+  return buf;
+}
+
+// The residuals of `plumbline register`'s stored report, for the summary. Display only: the
+// algorithms read the typed RegistrationRecord, never this JSON (docs/data-model.md).
+std::vector<std::pair<std::string, std::string>> Residuals(const RegistrationRecord& r) {
+  std::vector<std::pair<std::string, std::string>> out;
+  const nlohmann::json j = nlohmann::json::parse(r.report_json, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("residuals")) return out;
+  const nlohmann::json& res = j["residuals"];
+  auto number = [](const nlohmann::json& o, const char* key) -> std::optional<double> {
+    if (!o.is_object() || !o.contains(key) || !o[key].is_number()) return std::nullopt;
+    return o[key].get<double>();
+  };
+  if (res.contains("refined")) {
+    if (auto v = number(res["refined"], "rms_inlier_distance_m"))
+      out.push_back({"map to model, RMS (inliers)", Millimetres(*v)});
+    if (auto v = number(res["refined"], "median_surface_distance_m"))
+      out.push_back({"map to model, median", Millimetres(*v)});
+  }
+  if (auto v = number(res, "horn_rms_m"))
+    out.push_back({"four corners (Horn), RMS", Millimetres(*v)});
+  return out;
 }
 
 }  // namespace
@@ -100,6 +132,7 @@ ReportResult WriteReport(const SpatialDatabase& db, const InspectionReport& insp
     summary.author = fo.author;
     summary.cad_model = fs::path(db.project().cad_model).filename().string();
     summary.registration = &db.project().registration;
+    summary.residuals = Residuals(db.project().registration);
     summary.keyframes = static_cast<int>(db.project().map.keyframes.size());
     summary.keyframes_excluded = ExcludedKeyframes(db.project());
     if (Status s = WriteHtmlReport(out_dir, summary, inspection, findings.findings); !s)

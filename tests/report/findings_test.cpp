@@ -155,6 +155,7 @@ TEST_F(Findings, ReportWritesValidBcfHtmlAndCsv) {
                            std::istreambuf_iterator<char>());
     EXPECT_NE(text.find("<table>"), std::string::npos);
     EXPECT_NE(text.find("images/window-"), std::string::npos);
+    EXPECT_NE(text.find("map to model, RMS"), std::string::npos);  // the registration's residuals
     std::ifstream csv(out / "windows.csv");
     int lines = 0;
     for (std::string line; std::getline(csv, line);) ++lines;

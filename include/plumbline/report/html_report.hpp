@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "plumbline/metric/inspect.hpp"
@@ -19,6 +20,9 @@ struct ReportSummary {
   std::string author;
   std::string cad_model;  // file name
   const RegistrationRecord* registration = nullptr;
+  // The registration's residuals as the engineer reads them ("map to model, RMS" -> "16.4 mm"),
+  // from its stored report; empty when it has none.
+  std::vector<std::pair<std::string, std::string>> residuals;
   int keyframes = 0, keyframes_excluded = 0;
 };
 
