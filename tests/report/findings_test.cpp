@@ -199,7 +199,7 @@ TEST_F(Findings, HtmlReportRendersInChromium) {
       std::system("command -v chromium > /dev/null 2>&1") == 0 ? "chromium" : "chromium-browser";
   const std::string common = browser +
                              " --headless --no-sandbox --disable-gpu --hide-scrollbars "
-                             "--window-size=1280,1200 ";
+                             "--virtual-time-budget=5000 --window-size=1280,1200 ";
   const fs::path png = out / "screenshot.png", dom = out / "dom.html";
   const std::string url = "file://" + fs::absolute(r.html).string();
   ASSERT_EQ(std::system((common + "--screenshot=" + png.string() + " '" + url + "' > " +
