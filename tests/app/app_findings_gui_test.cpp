@@ -30,6 +30,7 @@
 #include "plumbline/project/project_paths.hpp"
 #include "plumbline/spatial/query.hpp"
 #include "plumbline/spatial/spatial_database.hpp"
+#include "screen_of.hpp"
 
 namespace plumbline {
 namespace {
@@ -137,18 +138,7 @@ class AppFindingsGui : public ::testing::Test {
 };
 Truth* AppFindingsGui::truth_ = nullptr;
 
-// The screen point of a CAD point through the dumped 3D-view camera (column-major clip_from_cad).
-Eigen::Vector2d ScreenOf(const json& camera, const Eigen::Vector3d& p) {
-  Eigen::Matrix4d clip_from_cad;
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r)
-      clip_from_cad(r, c) = camera["clip_from_cad"][4 * c + r].get<double>();
-  const Eigen::Vector4d clip = clip_from_cad * p.homogeneous();
-  const json& vp = camera["viewport"];
-  const double x = vp[0].get<double>() + 0.5 * (clip.x() / clip.w() + 1) * vp[2].get<double>();
-  const double y = vp[1].get<double>() + 0.5 * (1 - clip.y() / clip.w()) * vp[3].get<double>();
-  return {x, y};
-}
+using app_test::ScreenOf;
 
 // How far the screenshot's pixel at `at` is from a shade of `rgb` (0-1), in 0-255 units: the
 // model is lit (colour times one factor), so the pixel is compared with its best-fitting shade.

@@ -19,6 +19,7 @@
 #include "plumbline/inputs/site.hpp"
 #include "plumbline/project/project.hpp"
 #include "plumbline/project/project_paths.hpp"
+#include "screen_of.hpp"
 
 namespace plumbline {
 namespace {
@@ -122,18 +123,7 @@ class AppGui : public ::testing::Test {
   Site site_;
 };
 
-// The screen point of a CAD point through the dumped 3D-view camera (column-major clip_from_cad).
-Eigen::Vector2d ScreenOf(const json& camera, const Eigen::Vector3d& p) {
-  Eigen::Matrix4d clip_from_cad;
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r)
-      clip_from_cad(r, c) = camera["clip_from_cad"][4 * c + r].get<double>();
-  const Eigen::Vector4d clip = clip_from_cad * p.homogeneous();
-  const json& vp = camera["viewport"];
-  const double x = vp[0].get<double>() + 0.5 * (clip.x() / clip.w() + 1) * vp[2].get<double>();
-  const double y = vp[1].get<double>() + 0.5 * (1 - clip.y() / clip.w()) * vp[3].get<double>();
-  return {x, y};
-}
+using app_test::ScreenOf;
 
 // Share of the 5x5 pixels around `at` within 10 of the highlight colour.
 double HighlightShare(const cv::Mat& bgr, const Eigen::Vector2d& at) {
