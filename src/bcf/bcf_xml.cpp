@@ -68,7 +68,8 @@ void ViewpointRefs(pugi::xml_node parent, const BcfTopic& topic, BcfVersion vers
   }
 }
 
-void Components(pugi::xml_node info, const BcfViewpoint& v, BcfVersion version) {
+// Selection and Visibility read alike in 2.1 and 3.0.
+void Components(pugi::xml_node info, const BcfViewpoint& v) {
   pugi::xml_node components = info.append_child("Components");
   if (!v.selection.empty()) {
     pugi::xml_node selection = components.append_child("Selection");
@@ -77,7 +78,6 @@ void Components(pugi::xml_node info, const BcfViewpoint& v, BcfVersion version) 
   }
   components.append_child("Visibility").append_attribute("DefaultVisibility") =
       v.default_visibility;
-  (void)version;  // Selection and Visibility read alike in 2.1 and 3.0
 }
 
 }  // namespace
@@ -130,7 +130,7 @@ std::string ViewpointXml(const BcfViewpoint& v, BcfVersion version) {
   pugi::xml_document doc;
   pugi::xml_node info = Root(doc, "VisualizationInfo");
   info.append_attribute("Guid") = v.guid.c_str();
-  Components(info, v, version);
+  Components(info, v);
   if (v.camera) {
     pugi::xml_node camera = info.append_child("PerspectiveCamera");
     Xyz(camera, "CameraViewPoint", v.camera->viewpoint);

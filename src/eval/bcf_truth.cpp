@@ -48,9 +48,13 @@ BcfCameraTruth CheckBcfAgainstTruth(const BcfArchive& archive, const InspectionR
       out.problems.push_back(t.title + ": no ground truth for its window or keyframe");
       continue;
     }
-    std::size_t k = 0;
-    while (k < db.project().map.keyframes.size() && db.project().map.keyframes[k].id != w->keyframe)
-      ++k;
+    const SlamMap& map = db.project().map;
+    const Keyframe* measured_in = map.FindKeyframe(w->keyframe);
+    if (!measured_in) {
+      out.problems.push_back(t.title + ": its keyframe is not in the map");
+      continue;
+    }
+    const std::size_t k = measured_in - map.keyframes.data();
     const Result<SnapshotView> view = PlanSnapshot(db.CameraOf(k), snapshot);
     const auto [width, height] = PngSize(v.snapshot_png);
     if (!view || width != view->width || height != view->height) {

@@ -22,10 +22,11 @@ std::string Signed(double m) {
   return buf;
 }
 
+// The keyframe's index in map order (SlamMap::FindKeyframe finds it by id).
 std::optional<std::size_t> KeyframeIndex(const SlamMap& map, std::int64_t id) {
-  for (std::size_t k = 0; k < map.keyframes.size(); ++k)
-    if (map.keyframes[k].id == id) return k;
-  return std::nullopt;
+  const Keyframe* k = map.FindKeyframe(id);
+  if (!k) return std::nullopt;
+  return static_cast<std::size_t>(k - map.keyframes.data());
 }
 
 std::string Description(const WindowInspection& w, double tolerance_m, const std::string& image) {
@@ -142,10 +143,10 @@ BcfTopic ElementTopic(const CadModel& model, std::size_t element, const std::str
                       const std::string& description, const FindingsOptions& o) {
   const CadElement& e = model.elements.at(element);
   const Eigen::Matrix3d ifc_from_cad = IfcFromCad(model);
-  Eigen::AlignedBox3d box, all;
+  Eigen::AlignedBox3d box;
   for (const Eigen::Vector3d& v : e.vertices) box.extend(ifc_from_cad * v);
-  for (const CadElement& other : model.elements)
-    for (const Eigen::Vector3d& v : other.vertices) all.extend(ifc_from_cad * v);
+  // A rotation keeps a box's centre: the model's centre in the IFC frame, without a vertex scan.
+  const Eigen::Vector3d model_centre = ifc_from_cad * model.Bounds().center();
   BcfTopic t;
   const std::string key = e.guid.empty() ? e.name : e.guid;
   t.guid =
@@ -159,7 +160,7 @@ BcfTopic ElementTopic(const CadModel& model, std::size_t element, const std::str
   BcfViewpoint v;
   v.guid = UuidString(NameUuid(t.guid + "/viewpoint"));
   if (IsIfcGlobalId(e.guid)) v.selection = {e.guid};
-  if (!box.isEmpty()) v.camera = BcfCameraLookingAt(box, all.center(), 50, 4.0 / 3);
+  if (!box.isEmpty()) v.camera = BcfCameraLookingAt(box, model_centre, 50, 4.0 / 3);
   t.viewpoints = {v};
   return t;
 }

@@ -46,36 +46,15 @@ std::string Csv(const std::string& text) {
   return out + "\"";
 }
 
-// The report's columns, shared by the table and the CSV.
-struct Row {
-  std::string element, guid, status, reason, image;
-  bool measured = false, flagged = false;
-  double design_w = 0, design_h = 0, measured_w = 0, measured_h = 0;
-  double dev_w = 0, dev_h = 0, sigma_w = 0, sigma_h = 0;
-  std::int64_t keyframe = -1;
-  double worst() const { return std::max(std::abs(dev_w), std::abs(dev_h)); }
-};
-
-Row RowOf(const WindowInspection& w) {
-  Row r{w.element,
-        w.guid,
-        "",
-        w.reason,
-        w.image,
-        w.measured,
-        w.flagged,
-        w.design_width_m,
-        w.design_height_m,
-        w.measured_width_m,
-        w.measured_height_m,
-        w.deviation_width_m,
-        w.deviation_height_m,
-        w.sigma_width_m,
-        w.sigma_height_m,
-        w.keyframe};
-  r.image = fs::path(w.image).filename().string();  // the folder is the project's images
-  r.status = !w.measured ? "not measured" : w.flagged ? "flagged" : "within tolerance";
-  return r;
+// What the table and the CSV show beyond the inspection's own fields.
+std::string StatusText(const WindowInspection& w) {
+  return !w.measured ? "not measured" : w.flagged ? "flagged" : "within tolerance";
+}
+std::string ImageName(const WindowInspection& w) {  // the folder is the project's images
+  return fs::path(w.image).filename().string();
+}
+double Worst(const WindowInspection& w) {
+  return std::max(std::abs(w.deviation_width_m), std::abs(w.deviation_height_m));
 }
 
 const char kStyle[] = R"(
@@ -144,30 +123,32 @@ std::string SummaryHtml(const ReportSummary& s, const InspectionReport& inspecti
   return out.str();
 }
 
-std::string RowHtml(const Row& r, const Finding* f, const std::string& crop) {
+std::string RowHtml(const WindowInspection& r, const Finding* f, const std::string& crop) {
   std::ostringstream out;
   out << "<tr class=\"" << (r.flagged ? "flagged" : r.measured ? "" : "notmeasured") << "\">";
   out << Cell(crop.empty() ? "" : "<img class=\"crop\" src=\"" + Html(crop) + "\" alt=\"\">", "");
   const std::string name = f ? f->display_name : DisplayName(r.element);
   out << Cell(Html(name) + "<br><small>" + Html(r.guid) + "</small>", name);
-  out << Cell(Fixed(r.design_w, 3) + " &times; " + Fixed(r.design_h, 3), Fixed(r.design_w, 4),
-              true);
+  out << Cell(Fixed(r.design_width_m, 3) + " &times; " + Fixed(r.design_height_m, 3),
+              Fixed(r.design_width_m, 4), true);
   if (r.measured) {
-    out << Cell(Fixed(r.measured_w, 3) + " &times; " + Fixed(r.measured_h, 3),
-                Fixed(r.measured_w, 4), true);
-    out << Cell(Fixed(r.dev_w * 100, 1) + " &plusmn; " + Fixed(r.sigma_w * 100, 1),
-                Fixed(r.dev_w, 5), true);
-    out << Cell(Fixed(r.dev_h * 100, 1) + " &plusmn; " + Fixed(r.sigma_h * 100, 1),
-                Fixed(r.dev_h, 5), true);
-    out << Cell(Fixed(r.worst() * 100, 1), Fixed(r.worst(), 5), true);
-    out << Cell(std::to_string(r.keyframe) + "<br><small>" + Html(r.image) + "</small>",
+    out << Cell(Fixed(r.measured_width_m, 3) + " &times; " + Fixed(r.measured_height_m, 3),
+                Fixed(r.measured_width_m, 4), true);
+    out << Cell(
+        Fixed(r.deviation_width_m * 100, 1) + " &plusmn; " + Fixed(r.sigma_width_m * 100, 1),
+        Fixed(r.deviation_width_m, 5), true);
+    out << Cell(
+        Fixed(r.deviation_height_m * 100, 1) + " &plusmn; " + Fixed(r.sigma_height_m * 100, 1),
+        Fixed(r.deviation_height_m, 5), true);
+    out << Cell(Fixed(Worst(r) * 100, 1), Fixed(Worst(r), 5), true);
+    out << Cell(std::to_string(r.keyframe) + "<br><small>" + Html(ImageName(r)) + "</small>",
                 std::to_string(r.keyframe));
   } else {
     for (int i = 0; i < 4; ++i) out << Cell("&ndash;", "", true);
     out << Cell("", "");
   }
-  out << Cell(Html(r.status) + (r.measured ? "" : "<br><small>" + Html(r.reason) + "</small>"),
-              r.status);
+  out << Cell(Html(StatusText(r)) + (r.measured ? "" : "<br><small>" + Html(r.reason) + "</small>"),
+              StatusText(r));
   out << "</tr>\n";
   return out.str();
 }
@@ -180,13 +161,14 @@ std::string WindowsCsv(const InspectionReport& inspection) {
          "deviation_width_m,sigma_width_m,deviation_height_m,sigma_height_m,keyframe,image,"
          "reason\n";
   for (const WindowInspection& w : inspection.windows) {
-    const Row r = RowOf(w);
-    csv << Csv(r.element) << ',' << r.guid << ',' << r.status << ',' << Fixed(r.design_w, 4) << ','
-        << Fixed(r.design_h, 4) << ',';
+    const WindowInspection& r = w;
+    csv << Csv(r.element) << ',' << r.guid << ',' << StatusText(r) << ','
+        << Fixed(r.design_width_m, 4) << ',' << Fixed(r.design_height_m, 4) << ',';
     if (r.measured)
-      csv << Fixed(r.measured_w, 4) << ',' << Fixed(r.measured_h, 4) << ',' << Fixed(r.dev_w, 4)
-          << ',' << Fixed(r.sigma_w, 4) << ',' << Fixed(r.dev_h, 4) << ',' << Fixed(r.sigma_h, 4)
-          << ',' << r.keyframe << ',' << Csv(r.image) << ',';
+      csv << Fixed(r.measured_width_m, 4) << ',' << Fixed(r.measured_height_m, 4) << ','
+          << Fixed(r.deviation_width_m, 4) << ',' << Fixed(r.sigma_width_m, 4) << ','
+          << Fixed(r.deviation_height_m, 4) << ',' << Fixed(r.sigma_height_m, 4) << ','
+          << r.keyframe << ',' << Csv(ImageName(r)) << ',';
     else
       csv << ",,,,,,,,";
     csv << Csv(r.reason) << '\n';
@@ -216,7 +198,7 @@ Status WriteHtmlReport(const fs::path& dir, const ReportSummary& s,
           !st)
         return st;
     }
-    rows << RowHtml(RowOf(w), f, crop);
+    rows << RowHtml(w, f, crop);
     ++index;
   }
   std::ostringstream html;

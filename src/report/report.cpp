@@ -91,7 +91,8 @@ ReportResult WriteReport(const SpatialDatabase& db, const InspectionReport& insp
   const std::optional<IfcTextFacts> ifc = IfcFacts(db.project(), project_file, &r.note);
   FindingsOptions fo = o.findings;
   if (fo.creation_date.empty()) fo.creation_date = UtcNow();
-  fo.include_within_tolerance = true;  // the report shows every measured window's crop
+  // The HTML report shows every measured window's crop; the BCF alone needs only its topics.
+  fo.include_within_tolerance = o.html || o.findings.include_within_tolerance;
   const FindingsReport findings = MakeFindings(db, inspection, ifc ? &*ifc : nullptr, fo);
   if (!findings.error.empty()) return fail(findings.error);
 

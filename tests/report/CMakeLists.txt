@@ -1,5 +1,5 @@
 add_executable(report_test snapshot_camera_test.cpp findings_test.cpp)
-target_link_libraries(report_test PRIVATE plumbline_report plumbline_metric plumbline_inputs
+target_link_libraries(report_test PRIVATE plumbline_eval plumbline_report plumbline_metric plumbline_inputs
   plumbline_slam plumbline_cad opencv_core opencv_imgcodecs GTest::gtest_main)
 target_compile_definitions(report_test PRIVATE
   TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny"

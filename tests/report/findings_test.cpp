@@ -13,8 +13,8 @@
 
 #include "../common/registered_site.hpp"
 #include "plumbline/bcf/ifc_guid.hpp"
+#include "plumbline/eval/bcf_truth.hpp"
 #include "plumbline/report/report.hpp"
-#include "plumbline/report/snapshot_image.hpp"
 
 namespace plumbline {
 namespace {
@@ -38,19 +38,6 @@ class Findings : public ::testing::Test {
     ASSERT_GT(inspection_->measured, 0);
   }
 
-  // The true cam_from_cad of the keyframe with this image.
-  static Rigid3d TruePose(const std::string& image) {
-    for (const SiteKeyframeTruth& k : site_->site.keyframes)
-      if (fs::path(k.image).filename() == fs::path(image).filename()) return k.cam_from_cad;
-    ADD_FAILURE() << "no truth for " << image;
-    return {};
-  }
-  static const SiteWindowTruth* Truth(const std::string& element) {
-    for (const SiteWindowTruth& w : site_->site.windows)
-      if (w.element == element) return &w;
-    return nullptr;
-  }
-
   static testing::RegisteredSite* site_;
   static InspectionReport* inspection_;
 };
@@ -59,7 +46,6 @@ InspectionReport* Findings::inspection_ = nullptr;
 
 TEST_F(Findings, TheBcfCameraIsThePhotosCamera) {
   const SpatialDatabase& db = *site_->db;
-  const Eigen::Matrix3d ifc_from_cad = IfcFromCad(db.cad());
   for (BcfVersion version : {BcfVersion::k2_1, BcfVersion::k3_0}) {
     FindingsOptions o;
     o.include_within_tolerance = true;
@@ -67,39 +53,22 @@ TEST_F(Findings, TheBcfCameraIsThePhotosCamera) {
     const FindingsReport r = MakeFindings(db, *inspection_, nullptr, o);
     ASSERT_TRUE(r.error.empty()) << r.error;
     ASSERT_EQ(static_cast<int>(r.findings.size()), inspection_->measured);
-    double sum_sq = 0;
-    int n = 0;
+    BcfArchive archive{version, {}};
     for (const Finding& f : r.findings) {
-      const BcfViewpoint& v = f.topic.viewpoints.at(0);
-      const auto [width, height] = PngSize(v.snapshot_png);
-      ASSERT_GT(width, 0);
-      const SiteWindowTruth* truth = Truth(f.window->element);
-      ASSERT_NE(truth, nullptr) << f.window->element;
-      // Where the true pose puts the as-built corners in the undistorted snapshot ...
-      const std::size_t k = [&] {
-        for (std::size_t i = 0; i < db.project().map.keyframes.size(); ++i)
-          if (db.project().map.keyframes[i].id == f.window->keyframe) return i;
-        return std::size_t{0};
-      }();
-      const SnapshotView view = *PlanSnapshot(db.CameraOf(k), o.snapshot);
-      ASSERT_EQ(width, view.width);
-      ASSERT_EQ(height, view.height);
-      const Rigid3d true_pose = TruePose(f.window->image);
-      for (const Eigen::Vector3d& corner : truth->asbuilt_corners) {
-        const Eigen::Vector2d expected = view.Pixel(true_pose * corner);
-        // ... and where the BCF camera alone puts them, in IFC coordinates.
-        const auto got = ProjectThroughBcf(*v.camera, width, height, ifc_from_cad * corner);
-        ASSERT_TRUE(got.has_value());
-        sum_sq += (*got - expected).squaredNorm();
-        ++n;
-      }
-      EXPECT_EQ(v.selection, std::vector<std::string>{f.window->guid});
+      archive.topics.push_back(f.topic);
+      EXPECT_EQ(f.topic.viewpoints.at(0).selection, std::vector<std::string>{f.window->guid});
       EXPECT_TRUE(IsIfcGlobalId(f.window->guid)) << f.window->guid;
     }
-    const double rms = std::sqrt(sum_sq / n);
+    // The as-built corners through each BCF camera alone against the true pose in the snapshot
+    // (eval/bcf_truth.hpp, as `report --truth` and the paper-site test check it).
+    const BcfCameraTruth c =
+        CheckBcfAgainstTruth(archive, *inspection_, db, site_->site, o.snapshot);
     std::printf("BCF %s: %d corners, RMS %.3f px between the BCF camera and the true pose\n",
-                BcfVersionName(version), n, rms);
-    EXPECT_LT(rms, 2.0);
+                BcfVersionName(version), c.corners, c.rms_px);
+    EXPECT_TRUE(c.problems.empty()) << c.problems.front();
+    EXPECT_EQ(c.topics, inspection_->measured);
+    EXPECT_EQ(c.corners, 4 * c.topics);
+    EXPECT_LT(c.rms_px, 2.0);
   }
 }
 
