@@ -13,6 +13,9 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(PLUMBLINE_BUILD_TESTS "Build the tests" ON)
 # `make fuzz` (issue 15): clang, every target instrumented for libFuzzer with ASan and UBSan.
 option(PLUMBLINE_FUZZ "Build the libFuzzer harnesses (clang only)" OFF)
+# `make sanitize` (issue 15): the whole suite with AddressSanitizer and UndefinedBehaviorSanitizer;
+# an undefined-behaviour report ends the process so that the test fails.
+option(PLUMBLINE_SANITIZE "Build with ASan and UBSan" OFF)
 
 find_package(Threads REQUIRED)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
@@ -42,6 +45,10 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(PLUMBLINE_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(PLUMBLINE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
 endif()
 
 # Modules, lowest layer first; each target links only what it may use (shared/STYLE.md).

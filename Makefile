@@ -9,7 +9,7 @@ export CCACHE_BASEDIR ?= $(CURDIR)
 # The launcher is decided in the recipe, after deps has installed ccache on a fresh machine.
 LAUNCHER = $$(command -v ccache >/dev/null 2>&1 && echo -DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
 
-.PHONY: all deps configure build test demo clean fuzz
+.PHONY: all deps configure build test demo clean fuzz sanitize
 
 all: build
 
@@ -40,6 +40,15 @@ fuzz: deps
 	  (cat $(FUZZ_BUILD).configure.log; exit 1)
 	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzz_all
 	@bash scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
+# The whole test suite, GUI tests included, built with ASan + UBSan (docs/reliability.md). Not run
+# by CI: it takes longer than CI's limit together with make test.
+SANITIZE_BUILD ?= build-sanitize
+sanitize: deps
+	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPLUMBLINE_SANITIZE=ON \
+	  $(LAUNCHER) > $(SANITIZE_BUILD).configure.log 2>&1 || (cat $(SANITIZE_BUILD).configure.log; exit 1)
+	@cmake --build $(SANITIZE_BUILD) -j$(JOBS)
+	@bash scripts/sanitize-test.sh $(SANITIZE_BUILD) $(JOBS)
 
 clean:
 	rm -rf $(BUILD) $(BUILD).configure.log

@@ -236,11 +236,25 @@ void Controller::Save() {
   saving_region_revision_ = s_.region.revision();
   auto region = RegionNames(s_.db->cad(), s_.region);
   const std::string path = s_.project_path;
-  save_job_.Start("saving " + path, [db, measurements, region, path]() -> Result<Ok> {
+  const std::string revision = file_revision_;
+  auto base_measurements = file_measurements_;
+  auto base_region = file_region_;
+  save_job_.Start("saving " + path, [=]() -> Result<SaveOutcome> {
     ProjectData project = db->project();  // the database is immutable: copy, then add
     project.measurements = measurements;
     project.region = region;
-    return SaveProject(project, path);
+    project.revision = revision;
+    // Another program (plumbline planes, a second window) may have saved the file since this
+    // window read it: then this window's edits go onto that version, and nothing of it is lost.
+    const ProjectChange redo = [&](ProjectData& on_disk) -> Status {
+      MergeWorkstationEdits(on_disk, base_measurements, measurements, base_region, region);
+      return Ok{};
+    };
+    ProjectSaveReport report;
+    if (Status s = SaveProjectMerging(project, path, redo, {.writer = "plumbline window"}, &report);
+        !s.ok())
+      return s.error();
+    return SaveOutcome{report.revision, report.merges, measurements, region};
   });
 }
 

@@ -220,12 +220,25 @@ class Controller {
   Job<KeyframeImage> image_job_;
   Job<ThumbnailImages> thumbnail_job_;
   Job<std::vector<DetectedWindow>> windows_job_;
-  Job<Ok> save_job_;
+  struct SaveOutcome {
+    std::string revision;
+    int merges = 0;  // > 0: another program had saved the file; the edits went onto its version
+    std::vector<ProjectMeasurement> measurements;  // what this window saved
+    std::vector<std::string> region;
+  };
+  Job<SaveOutcome> save_job_;
+  // The open file as this window last read or wrote it: its revision and the measurements and
+  // region it then held, the base from which a save tells this window's edits from another
+  // writer's (MergeWorkstationEdits).
+  std::string file_revision_;
+  std::vector<ProjectMeasurement> file_measurements_;
+  std::vector<std::string> file_region_;
   Job<TexturingResult> texture_job_;
   std::shared_ptr<TextureProgress> texture_progress_;  // written by the job, read per frame
   std::shared_ptr<const TexturedModel> textured_to_upload_;
   std::uint64_t saving_region_revision_ = 0;
   int saving_generation_ = 0;  // the db_generation the running save was started for
+  void AdoptSave(SaveOutcome saved);
   // Work that belongs to the shown project or site: dropped when another one is adopted.
   void CancelProjectJobs();
   // Unsaved measurements or region: the message why `what` is refused (nothing is lost); empty if

@@ -65,6 +65,9 @@ void Controller::Adopt(OpenedProject opened) {
   if (s_.mode == Mode::kRegister) s_.mode = Mode::kInspect;
   s_.measurements = s_.db->project().measurements;
   s_.measurements_unsaved = false;
+  file_revision_ = s_.db->project().revision;
+  file_measurements_ = s_.db->project().measurements;
+  file_region_ = s_.db->project().region;
   ++revision_;
   model_edges_ = opened.mesh.edge_positions;
   mesh_to_upload_ = std::move(opened.mesh);
@@ -129,14 +132,12 @@ void Controller::PollJobs() {
       ReportError("window detection: " + r->error().message);
     }
   }
-  if (std::optional<Result<Ok>> r = save_job_.Poll()) {
+  if (std::optional<Result<SaveOutcome>> r = save_job_.Poll()) {
     s_.saving = false;
     if (r->ok() && saving_generation_ != s_.db_generation) {
       s_.status = "saved the project that was open before";  // nothing of this one is saved
     } else if (r->ok()) {
-      if (revision_ == saving_revision_) s_.measurements_unsaved = false;
-      s_.region.MarkSaved(saving_region_revision_);
-      s_.status = "saved " + s_.project_path;
+      AdoptSave(std::move(r->value()));
     } else {
       ReportError("save: " + r->error().message);
     }
@@ -144,6 +145,25 @@ void Controller::PollJobs() {
   PollTexturing();
   PollProjectJobs();
   PollFindings();
+}
+
+void Controller::AdoptSave(SaveOutcome saved) {
+  if (revision_ == saving_revision_) s_.measurements_unsaved = false;
+  s_.region.MarkSaved(saving_region_revision_);
+  if (saved.merges == 0) {
+    file_revision_ = std::move(saved.revision);
+    file_measurements_ = std::move(saved.measurements);
+    file_region_ = std::move(saved.region);
+    s_.status = "saved " + s_.project_path;
+    return;
+  }
+  // The file now holds another writer's changes too, which this window does not show: it keeps
+  // the old revision (a later save merges again, never overwrites) and opens the file again when
+  // nothing is left unsaved.
+  s_.status = "saved " + s_.project_path +
+              ": another program had saved it since it was opened; your edits were added to its "
+              "version, which opens now";
+  if (UnsavedWork("reopen").empty()) OpenProject(s_.project_path);
 }
 
 bool Controller::Idle() const {

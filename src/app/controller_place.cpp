@@ -99,7 +99,8 @@ void Controller::AcceptPlacement() {
   const std::vector<std::string> region = RegionNames(s_.db->cad(), s_.region);
   accept_job_.Start(
       "saving " + path,
-      [result, session, path, stored_images, measurements, region]() -> Result<OpenedProject> {
+      [result, session, path, stored_images, measurements, region,
+       revision = file_revision_]() -> Result<OpenedProject> {
         ProjectData project = result->project;
         project.measurements = measurements;
         // The planes may have been fitted again with the placed points: measured again on them (the
@@ -108,7 +109,12 @@ void Controller::AcceptPlacement() {
           return failed.error();
         project.region = region;
         project.images_dir = stored_images;  // as the file had it (maybe relative to it)
-        if (Status saved = SaveProject(project, path); !saved.ok()) return saved.error();
+        // Refused, not merged, when another program saved the file meanwhile: placing again on
+        // its version is the engineer's decision.
+        if (Status saved = SaveProject(
+                project, path, {.expected_revision = revision, .writer = "plumbline window"});
+            !saved.ok())
+          return saved.error();
         // What was saved is what opens: queries then use the placed keyframes.
         return OpenProjectFile(path);
       });

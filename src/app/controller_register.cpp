@@ -232,7 +232,8 @@ void Controller::WizardAccept(const std::string& path) {
         project.images_dir = PortableInputPath(session->images_dir, path);
         project.map_source = PortableInputPath(session->map_source, path);
         project.cad_fingerprint = session->cad_fingerprint;
-        if (Status saved = SaveProject(project, path); !saved.ok()) return saved.error();
+        if (Status saved = SaveProject(project, path, {.writer = "plumbline window"}); !saved.ok())
+          return saved.error();
         // What was saved is what opens: the file, read back, as File > Open reads it.
         return OpenProjectFile(path);
       });

@@ -51,7 +51,10 @@ Result<ProjectOpening> RelinkAndOpen(const std::string& path, const RelinkInputs
   if (!project.ok()) return project.error();
   Result<std::vector<std::string>> done = RelinkProject(*project, path, inputs);
   if (!done.ok()) return done.error();
-  if (Status saved = SaveProject(*project, path); !saved.ok()) return saved.error();
+  if (Status saved = SaveProject(
+          *project, path, {.expected_revision = project->revision, .writer = "plumbline window"});
+      !saved.ok())
+    return saved.error();
   if (relinked) *relinked = std::move(*done);
   return OpenAnyProjectFile(path);
 }

@@ -45,6 +45,7 @@ using ScriptCheckFn = std::string (*)(const ScriptCommand& command);
   /* Pacing and output (script_session.hpp, script_player_session.cpp). */                         \
   COMMAND("wait_frames", Args(1, 1, 0, 0), CheckWaitFrames, RunWaitFrames)                         \
   COMMAND("wait_idle", Args(0, 1, 0, 0), nullptr, RunWaitIdle)                                     \
+  COMMAND("wait_file", kRestOfLine, nullptr, RunWaitFile)                                          \
   COMMAND("screenshot", kRestOfLine, nullptr, RunScreenshot)                                       \
   COMMAND("dump_state", kRestOfLine, nullptr, RunDumpState)                                        \
   COMMAND("reset_frame_times", kNoArgs, nullptr, RunResetFrameTimes)                               \

@@ -48,6 +48,10 @@ struct ScriptQueue {
   bool waiting_idle = false;
   int idle_frames = 0;
   std::chrono::steady_clock::time_point idle_deadline;
+  // wait_file: frames go on until this file exists (another program's signal, in tests), at most
+  // until file_deadline.
+  std::string waiting_file;
+  std::chrono::steady_clock::time_point file_deadline;
   ScriptRequests requests;
   // Runs before the script's next line, once the frames are played: the half of a command that
   // needs the state its first half's frames led to (click_image).

@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <chrono>
+#include <filesystem>
 #include <unordered_map>
 #include <utility>
 
@@ -33,6 +34,14 @@ void ScriptPlayer::Advance(const AppState& s, Controller& c) {
     if (queue_.waiting_idle && std::chrono::steady_clock::now() > queue_.idle_deadline) {
       queue_.waiting_idle = false;
       c.ReportError("script: wait_idle timed out with work still running");
+    }
+  } else if (!queue_.waiting_file.empty()) {
+    std::error_code ec;
+    if (std::filesystem::exists(queue_.waiting_file, ec)) {
+      queue_.waiting_file.clear();
+    } else if (std::chrono::steady_clock::now() > queue_.file_deadline) {
+      c.ReportError("script: wait_file timed out: " + queue_.waiting_file + " did not appear");
+      queue_.waiting_file.clear();
     }
   } else if (queue_.then) {
     const auto [run, command] = *std::exchange(queue_.then, std::nullopt);

@@ -28,7 +28,7 @@ class ScriptPlayer {
   Requests TakeRequests();
   bool finished() const {
     return next_ >= commands_.size() && !queue_.then && queue_.frames.empty() &&
-           queue_.wait_frames == 0 && !queue_.waiting_idle;
+           queue_.wait_frames == 0 && !queue_.waiting_idle && queue_.waiting_file.empty();
   }
 
  private:

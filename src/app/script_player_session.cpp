@@ -19,6 +19,11 @@ void RunWaitIdle(const ScriptCommand& command, ScriptContext& context) {
                     std::chrono::milliseconds(static_cast<long long>(1000 * seconds));
 }
 
+void RunWaitFile(const ScriptCommand& command, ScriptContext& context) {
+  context.queue.waiting_file = command.args[0];
+  context.queue.file_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
+}
+
 void RunScreenshot(const ScriptCommand& command, ScriptContext& context) {
   context.queue.requests.screenshots.push_back(command.args[0]);
 }

@@ -94,7 +94,8 @@ int RunNew(int argc, char** argv) {
   };
   auto made = MakeNewProject({*model, *images, map_path}, project_file, check);
   if (!made) return Fail("new", made.error().message);
-  if (auto s = SaveProject(made->project, project_file); !s) return Fail("new", s.error().message);
+  if (auto s = SaveProject(made->project, project_file, {.writer = "plumbline new"}); !s)
+    return Fail("new", s.error().message);
   const SlamMap& m = made->project.map;
   out["project"] = project_file.string();
   out["registered"] = false;

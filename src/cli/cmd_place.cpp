@@ -97,7 +97,10 @@ int RunPlace(int argc, char** argv) {
     out["keyframe_check"] = r.counts;
   }
   resolved.images_dir = stored_images;
-  if (auto s = SaveProject(resolved, file); !s) return Fail("place", s.error().message);
+  if (auto s = SaveProject(resolved, file,
+                           {.expected_revision = resolved.revision, .writer = "plumbline place"});
+      !s)
+    return Fail("place", s.error().message);
   if (!resolved.planes.empty())
     out["notes"].push_back(
         "the planes were fitted before these keyframes' points moved: run plumbline planes again");

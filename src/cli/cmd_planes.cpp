@@ -55,8 +55,29 @@ int RunPlanes(int argc, char** argv) {
          {"rms_m", p.rms_m},
          {"bounds_min", {p.bounds.min().x(), p.bounds.min().y(), p.bounds.min().z()}},
          {"bounds_max", {p.bounds.max().x(), p.bounds.max().y(), p.bounds.max().z()}}});
-  if (!args.Has("--dry-run"))
-    if (auto s = SaveProject(*project, file); !s) return Fail("planes", s.error().message);
+  if (!args.Has("--dry-run")) {
+    // Another writer (the window saving measurements) may have saved while the planes were
+    // fitted: its work is kept and the planes go onto its version, when it has the same map.
+    const ProjectData& fitted = *project;
+    const ProjectChange put_planes = [&fitted](ProjectData& on_disk) -> Status {
+      if (!SameAlignedMap(on_disk, fitted))
+        return Error{
+            "its map or registration is not the one the planes were fitted to: run "
+            "plumbline planes again"};
+      on_disk.planes = fitted.planes;
+      on_disk.point_plane = fitted.point_plane;
+      return Ok{};
+    };
+    ProjectSaveReport saved;
+    if (auto s =
+            SaveProjectMerging(*project, file, put_planes, {.writer = "plumbline planes"}, &saved);
+        !s)
+      return Fail("planes", s.error().message);
+    if (saved.merges > 0)
+      std::cerr << "plumbline planes: " << file
+                << " was saved by another program while the planes were fitted: the planes were "
+                   "added to its version\n";
+  }
   std::cout << nlohmann::json{{"project", file},        {"points", project->point_in_cad.size()},
                               {"planes", planes},       {"outliers", fit.outliers},
                               {"seconds", fit.seconds}, {"saved", !args.Has("--dry-run")}}

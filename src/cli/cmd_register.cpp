@@ -62,7 +62,11 @@ int RegisterProjectInPlace(const std::string& file, const Args& args,
   if (!r.success()) return Fail("register", r.registration.message);
   json j = json::parse(RegistrationReportJson(r.registration));
   if (r.checked) j["keyframe_check"] = CheckSummaryJson(*project, r.check);
-  if (auto s = SaveProject(*project, file); !s) return Fail("register", s.error().message);
+  // Back into the file it came from: refused if another program saved it meanwhile.
+  if (auto s = SaveProject(
+          *project, file, {.expected_revision = project->revision, .writer = "plumbline register"});
+      !s)
+    return Fail("register", s.error().message);
   j["project"] = file;
   if (old_planes)
     j["notes"].push_back(std::to_string(old_planes) +
@@ -223,7 +227,8 @@ int RunRegister(int argc, char** argv) {
           rotation / kept_index.size();
     }
   }
-  if (auto s = SaveProject(project, *out); !s) return Fail("register", s.error().message);
+  if (auto s = SaveProject(project, *out, {.writer = "plumbline register"}); !s)
+    return Fail("register", s.error().message);
   j["project"] = *out;
   for (const std::string& note : map_input->notes) j["notes"].push_back(note);
   std::cout << j.dump(2) << "\n";

@@ -34,7 +34,10 @@ int RunRelink(int argc, char** argv) {
   }
   auto done = RelinkProject(*project, file, in);
   if (!done) return Fail("relink", done.error().message);
-  if (auto s = SaveProject(*project, file); !s) return Fail("relink", s.error().message);
+  if (auto s = SaveProject(*project, file,
+                           {.expected_revision = project->revision, .writer = "plumbline relink"});
+      !s)
+    return Fail("relink", s.error().message);
   std::cout << nlohmann::json{{"project", file},
                               {"relinked", *done},
                               {"missing", MissingJson(*project, file)}}

@@ -30,4 +30,13 @@ ProjectData MakeRegisteredProject(SlamMap map, RegistrationRecord registration,
   return project;
 }
 
+bool SameAlignedMap(const ProjectData& a, const ProjectData& b) {
+  if (a.registered != b.registered || a.map.keyframes.size() != b.map.keyframes.size() ||
+      a.map.points.size() != b.map.points.size() || a.point_in_cad != b.point_in_cad)
+    return false;
+  for (std::size_t k = 0; k < a.map.keyframes.size(); ++k)
+    if (a.map.keyframes[k].id != b.map.keyframes[k].id) return false;
+  return true;
+}
+
 }  // namespace plumbline

@@ -364,6 +364,7 @@ Result<ProjectData> LoadProject(const std::filesystem::path& file) {
       project_schema::VersionProblem(opened->schema_version, opened->written_by);
   if (!version_problem.empty()) return Error{name + ": " + version_problem};
 
+  project_schema::RemoveStaleSaveFiles(file);
   ProjectData project;
   project.schema_version = opened->schema_version;
   std::string* paths[] = {&project.site_dir, &project.cad_model, &project.images_dir};
@@ -378,6 +379,9 @@ Result<ProjectData> LoadProject(const std::filesystem::path& file) {
     project.map_source = it->second;
   if (const auto it = opened->meta.find("cad_fingerprint"); it != opened->meta.end())
     project.cad_fingerprint = it->second;
+  // Written since issue 15 (two writers).
+  if (const auto it = opened->meta.find("revision"); it != opened->meta.end())
+    project.revision = it->second;
   if (const std::string why = ReadTables(opened->db, project); !why.empty())
     return Error{name + ": " + why};
   if (const std::string why = project_schema::FindProblem(project); !why.empty())

@@ -43,6 +43,10 @@ struct OpenedProject {
 // without plumbline's meta table or format, an unreadable schema_version.
 Result<OpenedProject> OpenProjectFile(const std::filesystem::path& file);
 
+// A save killed midway leaves "<name>.saving-<pid>" (and its journal) beside the project: removes
+// those of `project_file` whose process is gone (SaveProject and LoadProject call it).
+void RemoveStaleSaveFiles(const std::filesystem::path& project_file);
+
 // Empty when this build reads `version`; otherwise why not and what to do, for a message that
 // starts with the file name.
 std::string VersionProblem(int version, const std::string& written_by);

@@ -70,6 +70,12 @@ class Database {
   // Closes now and reports whether SQLite could (every statement must be gone); false otherwise.
   bool Close();
 
+  // sqlite3_progress_handler: `callback(context)` every `instructions` virtual-machine steps
+  // (returning non-zero interrupts the statement).
+  void SetProgressHandler(int instructions, int (*callback)(void*), void* context) {
+    sqlite3_progress_handler(db_.get(), instructions, callback, context);
+  }
+
  private:
   struct CloseV2 {
     void operator()(sqlite3* db) const { sqlite3_close_v2(db); }

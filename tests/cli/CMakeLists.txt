@@ -30,3 +30,13 @@ target_compile_definitions(cli_place_test PRIVATE
   SCRATCH_DIR="${CMAKE_BINARY_DIR}/test-scratch")
 add_dependencies(cli_place_test plumbline)
 gtest_discover_tests(cli_place_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
+
+# Saves that survive SIGKILL: the real CLI killed at 50 save steps and at 20 times (issue 15).
+add_executable(cli_kill_test cli_kill_test.cpp)
+target_link_libraries(cli_kill_test PRIVATE GTest::gtest_main plumbline_project SQLite::SQLite3)
+target_compile_definitions(cli_kill_test PRIVATE
+  PLUMBLINE_BIN="$<TARGET_FILE:plumbline>"
+  TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny"
+  SCRATCH_DIR="${CMAKE_BINARY_DIR}/test-scratch")
+add_dependencies(cli_kill_test plumbline)
+gtest_discover_tests(cli_kill_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED tiny_site)

@@ -113,11 +113,13 @@ TEST(SaveProject, KilledSaveLeavesThePreviousProject) {
   ASSERT_TRUE(WIFSIGNALED(status)) << "the save finished before it was killed; test inconclusive";
 
   EXPECT_EQ(ReadBytes(file), before);
+  // The half-written temporary is refused, without rolling its journal back (read-only load).
+  ExpectErrorNaming(LoadProject(temp), temp, "hot journal");
   const Result<ProjectData> back = LoadProject(file);
   ASSERT_TRUE(back.ok()) << back.error().message;
   ExpectProjectsEqual(first, *back);
-  // The half-written temporary is refused, without rolling its journal back (read-only load).
-  ExpectErrorNaming(LoadProject(temp), temp, "hot journal");
+  // Opening the project removed the dead save's temporary file and its journal.
+  EXPECT_EQ(dir.Entries(), std::vector<std::string>{"site.plumbline"});
   ASSERT_TRUE(SaveProject(SecondProject(), file).ok());
   EXPECT_EQ(dir.Entries(), std::vector<std::string>{"site.plumbline"});
 }

@@ -9,6 +9,8 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -83,6 +85,11 @@ struct RegistrationRecord {
 struct ProjectData {
   // The file's schema version after LoadProject; SaveProject always writes kProjectSchemaVersion.
   int schema_version = kProjectSchemaVersion;
+  // What identifies the file's content as LoadProject read it: every save writes a new random
+  // revision (meta.revision), so a writer can tell whether someone else saved since it loaded
+  // (ProjectSaveOptions::expected_revision). Empty for a new project and for files written
+  // before issue 15. Not part of the content: two saves of the same data differ only in it.
+  std::string revision;
   // Inputs, as paths (absolute, or relative to the project file's folder: project_paths.hpp).
   std::string site_dir;  // the synthetic site it came from; empty for a project made from files
   std::string cad_model;
@@ -133,7 +140,28 @@ ProjectData MakeRegisteredProject(SlamMap map, RegistrationRecord registration,
 // registered, and clears keyframe_checks (they checked the previous poses).
 void ApplyRegistration(ProjectData& project);
 
+// True when both hold the same map with the same alignment (same keyframe ids, every point at the
+// same CAD position): what was derived from one (planes) is valid for the other.
+bool SameAlignedMap(const ProjectData& a, const ProjectData& b);
+
+// The workstation's edits redone on a newer version of its file (SaveProjectMerging): the
+// measurements in `mine` but not in `base` (the list as the window loaded or last saved it) are
+// added to on_disk, with a new id where on_disk already uses theirs, and those in `base` but not
+// in `mine` are removed from it; the same for the region's element names. What the other writer
+// added or removed stays as it left it.
+void MergeWorkstationEdits(ProjectData& on_disk, const std::vector<ProjectMeasurement>& base,
+                           const std::vector<ProjectMeasurement>& mine,
+                           const std::vector<std::string>& base_region,
+                           const std::vector<std::string>& my_region);
+
 struct ProjectSaveOptions {
+  // Saving back to the file the project was loaded from: the file must still hold this revision
+  // (ProjectData::revision as loaded), else the save is refused as a conflict and the file is left
+  // as the other writer saved it (docs/project-format.md, "Two writers"). nullopt: replace
+  // whatever the file holds (a new project, `--out`).
+  std::optional<std::string> expected_revision;
+  // Who saves, for the message another writer gets on a conflict ("plumbline planes").
+  std::string writer = "plumbline";
   // For tests only: fail after writing this many tables inside the transaction (-1 = never), to
   // prove that a failed save leaves the previous file intact.
   int fail_after_tables_for_test = -1;
@@ -142,16 +170,38 @@ struct ProjectSaveOptions {
   Status Check() const;
 };
 
+struct ProjectSaveReport {
+  std::string revision;  // the saved file's new revision; empty when not saved
+  // The save was refused because the file changed since it was loaded (expected_revision).
+  bool conflict = false;
+  // Saves by SaveProjectMerging that met a conflict and redid their change on the newer file.
+  int merges = 0;
+};
+
 // Writes the whole project in one transaction (replacing what the file held). Missing folders are
 // created. Refuses (error, file untouched) to replace a file that is not a plumbline project or a
 // project of a newer schema, and to save data that LoadProject would refuse (non-finite values,
 // duplicate ids, references to missing cameras or keyframes). Precondition (throws): when
 // registered, keyframe_cam_from_cad and point_in_cad are index-aligned with the map.
+// Two processes saving one file are serialised around the final check and rename (a lock on the
+// folder), so that of two writers that loaded the same revision exactly one succeeds.
 Status SaveProject(const ProjectData& project, const std::filesystem::path& file,
-                   const ProjectSaveOptions& options = {});
+                   const ProjectSaveOptions& options = {}, ProjectSaveReport* report = nullptr);
+
+// Redoes one writer's change on the project as another writer left it; an Error when the change
+// no longer applies (it then names what changed).
+using ProjectChange = std::function<Status(ProjectData& on_disk)>;
+// Saves `project` back to `file`, which it was loaded from (project.revision). When another
+// writer saved the file since, the file is loaded again, `reapply` redoes this writer's change on
+// it and the save is tried again (up to 3 times): nobody's work is dropped. Without `reapply`, a
+// conflict is an Error saying who changed the file and when.
+Status SaveProjectMerging(const ProjectData& project, const std::filesystem::path& file,
+                          const ProjectChange& reapply, ProjectSaveOptions options = {},
+                          ProjectSaveReport* report = nullptr);
 // Reads a project; errors name the file: missing, not a SQLite database, not a plumbline project,
 // a schema version this build does not know (older or newer), inconsistent rows. Opens the file
-// read-only: loading never creates or modifies a file.
+// read-only: loading never creates or modifies it (it does remove the temporary files that saves
+// killed midway left beside it, once their process is gone).
 Result<ProjectData> LoadProject(const std::filesystem::path& file);
 
 }  // namespace plumbline
