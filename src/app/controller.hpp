@@ -239,6 +239,7 @@ class Controller {
   std::uint64_t saving_region_revision_ = 0;
   int saving_generation_ = 0;  // the db_generation the running save was started for
   void AdoptSave(SaveOutcome saved);
+  std::string merge_note_;  // the status to show once the project opened again after a merge
   // Work that belongs to the shown project or site: dropped when another one is adopted.
   void CancelProjectJobs();
   // Unsaved measurements or region: the message why `what` is refused (nothing is lost); empty if

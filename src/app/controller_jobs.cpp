@@ -90,7 +90,9 @@ void Controller::PollJobs() {
       ReportError("open: " + r->error().message);
     } else {
       AdoptOpening(std::move(r->value()));
+      if (!merge_note_.empty()) s_.status = merge_note_;  // why it opened again
     }
+    merge_note_.clear();
   }
   if (std::optional<Result<KeyframeImage>> r = image_job_.Poll()) {
     s_.shown.loading = false;
@@ -162,8 +164,10 @@ void Controller::AdoptSave(SaveOutcome saved) {
   // nothing is left unsaved.
   s_.status = "saved " + s_.project_path +
               ": another program had saved it since it was opened; your edits were added to its "
-              "version, which opens now";
-  if (UnsavedWork("reopen").empty()) OpenProject(s_.project_path);
+              "version";
+  if (!UnsavedWork("reopen").empty()) return;
+  merge_note_ = s_.status + ", opened again";
+  OpenProject(s_.project_path);
 }
 
 bool Controller::Idle() const {

@@ -94,3 +94,19 @@ target_compile_definitions(app_findings_gui_test PRIVATE
 add_dependencies(app_findings_gui_test plumbline-app)
 gtest_discover_tests(app_findings_gui_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
+
+# The window as a writer: its save killed at 28 points, a window and plumbline planes on one file,
+# two windows on one file (issue 15).
+add_executable(app_writers_gui_test app_writers_gui_test.cpp)
+target_link_libraries(app_writers_gui_test PRIVATE plumbline_synth plumbline_project
+  nlohmann_json::nlohmann_json SQLite::SQLite3 GTest::gtest_main)
+target_include_directories(app_writers_gui_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
+target_compile_definitions(app_writers_gui_test PRIVATE
+  PLUMBLINE_APP="$<TARGET_FILE:plumbline-app>"
+  PLUMBLINE_BIN="$<TARGET_FILE:plumbline>"
+  TINY_SITE="${APP_TINY_SITE}"
+  TINY_PROJECT="${APP_TINY_PROJECT}"
+  SCRATCH_DIR="${CMAKE_BINARY_DIR}/test_tmp/app")
+add_dependencies(app_writers_gui_test plumbline-app plumbline)
+gtest_discover_tests(app_writers_gui_test DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)

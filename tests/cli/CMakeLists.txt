@@ -33,7 +33,9 @@ gtest_discover_tests(cli_place_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 
 
 # Saves that survive SIGKILL: the real CLI killed at 50 save steps and at 20 times (issue 15).
 add_executable(cli_kill_test cli_kill_test.cpp)
-target_link_libraries(cli_kill_test PRIVATE GTest::gtest_main plumbline_project SQLite::SQLite3)
+target_link_libraries(cli_kill_test PRIVATE GTest::gtest_main plumbline_project SQLite::SQLite3
+  nlohmann_json::nlohmann_json)
+target_include_directories(cli_kill_test PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
 target_compile_definitions(cli_kill_test PRIVATE
   PLUMBLINE_BIN="$<TARGET_FILE:plumbline>"
   TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny"

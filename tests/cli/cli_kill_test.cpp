@@ -6,7 +6,6 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,54 +13,19 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "plumbline/project/project.hpp"
+#include "project_dump.hpp"
 
 namespace plumbline {
 namespace {
 
 namespace fs = std::filesystem;
-
-// Every table's rows as text, in a fixed order; the save's own stamp (meta revision, saved_at,
-// saved_by) and the measurements' creation times are left out, as they differ between runs.
-std::string DumpTables(const fs::path& file) {
-  sqlite3* db = nullptr;
-  if (sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    sqlite3_close(db);
-    return "cannot open";
-  }
-  std::vector<std::string> tables;
-  sqlite3_stmt* s = nullptr;
-  sqlite3_prepare_v2(db, "SELECT name FROM sqlite_master WHERE type='table' ORDER BY name", -1, &s,
-                     nullptr);
-  while (sqlite3_step(s) == SQLITE_ROW)
-    tables.emplace_back(reinterpret_cast<const char*>(sqlite3_column_text(s, 0)));
-  sqlite3_finalize(s);
-  std::string out;
-  for (const std::string& table : tables) {
-    out += "[" + table + "]\n";
-    sqlite3_prepare_v2(db, ("SELECT * FROM \"" + table + "\" ORDER BY rowid").c_str(), -1, &s,
-                       nullptr);
-    while (sqlite3_step(s) == SQLITE_ROW) {
-      std::string row;
-      for (int c = 0; c < sqlite3_column_count(s); ++c) {
-        if (std::string(sqlite3_column_name(s, c)) == "created") continue;
-        const unsigned char* text = sqlite3_column_text(s, c);
-        row += (text ? reinterpret_cast<const char*>(text) : "NULL") + std::string("|");
-      }
-      if (table == "meta" && (row.rfind("revision|", 0) == 0 || row.rfind("saved_at|", 0) == 0 ||
-                              row.rfind("saved_by|", 0) == 0))
-        continue;
-      out += row + "\n";
-    }
-    sqlite3_finalize(s);
-  }
-  sqlite3_close(db);
-  return out;
-}
+using test::DumpTables;
 
 // Starts `plumbline args...`, its output to `log`; with kill_at set, as PLUMBLINE_KILL_SAVE_AT.
 pid_t Start(const std::vector<std::string>& args, const std::string& kill_at, const fs::path& log) {
@@ -142,12 +106,16 @@ class KillSweep : public ::testing::Test {
     EXPECT_TRUE(SaveLeftovers(project_).empty()) << what << ": " << SaveLeftovers(project_)[0];
   }
 
-  // SIGKILL at `points` save steps spread from the first to the last.
+  // SIGKILL at `points` save steps spread from the first to the last, and at each of the last
+  // eight, which are the save's stages after the tables (the stamp, COMMIT, closing, the lock,
+  // the permissions, the rename, the folder's sync).
   Sweep AtSaveSteps(int points) {
     Sweep sweep;
     EXPECT_GE(steps_, points) << "fewer save steps than kill points";
-    for (int i = 0; i < points; ++i) {
-      const long long step = 1 + i * (steps_ - 1) / (points - 1);
+    std::set<long long> chosen;
+    for (int i = 0; i < points; ++i) chosen.insert(1 + i * (steps_ - 1) / (points - 1));
+    for (long long step = std::max(1LL, steps_ - 7); step <= steps_; ++step) chosen.insert(step);
+    for (const long long step : chosen) {
       Reset();
       const int status = Wait(Start(args_, std::to_string(step), dir_ / "kill.log"));
       const std::string what =
@@ -217,15 +185,15 @@ fs::path RegisteredTiny(const fs::path& dir, const std::string& threshold) {
   return file;
 }
 
-TEST_F(KillSweep, PlanesKilledAtFiftySaveStepsAndTwentyTimes) {
+TEST_F(KillSweep, PlanesSurvivesKillsAtSaveStepsAndTimes) {
   const fs::path dir = Scratch("planes");
   Prepare(RegisteredTiny(dir, "0.02"), {"planes", "PROJECT", "--threshold", "0.06"});
   const Sweep steps = AtSaveSteps(50);
   Report("planes", "save steps", steps);
-  EXPECT_EQ(steps.kills, 50);
-  EXPECT_EQ(steps.old_content + steps.new_content, 50);
+  EXPECT_GE(steps.kills, 50);
+  EXPECT_EQ(steps.old_content + steps.new_content, steps.kills);
   EXPECT_GT(steps.old_content, 0);
-  EXPECT_GT(steps.new_content, 0);  // the last steps come after the rename
+  EXPECT_EQ(steps.new_content, 2);  // killed after the rename, and after the folder's sync
   const Sweep timed = AtTimes(20);
   Report("planes", "timed", timed);
   EXPECT_EQ(timed.old_content + timed.new_content, 20);
@@ -233,17 +201,17 @@ TEST_F(KillSweep, PlanesKilledAtFiftySaveStepsAndTwentyTimes) {
   if (!HasFailure()) fs::remove_all(dir);
 }
 
-TEST_F(KillSweep, RegisterKilledAtFiftySaveSteps) {
+TEST_F(KillSweep, RegisterSurvivesKillsAtSaveSteps) {
   const fs::path dir = Scratch("register");
   // A registered project with planes, registered again over itself by the paper's method.
   Prepare(RegisteredTiny(dir, "0.02"),
           {"register", TINY_SITE, "--out", "PROJECT", "--method", "paper", "--no-check"});
   const Sweep steps = AtSaveSteps(50);
   Report("register", "save steps", steps);
-  EXPECT_EQ(steps.kills, 50);
-  EXPECT_EQ(steps.old_content + steps.new_content, 50);
+  EXPECT_GE(steps.kills, 50);
+  EXPECT_EQ(steps.old_content + steps.new_content, steps.kills);
   EXPECT_GT(steps.old_content, 0);
-  EXPECT_GT(steps.new_content, 0);
+  EXPECT_EQ(steps.new_content, 2);
   if (!HasFailure()) fs::remove_all(dir);
 }
 
