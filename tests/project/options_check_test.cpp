@@ -25,5 +25,10 @@ TEST(ProjectSaveOptionsCheck, SaveProjectRefusesBadOptionsAndWritesNothing) {
   EXPECT_TRUE(dir.Entries().empty());
 }
 
+TEST(ProjectSaveOptionsCheck, AWriterWithoutANameIsRefused) {
+  EXPECT_EQ(CheckMessage(ProjectSaveOptions{.writer = ""}),
+            "writer must name who saves (got an empty name)");
+}
+
 }  // namespace
 }  // namespace plumbline
