@@ -34,7 +34,8 @@ demo: build
 # $(FUZZ_BUILD)/fuzz-report.md. Findings are fixed and their inputs added to tests/fuzz/corpus.
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
-fuzz: deps
+fuzz:
+	@bash scripts/install-deps.sh --fuzz
 	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
 	  -DCMAKE_CXX_COMPILER=clang++ -DPLUMBLINE_FUZZ=ON $(LAUNCHER) > $(FUZZ_BUILD).configure.log 2>&1 || \
 	  (cat $(FUZZ_BUILD).configure.log; exit 1)

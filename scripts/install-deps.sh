@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages plumbline builds and tests with; installs only what is missing.
-# One list, used by `make demo`, `make test` and CI.
+# One list, used by `make demo`, `make test` and CI; `--fuzz` adds clang and libFuzzer for
+# `make fuzz` (not needed by CI).
 set -euo pipefail
 PACKAGES=(
   build-essential cmake pkg-config
@@ -12,6 +13,7 @@ PACKAGES=(
   python3 clang-format
   libzip-dev libpugixml-dev libxml2-utils chromium
 )
+if [ "${1:-}" = "--fuzz" ]; then PACKAGES+=(clang libfuzzer-14-dev); fi
 missing=()
 for p in "${PACKAGES[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
