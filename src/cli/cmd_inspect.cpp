@@ -73,6 +73,14 @@ json ViewsAgainstTruth(const SpatialDatabase& db, const Site& site,
           {"views_measured_not_truly_showing_it_whole", wrong_views}};
 }
 
+// The windows whose inspection failed (an unreadable image, ...), one a line on stderr: one window
+// failing does not stop the others (inspect.hpp).
+void PrintFailedWindows(const InspectionReport& r) {
+  for (const WindowInspection& w : r.windows)
+    if (w.reason.rfind("failed: ", 0) == 0)
+      std::fprintf(stderr, "inspect: %s %s\n", w.element.c_str(), w.reason.c_str());
+}
+
 }  // namespace
 
 int RunInspect(int argc, char** argv) {
@@ -126,6 +134,7 @@ int RunInspect(int argc, char** argv) {
     };
   const InspectionReport r = InspectWindows(**db, options);
   if (!r.ok) return Fail("inspect", r.error);
+  PrintFailedWindows(r);
   const std::filesystem::path out = args.Get("--out").value_or(
       (project.parent_path() / (project.stem().string() + "-inspection")).string());
   if (auto s = WriteInspection(r, out); !s) return Fail("inspect", s.error().message);

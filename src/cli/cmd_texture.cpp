@@ -124,6 +124,13 @@ json ReportJson(const TextureReport& r, const TexturedModel* model = nullptr) {
                       {"ok", p.ok},
                       {"message", p.message},
                       {"seconds", p.seconds}});
+    // The paper method's mosaic, composed and as predicted before compositing
+    // (docs/reliability.md).
+    if (r.method == TextureMethod::kPaper)
+      planes.back()["mosaic"] = {
+          {"composed_px", {p.mosaic_px.x(), p.mosaic_px.y()}},
+          {"predicted_by_stitcher_px", {p.mosaic_stitcher_px.x(), p.mosaic_stitcher_px.y()}},
+          {"predicted_by_poses_px", {p.mosaic_poses_px.x(), p.mosaic_poses_px.y()}}};
   }
   json out = {{"method", TextureMethodName(r.method)},
               {"success", r.success},
@@ -154,8 +161,27 @@ json ReportJson(const TextureReport& r, const TexturedModel* model = nullptr) {
                         {"residual_rms_px", a.residual_rms_px},
                         {"seconds", a.seconds},
                         {"views", views}};
+    if (!a.unreadable_images.empty()) out["alignment"]["unreadable_images"] = a.unreadable_images;
   }
   return out;
+}
+
+// The planes left without texture and why, one a line on stderr after the run: a plane the method
+// could not texture or whose texturing failed does not stop the others (texture.hpp).
+void PrintPlanesWithoutTexture(const TextureReport& r) {
+  std::vector<const PlaneTextureReport*> failed;
+  for (const auto& p : r.planes)
+    if (!p.ok) failed.push_back(&p);
+  if (failed.empty()) return;
+  std::fprintf(stderr, "texture: %zu of %zu planes without texture:\n", failed.size(),
+               r.planes.size());
+  for (const PlaneTextureReport* p : failed) {
+    const bool named = p->message.rfind(p->name, 0) == 0;
+    std::fprintf(stderr, "  %s%s%s\n", named ? "" : p->name.c_str(), named ? "" : ": ",
+                 p->message.c_str());
+  }
+  for (const std::string& why : r.alignment.unreadable_images)
+    std::fprintf(stderr, "texture: left out of the view alignment: %s\n", why.c_str());
 }
 
 const std::vector<std::string> kTextureValueKeys = {
@@ -335,6 +361,7 @@ int RunTexture(int argc, char** argv) {
   j["project"] = project;
   j["out"] = out;
   std::cout << j.dump(2) << "\n";
+  PrintPlanesWithoutTexture(report);
   return 0;
 }
 

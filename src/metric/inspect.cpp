@@ -142,6 +142,22 @@ void Conclude(const std::vector<ViewMeasure>& got, double tolerance_m, WindowIns
       std::abs(w.deviation_width_m) > tolerance_m || std::abs(w.deviation_height_m) > tolerance_m;
 }
 
+// One window measured in its ranked views, its design size in w; what throws comes back as an
+// Error, so that one window cannot end the inspection.
+Result<WindowViews> InspectOne(const SpatialDatabase& db, int element, const QueryOptions& qo,
+                               const std::map<std::int64_t, std::size_t>& index_of,
+                               DetectionCache& detections, const InspectOptions& o,
+                               const MeasureOptions& mo, WindowInspection& w) {
+  try {
+    const ElementFace face = OutwardFace(db, element);
+    w.design_width_m = (face.corners[1] - face.corners[0]).norm();
+    w.design_height_m = (face.corners[3] - face.corners[0]).norm();
+    return MeasureViews(db, face, RankViews(db, face, qo), index_of, detections, o, mo, w);
+  } catch (const std::exception& e) {
+    return Error{std::string("threw: ") + e.what()};
+  }
+}
+
 }  // namespace
 
 InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions& o) {
@@ -167,21 +183,22 @@ InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions&
   MeasureOptions mo;
   mo.click_sigma_px = o.corner_sigma_px;
   DetectionCache detections(db, o.detector);
-  int done = 0;
+  int done = 0, failed = 0;
+  std::string first_failure;
   for (int e : window_elements) {
     WindowInspection w;
     w.element = cad.elements[e].name;
     w.guid = cad.elements[e].guid;
-    const ElementFace face = OutwardFace(db, e);
-    w.design_width_m = (face.corners[1] - face.corners[0]).norm();
-    w.design_height_m = (face.corners[3] - face.corners[0]).norm();
-    const Result<WindowViews> views =
-        MeasureViews(db, face, RankViews(db, face, qo), index_of, detections, o, mo, w);
+    const Result<WindowViews> views = InspectOne(db, e, qo, index_of, detections, o, mo, w);
     if (!views) {
-      r.error = views.error().message;
-      return r;
-    }
-    if (views->got.empty()) {
+      // This window only: the others are still measured.
+      WindowInspection refused;
+      refused.element = w.element, refused.guid = w.guid;
+      refused.design_width_m = w.design_width_m, refused.design_height_m = w.design_height_m;
+      refused.reason = "failed: " + views.error().message;
+      w = std::move(refused);
+      if (failed++ == 0) first_failure = w.element + ": " + w.reason;
+    } else if (views->got.empty()) {
       w.reason = views->whole == 0 ? "no keyframe sees it whole" : views->last_error;
     } else {
       Conclude(views->got, o.tolerance_m, w);
@@ -192,6 +209,11 @@ InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions&
     }
     r.windows.push_back(std::move(w));
     if (o.progress) o.progress(++done, static_cast<int>(window_elements.size()));
+  }
+  if (failed > 0 && r.measured == 0) {  // nothing at all inspected: the images folder is wrong
+    r.error = "no window could be inspected (" + std::to_string(failed) + " failed), e.g. " +
+              first_failure;
+    return r;
   }
   if (r.measured) {
     r.mean_deviation_width_m /= r.measured;

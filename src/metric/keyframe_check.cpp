@@ -87,15 +87,37 @@ PointCounts CountPointsOnModel(const SpatialDatabase& db, const KeyframeIndex& i
 struct ImageEvidence {
   std::vector<int> agreeing, detected;
   std::vector<GrayImage> half;
-  std::string error;  // the first image that could not be read
+  std::vector<std::string> errors;  // per keyframe, why its image could not be read (or empty)
+  int read = 0, failed = 0;         // images read, images that could not be
 };
+
+// One keyframe's image read, its windows detected and its half-resolution copy made into out;
+// the error (naming the file) when it cannot be read or its detection throws.
+Status ReadOneImage(const SpatialDatabase& db, std::size_t k, const std::vector<Quad>& expected,
+                    bool views_test, const KeyframeCheckOptions& o, ImageEvidence& out) {
+  try {
+    Result<GrayImage> image = LoadGrayImage(db.ImagePath(k));
+    if (!image) return image.error();
+    if (static_cast<int>(expected.size()) >= o.min_windows) {
+      const std::vector<DetectedWindow> found = DetectWindows(*image, o.detector);
+      out.detected[k] = static_cast<int>(found.size());
+      for (const Quad& outline : expected) out.agreeing[k] += Matches(found, outline, o);
+    }
+    if (views_test) out.half[k] = view_consistency::HalfResolution(*image);
+  } catch (const std::exception& e) {
+    out.detected[k] = out.agreeing[k] = 0;
+    return Error{db.ImagePath(k).string() + ": its window detection threw: " + e.what()};
+  }
+  return Ok{};
+}
 
 // Images, in parallel: decoding and the detector's threshold ladder are the cost. Only keyframes
 // with enough expected windows are read, all of them for the views test.
 ImageEvidence ReadImages(const SpatialDatabase& db, const std::vector<std::vector<Quad>>& expected,
                          bool views_test, const KeyframeCheckOptions& o) {
   const std::size_t n = expected.size();
-  ImageEvidence out{std::vector<int>(n, 0), std::vector<int>(n, 0), std::vector<GrayImage>(n), {}};
+  ImageEvidence out{std::vector<int>(n, 0), std::vector<int>(n, 0), std::vector<GrayImage>(n),
+                    std::vector<std::string>(n)};
   std::vector<std::size_t> work;
   for (std::size_t k = 0; k < n; ++k)
     if (views_test || static_cast<int>(expected[k].size()) >= o.min_windows) work.push_back(k);
@@ -107,18 +129,13 @@ ImageEvidence ReadImages(const SpatialDatabase& db, const std::vector<std::vecto
   auto worker = [&] {
     for (std::size_t w; (w = next++) < work.size();) {
       const std::size_t k = work[w];
-      Result<GrayImage> image = LoadGrayImage(db.ImagePath(k));
-      if (!image) {
+      // Each keyframe writes its own entries of out; the counts are under the lock.
+      const Status read = ReadOneImage(db, k, expected[k], views_test, o, out);
+      {
         std::lock_guard<std::mutex> lock(mutex);
-        if (out.error.empty()) out.error = image.error().message;
-        continue;
+        if (!read) out.errors[k] = read.error().message;
+        ++(read ? out.read : out.failed);
       }
-      if (static_cast<int>(expected[k].size()) >= o.min_windows) {
-        const std::vector<DetectedWindow> found = DetectWindows(*image, o.detector);
-        out.detected[k] = static_cast<int>(found.size());
-        for (const Quad& outline : expected[k]) out.agreeing[k] += Matches(found, outline, o);
-      }
-      if (views_test) out.half[k] = view_consistency::HalfResolution(*image);
       const int d = ++done;
       if (o.progress) {
         std::lock_guard<std::mutex> lock(mutex);
@@ -349,10 +366,12 @@ KeyframeCheckReport CheckKeyframes(const SpatialDatabase& db, const KeyframeChec
   const PointCounts points = CountPointsOnModel(db, index_of, o.point_distance_m);
   const bool views_test = !o.trusted_keyframes.empty();
   ImageEvidence images = ReadImages(db, expected, views_test, o);
-  if (!images.error.empty()) {
-    r.error = images.error;
+  if (images.failed > 0 && images.read == 0) {  // nothing to check against: the folder is wrong
+    r.error = *std::find_if(images.errors.begin(), images.errors.end(),
+                            [](const std::string& e) { return !e.empty(); });
     return r;
   }
+  r.unreadable_images = images.failed;
   const PairVerdicts pairs = JudgePairs(db, images.half, n, views_test, o, r);
   if (n >= 2) r.median_step_m = MedianStep(db, n);
   const Runs runs = views_test ? JudgeRuns(db, index_of, pairs, r.median_step_m, o)
@@ -385,6 +404,9 @@ KeyframeCheckReport CheckKeyframes(const SpatialDatabase& db, const KeyframeChec
       c.reason = runs.reason[runs.run_of[k]];
     } else {
       JudgeEvidence(images.detected[k], o, c);
+      // Its points alone decided (the window and views tests need the image): say why.
+      if (!images.errors[k].empty())
+        c.reason = "its image could not be read (" + images.errors[k] + "); " + c.reason;
     }
     (c.state == "agrees" ? r.agrees : c.state == "excluded" ? r.excluded : r.undecided)++;
     r.keyframes.push_back(std::move(c));

@@ -2,7 +2,34 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include "plumbline/util/files.hpp"
+
 namespace plumbline::texture_detail {
+namespace {
+
+// The image file decoded to BGR 8-bit. Errors name the file: missing, empty, a JPEG cut short
+// (libjpeg would decode it with a warning and grey rows, as LoadGrayImage also refuses), or not an
+// image.
+Result<cv::Mat> DecodeColour(const std::filesystem::path& path) {
+  auto bytes = ReadFileBytes(path);
+  if (!bytes) return bytes.error();
+  const std::string& b = *bytes;
+  if (b.empty()) return Error{path.string() + ": empty file, expected an image"};
+  if (b.size() >= 2 && static_cast<unsigned char>(b[0]) == 0xFF &&
+      static_cast<unsigned char>(b[1]) == 0xD8) {
+    size_t end = b.size();
+    while (end > 2 && (b[end - 1] == '\0' || b[end - 1] == '\n')) --end;  // tolerated padding
+    if (end < 4 || static_cast<unsigned char>(b[end - 2]) != 0xFF ||
+        static_cast<unsigned char>(b[end - 1]) != 0xD9)
+      return Error{path.string() + ": truncated JPEG (no end-of-image marker)"};
+  }
+  const cv::Mat raw(1, static_cast<int>(b.size()), CV_8UC1, const_cast<char*>(b.data()));
+  cv::Mat image = cv::imdecode(raw, cv::IMREAD_COLOR);
+  if (image.empty()) return Error{path.string() + ": not a readable image (corrupt or truncated?)"};
+  return image;
+}
+
+}  // namespace
 
 Result<std::shared_ptr<const cv::Mat>> KeyframeImageCache::Get(int keyframe) {
   {
@@ -14,8 +41,9 @@ Result<std::shared_ptr<const cv::Mat>> KeyframeImageCache::Get(int keyframe) {
   }
   // Decode outside the lock so that threads decode different keyframes at once.
   const std::filesystem::path path = db_.ImagePath(keyframe);
-  cv::Mat image = cv::imread(path.string(), cv::IMREAD_COLOR);
-  if (image.empty()) return Error{path.string() + ": missing or not a readable image"};
+  auto decoded = DecodeColour(path);
+  if (!decoded) return decoded.error();
+  cv::Mat image = std::move(*decoded);
   const Camera& camera = db_.CameraOf(keyframe);
   if (image.cols != camera.width || image.rows != camera.height)
     return Error{path.string() + ": image is " + std::to_string(image.cols) + "x" +

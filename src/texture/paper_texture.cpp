@@ -18,6 +18,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/stitching.hpp>
 
+#include "mosaic_check.hpp"
 #include "plane_texture.hpp"
 #include "plumbline/cad/visibility.hpp"
 #include "plumbline/geometry/image_projector.hpp"
@@ -61,6 +62,13 @@ cv::Mat CameraMatrix(const Camera& c) {
   return (cv::Mat_<double>(3, 3) << c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1);
 }
 
+// A stitched mosaic, and its width and height as predicted before compositing.
+struct Mosaic {
+  cv::Mat pano;
+  Eigen::Vector2d stitcher_px = Eigen::Vector2d::Zero();  // by the stitcher's transforms
+  Eigen::Vector2d poses_px = Eigen::Vector2d::Zero();     // by the registered poses
+};
+
 // The plane's keyframes (capture order) that see enough of it to stitch.
 std::vector<int> SeeingKeyframes(const SpatialDatabase& db, const TexturePlane& plane,
                                  const TextureOptions& options) {
@@ -87,12 +95,92 @@ Result<std::vector<cv::Mat>> UndistortedImages(const SpatialDatabase& db,
   return undistorted;
 }
 
+// The mosaic's width and height the registered poses predict, in the first keyframe's undistorted
+// pixels times compose_scale: a grid of each keyframe's pixels through its pose onto the plane
+// (kept within the rectangle grown by its larger side: rays past the facade's horizon have no
+// place on it) and into the first keyframe.
+Eigen::Vector2d PosesMosaicExtent(const SpatialDatabase& db, const TexturePlane& plane,
+                                  const std::vector<int>& keyframes, double compose_scale) {
+  const Eigen::Vector3d n = plane.outward_normal, plane_point = plane.cad_from_plane.translation;
+  const Rigid3d plane_from_cad = plane.cad_from_plane.inverse();
+  const double grow = std::max(plane.width_m, plane.height_m);
+  const auto& first = db.Geometry(keyframes.front());
+  const Camera& first_cam = db.CameraOf(keyframes.front());
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(INFINITY), hi = -lo;
+  constexpr int kSide = 9;
+  for (int k : keyframes) {
+    const Camera& cam = db.CameraOf(k);
+    const auto& g = db.Geometry(k);
+    for (int a = 0; a < kSide; ++a)
+      for (int b = 0; b < kSide; ++b) {
+        const double x = cam.width * a / (kSide - 1.0), y = cam.height * b / (kSide - 1.0);
+        const Eigen::Vector3d ray_in_cad =
+            g.R.transpose() * Eigen::Vector3d((x - cam.cx) / cam.fx, (y - cam.cy) / cam.fy, 1);
+        const double denom = n.dot(ray_in_cad), t = n.dot(plane_point - g.centre) / denom;
+        if (std::abs(denom) < 1e-9 || !(t > 0)) continue;
+        const Eigen::Vector3d p_in_cad = g.centre + t * ray_in_cad;
+        const Eigen::Vector3d p_in_plane = plane_from_cad * p_in_cad;
+        if (p_in_plane.x() < -grow || p_in_plane.y() < -grow ||
+            p_in_plane.x() > plane.width_m + grow || p_in_plane.y() > plane.height_m + grow)
+          continue;
+        const Eigen::Vector3d p_in_first = first.R * p_in_cad + first.t;
+        if (!(p_in_first.z() > 0)) continue;
+        const Eigen::Vector2d px(first_cam.fx * p_in_first.x() / p_in_first.z() + first_cam.cx,
+                                 first_cam.fy * p_in_first.y() / p_in_first.z() + first_cam.cy);
+        lo = lo.cwiseMin(px), hi = hi.cwiseMax(px);
+      }
+  }
+  if (!(hi.x() >= lo.x())) return Eigen::Vector2d::Zero();
+  return compose_scale * (hi - lo);
+}
+
+// cv::Stitcher's scale for an image of `area` pixels at `megapix` (negative: full size).
+double StitcherScale(double megapix, double area) {
+  return megapix < 0 ? 1.0 : std::min(1.0, std::sqrt(megapix * 1e6 / area));
+}
+
+// After estimateTransform: the stitcher's transforms of its kept images against the mosaic the
+// registered poses predict for the plane (mosaic_check.hpp); nullopt when plausible, else why not.
+std::optional<std::string> CheckTransforms(const SpatialDatabase& db, const TexturePlane& plane,
+                                           const std::vector<int>& chosen,
+                                           const std::vector<cv::Mat>& undistorted,
+                                           const cv::Stitcher& stitcher, Mosaic* out) {
+  const std::vector<int> kept = stitcher.component();
+  const std::vector<cv::detail::CameraParams> cameras = stitcher.cameras();
+  if (kept.empty() || kept.size() != cameras.size())
+    return std::string("cv::Stitcher kept no keyframe");
+  const double area = undistorted[kept[0]].size().area();
+  const double work_scale = StitcherScale(stitcher.registrationResol(), area);
+  const double compose_scale = StitcherScale(stitcher.compositingResol(), area);
+  std::vector<StitchedImage> images;
+  std::vector<int> kept_keyframes;
+  for (size_t i = 0; i < kept.size(); ++i) {
+    StitchedImage image;
+    cv::Mat affine;
+    cameras[i].R.convertTo(affine, CV_64F);
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) image.affine(r, c) = affine.at<double>(r, c);
+    image.size_px =
+        work_scale * Eigen::Vector2d(undistorted[kept[i]].cols, undistorted[kept[i]].rows);
+    images.push_back(image);
+    kept_keyframes.push_back(chosen[kept[i]]);
+  }
+  out->stitcher_px = StitcherMosaicExtent(images, compose_scale / work_scale);
+  out->poses_px = PosesMosaicExtent(db, plane, kept_keyframes, compose_scale);
+  if (auto why = CheckMosaicTransforms(images, compose_scale / work_scale, out->poses_px))
+    return "cv::Stitcher's mosaic refused: " + *why;
+  return std::nullopt;
+}
+
 // The mosaic of the undistorted keyframes (one keyframe is its own mosaic); nullopt when stitched,
-// else why the stitcher failed.
-std::optional<std::string> StitchMosaic(const std::vector<cv::Mat>& undistorted,
-                                        const TextureOptions& options, cv::Mat* pano) {
+// else why the stitcher failed or its mosaic was refused. stitch() split into its two steps, so
+// that implausible transforms are refused before compositing.
+std::optional<std::string> StitchMosaic(const SpatialDatabase& db, const TexturePlane& plane,
+                                        const std::vector<int>& chosen,
+                                        const std::vector<cv::Mat>& undistorted,
+                                        const TextureOptions& options, Mosaic* out) {
   if (undistorted.size() == 1) {
-    *pano = undistorted[0];
+    out->pano = undistorted[0];
     return std::nullopt;
   }
   try {
@@ -102,14 +190,18 @@ std::optional<std::string> StitchMosaic(const std::vector<cv::Mat>& undistorted,
     stitcher->setPanoConfidenceThresh(options.paper_confidence);
     if (options.paper_compose_megapix > 0)
       stitcher->setCompositingResol(options.paper_compose_megapix);
-    const cv::Stitcher::Status status = stitcher->stitch(undistorted, *pano);
+    cv::Stitcher::Status status = stitcher->estimateTransform(undistorted);
+    if (status == cv::Stitcher::OK) {
+      if (auto why = CheckTransforms(db, plane, chosen, undistorted, *stitcher, out)) return why;
+      status = stitcher->composePanorama(out->pano);
+    }
     if (status != cv::Stitcher::OK)
       return std::string("cv::Stitcher failed on ") + std::to_string(undistorted.size()) +
              " keyframes: " + StitcherStatusName(status);
   } catch (const cv::Exception& e) {
     return std::string("cv::Stitcher threw: ") + e.what();
   }
-  return std::nullopt;
+  return CheckPanoramaSize(out->pano.cols, out->pano.rows);
 }
 
 // The texel coordinates of keyframe pixel px (undistorted): its ray from the registered pose to
@@ -224,8 +316,14 @@ Result<PlaneTexture> PaperTexture(const SpatialDatabase& db, const TexturePlane&
 
   auto undistorted = UndistortedImages(db, chosen, images);
   if (!undistorted) return undistorted.error();
-  cv::Mat pano;
-  if (auto why = StitchMosaic(*undistorted, options, &pano)) return fail(*why);
+  Mosaic mosaic;
+  const std::optional<std::string> refused =
+      StitchMosaic(db, plane, chosen, *undistorted, options, &mosaic);
+  out.report.mosaic_stitcher_px = mosaic.stitcher_px;
+  out.report.mosaic_poses_px = mosaic.poses_px;
+  if (refused) return fail(*refused);
+  const cv::Mat& pano = mosaic.pano;
+  out.report.mosaic_px = Eigen::Vector2d(pano.cols, pano.rows);
 
   const MosaicMatches matches = MatchMosaicToPlane(db, plane, chosen, *undistorted, pano, texel);
   const std::vector<cv::Point2f>& from_pano = matches.from_pano;

@@ -55,62 +55,118 @@ bool Cancelled(const TextureOptions& options, TextureReport& r) {
   return true;
 }
 
-// One texture per plane by the chosen method, timed, its report appended to r.planes.
+// One plane's texture by the chosen method (the paper's with its seen texels counted); what it
+// throws (cv::Exception is a std::exception) comes back as an Error, so that one plane cannot end
+// the run.
+Result<PlaneTexture> TextureOnePlane(const SpatialDatabase& db, const TexturePlane& plane,
+                                     const TextureOptions& options, KeyframeImageCache& images,
+                                     const texture_detail::ViewCorrections* corrected) {
+  try {
+    if (options.method == TextureMethod::kOrtho)
+      return texture_detail::OrthoTexture(db, plane, options, images, corrected);
+    auto texture = texture_detail::PaperTexture(db, plane, options, images);
+    if (texture)
+      texture_detail::CountSeenTexels(db, plane, options, texture->mask, 4,
+                                      &texture->report.seen_texels,
+                                      &texture->report.textured_texels);
+    return texture;
+  } catch (const std::exception& e) {
+    return Error{std::string("threw: ") + e.what()};
+  }
+}
+
+// A plane whose texturing failed: grey, nothing textured, ok = false with the plane and why.
+PlaneTexture RefusedPlane(const SpatialDatabase& db, const TexturePlane& plane,
+                          const TextureOptions& options, const std::string& why) {
+  PlaneTexture t;
+  PlaneTextureReport& report = t.report;
+  report.plane = plane.plane;
+  report.name = plane.ChartName();
+  report.width_px = texture_detail::TexelsAlong(plane.width_m, options.texel_size_m);
+  report.height_px = texture_detail::TexelsAlong(plane.height_m, options.texel_size_m);
+  report.texels = static_cast<std::int64_t>(report.width_px) * report.height_px;
+  report.candidate_views = static_cast<int>(plane.keyframes.size());
+  report.ok = false;
+  report.message = report.name + " refused: " + why;
+  t.bgr = cv::Mat(report.height_px, report.width_px, CV_8UC3, cv::Scalar::all(128));
+  t.mask = cv::Mat(report.height_px, report.width_px, CV_8U, cv::Scalar(0));
+  try {  // its seen texels count against the coverage
+    texture_detail::CountSeenTexels(db, plane, options, t.mask, 4, &report.seen_texels,
+                                    &report.textured_texels);
+  } catch (const std::exception&) {
+    report.seen_texels = report.textured_texels = 0;
+  }
+  return t;
+}
+
+// One texture per plane by the chosen method, timed, its report appended to r.planes. A plane
+// whose texturing fails is refused (RefusedPlane) and the others still textured; errors:
+// cancelled, or every plane refused (nothing at all textured).
 Status TextureEachPlane(const SpatialDatabase& db, const std::vector<TexturePlane>& planes,
                         const TextureOptions& options, KeyframeImageCache& images,
                         const texture_detail::ViewCorrections* corrected, TextureReport& r,
                         std::vector<PlaneTexture>* textures) {
   const char* stage = options.method == TextureMethod::kOrtho ? "ortho" : "stitch";
+  size_t refused = 0;
+  std::string first_refusal;
   for (size_t p = 0; p < planes.size(); ++p) {
     Progress(options, stage, static_cast<int>(p), static_cast<int>(planes.size()));
     if (Cancelled(options, r)) return Error{r.message};
     const auto plane_start = Clock::now();
     const TexturePlane& plane = planes[p];
-    auto texture = options.method == TextureMethod::kOrtho
-                       ? texture_detail::OrthoTexture(db, plane, options, images, corrected)
-                       : texture_detail::PaperTexture(db, plane, options, images);
-    if (!texture) {
+    auto texture = TextureOnePlane(db, plane, options, images, corrected);
+    if (!texture && texture.error().message == texture_detail::kCancelledMessage) {
       r.message = texture.error().message;
       return texture.error();
     }
-    if (options.method == TextureMethod::kPaper)
-      texture_detail::CountSeenTexels(db, plane, options, texture->mask, 4,
-                                      &texture->report.seen_texels,
-                                      &texture->report.textured_texels);
+    if (!texture) {
+      texture = RefusedPlane(db, plane, options, texture.error().message);
+      if (refused++ == 0) first_refusal = texture->report.message;
+    }
     texture->report.seconds = std::chrono::duration<double>(Clock::now() - plane_start).count();
     r.planes.push_back(texture->report);
     textures->push_back(std::move(*texture));
   }
   Progress(options, stage, static_cast<int>(planes.size()), static_cast<int>(planes.size()));
+  if (!planes.empty() && refused == planes.size()) {
+    r.message = "no plane could be textured (" + std::to_string(refused) + " refused), e.g. " +
+                first_refusal;
+    return Error{r.message};
+  }
   return Ok{};
 }
 
 // The window openings found in the walls' finished textures, each with its host plane's index.
+// Refused planes (grey) are not searched; a plane whose search throws is named in
+// r.window_messages and the others searched.
 std::vector<std::pair<size_t, texture_detail::WindowOpening>> FindOpenings(
     const SpatialDatabase& db, const std::vector<TexturePlane>& planes,
     const std::vector<PlaneTexture>& textures, const TextureOptions& options, TextureReport& r) {
   std::vector<std::pair<size_t, texture_detail::WindowOpening>> openings;
-  for (size_t p = 0; p < planes.size(); ++p)
-    if (planes[p].plane >= 0)
+  for (size_t p = 0; p < planes.size(); ++p) {
+    if (planes[p].plane < 0 || !textures[p].report.ok) continue;
+    try {
       for (auto& o : texture_detail::FindWindowOpenings(db.cad(), planes[p], textures[p].bgr,
                                                         textures[p].mask, options,
                                                         &r.windows_considered, &r.window_messages))
         openings.emplace_back(p, std::move(o));
+    } catch (const std::exception& e) {
+      r.window_messages.push_back(planes[p].ChartName() + ": window search threw: " + e.what());
+    }
+  }
   return openings;
 }
 
 // An opening's charts textured in order; stops after the glass (the first) when nothing shows it.
+// Errors: an unreadable image or an exception (the caller leaves this opening closed); cancelled.
 Status TextureOpeningCharts(const SpatialDatabase& db, const std::vector<TexturePlane>& charts,
                             const TextureOptions& options, KeyframeImageCache& images,
-                            const texture_detail::ViewCorrections* corrected, TextureReport& r,
+                            const texture_detail::ViewCorrections* corrected,
                             std::vector<PlaneTexture>* charts_textured) {
   for (const TexturePlane& chart : charts) {
     const auto chart_start = Clock::now();
-    auto texture = texture_detail::OrthoTexture(db, chart, options, images, corrected);
-    if (!texture) {
-      r.message = texture.error().message;
-      return texture.error();
-    }
+    auto texture = TextureOnePlane(db, chart, options, images, corrected);
+    if (!texture) return texture.error();
     texture->report.seconds = std::chrono::duration<double>(Clock::now() - chart_start).count();
     charts_textured->push_back(std::move(*texture));
     if (charts_textured->size() == 1 && (*charts_textured)[0].report.textured_texels == 0)
@@ -137,10 +193,16 @@ Status OpenWindows(const SpatialDatabase& db, const TextureOptions& options,
     std::vector<TexturePlane> charts = texture_detail::OpeningCharts(
         db, (*planes)[host], o, r.windows_opened, options.region.frustum_samples_per_side);
     std::vector<PlaneTexture> charts_textured;
-    if (Status s =
-            TextureOpeningCharts(db, charts, options, images, corrected, r, &charts_textured);
-        !s)
-      return s.error();
+    if (Status s = TextureOpeningCharts(db, charts, options, images, corrected, &charts_textured);
+        !s) {
+      if (s.error().message == texture_detail::kCancelledMessage) {
+        r.message = s.error().message;
+        return s.error();
+      }
+      r.window_messages.push_back((element.empty() ? "(unnamed window)" : element) +
+                                  ": refused, left closed: " + s.error().message);
+      continue;
+    }
     if (charts_textured.empty() || charts_textured[0].report.textured_texels == 0) {
       r.window_messages.push_back((element.empty() ? "(unnamed window)" : element) +
                                   ": no keyframe sees its glass through the opening");

@@ -273,15 +273,13 @@ int ChunkCount(const std::vector<Job>& jobs) {
 }
 
 // Every job measured (nullopt where it gave no measurement), kChunk jobs at a time between
-// progress reports and cancellation checks. Errors: an unreadable image; cancelled.
-Result<std::vector<std::optional<Measurement>>> MeasurePass(const std::vector<Job>& jobs,
-                                                            const MeasureInputs& in,
-                                                            const TextureOptions& options,
-                                                            KeyframeImageCache& images, int pass,
-                                                            int passes) {
+// progress reports and cancellation checks. A job whose image cannot be read gives no
+// measurement, and the error (naming the file) is added to *unreadable once. Errors: cancelled.
+Result<std::vector<std::optional<Measurement>>> MeasurePass(
+    const std::vector<Job>& jobs, const MeasureInputs& in, const TextureOptions& options,
+    KeyframeImageCache& images, int pass, int passes, std::vector<std::string>* unreadable) {
   const int chunks = ChunkCount(jobs);
   std::vector<std::optional<Measurement>> measured(jobs.size());
-  std::string load_error;
   std::mutex load_mutex;
   for (int chunk = 0; chunk < chunks; ++chunk) {
     ReportProgress(options, pass * chunks + chunk, passes * chunks);
@@ -293,14 +291,16 @@ Result<std::vector<std::optional<Measurement>>> MeasurePass(const std::vector<Jo
       auto image_u = images.Get(job.u);
       auto image_v = images.Get(job.v);
       if (!image_u || !image_v) {
+        const std::string why = (!image_u ? image_u : image_v).error().message;
         std::lock_guard<std::mutex> lock(load_mutex);
-        load_error = (!image_u ? image_u : image_v).error().message;
+        if (std::find(unreadable->begin(), unreadable->end(), why) == unreadable->end())
+          unreadable->push_back(why);
         return;
       }
       measured[first + i] = MeasureJob(**image_u, **image_v, job, in);
     });
-    if (!load_error.empty()) return Error{load_error};
   }
+  std::sort(unreadable->begin(), unreadable->end());  // the threads' order is not the files'
   return measured;
 }
 
@@ -412,7 +412,7 @@ Result<ViewCorrections> AlignViews(const SpatialDatabase& db,
   for (int pass = 0; pass < passes; ++pass) {
     // Measure, with the corrections of the previous pass applied; then solve.
     const MeasureInputs inputs{scene, views, frames, corrections, geometry};
-    auto measured = MeasurePass(jobs, inputs, options, images, pass, passes);
+    auto measured = MeasurePass(jobs, inputs, options, images, pass, passes, &r.unreadable_images);
     if (!measured) return measured.error();
     std::vector<Measurement> all;
     for (auto& m : *measured)

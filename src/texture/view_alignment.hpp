@@ -42,7 +42,8 @@ struct ViewCorrections {
 
 // Estimates the corrections from the planes with plane >= 0 and at least
 // options.align_min_plane_area_m2 of rectangle. Fills *report (ran, counts, statistics, seconds).
-// Errors: an unreadable keyframe image; "texturing cancelled" when options.cancelled says so.
+// A keyframe image that cannot be read leaves its pairs out (report->unreadable_images names it).
+// Errors: "texturing cancelled" when options.cancelled says so.
 Result<ViewCorrections> AlignViews(const SpatialDatabase& db,
                                    const std::vector<TexturePlane>& planes,
                                    const TextureOptions& options, KeyframeImageCache& images,

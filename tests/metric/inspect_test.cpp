@@ -7,8 +7,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -102,6 +106,94 @@ TEST(Inspect, WritesTheContractJsonAndCsv) {
   int lines = 0;
   for (std::string line; std::getline(csv, line);) ++lines;
   EXPECT_EQ(lines, static_cast<int>(c.report.windows.size()) + 1);
+}
+
+// The site's keyframe images copied into a temporary folder, keyframe `damaged`'s cut to half its
+// bytes (a copy that stopped half-way), and a database reading them there; removed with it.
+struct DamagedImages {
+  std::filesystem::path dir, damaged;
+  std::unique_ptr<SpatialDatabase> db;
+  ~DamagedImages() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+};
+std::unique_ptr<DamagedImages> WithDamagedImage(const SpatialDatabase& db, std::size_t damaged) {
+  namespace fs = std::filesystem;
+  auto out = std::make_unique<DamagedImages>();
+  out->dir =
+      fs::temp_directory_path() / ("plumbline-inspect-damaged-" + std::to_string(::getpid()));
+  fs::remove_all(out->dir);
+  fs::create_directories(out->dir);
+  ProjectData p = db.project();
+  for (std::size_t k = 0; k < p.map.keyframes.size(); ++k)
+    fs::copy_file(db.ImagePath(k), out->dir / p.map.keyframes[k].image);
+  out->damaged = out->dir / p.map.keyframes[damaged].image;
+  fs::resize_file(out->damaged, fs::file_size(out->damaged) / 2);
+  p.images_dir = out->dir.string();
+  auto opened = SpatialDatabase::FromData(std::move(p), db.cad());
+  EXPECT_TRUE(opened.ok()) << opened.error().message;
+  out->db = std::move(*opened);
+  return out;
+}
+
+// Measured on the tiny site: 4 windows measured from the intact images; the first one's best view
+// is only its own (its neighbours' best views are others), so 1 fails and 3 are measured as before.
+constexpr int kFailedWindows = 1;
+
+TEST(Inspect, AWindowWhoseImageIsTruncatedFailsAndTheOthersAreMeasuredAsBefore) {
+  auto s = testing::RegisterSite(TINY_SITE, /*fit_planes=*/true);
+  const InspectionReport intact = InspectWindows(*s->db);
+  ASSERT_TRUE(intact.ok) << intact.error;
+  // The first measured window's best view, cut short.
+  const auto& keyframes = s->db->project().map.keyframes;
+  const auto first = std::find_if(intact.windows.begin(), intact.windows.end(),
+                                  [](const WindowInspection& w) { return w.measured; });
+  ASSERT_NE(first, intact.windows.end());
+  const auto k = std::find_if(keyframes.begin(), keyframes.end(),
+                              [&](const Keyframe& f) { return f.id == first->keyframe; });
+  const auto copy = WithDamagedImage(*s->db, static_cast<std::size_t>(k - keyframes.begin()));
+  const InspectionReport r = InspectWindows(*copy->db);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.windows.size(), intact.windows.size());
+  int failed = 0;
+  for (std::size_t i = 0; i < r.windows.size(); ++i) {
+    const WindowInspection &w = r.windows[i], &b = intact.windows[i];
+    EXPECT_EQ(w.element, b.element);
+    EXPECT_EQ(w.design_width_m, b.design_width_m);
+    const bool used_it = std::count(b.keyframes.begin(), b.keyframes.end(), first->keyframe) > 0;
+    if (w.reason.rfind("failed: ", 0) == 0) {
+      ++failed;
+      EXPECT_EQ(w.reason,
+                "failed: " + copy->damaged.string() + ": truncated JPEG (no end-of-image marker)");
+      EXPECT_FALSE(w.measured);
+      EXPECT_FALSE(w.flagged);
+      continue;
+    }
+    // A window measured in the damaged view fails; any other comes out as from intact images.
+    EXPECT_FALSE(used_it) << w.element;
+    EXPECT_EQ(w.measured, b.measured) << w.element;
+    EXPECT_EQ(w.keyframes, b.keyframes) << w.element;
+    EXPECT_EQ(w.measured_width_m, b.measured_width_m) << w.element;
+    EXPECT_EQ(w.measured_height_m, b.measured_height_m) << w.element;
+    EXPECT_EQ(w.flagged, b.flagged) << w.element;
+  }
+  EXPECT_EQ(failed, kFailedWindows);
+  EXPECT_EQ(intact.measured, 4);
+  EXPECT_EQ(r.measured, intact.measured - kFailedWindows);
+}
+
+TEST(Inspect, NoReadableImageFailsTheInspection) {
+  auto s = testing::RegisterSite(TINY_SITE, /*fit_planes=*/true);
+  ProjectData p = s->db->project();
+  p.images_dir = (std::filesystem::temp_directory_path() / "plumbline-no-such-images").string();
+  auto db = SpatialDatabase::FromData(std::move(p), s->db->cad());
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  const InspectionReport r = InspectWindows(**db);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("no window could be inspected ("), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find("plumbline-no-such-images/kf_"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find(": file not found"), std::string::npos) << r.error;
 }
 
 TEST(Inspect, PaperSite) {

@@ -7,7 +7,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <set>
+
+#include <unistd.h>
 
 #include "../common/registered_site.hpp"
 #include "plumbline/metric/keyframe_relocalise.hpp"
@@ -112,6 +115,85 @@ TEST(KeyframeCheck, KeyframesOfAGluedFacadeAreExcludedAndLeaveTheQueries) {
                                before.keyframe_cam_from_cad[k].rotation),
               1.0);
   }
+}
+
+// The site's keyframe images copied into a temporary folder, keyframe `damaged`'s cut to half its
+// bytes (a copy that stopped half-way), and a database reading them there; removed with it.
+struct DamagedImages {
+  std::filesystem::path dir, damaged;
+  std::unique_ptr<SpatialDatabase> db;
+  ~DamagedImages() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir, ec);
+  }
+};
+std::unique_ptr<DamagedImages> WithDamagedImage(const SpatialDatabase& db, std::size_t damaged) {
+  namespace fs = std::filesystem;
+  auto out = std::make_unique<DamagedImages>();
+  out->dir = fs::temp_directory_path() / ("plumbline-check-damaged-" + std::to_string(::getpid()));
+  fs::remove_all(out->dir);
+  fs::create_directories(out->dir);
+  ProjectData p = db.project();
+  for (std::size_t k = 0; k < p.map.keyframes.size(); ++k)
+    fs::copy_file(db.ImagePath(k), out->dir / p.map.keyframes[k].image);
+  out->damaged = out->dir / p.map.keyframes[damaged].image;
+  fs::resize_file(out->damaged, fs::file_size(out->damaged) / 2);
+  p.images_dir = out->dir.string();
+  auto opened = SpatialDatabase::FromData(std::move(p), db.cad());
+  EXPECT_TRUE(opened.ok()) << opened.error().message;
+  out->db = std::move(*opened);
+  return out;
+}
+
+TEST(KeyframeCheck, AKeyframeWhoseImageIsTruncatedIsJudgedByItsPointsAndTheOthersAsBefore) {
+  auto s = testing::RegisterSite(TINY_SITE);
+  const KeyframeCheckReport intact = CheckKeyframes(*s->db);
+  ASSERT_TRUE(intact.error.empty()) << intact.error;
+  // The first keyframe whose window test decided: its image is read.
+  std::size_t k = 0;
+  while (k < intact.keyframes.size() && intact.keyframes[k].windows_expected < 2) ++k;
+  ASSERT_LT(k, intact.keyframes.size());
+  ASSERT_GT(intact.keyframes[k].windows_agreeing, 0);
+  const auto copy = WithDamagedImage(*s->db, k);
+  const KeyframeCheckReport r = CheckKeyframes(*copy->db);
+  ASSERT_TRUE(r.error.empty()) << r.error;
+  EXPECT_EQ(r.unreadable_images, 1);
+  ASSERT_EQ(r.keyframes.size(), intact.keyframes.size());
+  for (std::size_t j = 0; j < r.keyframes.size(); ++j) {
+    const KeyframeCheck &c = r.keyframes[j], &b = intact.keyframes[j];
+    if (j != k) {
+      EXPECT_EQ(c.state, b.state) << j;
+      EXPECT_EQ(c.reason, b.reason) << j;
+      EXPECT_EQ(c.windows_agreeing, b.windows_agreeing) << j;
+      continue;
+    }
+    // Its windows are not seen in an image, its points still lie on the model: it agrees by them.
+    EXPECT_EQ(c.windows_agreeing, 0);
+    EXPECT_EQ(c.points, b.points);
+    EXPECT_EQ(c.state, "agrees");
+    EXPECT_EQ(c.reason.rfind("its image could not be read (" + copy->damaged.string() +
+                                 ": truncated JPEG (no end-of-image marker)); ",
+                             0),
+              0u)
+        << c.reason;
+    EXPECT_NE(c.reason.find(" of its " + std::to_string(b.points) + " map points on the model"),
+              std::string::npos)
+        << c.reason;
+  }
+  EXPECT_EQ(r.agrees, intact.agrees);
+  EXPECT_EQ(r.excluded, 0);
+}
+
+TEST(KeyframeCheck, NoReadableImageFailsTheCheck) {
+  auto s = testing::RegisterSite(TINY_SITE);
+  ProjectData p = s->db->project();
+  p.images_dir = (std::filesystem::temp_directory_path() / "plumbline-no-such-images").string();
+  auto db = SpatialDatabase::FromData(std::move(p), s->db->cad());
+  ASSERT_TRUE(db.ok()) << db.error().message;
+  const KeyframeCheckReport r = CheckKeyframes(**db);
+  EXPECT_TRUE(r.keyframes.empty());
+  EXPECT_NE(r.error.find("plumbline-no-such-images/kf_"), std::string::npos) << r.error;
+  EXPECT_NE(r.error.find(": file not found"), std::string::npos) << r.error;
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ struct InspectOptions {
 struct WindowInspection {
   std::string element, guid;
   bool measured = false;
-  std::string reason;          // why not measured
+  std::string reason;          // why not measured ("failed: ..." when its inspection failed)
   std::int64_t keyframe = -1;  // the best view measured
   std::string image;
   std::vector<std::int64_t> keyframes;  // every view measured
@@ -65,7 +65,11 @@ struct InspectionReport {
   double mean_deviation_width_m = 0, mean_deviation_height_m = 0;  // over the measured windows
 };
 
-// Fails only when the model has no window element or a keyframe image cannot be read.
+// One window failing does not fail the inspection: a window whose image cannot be read (or whose
+// measurement throws) is listed as not measured, its reason "failed: " and the error naming the
+// file, and the other windows are measured. Fails (ok false, error) only on invalid options, a
+// model without window elements, or windows failing and none measured (nothing at all inspected:
+// the images folder is wrong, say).
 InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions& options = {});
 
 // Against ground truth (a synthetic site): which windows the true poses show whole, their

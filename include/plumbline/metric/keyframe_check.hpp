@@ -69,7 +69,11 @@ struct KeyframeCheckReport {
   std::vector<int> run;      // per keyframe, its run of the flight (views test)
   std::vector<int>
       trusted_agreements;  // per keyframe, agreeing pairs with trusted runs but its own
-  std::string error;       // an image that could not be read; keyframes is then empty
+  // Keyframes whose image could not be read: each is judged by its map points alone (the window
+  // and views tests need the image), its reason naming the file; the others are checked as usual.
+  int unreadable_images = 0;
+  // Options out of range, or no image could be read at all; keyframes is then empty.
+  std::string error;
 };
 
 // Checks every keyframe of `db` (registered); reads every keyframe's image.

@@ -122,9 +122,17 @@ struct PlaneTextureReport {
   std::int64_t texels = 0;
   std::int64_t seen_texels = 0;      // seen unoccluded by at least one candidate keyframe
   std::int64_t textured_texels = 0;  // that received colour
+  // False when the plane got no texture: the method could not texture it (the stitcher's
+  // status, a refused mosaic), or texturing it failed (an unreadable keyframe image, an exception)
+  // and the plane was refused, the others still textured; message says why.
   bool ok = true;
   std::string message;  // why a plane got no texture (the stitcher's status, ...)
   double seconds = 0;
+  // Paper method: the mosaic's width and height in pixels, composed, and as predicted before
+  // compositing by the stitcher's transforms and by the registered poses (0 where not reached).
+  Eigen::Vector2d mosaic_px = Eigen::Vector2d::Zero();
+  Eigen::Vector2d mosaic_stitcher_px = Eigen::Vector2d::Zero();
+  Eigen::Vector2d mosaic_poses_px = Eigen::Vector2d::Zero();
 };
 
 // The photometric view alignment's outcome (TextureOptions::align_views).
@@ -145,6 +153,9 @@ struct ViewAlignmentReport {
            roll_px = 0;  // similarity part (align_similarity): px at unit normalised radius
   };
   std::vector<View> views;  // the aligned keyframes
+  // Keyframe images that could not be read (the error, naming the file): their pairs were left
+  // out of the alignment.
+  std::vector<std::string> unreadable_images;
 };
 
 struct TextureReport {
@@ -192,9 +203,13 @@ struct ChartMesh {
 };
 ChartMesh MeshOf(const TexturedPlane& plane);
 
-// Textures the region. Errors are the region's (FindTexturePlanes) and unreadable keyframe images;
-// a plane the method cannot texture (the stitcher fails) is reported in report->planes and left
-// untextured (grey) in the model.
+// Textures the region. One plane (or window opening) failing does not fail the run: a plane the
+// method cannot texture (the stitcher fails, its mosaic is implausible) and a plane whose
+// texturing fails (an unreadable keyframe image, an exception) are reported in report->planes
+// (ok = false, the plane and the reason in message) and left untextured (grey) in the model; a
+// window opening that fails stays closed (report->window_messages). Errors, which fail the run:
+// invalid options, the region's (FindTexturePlanes), cancellation, and every plane's texturing
+// failing (nothing at all textured: the images folder is missing, say).
 Result<TexturedModel> TextureRegion(const SpatialDatabase& db, const TextureOptions& options = {},
                                     TextureReport* report = nullptr);
 
