@@ -34,6 +34,8 @@ demo: build
 # $(FUZZ_BUILD)/fuzz-report.md. Findings are fixed and their inputs added to tests/fuzz/corpus.
 FUZZ_BUILD ?= build-fuzz
 FUZZ_SECONDS ?= 60
+# FUZZ_RUNS=1000000: each harness stops after that many executions (FUZZ_SECONDS the limit).
+export FUZZ_RUNS
 fuzz:
 	@bash scripts/install-deps.sh --fuzz
 	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \

@@ -3,6 +3,7 @@
 # from the checked-in seeds (tests/fuzz/corpus/NAME, copied; the growing corpus stays in the build
 # folder), and writes BUILD/fuzz-report.md: executions, time, coverage and findings per harness.
 #   scripts/fuzz.sh BUILD_DIR SECONDS [NAME...]
+# FUZZ_RUNS=N stops each harness after N executions instead (SECONDS is then the limit).
 set -uo pipefail
 BUILD=${1:?build folder}
 SECONDS_EACH=${2:-60}
@@ -12,7 +13,7 @@ names=("$@")
 if [ ${#names[@]} -eq 0 ]; then
   for f in "$ROOT"/tests/fuzz/fuzz_*.cpp; do n=$(basename "$f" .cpp); names+=("${n#fuzz_}"); done
 fi
-report="$BUILD/fuzz-report.md"
+report="${FUZZ_REPORT:-$BUILD/fuzz-report.md}"  # FUZZ_REPORT: another name, for runs side by side
 # Leaks inside third-party libraries (assimp) are suppressed, listed in tests/fuzz/lsan.supp.
 export LSAN_OPTIONS="suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=0"
 {
@@ -26,13 +27,15 @@ for name in "${names[@]}"; do
   mkdir -p "$work/corpus" "$work/findings"
   cp -n "$ROOT/tests/fuzz/corpus/$name"/* "$work/corpus/" 2>/dev/null || true
   echo "fuzz: $name for $SECONDS_EACH s" >&2
-  "$bin" "$work/corpus" -max_total_time="$SECONDS_EACH" -timeout=20 -rss_limit_mb=4096 \
+  "$bin" "$work/corpus" -max_total_time="$SECONDS_EACH" ${FUZZ_RUNS:+-runs=$FUZZ_RUNS} \
+    -timeout=20 -rss_limit_mb=4096 \
     -print_final_stats=1 -artifact_prefix="$work/findings/" > "$work/log.txt" 2>&1
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$' | tail -1)
   rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$' | tail -1)
   cov=$(grep -o 'cov: [0-9]*' "$work/log.txt" | tail -1 | grep -o '[0-9]*')
   units=$(ls "$work/corpus" | wc -l)
   found=$(ls "$work/findings" 2>/dev/null | tr '\n' ' ')
-  echo "| $name | ${execs:-0} | $SECONDS_EACH | ${rate:-0} | ${cov:-?} | $units | ${found:-none} |" >> "$report"
+  took=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$work/log.txt" | grep -o 'in [0-9]*' | grep -o '[0-9]*' | tail -1)
+  echo "| $name | ${execs:-0} | ${took:-$SECONDS_EACH} | ${rate:-0} | ${cov:-?} | $units | ${found:-none} |" >> "$report"
 done
 cat "$report"
