@@ -22,6 +22,7 @@ int RunRelink(int argc, char** argv);
 int RunMap(int argc, char** argv);
 int RunPlace(int argc, char** argv);
 int RunEvalClicks(int argc, char** argv);  // plumbline eval clicks ...
+int RunEvalClickFaults(int argc, char** argv);
 
 // Prints "plumbline <command>: error: <message>" on stderr and returns 2.
 int Fail(const char* command, const std::string& message);

@@ -45,6 +45,7 @@ commands:
                           the photo-textured as-built model of the region's facade planes
   eval clicks SITE_DIR --image NAME --out FILE
                           the clicks an engineer would make in that keyframe, from the truth
+  eval click-faults SITE_DIR [--keyframes N] [--json]   faulty clicks: refused, right or WRONG
   eval texture SITE_DIR PROJECT [--views N]
                           both texturing methods against the site's ground truth (PSNR, SSIM, holes)
   query PROJECT (--ray ox,oy,oz,dx,dy,dz | --point X,Y,Z | --element NAME) [--top K]
@@ -79,6 +80,8 @@ int main(int argc, char** argv) {
       return plumbline::cli::RunEvalTexture(argc, argv);
     if (command == "eval" && argc > 2 && !std::strcmp(argv[2], "clicks"))
       return plumbline::cli::RunEvalClicks(argc, argv);
+    if (command == "eval" && argc > 2 && !std::strcmp(argv[2], "click-faults"))
+      return plumbline::cli::RunEvalClickFaults(argc, argv);
     if (command == "eval") return plumbline::cli::RunEval(argc, argv);
     if (command == "inspect") return plumbline::cli::RunInspect(argc, argv);
     if (command == "report") return plumbline::cli::RunReport(argc, argv);

@@ -64,6 +64,8 @@ Status RefineOptions::Check() const {
 Status RegistrationOptions::Check() const {
   if (method != "paper" && method != "refined")
     return rule::Bad("method", "paper or refined", "'" + method + "'");
+  if (!(max_corner_offset_rel > 0))  // +infinity turns the check off
+    return rule::Bad("max_corner_offset_rel", "> 0", rule::Shown(max_corner_offset_rel));
   return rule::FirstError({
       rule::Within("pose", pose.Check()),
       rule::Within("ncc", ncc.Check()),
@@ -75,6 +77,13 @@ Status RegistrationOptions::Check() const {
       rule::Positive("depth_prior_far_factor", depth_prior_far_factor),
       rule::NotAbove("depth_prior_near_factor", depth_prior_near_factor, "depth_prior_far_factor",
                      depth_prior_far_factor),
+      rule::InRange("min_click_spread", min_click_spread, 0, 0.5),  // a square's is 0.5
+      rule::Fraction("min_map_on_model_fraction", min_map_on_model_fraction),
+      rule::Positive("map_on_model_distance_m", map_on_model_distance_m),
+      rule::CountAtLeast("map_on_model_points", map_on_model_points, 1),
+      rule::CountInRange("max_hidden_corners", max_hidden_corners, 0, 4),
+      rule::NotNegative("corner_occlusion_margin_m", corner_occlusion_margin_m),
+      rule::InRange("max_image_up_angle_deg", max_image_up_angle_deg, 0, 180),
   });
 }
 

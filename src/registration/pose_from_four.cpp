@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "plumbline/registration/click_checks.hpp"
 #include "plumbline/registration/p3p.hpp"
 
 namespace plumbline {
@@ -298,9 +299,10 @@ PoseFromFourReport EstimatePoseFromFour(const Camera& camera,
     report.fourth_point_error_px = h.held_out_px;
     std::ostringstream s;
     s << "no hypothesis explains the fourth point: the best of " << hypotheses.size()
-      << " P3P poses reprojects point " << h.held_out + 1 << " " << h.held_out_px
-      << " px from its click, and " << best.max_px << " px after refining on all four (limit "
-      << limit << " px); check the click order";
+      << " P3P poses, from the other three, reprojects the corner of "
+      << ClickName(h.held_out, pixels[h.held_out]) << " " << h.held_out_px << " px from it, and "
+      << best.max_px << " px after refining on all four (limit " << limit
+      << " px); check the click order";
     return fail(s.str());
   }
   report.fourth_point_error_px = best.chosen->held_out_px;

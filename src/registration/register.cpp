@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 
 #include "plumbline/image/gray_image.hpp"
+#include "plumbline/registration/click_checks.hpp"
 #include "plumbline/registration/horn.hpp"
 #include "plumbline/slam/map_parts.hpp"
 #include "plumbline/util/files.hpp"
@@ -172,6 +173,43 @@ RefineInput RefineInputFor(const RegistrationInput& in, const SlamMap& map, cons
   return ri;
 }
 
+// The clicks span an area, in the image and on the model (beyond CheckClicks' distinct points).
+std::string CheckSpread(const RegistrationClicks& clicks, const RegistrationOptions& o) {
+  if (std::string bad = CheckClickSpread(clicks.pixels, o.min_click_spread); !bad.empty())
+    return bad;
+  return CheckCadSpread(clicks.cad_points, o.min_click_spread);
+}
+
+// The alignment the report holds must explain the clicks it came from (click_checks.hpp): every
+// triangulated corner near its CAD corner, keyframe 0 seeing the clicked corners from in front of
+// the model and not upside down, and the map near the model. Empty when it does.
+std::string CheckAlignment(const RegistrationClicks& clicks, const Keyframe& kf0, const Camera& cam,
+                           const SlamMap& map, const RayCaster& scene, const RegistrationReport& r,
+                           const RegistrationOptions& o) {
+  std::array<Eigen::Vector3d, 4> in_map;
+  for (int i = 0; i < 4; ++i) in_map[i] = r.triangulated[i].point_in_world;
+  if (std::string bad = CheckCornerOffsets(in_map, clicks.cad_points, clicks.pixels, r.cad_from_map,
+                                           o.max_corner_offset_rel);
+      !bad.empty())
+    return bad;
+  const Rigid3d cam0_from_cad = TransformPose(kf0.cam_from_world, r.cad_from_map);
+  if (std::string bad = CheckCornersSeen(clicks.cad_points, clicks.pixels, cam0_from_cad.Center(),
+                                         scene, o.max_hidden_corners, o.corner_occlusion_margin_m);
+      !bad.empty())
+    return bad;
+  if (std::string bad = CheckUpright(cam0_from_cad, scene.model().up_axis, o.max_image_up_angle_deg,
+                                     clicks.cad_points, clicks.pixels, cam);
+      !bad.empty())
+    return bad;
+  std::vector<Eigen::Vector3d> points_in_map;
+  points_in_map.reserve(map.points.size());
+  for (const MapPoint& p : map.points) points_in_map.push_back(p.position);
+  const double on_model = FractionNearModel(points_in_map, r.cad_from_map, scene,
+                                            o.map_on_model_distance_m, o.map_on_model_points);
+  return CheckMapOnModel(on_model, o.min_map_on_model_fraction, o.map_on_model_distance_m,
+                         clicks.cad_points, clicks.pixels, cam, cam0_from_cad);
+}
+
 }  // namespace
 
 Result<RegistrationClicks> ReadClicksJson(const std::filesystem::path& file) {
@@ -279,6 +317,7 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
   const Keyframe& kf0 = *view.keyframe;
   const Camera* cam = view.camera;
   if (const Status s = CheckClicks(in.clicks, *cam, kf0.id); !s) return fail(s.error().message);
+  if (const std::string bad = CheckSpread(in.clicks, o); !bad.empty()) return fail(bad);
 
   // 1. The first keyframe's pose in the CAD frame (P3P + fourth point + refinement).
   auto t = Clock::now();
@@ -325,6 +364,9 @@ RegistrationReport RegisterMap(const RegistrationInput& in, const RegistrationOp
       r.cad_from_map = r.refine.cad_from_map;
     }
   }
+  if (const std::string bad = CheckAlignment(in.clicks, kf0, *cam, map, *in.cad, r, o);
+      !bad.empty())
+    return fail(bad);
   r.timings_ms["total"] = Ms(t_total);
   r.success = true;
   return r;

@@ -5,6 +5,7 @@
 #include <map>
 #include <unordered_map>
 
+#include "plumbline/registration/click_checks.hpp"
 #include "plumbline/registration/horn.hpp"
 
 namespace plumbline {
@@ -96,7 +97,7 @@ bool MatchCorners(const SecondViewInput& in, const ClickedView& view0,
     }
     if (std::none_of(found.points[i].begin(), found.points[i].end(),
                      [](const Triangulated& t) { return t.ok; })) {
-      cand.message = "corner " + std::to_string(i + 1) + ": " + why;
+      cand.message = ClickName(i, in.pixels0[i]) + ": " + why;
       return false;
     }
   }
@@ -127,7 +128,8 @@ void CombinePeaks(const SecondViewInput& in, const Keyframe& kf0, std::size_t c,
   const double cad_size = MaxPairwiseDistance(in.cad_points);
   const std::array<std::vector<Triangulated>, 4>& points = found.points;
   std::array<int, 4> pick{};
-  double best_rel = 1e300;
+  double best_rel = 1e300, best_worst_m = 0;
+  int best_worst = 0;  // the corner farthest off in the best combination
   while (true) {
     bool usable = true;
     std::array<Eigen::Vector3d, 4> p;
@@ -140,10 +142,15 @@ void CombinePeaks(const SecondViewInput& in, const Keyframe& kf0, std::size_t c,
       const std::vector<Eigen::Vector3d> a(p.begin(), p.end()),
           b(in.cad_points.begin(), in.cad_points.end());
       if (const auto horn = EstimateSimilarityHorn(a, b)) {
-        double sum = 0;
-        for (int i = 0; i < 4; ++i) sum += (*horn * p[i] - in.cad_points[i]).squaredNorm();
+        double sum = 0, worst_m = 0;
+        int worst = 0;
+        for (int i = 0; i < 4; ++i) {
+          const double e2 = (*horn * p[i] - in.cad_points[i]).squaredNorm();
+          sum += e2;
+          if (e2 > worst_m * worst_m) worst_m = std::sqrt(e2), worst = i;
+        }
         const double rel = std::sqrt(sum / 4) / cad_size;
-        best_rel = std::min(best_rel, rel);
+        if (rel < best_rel) best_rel = rel, best_worst = worst, best_worst_m = worst_m;
         if (rel <= o.max_quad_residual_rel)
           solutions.push_back({c, pick, p, rel, DepthError(kf0, p, in.prior_depth), 0});
       }
@@ -156,7 +163,9 @@ void CombinePeaks(const SecondViewInput& in, const Keyframe& kf0, std::size_t c,
     cand.message =
         "no combination of the corners' matches forms the clicked quadrilateral (best residual " +
         Fixed(100 * best_rel, 1) + " % of its size, at most " +
-        Fixed(100 * o.max_quad_residual_rel, 1) + " %)";
+        Fixed(100 * o.max_quad_residual_rel, 1) +
+        " %; farthest off: " + ClickName(best_worst, in.pixels0[best_worst]) + ", " +
+        Fixed(best_worst_m, 2) + " m from its CAD corner)";
 }
 
 // Votes: a solution is supported by every other candidate with a solution that puts the four

@@ -35,6 +35,13 @@ TEST(RegistrationOptionsCheck, DocumentedSpecialValuesPass) {
   TriangulationOptions any_parallax;
   any_parallax.min_parallax_deg = 0;
   EXPECT_EQ(CheckMessage(any_parallax), "");
+  RegistrationOptions no_click_checks;  // each of the click checks off
+  no_click_checks.min_click_spread = 0;
+  no_click_checks.max_corner_offset_rel = kInf;
+  no_click_checks.min_map_on_model_fraction = 0;
+  no_click_checks.max_hidden_corners = 4;
+  no_click_checks.max_image_up_angle_deg = 180;
+  EXPECT_EQ(CheckMessage(no_click_checks), "");
 }
 
 TEST(RegistrationOptionsCheck, TheMessageNamesTheFieldAndTheValue) {
@@ -102,6 +109,20 @@ TEST(RegistrationOptionsCheck, EachRuleRefusesABadValue) {
       {[](auto& o) { o.depth_prior_near_factor = -0.5; }, "depth_prior_near_factor"},
       {[](auto& o) { o.depth_prior_far_factor = 0; }, "depth_prior_far_factor"},
       {[](auto& o) { o.depth_prior_near_factor = 3; }, "depth_prior_near_factor"},
+      {[](auto& o) { o.min_click_spread = -0.01; }, "min_click_spread"},
+      {[](auto& o) { o.min_click_spread = 0.6; }, "min_click_spread"},  // a square's is 0.5
+      {[](auto& o) { o.min_click_spread = kNan; }, "min_click_spread"},
+      {[](auto& o) { o.max_corner_offset_rel = 0; }, "max_corner_offset_rel"},
+      {[](auto& o) { o.max_corner_offset_rel = kNan; }, "max_corner_offset_rel"},
+      {[](auto& o) { o.min_map_on_model_fraction = 1.5; }, "min_map_on_model_fraction"},
+      {[](auto& o) { o.min_map_on_model_fraction = -0.1; }, "min_map_on_model_fraction"},
+      {[](auto& o) { o.map_on_model_distance_m = 0; }, "map_on_model_distance_m"},
+      {[](auto& o) { o.map_on_model_points = 0; }, "map_on_model_points"},
+      {[](auto& o) { o.max_hidden_corners = -1; }, "max_hidden_corners"},
+      {[](auto& o) { o.max_hidden_corners = 5; }, "max_hidden_corners"},
+      {[](auto& o) { o.corner_occlusion_margin_m = -0.05; }, "corner_occlusion_margin_m"},
+      {[](auto& o) { o.max_image_up_angle_deg = 181; }, "max_image_up_angle_deg"},
+      {[](auto& o) { o.max_image_up_angle_deg = kNan; }, "max_image_up_angle_deg"},
   });
 }
 

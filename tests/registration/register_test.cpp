@@ -1,5 +1,6 @@
 // The registration pipeline on the tiny site (ctest fixture synth_generate_tiny).
 #include "plumbline/registration/register.hpp"
+#include "plumbline/eval/click_faults.hpp"
 #include "plumbline/eval/registration_truth.hpp"
 
 #include <gtest/gtest.h>
@@ -8,6 +9,7 @@
 #include <cstdio>
 #include <map>
 #include <random>
+#include <regex>
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -306,6 +308,46 @@ TEST(Register, ARepeatedCornerAlongTheEpipolarCurveIsResolvedByTheQuadrilateral)
   const RegistrationReport refused = RegisterMap(in, paper_like);
   EXPECT_FALSE(refused.success);
   EXPECT_NE(refused.message.find("quadrilateral"), std::string::npos) << refused.message;
+}
+
+// Issue 15 item 6: the faulty clicks of three keyframes (pixels swapped, CAD order changed, a click
+// on the neighbouring window, collinear pixels, a keyframe that does not see the window) are all
+// refused with a message naming a click, where without the checks some got through wrong; the
+// true clicks (two noise draws per keyframe) register exactly as without the checks.
+TEST(Register, FaultyClicksAreRefusedNamingTheClick) {
+  const Fixture& f = Tiny();
+  ClickFaultOptions o;
+  o.keyframes = 3;
+  o.true_draws = 2;
+  const Result<ClickFaultReport> with = EvaluateClickFaults(f.site, o);
+  ASSERT_TRUE(with) << with.error().message;
+  o.without_click_checks = true;
+  const Result<ClickFaultReport> without = EvaluateClickFaults(f.site, o);
+  ASSERT_TRUE(without) << without.error().message;
+  ASSERT_EQ(with->cases.size(), without->cases.size());
+  EXPECT_EQ(with->keyframes_used, 3);
+  for (const char* kind : {"swap", "cad order", "neighbour", "collinear", "unseen keyframe"}) {
+    const ClickFaultCounts n = CountClickFaults(*with, kind);
+    std::printf("%-16s %2d cases: %2d refused, %d right, %d wrong (without the checks: %d wrong)\n",
+                kind, n.cases, n.refused, n.right, n.wrong, CountClickFaults(*without, kind).wrong);
+    EXPECT_GT(n.cases, 0) << kind;
+    EXPECT_EQ(n.refused, n.cases) << kind;
+  }
+  EXPECT_GT(CountClickFaults(*without, "faulty").wrong, 0);  // what the checks are for
+  for (std::size_t i = 0; i < with->cases.size(); ++i) {
+    const ClickFaultCase& c = with->cases[i];
+    if (c.kind == "true") {
+      EXPECT_EQ(c.outcome, ClickFaultOutcome::kRight) << c.name << ": " << c.message;
+      // The same alignment as without the checks, to the last bit.
+      EXPECT_EQ(c.errors.rotation_error_deg, without->cases[i].errors.rotation_error_deg);
+      EXPECT_EQ(c.errors.center_error_m, without->cases[i].errors.center_error_m);
+      EXPECT_LT(c.errors.rotation_error_deg, 0.05) << c.name;
+      EXPECT_LT(c.errors.center_error_m, 0.02) << c.name;
+    } else if (c.outcome == ClickFaultOutcome::kRefused) {
+      EXPECT_TRUE(std::regex_search(c.message, std::regex("(clicks?|CAD points?) [1-4]")))
+          << c.name << ": " << c.message;
+    }
+  }
 }
 
 }  // namespace

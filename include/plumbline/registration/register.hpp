@@ -56,6 +56,25 @@ struct RegistrationOptions {
   // each click: [near_factor * min depth, far_factor * max depth].
   double depth_prior_radius_px = 60;
   double depth_prior_near_factor = 0.5, depth_prior_far_factor = 2.0;
+  // Refusals of clicks that do not support an alignment (issue 15 item 6, click_checks.hpp), each
+  // naming the click; the margins over correct registrations: docs/registration.md, "Faulty
+  // clicks". The four clicks, and the four CAD points, must span at least this QuadSpread (0.5
+  // for a square; 0: off).
+  double min_click_spread = 0.02;
+  // After the alignment, every triangulated corner within this fraction of the clicked CAD
+  // quadrilateral's size of its CAD corner (infinity: off).
+  double max_corner_offset_rel = 0.25;
+  // After the alignment, keyframe 0 sees the clicked CAD corners: at most this many of them
+  // hidden by the model, stopping corner_occlusion_margin_m short of each (4: off).
+  int max_hidden_corners = 2;
+  double corner_occlusion_margin_m = 0.05;
+  // After the alignment, keyframe 0's image up within this of the model's up axis (180: off).
+  double max_image_up_angle_deg = 70;
+  // After the alignment, at least this fraction of the map points (every n-th, at most
+  // map_on_model_points) within map_on_model_distance_m of the model (0: off).
+  double min_map_on_model_fraction = 0.6;
+  double map_on_model_distance_m = 0.5;
+  int map_on_model_points = 2000;
 
   // Ok, or an Error naming the field that is out of range and its value.
   Status Check() const;
