@@ -84,7 +84,7 @@ int RegisterProjectInPlace(const std::string& file, const Args& args,
 int RunRegister(int argc, char** argv) {
   Args args;
   if (auto e = ParseArgs(argc, argv, 2, {"--out", "--clicks", "--method", "--map"},
-                         {"--help", "--no-check"}, &args);
+                         {"--help", "--no-check", "--sideways"}, &args);
       !e.empty())
     return Fail("register", e);
   if (args.Has("--help") || args.positional.size() != 1) {
@@ -98,12 +98,17 @@ int RunRegister(int argc, char** argv) {
            "  ground_truth.json; --map: another map of the same images, e.g. COLMAP's) is saved to "
            "PROJECT.\n"
            "  Then every keyframe is checked against the model; those that disagree are excluded\n"
-           "  from queries, inspection and texturing (--no-check: skip).\n";
+           "  from queries, inspection and texturing (--no-check: skip).\n"
+           "  --sideways: the clicked image may be turned a quarter (a portrait photo whose\n"
+           "  rotation was never applied); by default its up must be the model's up.\n";
     return args.Has("--help") ? 0 : 1;
   }
   RegisterProjectOptions options;
   options.registration.method = args.Get("--method").value_or("refined");
   options.check_keyframes = !args.Has("--no-check");
+  // A quarter-turned CAD order fits square windows' clicks exactly; only the image's roll tells
+  // it from the truth (docs/registration.md, "Faulty clicks").
+  if (args.Has("--sideways")) options.registration.max_image_up_angle_deg = 120;
   options.check = CheckOptionsWithProgress();
   if (auto s = options.Check(); !s) return Fail("register", s.error().message);
   const std::string target = args.positional[0];
