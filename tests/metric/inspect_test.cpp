@@ -16,6 +16,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "../common/damaged_images.hpp"
 #include "../common/registered_site.hpp"
 #include "plumbline/eval/site_truth.hpp"
 
@@ -108,35 +109,6 @@ TEST(Inspect, WritesTheContractJsonAndCsv) {
   EXPECT_EQ(lines, static_cast<int>(c.report.windows.size()) + 1);
 }
 
-// The site's keyframe images copied into a temporary folder, keyframe `damaged`'s cut to half its
-// bytes (a copy that stopped half-way), and a database reading them there; removed with it.
-struct DamagedImages {
-  std::filesystem::path dir, damaged;
-  std::unique_ptr<SpatialDatabase> db;
-  ~DamagedImages() {
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
-  }
-};
-std::unique_ptr<DamagedImages> WithDamagedImage(const SpatialDatabase& db, std::size_t damaged) {
-  namespace fs = std::filesystem;
-  auto out = std::make_unique<DamagedImages>();
-  out->dir =
-      fs::temp_directory_path() / ("plumbline-inspect-damaged-" + std::to_string(::getpid()));
-  fs::remove_all(out->dir);
-  fs::create_directories(out->dir);
-  ProjectData p = db.project();
-  for (std::size_t k = 0; k < p.map.keyframes.size(); ++k)
-    fs::copy_file(db.ImagePath(k), out->dir / p.map.keyframes[k].image);
-  out->damaged = out->dir / p.map.keyframes[damaged].image;
-  fs::resize_file(out->damaged, fs::file_size(out->damaged) / 2);
-  p.images_dir = out->dir.string();
-  auto opened = SpatialDatabase::FromData(std::move(p), db.cad());
-  EXPECT_TRUE(opened.ok()) << opened.error().message;
-  out->db = std::move(*opened);
-  return out;
-}
-
 // Measured on the tiny site: 4 windows measured from the intact images; the first one's best view
 // is only its own (its neighbours' best views are others), so 1 fails and 3 are measured as before.
 constexpr int kFailedWindows = 1;
@@ -152,7 +124,7 @@ TEST(Inspect, AWindowWhoseImageIsTruncatedFailsAndTheOthersAreMeasuredAsBefore) 
   ASSERT_NE(first, intact.windows.end());
   const auto k = std::find_if(keyframes.begin(), keyframes.end(),
                               [&](const Keyframe& f) { return f.id == first->keyframe; });
-  const auto copy = WithDamagedImage(*s->db, static_cast<std::size_t>(k - keyframes.begin()));
+  const auto copy = test::WithDamagedImage(*s->db, static_cast<std::size_t>(k - keyframes.begin()));
   const InspectionReport r = InspectWindows(*copy->db);
   ASSERT_TRUE(r.ok) << r.error;
   ASSERT_EQ(r.windows.size(), intact.windows.size());

@@ -12,6 +12,7 @@
 
 #include <unistd.h>
 
+#include "../common/damaged_images.hpp"
 #include "../common/registered_site.hpp"
 #include "plumbline/metric/keyframe_relocalise.hpp"
 #include "plumbline/spatial/query.hpp"
@@ -117,34 +118,6 @@ TEST(KeyframeCheck, KeyframesOfAGluedFacadeAreExcludedAndLeaveTheQueries) {
   }
 }
 
-// The site's keyframe images copied into a temporary folder, keyframe `damaged`'s cut to half its
-// bytes (a copy that stopped half-way), and a database reading them there; removed with it.
-struct DamagedImages {
-  std::filesystem::path dir, damaged;
-  std::unique_ptr<SpatialDatabase> db;
-  ~DamagedImages() {
-    std::error_code ec;
-    std::filesystem::remove_all(dir, ec);
-  }
-};
-std::unique_ptr<DamagedImages> WithDamagedImage(const SpatialDatabase& db, std::size_t damaged) {
-  namespace fs = std::filesystem;
-  auto out = std::make_unique<DamagedImages>();
-  out->dir = fs::temp_directory_path() / ("plumbline-check-damaged-" + std::to_string(::getpid()));
-  fs::remove_all(out->dir);
-  fs::create_directories(out->dir);
-  ProjectData p = db.project();
-  for (std::size_t k = 0; k < p.map.keyframes.size(); ++k)
-    fs::copy_file(db.ImagePath(k), out->dir / p.map.keyframes[k].image);
-  out->damaged = out->dir / p.map.keyframes[damaged].image;
-  fs::resize_file(out->damaged, fs::file_size(out->damaged) / 2);
-  p.images_dir = out->dir.string();
-  auto opened = SpatialDatabase::FromData(std::move(p), db.cad());
-  EXPECT_TRUE(opened.ok()) << opened.error().message;
-  out->db = std::move(*opened);
-  return out;
-}
-
 TEST(KeyframeCheck, AKeyframeWhoseImageIsTruncatedIsJudgedByItsPointsAndTheOthersAsBefore) {
   auto s = testing::RegisterSite(TINY_SITE);
   const KeyframeCheckReport intact = CheckKeyframes(*s->db);
@@ -154,7 +127,7 @@ TEST(KeyframeCheck, AKeyframeWhoseImageIsTruncatedIsJudgedByItsPointsAndTheOther
   while (k < intact.keyframes.size() && intact.keyframes[k].windows_expected < 2) ++k;
   ASSERT_LT(k, intact.keyframes.size());
   ASSERT_GT(intact.keyframes[k].windows_agreeing, 0);
-  const auto copy = WithDamagedImage(*s->db, k);
+  const auto copy = test::WithDamagedImage(*s->db, k);
   const KeyframeCheckReport r = CheckKeyframes(*copy->db);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_EQ(r.unreadable_images, 1);

@@ -10,6 +10,7 @@
 
 #include <unistd.h>
 
+#include "../common/damaged_images.hpp"
 #include "../common/registered_site.hpp"
 #include "plumbline/texture/texture.hpp"
 
@@ -23,34 +24,6 @@ testing::RegisteredSite& Tiny() {
   static std::unique_ptr<testing::RegisteredSite> site =
       testing::RegisterSite(TINY_SITE, /*fit_planes=*/true);
   return *site;
-}
-
-// The site's keyframe images copied into a temporary folder, keyframe `damaged`'s cut to half its
-// bytes (libjpeg would decode it with grey rows; plumbline refuses it), and a database reading
-// them there.
-struct DamagedImages {
-  fs::path dir, damaged;
-  std::unique_ptr<SpatialDatabase> db;
-  ~DamagedImages() {
-    std::error_code ec;
-    fs::remove_all(dir, ec);
-  }
-};
-std::unique_ptr<DamagedImages> WithDamagedImage(const SpatialDatabase& db, std::size_t damaged) {
-  auto out = std::make_unique<DamagedImages>();
-  out->dir = fs::temp_directory_path() / ("plumbline-damaged-" + std::to_string(::getpid()));
-  fs::remove_all(out->dir);
-  fs::create_directories(out->dir);
-  ProjectData p = db.project();
-  for (std::size_t k = 0; k < p.map.keyframes.size(); ++k)
-    fs::copy_file(db.ImagePath(k), out->dir / p.map.keyframes[k].image);
-  out->damaged = out->dir / p.map.keyframes[damaged].image;
-  fs::resize_file(out->damaged, fs::file_size(out->damaged) / 2);
-  p.images_dir = out->dir.string();
-  auto opened = SpatialDatabase::FromData(std::move(p), db.cad());
-  EXPECT_TRUE(opened.ok()) << opened.error().message;
-  out->db = std::move(*opened);
-  return out;
 }
 
 TextureOptions Options(bool align, bool windows) {
@@ -77,7 +50,7 @@ TEST(TextureIsolation, APlaneWhoseImageIsUnreadableIsRefusedAndTheOthersAreAsBef
   const TextureOptions options = Options(/*align=*/false, /*windows=*/false);
   TextureReport intact, damaged;
   ASSERT_TRUE(TextureRegion(*Tiny().db, options, &intact).ok()) << intact.message;
-  const auto copy = WithDamagedImage(*Tiny().db, kDamaged);
+  const auto copy = test::WithDamagedImage(*Tiny().db, kDamaged);
   auto model = TextureRegion(*copy->db, options, &damaged);
   ASSERT_TRUE(model.ok()) << model.error().message;
   EXPECT_TRUE(damaged.success);
@@ -113,7 +86,7 @@ TEST(TextureIsolation, WithViewAlignmentAndWindowOpeningsTheRunGoesOn) {
   TextureOptions options = Options(/*align=*/true, /*windows=*/true);
   TextureReport intact, damaged;
   ASSERT_TRUE(TextureRegion(*Tiny().db, options, &intact).ok()) << intact.message;
-  const auto copy = WithDamagedImage(*Tiny().db, kDamaged);
+  const auto copy = test::WithDamagedImage(*Tiny().db, kDamaged);
   ASSERT_TRUE(TextureRegion(*copy->db, options, &damaged).ok()) << damaged.message;
   ASSERT_EQ(damaged.alignment.unreadable_images.size(), 1u);
   EXPECT_EQ(damaged.alignment.unreadable_images[0],
@@ -155,7 +128,7 @@ TEST(TextureIsolation, PaperMethodRefusesThePlaneAndStitchesTheOthers) {
   options.method = TextureMethod::kPaper;
   TextureReport intact, damaged;
   ASSERT_TRUE(TextureRegion(*Tiny().db, options, &intact).ok()) << intact.message;
-  const auto copy = WithDamagedImage(*Tiny().db, kDamaged);
+  const auto copy = test::WithDamagedImage(*Tiny().db, kDamaged);
   ASSERT_TRUE(TextureRegion(*copy->db, options, &damaged).ok()) << damaged.message;
   const auto before = ByName(intact);
   int refused = 0;
