@@ -7,8 +7,11 @@ set -uo pipefail
 BUILD=${1:?build folder}
 JOBS=${2:-2}
 ROOT=$(cd "$(dirname "$0")/.." && pwd)
-# detect_leaks: leaks fail the test too; abort_on_error off so the report reaches the log.
-export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:detect_stack_use_after_return=0"
+# detect_leaks: leaks fail the test too; abort_on_error off so the report reaches the log;
+# fast_unwind_on_malloc=0: whole allocation stacks, so that a leak inside a library that calls
+# through frames without frame pointers (libgphoto2 under OpenCV's VideoCapture) still matches
+# its suppression (tests/sanitize/lsan.supp); it makes allocation-heavy tests about 2x slower.
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:strict_string_checks=1:fast_unwind_on_malloc=0"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
 export LSAN_OPTIONS="suppressions=$ROOT/tests/sanitize/lsan.supp:print_suppressions=0"
 cd "$BUILD" || exit 2
