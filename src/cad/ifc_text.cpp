@@ -53,6 +53,19 @@ class Parser {
   }
 
   bool Args(List& out, char close) {
+    // Lists nest by recursion: without a limit, a damaged file of nested parentheses overflows
+    // the stack (found by fuzz_ifc_text, 2026-12-22). Real exports nest a few levels.
+    if (depth_ >= kMaxDepth) return false;
+    ++depth_;
+    const bool ok = ArgsInside(out, close);
+    --depth_;
+    return ok;
+  }
+
+ private:
+  static constexpr int kMaxDepth = 64;
+
+  bool ArgsInside(List& out, char close) {
     Skip();
     if (Eat(close)) return true;
     for (;;) {
@@ -65,7 +78,6 @@ class Parser {
     }
   }
 
- private:
   bool Item(Value& v) {
     Skip();
     if (i_ >= s_.size()) return false;
@@ -140,6 +152,7 @@ class Parser {
 
   const std::string& s_;
   std::size_t i_ = 0;
+  int depth_ = 0;  // lists open at the cursor
 };
 
 // Splits the DATA section into `#id = RECORD;` statements, honouring quoted strings.

@@ -128,5 +128,20 @@ TEST(IfcText, NotStepTextGetsAMessage) {
       << broken.error().message;
 }
 
+// Found by fuzz_ifc_text: lists nested deeper than any export (here 100 000 levels) overflowed the
+// stack; now the entity is refused by name (input kept in tests/fuzz/corpus/ifc_text).
+TEST(IfcText, ListsNestedTooDeepAreRefusedNotAStackOverflow) {
+  const std::string deep = std::string(100000, '(') + std::string(100000, ')');
+  const Result<IfcTextFacts> r =
+      ParseIfcText("ISO-10303-21;\nDATA;\n#7=IFCCARTESIANPOINT(" + deep + ");\nENDSEC;\n", "d.ifc");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("d.ifc: entity #7"), std::string::npos) << r.error().message;
+  // 64 levels, as deep as the parser goes, still read.
+  const std::string ok = std::string(63, '(') + "1." + std::string(63, ')');
+  EXPECT_TRUE(
+      ParseIfcText("ISO-10303-21;\nDATA;\n#7=IFCCARTESIANPOINT(" + ok + ");\nENDSEC;\n", "e.ifc")
+          .ok());
+}
+
 }  // namespace
 }  // namespace plumbline
