@@ -8,18 +8,10 @@
 
 #include "corner_snap_hook.hpp"
 #include "plumbline/metric/measure.hpp"
+#include "plumbline/util/utc_time.hpp"
 
 namespace plumbline::app {
 namespace {
-
-std::string NowIso8601Utc() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
 
 std::string Format(const char* format, double a, double b = 0) {
   char text[128];
@@ -207,7 +199,7 @@ void Controller::ClickImage(const Eigen::Vector2d& clicked_px) {
   saved.sigma_m = m.sigma_m;
   saved.method = m.method;
   saved.element = m.element;
-  saved.created = NowIso8601Utc();
+  saved.created = UtcNowIso8601();
   s_.measurements.push_back(saved);
   s_.measurements_unsaved = true;
   ++revision_;

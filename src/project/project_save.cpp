@@ -13,14 +13,13 @@
 
 #include <cerrno>
 #include <charconv>
-#include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <random>
 #include <string>
 #include <system_error>
 
 #include "plumbline/project/project.hpp"
+#include "plumbline/util/utc_time.hpp"
 #include "project_schema.hpp"
 #include "project_write.hpp"
 #include "save_steps.hpp"
@@ -72,15 +71,6 @@ std::string NewRevision() {
   std::random_device device;
   char text[33];
   std::snprintf(text, sizeof text, "%08x%08x%08x%08x", device(), device(), device(), device());
-  return text;
-}
-
-std::string UtcNowText() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
   return text;
 }
 
@@ -317,7 +307,7 @@ Status SaveProject(const ProjectData& project, const fs::path& file,
   // into each other's file; the folder lock orders their renames.
   TempFile temp(fs::path(target->string() + ".saving-" + std::to_string(::getpid())));
   steps.Step();
-  const SaveStamp stamp{NewRevision(), UtcNowText(),
+  const SaveStamp stamp{NewRevision(), UtcNowIso8601(),
                         options.writer + " (pid " + std::to_string(::getpid()) + ")"};
   if (const std::string why = WriteDatabase(temp.path(), project, stamp, options, steps);
       !why.empty())

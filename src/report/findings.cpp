@@ -6,6 +6,7 @@
 
 #include "plumbline/bcf/ifc_guid.hpp"
 #include "plumbline/report/snapshot_image.hpp"
+#include "plumbline/util/utc_time.hpp"
 
 namespace plumbline {
 namespace {
@@ -54,14 +55,7 @@ Status FindingsOptions::Check() const {
   return snapshot.Check();
 }
 
-std::string UtcNow() {
-  const std::time_t now = std::time(nullptr);
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
-  return buf;
-}
+std::string UtcNow() { return UtcNowIso8601(); }
 
 std::string DisplayName(const std::string& element_name) {
   std::string type, guid;

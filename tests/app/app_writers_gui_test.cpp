@@ -158,15 +158,10 @@ TEST_F(AppWriters, AMeasurementSaveKilledAnywhereLeavesTheOldOrTheNewProject) {
   const std::string new_dump = DumpTables(project_);
   ASSERT_EQ(LoadProject(project_)->measurements.size(), 1u) << ReadText(dir_ / "count.log");
   ASSERT_NE(new_dump, old_dump);
-  const std::string log = ReadText(dir_ / "count.log");
-  const std::size_t at = log.rfind("plumbline: save steps: ");
-  ASSERT_NE(at, std::string::npos) << log;
-  const long long steps = std::stoll(log.substr(at + 23));
-  ASSERT_GE(steps, 20);
+  const long long steps = test::SaveStepsIn(ReadText(dir_ / "count.log"));
+  ASSERT_GE(steps, 20) << ReadText(dir_ / "count.log");
 
-  std::set<long long> chosen;
-  for (int i = 0; i < 20; ++i) chosen.insert(1 + i * (steps - 1) / 19);
-  for (long long s = steps - 7; s <= steps; ++s) chosen.insert(s);
+  const std::set<long long> chosen = test::KillSteps(steps, 20);
   int old_content = 0, new_content = 0;
   for (const long long step : chosen) {
     Reset();

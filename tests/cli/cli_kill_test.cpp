@@ -13,7 +13,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -83,10 +82,8 @@ class KillSweep : public ::testing::Test {
     ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << ReadText(dir_ / "count.log");
     new_dump_ = DumpTables(project_);
     ASSERT_NE(new_dump_, old_dump_) << "the command changes nothing: the sweep would prove nothing";
-    const std::string log = ReadText(dir_ / "count.log");
-    const std::size_t at = log.rfind("plumbline: save steps: ");
-    ASSERT_NE(at, std::string::npos) << log;
-    steps_ = std::stoll(log.substr(at + 23));
+    steps_ = test::SaveStepsIn(ReadText(dir_ / "count.log"));
+    ASSERT_GT(steps_, 0) << ReadText(dir_ / "count.log");
   }
   void Reset() { fs::copy_file(old_, project_, fs::copy_options::overwrite_existing); }
 
@@ -106,16 +103,12 @@ class KillSweep : public ::testing::Test {
     EXPECT_TRUE(SaveLeftovers(project_).empty()) << what << ": " << SaveLeftovers(project_)[0];
   }
 
-  // SIGKILL at `points` save steps spread from the first to the last, and at each of the last
-  // eight, which are the save's stages after the tables (the stamp, COMMIT, closing, the lock,
-  // the permissions, the rename, the folder's sync).
+  // SIGKILL at `points` save steps spread from the first to the last and at each stage after the
+  // tables (test::KillSteps).
   Sweep AtSaveSteps(int points) {
     Sweep sweep;
     EXPECT_GE(steps_, points) << "fewer save steps than kill points";
-    std::set<long long> chosen;
-    for (int i = 0; i < points; ++i) chosen.insert(1 + i * (steps_ - 1) / (points - 1));
-    for (long long step = std::max(1LL, steps_ - 7); step <= steps_; ++step) chosen.insert(step);
-    for (const long long step : chosen) {
+    for (const long long step : test::KillSteps(steps_, points)) {
       Reset();
       const int status = Wait(Start(args_, std::to_string(step), dir_ / "kill.log"));
       const std::string what =

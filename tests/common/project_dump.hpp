@@ -1,10 +1,13 @@
-// Every table of a project file as text, for the kill tests (tests/cli/cli_kill_test.cpp,
-// tests/app/app_writers_gui_test.cpp): two files hold the same content when their dumps are equal.
+// What the kill tests share: every table of a project file as text, and where to kill a save. For
+// the kill tests (tests/cli/cli_kill_test.cpp, tests/app/app_writers_gui_test.cpp): two files hold
+// the same content when their dumps are equal.
 #pragma once
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <filesystem>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -60,6 +63,24 @@ inline std::string DumpTables(const std::filesystem::path& file) {
   }
   sqlite3_close(db);
   return out;
+}
+
+// The step count a save printed with PLUMBLINE_KILL_SAVE_AT=count ("plumbline: save steps: K"
+// in `log`); 0 when it printed none.
+inline long long SaveStepsIn(const std::string& log) {
+  const std::string key = "plumbline: save steps: ";
+  const std::size_t at = log.rfind(key);
+  return at == std::string::npos ? 0 : std::stoll(log.substr(at + key.size()));
+}
+
+// The save steps to kill at: `spread` of them evenly from the first to the last, and each of the
+// last eight, which are the save's stages after the tables (the stamp, COMMIT, closing, the lock,
+// the permissions, the rename, the folder's sync).
+inline std::set<long long> KillSteps(long long steps, int spread) {
+  std::set<long long> chosen;
+  for (int i = 0; i < spread; ++i) chosen.insert(1 + i * (steps - 1) / (spread - 1));
+  for (long long step = std::max(1LL, steps - 7); step <= steps; ++step) chosen.insert(step);
+  return chosen;
 }
 
 }  // namespace plumbline::test
