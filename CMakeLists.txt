@@ -43,7 +43,9 @@ set(PLUMBLINE_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH "The read-on
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(PLUMBLINE_FUZZ)
-  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -g)
+  # -gline-tables-only as OSS-Fuzz builds: symbolized reports at a fraction of -g's compile time.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
 endif()
 if(PLUMBLINE_SANITIZE)

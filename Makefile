@@ -39,16 +39,20 @@ export FUZZ_RUNS
 fuzz:
 	@bash scripts/install-deps.sh --fuzz
 	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -DNDEBUG" \
 	  -DCMAKE_CXX_COMPILER=clang++ -DPLUMBLINE_FUZZ=ON $(LAUNCHER) > $(FUZZ_BUILD).configure.log 2>&1 || \
 	  (cat $(FUZZ_BUILD).configure.log; exit 1)
 	@cmake --build $(FUZZ_BUILD) -j$(JOBS) --target fuzz_all
 	@bash scripts/fuzz.sh $(FUZZ_BUILD) $(FUZZ_SECONDS)
 
 # The whole test suite, GUI tests included, built with ASan + UBSan (docs/reliability.md). Not run
-# by CI: it takes longer than CI's limit together with make test.
+# by CI: it takes longer than CI's limit together with make test. -O1 -g1 (line tables): reports
+# keep file:line, and the build is far quicker than RelWithDebInfo's -O2 -g on PCL's and Eigen's
+# templates.
 SANITIZE_BUILD ?= build-sanitize
 sanitize: deps
 	@cmake -S . -B $(SANITIZE_BUILD) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPLUMBLINE_SANITIZE=ON \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" \
 	  $(LAUNCHER) > $(SANITIZE_BUILD).configure.log 2>&1 || (cat $(SANITIZE_BUILD).configure.log; exit 1)
 	@cmake --build $(SANITIZE_BUILD) -j$(JOBS)
 	@bash scripts/sanitize-test.sh $(SANITIZE_BUILD) $(JOBS)

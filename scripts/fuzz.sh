@@ -16,6 +16,9 @@ fi
 report="${FUZZ_REPORT:-$BUILD/fuzz-report.md}"  # FUZZ_REPORT: another name, for runs side by side
 # Leaks inside third-party libraries (assimp) are suppressed, listed in tests/fuzz/lsan.supp.
 export LSAN_OPTIONS="suppressions=$ROOT/tests/fuzz/lsan.supp:print_suppressions=0"
+# Each input is written to a scratch file and read back (tests/fuzz/fuzz_input.hpp): in memory
+# (/dev/shm) rather than on disk, which the project harness's SQLite images feel most.
+if [ -z "${TMPDIR:-}" ] && [ -w /dev/shm ]; then export TMPDIR=/dev/shm; fi
 {
   echo "| harness | executions | seconds | exec/s | coverage (edges) | corpus | findings |"
   echo "| --- | ---: | ---: | ---: | ---: | ---: | --- |"

@@ -16,12 +16,43 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <random>
+#include <stdexcept>
+#include <string>
 #include <string_view>
 #include <system_error>
 #include <unordered_map>
+
+// Debian's assimp 5.2 is built with ASSIMP_BUILD_DEBUG, so its internal checks (ai_assert) stay
+// on, and a failed one prints "ai_assert failure in ..." and aborts: a damaged PLY file ended the
+// whole program that way (found by fuzzing, tests/fuzz/corpus/cad/assimp-ply-assert-abort). The
+// library calls this function, which it exports, through its PLT, so this definition in the
+// program replaces the library's. Inside LoadCadModel's ReadFile a failed check throws, and
+// ReadFile (which catches everything) returns no scene; the message is kept for the error. Outside
+// a read (a check in a destructor, say) it aborts as the library would have, since throwing there
+// could only end the program less clearly.
+namespace plumbline::cad_detail {
+thread_local bool inside_read = false;
+thread_local std::string assert_message;
+}  // namespace plumbline::cad_detail
+
+namespace Assimp {
+void aiAssertViolation(const char* failed_expression, const char* file, int line) {
+  const std::string what = std::string("assimp's internal check failed: ") +
+                           (failed_expression ? failed_expression : "?") + " (" +
+                           (file ? file : "?") + ":" + std::to_string(line) + ")";
+  if (!plumbline::cad_detail::inside_read) {
+    std::fprintf(stderr, "%s\n", what.c_str());
+    std::abort();
+  }
+  plumbline::cad_detail::assert_message = what;
+  throw std::runtime_error(what);
+}
+}  // namespace Assimp
 
 namespace plumbline {
 
@@ -250,10 +281,17 @@ Result<CadModel> LoadCadModel(const fs::path& path, const CadLoadOptions& option
   importer.SetPropertyInteger(AI_CONFIG_PP_SBP_REMOVE,
                               aiPrimitiveType_POINT | aiPrimitiveType_LINE);
   const aiScene* scene = nullptr;
+  cad_detail::assert_message.clear();
+  cad_detail::inside_read = true;
   try {
     scene = importer.ReadFile(file, kImportFlags);
   } catch (const std::exception& e) {  // assimp catches its own, but not every importer's deps
+    cad_detail::inside_read = false;
     return Error{file + ": cannot load model: " + e.what()};
+  }
+  cad_detail::inside_read = false;
+  if (!scene && !cad_detail::assert_message.empty()) {
+    return Error{file + ": cannot load model (damaged file?): " + cad_detail::assert_message};
   }
   if (!scene) {
     const std::string why = importer.GetErrorString();

@@ -241,6 +241,26 @@ TEST(LoadCadModel, TruncatedIfcIsAnErrorWithAssimpsReason) {
   EXPECT_GT(r.error().message.size(), r.error().message.find("cannot load model: ") + 20);
 }
 
+// Found by fuzzing (tests/fuzz/corpus/cad/assimp-ply-assert-abort): a damaged PLY fails one of
+// assimp's internal checks in its triangulation step, which Debian's build aborts on. It must be
+// a message naming the file, and the process must live on to load the next model.
+TEST(LoadCadModel, AFileFailingAssimpsInternalCheckIsAnErrorNotAnAbort) {
+  TempDir dir;
+  const auto bytes =
+      ReadFileBytes(PLUMBLINE_SOURCE_DIR "/tests/fuzz/corpus/cad/assimp-ply-assert-abort");
+  ASSERT_TRUE(bytes.ok()) << bytes.error().message;
+  WriteText(dir / "damaged.ply", bytes->substr(1));  // the first byte picks the format
+  const auto r = LoadCadModel(dir / "damaged.ply");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("damaged.ply"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("assimp's internal check failed"), std::string::npos)
+      << r.error().message;
+  WriteText(dir / "good.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const auto again = LoadCadModel(dir / "good.obj");
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_EQ(again->TriangleCount(), 1u);
+}
+
 TEST(LoadCadModel, RandomBytesAsObjIsAnError) {
   TempDir dir;
   std::mt19937 rng(7);
