@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <fstream>
 #include <memory>
 #include <random>
 #include <stdexcept>
@@ -73,6 +74,31 @@ std::string Lower(std::string s) {
 bool IsIfcFile(const fs::path& path) {
   const std::string ext = Lower(path.extension().string());
   return ext == ".ifc" || ext == ".ifczip" || ext == ".ifcxml";
+}
+
+// assimp 5.2's PLY reader never returns on a header without its "end_header" line: it reads the
+// file's end over and over (found by fuzzing: tests/fuzz/corpus/cad/assimp-ply-header-hang). The
+// PLY format ends every header with that line, so a file without one is refused before assimp
+// sees it. Headers are short; the first MiB is searched.
+Status CheckPlyHeader(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(1 << 20, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  const bool ply_extension = Lower(path.extension().string()) == ".ply";
+  if (!ply_extension && head.rfind("ply", 0) != 0) return Ok{};  // not a PLY file
+  bool found = false;  // "end_header" at a line's start, then only blanks to the line's end
+  for (std::size_t at = head.find("end_header"); at != std::string::npos && !found;
+       at = head.find("end_header", at + 1)) {
+    if (at == 0 || head[at - 1] != '\n') continue;
+    std::size_t end = at + 10;
+    while (end < head.size() && (head[end] == ' ' || head[end] == '\t' || head[end] == '\r')) ++end;
+    found = end == head.size() || head[end] == '\n';
+  }
+  if (!found) {
+    return Error{path.string() + ": damaged PLY file: its header has no \"end_header\" line"};
+  }
+  return Ok{};
 }
 
 // Spatial structure, not products: a camera never sees "a storey", only what it contains.
@@ -263,7 +289,7 @@ class SceneReader {
 
 }  // namespace
 
-Result<CadModel> LoadCadModel(const fs::path& path, const CadLoadOptions& options) {
+Result<CadModel> LoadCadModelInProcess(const fs::path& path, const CadLoadOptions& options) {
   const Status valid = options.Check();  // a precondition, as it was before Check()
   PLUMBLINE_CHECK(valid.ok(), valid.error().message);
   PLUMBLINE_CHECK(options.metres_per_unit >= 0.0 && std::isfinite(options.metres_per_unit),
@@ -275,6 +301,7 @@ Result<CadModel> LoadCadModel(const fs::path& path, const CadLoadOptions& option
   const auto size = fs::file_size(path, ec);
   if (ec) return Error{file + ": cannot read: " + ec.message()};
   if (size == 0) return Error{file + ": file is empty"};
+  if (Status ply = CheckPlyHeader(path); !ply.ok()) return ply.error();
 
   Assimp::Importer importer;
   // Points and lines are not surfaces; drop them rather than carry empty meshes around.

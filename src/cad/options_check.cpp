@@ -6,7 +6,9 @@ namespace plumbline {
 
 Status CadLoadOptions::Check() const {
   // 0: the file's unit metadata, else metres.
-  return option_rules::NotNegative("metres_per_unit", metres_per_unit);
+  if (Status unit = option_rules::NotNegative("metres_per_unit", metres_per_unit); !unit.ok())
+    return unit;
+  return option_rules::Positive("read_timeout_s", read_timeout_s);
 }
 
 }  // namespace plumbline

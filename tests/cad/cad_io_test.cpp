@@ -261,6 +261,45 @@ TEST(LoadCadModel, AFileFailingAssimpsInternalCheckIsAnErrorNotAnAbort) {
   EXPECT_EQ(again->TriangleCount(), 1u);
 }
 
+// Found by fuzzing (tests/fuzz/corpus/cad/assimp-ply-header-hang): assimp's PLY reader never
+// returned on a header that lacks its "end_header" line.
+TEST(LoadCadModel, APlyHeaderWithoutEndHeaderIsRefusedNotAHang) {
+  TempDir dir;
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 1\nproperty list uchar int vertex_indices\n";
+  WriteText(dir / "cut.ply", header + "end_h 0 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const auto r = LoadCadModel(dir / "cut.ply");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("cut.ply"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("end_header"), std::string::npos) << r.error().message;
+  // The same file with its header whole (and a blank after the keyword) reads.
+  WriteText(dir / "whole.ply", header + "end_header \r\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  const auto whole = LoadCadModel(dir / "whole.ply");
+  ASSERT_TRUE(whole.ok()) << whole.error().message;
+  EXPECT_EQ(whole->TriangleCount(), 1u);
+}
+
+// Found by fuzzing (tests/fuzz/corpus/cad/assimp-ifc-null-deref): assimp's IFC reader
+// dereferences null on this damaged IFC. The read happens in a child process, so the crash is a
+// message naming the file, and this process goes on.
+TEST(LoadCadModel, AnIfcThatCrashesAssimpIsAnErrorAndTheProgramLivesOn) {
+  TempDir dir;
+  const auto bytes =
+      ReadFileBytes(PLUMBLINE_SOURCE_DIR "/tests/fuzz/corpus/cad/assimp-ifc-null-deref");
+  ASSERT_TRUE(bytes.ok()) << bytes.error().message;
+  WriteText(dir / "crash.ifc", bytes->substr(1));  // the first byte picks the format
+  const auto r = LoadCadModel(dir / "crash.ifc");
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("crash.ifc"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("crashed on this file"), std::string::npos)
+      << r.error().message;
+  WriteText(dir / "good.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const auto again = LoadCadModel(dir / "good.obj");
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_EQ(again->TriangleCount(), 1u);
+}
+
 TEST(LoadCadModel, RandomBytesAsObjIsAnError) {
   TempDir dir;
   std::mt19937 rng(7);

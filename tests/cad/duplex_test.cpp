@@ -276,4 +276,44 @@ TEST_F(Duplex, RaysThroughEachWindowHitThatWindow) {
 }
 
 }  // namespace
+// The model read in a child process (the default, CadLoadOptions::isolate) is the model read
+// here, element by element and vertex by vertex: the pipe carries everything.
+TEST_F(Duplex, ReadInAChildProcessIsTheSameModelAsReadHere) {
+  CadLoadOptions here;
+  here.isolate = false;
+  auto direct = LoadCadModel(kDuplex, here);
+  ASSERT_TRUE(direct.ok()) << direct.error().message;
+  const CadModel& a = *model_;
+  const CadModel& b = *direct;
+  EXPECT_EQ(a.source, b.source);
+  EXPECT_EQ(a.materials, b.materials);
+  EXPECT_EQ(a.up_axis, b.up_axis);
+  EXPECT_EQ(a.up_axis_source, b.up_axis_source);
+  EXPECT_EQ(a.metres_per_unit, b.metres_per_unit);
+  ASSERT_EQ(a.elements.size(), b.elements.size());
+  for (std::size_t i = 0; i < a.elements.size(); ++i) {
+    const CadElement& x = a.elements[i];
+    const CadElement& y = b.elements[i];
+    ASSERT_EQ(x.name, y.name);
+    EXPECT_EQ(x.type, y.type);
+    EXPECT_EQ(x.guid, y.guid);
+    EXPECT_EQ(x.vertices, y.vertices) << x.name;
+    EXPECT_EQ(x.triangles, y.triangles) << x.name;
+    EXPECT_EQ(x.triangle_material, y.triangle_material) << x.name;
+    EXPECT_EQ(x.bbox.min(), y.bbox.min()) << x.name;
+    EXPECT_EQ(x.bbox.max(), y.bbox.max()) << x.name;
+  }
+}
+
+// A read that outlasts read_timeout_s is stopped and refused with the limit in the message.
+TEST(LoadCadModelIsolated, AReadPastItsTimeLimitIsStoppedAndRefused) {
+  CadLoadOptions quick;
+  quick.read_timeout_s = 0.001;  // duplex.ifc takes far longer than a millisecond to read
+  const auto r = LoadCadModel(kDuplex, quick);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("duplex.ifc"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("longer than 0.001 s"), std::string::npos)
+      << r.error().message;
+}
+
 }  // namespace plumbline

@@ -32,6 +32,8 @@ foreach(entry IN LISTS PLUMBLINE_FUZZ_HARNESSES)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
     target_link_libraries(fuzz_${name} PRIVATE ${lib})
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+    # The harness reads in this process (coverage); the regression replay reads as the program does.
+    target_compile_definitions(fuzz_${name} PRIVATE PLUMBLINE_LIBFUZZER=1)
     add_dependencies(fuzz_all fuzz_${name})
   endif()
 endforeach()

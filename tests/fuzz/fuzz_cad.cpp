@@ -8,6 +8,13 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const char* kExtensions[] = {".ifc", ".glb", ".gltf", ".obj", ".ply", ".stl"};
   const auto file = plumbline::fuzz::Scratch() / (std::string("model") + kExtensions[data[0] % 6]);
   plumbline::fuzz::WriteBytes(file, plumbline::fuzz::Bytes(data + 1, size - 1));
-  plumbline::fuzz::Note(plumbline::LoadCadModel(file));
+  plumbline::CadLoadOptions options;
+#ifdef PLUMBLINE_LIBFUZZER
+  // libFuzzer sees coverage of this process only, so it reads here; assimp's own crashes then end
+  // the run, and scripts/fuzz.sh runs this harness in libFuzzer's fork mode to go on past them.
+  // The regression replay (make test) reads in a child, as plumbline does.
+  options.isolate = false;
+#endif
+  plumbline::fuzz::Note(plumbline::LoadCadModel(file, options));
   return 0;
 }

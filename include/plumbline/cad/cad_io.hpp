@@ -16,6 +16,12 @@ struct CadLoadOptions {
   double metres_per_unit = 0.0;
   // Drop elements of these IFC types (spaces are volumes, not surfaces a camera sees).
   std::vector<std::string> skip_types = {"IfcSpace", "IfcOpeningElement"};
+  // Read the file in a child process, so that a crash or an endless loop inside assimp on a
+  // damaged file (fuzzing found both, docs/reliability.md) is an error message and this program
+  // lives on. Off only where the reading must happen here (the fuzz harness, for coverage).
+  bool isolate = true;
+  // With isolate: a read taking longer than this is stopped and refused (seconds).
+  double read_timeout_s = 600.0;
 
   // Ok, or an Error naming the field that is out of range and its value.
   Status Check() const;
@@ -27,6 +33,11 @@ struct CadLoadOptions {
 // no geometry).
 Result<CadModel> LoadCadModel(const std::filesystem::path& path,
                               const CadLoadOptions& options = {});
+
+// LoadCadModel in this process, whatever options.isolate says (src/cad/cad_isolated_read.cpp
+// calls it in the child).
+Result<CadModel> LoadCadModelInProcess(const std::filesystem::path& path,
+                                       const CadLoadOptions& options = {});
 
 // Writes a model with one node per element (node name = element name), so that LoadCadModel gives
 // the same elements back. Format from the extension: .glb (glTF 2 binary), .gltf, .obj, .ply.
