@@ -26,7 +26,9 @@ build: configure
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS) --timeout 1200
 
-demo: build
+# The demo builds only what it runs (the CLI and the window), not every test and benchmark.
+demo: configure
+	@cmake --build $(BUILD) -j$(JOBS) --target plumbline plumbline-app
 	@bash scripts/demo.sh $(BUILD) $(SAMPLE) $(DEMO_OUT)
 
 # Fuzzing (issue 15, docs/reliability.md): clang + libFuzzer + ASan/UBSan in a build folder of its

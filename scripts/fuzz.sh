@@ -30,15 +30,29 @@ for name in "${names[@]}"; do
   mkdir -p "$work/corpus" "$work/findings"
   cp -n "$ROOT/tests/fuzz/corpus/$name"/* "$work/corpus/" 2>/dev/null || true
   echo "fuzz: $name for $SECONDS_EACH s" >&2
+  # cad: assimp itself crashes on some damaged files (plumbline reads them in a child process,
+  # docs/cad-model.md), and the harness reads in-process for coverage, so libFuzzer's fork mode
+  # goes on past each crash, keeping its input in findings/. FUZZ_RUNS does not apply there.
+  mode=()
+  if [ "$name" = cad ]; then
+    mode=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
+  fi
   "$bin" "$work/corpus" -max_total_time="$SECONDS_EACH" ${FUZZ_RUNS:+-runs=$FUZZ_RUNS} \
-    -timeout=20 -rss_limit_mb=4096 \
+    "${mode[@]}" -timeout=20 -rss_limit_mb=4096 \
     -print_final_stats=1 -artifact_prefix="$work/findings/" > "$work/log.txt" 2>&1
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$' | tail -1)
   rate=$(grep -o 'stat::average_exec_per_sec: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$' | tail -1)
+  if [ ${#mode[@]} -gt 0 ]; then  # fork mode's status lines: "#N: cov: C ... exec/s R ..."
+    execs=$(grep -o '^#[0-9]*:' "$work/log.txt" | tr -d '#:' | tail -1)
+    took_s=$(grep -o 'exiting: [0-9]* time: [0-9]*s' "$work/log.txt" | grep -o '[0-9]*s$' | tr -d s)
+    rate=$(( ${execs:-0} / ${took_s:-1} ))
+  fi
   cov=$(grep -o 'cov: [0-9]*' "$work/log.txt" | tail -1 | grep -o '[0-9]*')
   units=$(ls "$work/corpus" | wc -l)
   found=$(ls "$work/findings" 2>/dev/null | tr '\n' ' ')
   took=$(grep -o 'Done [0-9]* runs in [0-9]* second' "$work/log.txt" | grep -o 'in [0-9]*' | grep -o '[0-9]*' | tail -1)
+  took=${took:-${took_s:-}}
+  took_s=
   echo "| $name | ${execs:-0} | ${took:-$SECONDS_EACH} | ${rate:-0} | ${cov:-?} | $units | ${found:-none} |" >> "$report"
 done
 cat "$report"

@@ -73,7 +73,8 @@ class Reader {
       return {};
     }
     std::vector<T> values(n);
-    std::memcpy(static_cast<void*>(values.data()), bytes_.data() + at_ - n * sizeof(T), n * sizeof(T));
+    std::memcpy(static_cast<void*>(values.data()), bytes_.data() + at_ - n * sizeof(T),
+                n * sizeof(T));
     return values;
   }
   bool failed() const { return !ok_; }
@@ -201,8 +202,8 @@ Result<CadModel> LoadCadModel(const std::filesystem::path& path, const CadLoadOp
 
   // Read until the child closes its end, or until the time is up.
   std::string answer;
-  const auto deadline = std::chrono::steady_clock::now() +
-                        std::chrono::duration<double>(options.read_timeout_s);
+  const auto deadline =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(options.read_timeout_s);
   bool timed_out = false;
   char buffer[1 << 16];
   for (;;) {

@@ -292,8 +292,7 @@ TEST(LoadCadModel, AnIfcThatCrashesAssimpIsAnErrorAndTheProgramLivesOn) {
   const auto r = LoadCadModel(dir / "crash.ifc");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("crash.ifc"), std::string::npos) << r.error().message;
-  EXPECT_NE(r.error().message.find("crashed on this file"), std::string::npos)
-      << r.error().message;
+  EXPECT_NE(r.error().message.find("crashed on this file"), std::string::npos) << r.error().message;
   WriteText(dir / "good.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
   const auto again = LoadCadModel(dir / "good.obj");
   ASSERT_TRUE(again.ok()) << again.error().message;

@@ -312,8 +312,7 @@ TEST(LoadCadModelIsolated, AReadPastItsTimeLimitIsStoppedAndRefused) {
   const auto r = LoadCadModel(kDuplex, quick);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("duplex.ifc"), std::string::npos) << r.error().message;
-  EXPECT_NE(r.error().message.find("longer than 0.001 s"), std::string::npos)
-      << r.error().message;
+  EXPECT_NE(r.error().message.find("longer than 0.001 s"), std::string::npos) << r.error().message;
 }
 
 }  // namespace plumbline
