@@ -234,11 +234,15 @@ Result<CadModel> LoadCadModel(const std::filesystem::path& path, const CadLoadOp
                  " s and was stopped (a damaged file can make assimp loop forever; "
                  "CadLoadOptions::read_timeout_s sets the limit)"};
   }
-  if (WIFSIGNALED(status)) {
-    const int sig = WTERMSIG(status);
+  // A crash is a signal; under AddressSanitizer (make sanitize) it is exit status 1 after the
+  // report instead. Either way the child did not finish its answer.
+  const bool exited_cleanly = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  if (!exited_cleanly) {
+    const std::string how = WIFSIGNALED(status)
+                                ? std::string(strsignal(WTERMSIG(status)))
+                                : "exit status " + std::to_string(WEXITSTATUS(status));
     return Error{file + ": cannot load model: the model reader (assimp) crashed on this file (" +
-                 std::string(strsignal(sig)) + "); the file is damaged or uses something " +
-                 "assimp 5.2 cannot read"};
+                 how + "); the file is damaged or uses something assimp 5.2 cannot read"};
   }
   return Decode(answer, file);
 }
