@@ -13,7 +13,7 @@ set(APP_TINY_PROJECT ${CMAKE_BINARY_DIR}/test-sites/tiny-app.plumbline)
 add_test(NAME app_register_tiny
   COMMAND sh -c "\"$<TARGET_FILE:plumbline>\" register '${APP_TINY_SITE}' --out '${APP_TINY_PROJECT}' > /dev/null && \"$<TARGET_FILE:plumbline>\" planes '${APP_TINY_PROJECT}' > /dev/null")
 set_tests_properties(app_register_tiny PROPERTIES
-  FIXTURES_REQUIRED tiny_site FIXTURES_SETUP tiny_project TIMEOUT 600)
+  FIXTURES_REQUIRED tiny_site FIXTURES_SETUP tiny_project TIMEOUT ${PLUMBLINE_TIMEOUT_600})
 
 add_executable(app_gui_test app_gui_test.cpp)
 target_link_libraries(app_gui_test PRIVATE plumbline_synth plumbline_project
@@ -26,14 +26,14 @@ target_compile_definitions(app_gui_test PRIVATE
 add_dependencies(app_gui_test plumbline-app)
 # One Xvfb at a time: parallel `xvfb-run -a` can race for the same display number.
 gtest_discover_tests(app_gui_test DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
+  PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600} FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
 
 # The registration wizard's work, without a window, on the tiny site; File > New project and
 # Locate without a window (new_project_test.cpp, with a fake colmap).
 add_executable(wizard_test wizard_test.cpp new_project_test.cpp)
 target_link_libraries(wizard_test PRIVATE plumbline_eval plumbline_app_core opencv_core opencv_imgcodecs GTest::gtest_main)
 target_compile_definitions(wizard_test PRIVATE TINY_SITE="${APP_TINY_SITE}")
-gtest_discover_tests(wizard_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
+gtest_discover_tests(wizard_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600} FIXTURES_REQUIRED tiny_site)
 
 # Issue 7 in the window (app_fly_gui_test.cpp): the inspection region, texturing, the
 # fly-through checked frame by frame against the texture module's CPU ray tracer.
@@ -47,7 +47,7 @@ target_compile_definitions(app_fly_gui_test PRIVATE
   SCRATCH_DIR="${CMAKE_BINARY_DIR}/test_tmp/app_fly")
 add_dependencies(app_fly_gui_test plumbline-app)
 gtest_discover_tests(app_fly_gui_test DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
+  PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600} FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
 
 # Issue 12 in the window (app_project_gui_test.cpp): File > New project, the folder browser,
 # Locate..., recent projects, the clicks file checked against `plumbline register`.
@@ -62,7 +62,7 @@ target_compile_definitions(app_project_gui_test PRIVATE
   SCRATCH_DIR="${CMAKE_BINARY_DIR}/test_tmp/app_project")
 add_dependencies(app_project_gui_test plumbline-app plumbline)
 gtest_discover_tests(app_project_gui_test DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
+  PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600} FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
 
 # Issue 12 "the same in the window" (app_place_gui_test.cpp): a split reconstruction's excluded
 # part placed by clicks of its own in the wizard's place mode, saved in place; a refusal and
@@ -77,7 +77,7 @@ target_compile_definitions(app_place_gui_test PRIVATE
   SCRATCH_DIR="${CMAKE_BINARY_DIR}/test_tmp/app_place")
 add_dependencies(app_place_gui_test plumbline-app plumbline)
 gtest_discover_tests(app_place_gui_test DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site RESOURCE_LOCK xvfb)
+  PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600} FIXTURES_REQUIRED tiny_site RESOURCE_LOCK xvfb)
 
 # Issue 14 in the window (app_findings_gui_test.cpp): Inspect all colouring the windows by
 # deviation (checked against InspectWindows run in the test and on the screen), the element
@@ -93,7 +93,7 @@ target_compile_definitions(app_findings_gui_test PRIVATE
   SCRATCH_DIR="${CMAKE_BINARY_DIR}/test_tmp/app_findings")
 add_dependencies(app_findings_gui_test plumbline-app)
 gtest_discover_tests(app_findings_gui_test DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
+  PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_900} FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
 
 # The window as a writer: its save killed at 28 points, a window and plumbline planes on one file,
 # two windows on one file (issue 15).
@@ -109,4 +109,4 @@ target_compile_definitions(app_writers_gui_test PRIVATE
   SCRATCH_DIR="${CMAKE_BINARY_DIR}/test_tmp/app")
 add_dependencies(app_writers_gui_test plumbline-app plumbline)
 gtest_discover_tests(app_writers_gui_test DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
+  PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_900} FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)

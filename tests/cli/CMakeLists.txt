@@ -6,7 +6,7 @@ target_compile_definitions(cli_test PRIVATE
   TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny"
   SCRATCH_DIR="${CMAKE_BINARY_DIR}/test-scratch")
 add_dependencies(cli_test plumbline)
-gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 FIXTURES_REQUIRED tiny_site)
+gtest_discover_tests(cli_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_300} FIXTURES_REQUIRED tiny_site)
 
 # A project from files, COLMAP as the mapper (the real colmap), a video, moving and relinking.
 add_executable(cli_inputs_test cli_inputs_test.cpp)
@@ -18,7 +18,7 @@ target_compile_definitions(cli_inputs_test PRIVATE
   TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny"
   SCRATCH_DIR="${CMAKE_BINARY_DIR}/test-scratch")
 add_dependencies(cli_inputs_test plumbline)
-gtest_discover_tests(cli_inputs_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
+gtest_discover_tests(cli_inputs_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600} FIXTURES_REQUIRED tiny_site)
 
 # A split reconstruction: both models kept, the other placed by clicks of its own.
 add_executable(cli_place_test cli_place_test.cpp)
@@ -29,7 +29,7 @@ target_compile_definitions(cli_place_test PRIVATE
   TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny"
   SCRATCH_DIR="${CMAKE_BINARY_DIR}/test-scratch")
 add_dependencies(cli_place_test plumbline)
-gtest_discover_tests(cli_place_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
+gtest_discover_tests(cli_place_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600} FIXTURES_REQUIRED tiny_site)
 
 # Saves that survive SIGKILL: the real CLI killed at 50 save steps and at 20 times (issue 15).
 add_executable(cli_kill_test cli_kill_test.cpp)
@@ -41,4 +41,4 @@ target_compile_definitions(cli_kill_test PRIVATE
   TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny"
   SCRATCH_DIR="${CMAKE_BINARY_DIR}/test-scratch")
 add_dependencies(cli_kill_test plumbline)
-gtest_discover_tests(cli_kill_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED tiny_site)
+gtest_discover_tests(cli_kill_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_900} FIXTURES_REQUIRED tiny_site)

@@ -27,7 +27,7 @@ foreach(entry IN LISTS PLUMBLINE_FUZZ_HARNESSES)
   target_link_libraries(fuzz_regression_${name} PRIVATE ${lib})
   add_test(NAME fuzz_corpus_${name}
     COMMAND fuzz_regression_${name} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
-  set_tests_properties(fuzz_corpus_${name} PROPERTIES TIMEOUT 600)
+  set_tests_properties(fuzz_corpus_${name} PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600})
   if(PLUMBLINE_FUZZ)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
     target_link_libraries(fuzz_${name} PRIVATE ${lib})

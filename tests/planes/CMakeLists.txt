@@ -6,7 +6,7 @@ target_link_libraries(paper_site_planes_test PRIVATE
   plumbline_planes plumbline_synth plumbline_slam plumbline_cad GTest::gtest_main)
 target_compile_definitions(paper_site_planes_test PRIVATE PAPER_SITE="${PAPER_SITE}")
 gtest_discover_tests(paper_site_planes_test DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED paper_site)
+  PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600} FIXTURES_REQUIRED paper_site)
 
 # Speed against PCL, measured, never asserted (shared/BUILD-NOTES.md: MPI before PCL, and only the
 # PCL component libraries used, in this one target).

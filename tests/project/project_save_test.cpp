@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -101,16 +102,21 @@ TEST(SaveProject, KilledSaveLeavesThePreviousProject) {
   }
   // Kill as soon as the child's temporary database has content: it is inside the transaction,
   // long before its rename.
+  // The wait is bounded by time, not by a count of polls: under AddressSanitizer (make sanitize)
+  // the save is several times slower, and a count of 20000 polls ran out before the file grew.
   const fs::path temp = file.string() + ".saving-" + std::to_string(child);
-  for (int i = 0; i < 20000; ++i) {
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  bool inside = false;
+  while (!inside && std::chrono::steady_clock::now() < give_up) {
     std::error_code ec;
-    if (fs::exists(temp, ec) && fs::file_size(temp, ec) > 100000) break;
-    ::usleep(200);
+    inside = fs::exists(temp, ec) && fs::file_size(temp, ec) > 100000;
+    if (!inside) ::usleep(200);
   }
   ::kill(child, SIGKILL);
   int status = 0;
   ::waitpid(child, &status, 0);
   ASSERT_TRUE(WIFSIGNALED(status)) << "the save finished before it was killed; test inconclusive";
+  ASSERT_TRUE(inside) << "the temporary file never grew past 100 KB in 120 s";
 
   EXPECT_EQ(ReadBytes(file), before);
   // The half-written temporary is refused, without rolling its journal back (read-only load).

@@ -7,7 +7,7 @@ plumbline_test(registration_test
 add_executable(register_test register_test.cpp)
 target_link_libraries(register_test PRIVATE plumbline_eval plumbline_registration plumbline_inputs GTest::gtest_main opencv_core opencv_imgproc opencv_imgcodecs)
 target_compile_definitions(register_test PRIVATE TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny")
-gtest_discover_tests(register_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
+gtest_discover_tests(register_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600} FIXTURES_REQUIRED tiny_site)
 
 # Speed is measured here, never asserted in a test: run build/tests/registration/registration_benchmark.
 add_executable(registration_benchmark p3p_benchmark.cpp)
@@ -23,4 +23,4 @@ target_link_libraries(paper_site_click_faults_test PRIVATE plumbline_eval plumbl
   plumbline_inputs GTest::gtest_main)
 target_compile_definitions(paper_site_click_faults_test PRIVATE PAPER_SITE="${PAPER_SITE}")
 gtest_discover_tests(paper_site_click_faults_test DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED paper_site)
+  PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600} FIXTURES_REQUIRED paper_site)

@@ -4,7 +4,7 @@ target_link_libraries(report_test PRIVATE plumbline_eval plumbline_report plumbl
 target_compile_definitions(report_test PRIVATE
   TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny"
   PLUMBLINE_SHARED_DIR="${PLUMBLINE_SHARED_DIR}")
-gtest_discover_tests(report_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
+gtest_discover_tests(report_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600} FIXTURES_REQUIRED tiny_site)
 
 # Issue 14's acceptance figure on the paper site (fixture paper_site, tests/synth).
 add_executable(paper_site_bcf_test paper_site_bcf_test.cpp)
@@ -12,4 +12,4 @@ target_link_libraries(paper_site_bcf_test PRIVATE plumbline_eval plumbline_repor
   plumbline_inputs plumbline_slam plumbline_cad GTest::gtest_main)
 target_compile_definitions(paper_site_bcf_test PRIVATE PAPER_SITE="${PAPER_SITE}")
 gtest_discover_tests(paper_site_bcf_test DISCOVERY_TIMEOUT 60
-  PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED paper_site)
+  PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_900} FIXTURES_REQUIRED paper_site)

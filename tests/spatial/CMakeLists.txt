@@ -6,9 +6,9 @@ target_compile_definitions(query_test PRIVATE TINY_SITE="${CMAKE_BINARY_DIR}/tes
   PAPER_SITE="${PAPER_SITE}")
 # The paper-site tests wait for the paper site, the others only for the tiny one.
 gtest_discover_tests(query_test DISCOVERY_TIMEOUT 60 TEST_FILTER "-*PaperSite*"
-  PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
+  PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600} FIXTURES_REQUIRED tiny_site)
 gtest_discover_tests(query_test DISCOVERY_TIMEOUT 60 TEST_FILTER "*PaperSite*"
-  PROPERTIES TIMEOUT 900 FIXTURES_REQUIRED paper_site)
+  PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_900} FIXTURES_REQUIRED paper_site)
 
 # Site-scale query latency and project open time: build/tests/spatial/query_benchmark
 add_executable(query_benchmark query_benchmark.cpp)

@@ -4,7 +4,7 @@ add_executable(texture_test texture_test.cpp view_alignment_test.cpp texture_io_
 target_link_libraries(texture_test PRIVATE plumbline_eval plumbline_texture plumbline_registration plumbline_planes plumbline_synth
   plumbline_project assimp::assimp opencv_core opencv_imgproc opencv_imgcodecs opencv_stitching GTest::gtest_main)
 target_compile_definitions(texture_test PRIVATE TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny")
-gtest_discover_tests(texture_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED tiny_site)
+gtest_discover_tests(texture_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_600} FIXTURES_REQUIRED tiny_site)
 
 # Texturing time on the paper site (not in ctest): build-tex/tests/texture/texture_benchmark PROJECT
 add_executable(texture_benchmark texture_benchmark.cpp)
