@@ -17,8 +17,10 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <string>
 #include <string_view>
+#include <system_error>
 
 #include "plumbline/cad/cad_io.hpp"
 
@@ -177,10 +179,32 @@ bool WriteAll(int fd, std::string_view bytes) {
   _exit(code);
 }
 
+#if defined(__SANITIZE_ADDRESS__)
+// GCC 12's AddressSanitizer allocator takes no lock around fork(): a child forked while another
+// thread allocates can wait forever on the allocator's lock (seen in make sanitize: the window's
+// project opening, with llvmpipe's threads running). glibc's malloc, in a normal build, is locked
+// around fork. So a sanitized process with other threads reads here; one alone still forks.
+constexpr bool kAllocatorForkUnsafe = true;
+#else
+constexpr bool kAllocatorForkUnsafe = false;
+#endif
+
+bool OtherThreadsRunning() {
+  std::error_code ec;
+  int threads = 0;
+  for (auto it = std::filesystem::directory_iterator("/proc/self/task", ec);
+       !ec && it != std::filesystem::directory_iterator(); it.increment(ec)) {
+    ++threads;
+  }
+  return threads > 1;
+}
+
 }  // namespace
 
 Result<CadModel> LoadCadModel(const std::filesystem::path& path, const CadLoadOptions& options) {
-  if (!options.isolate) return LoadCadModelInProcess(path, options);
+  if (!options.isolate || (kAllocatorForkUnsafe && OtherThreadsRunning())) {
+    return LoadCadModelInProcess(path, options);
+  }
   const Status valid = options.Check();  // a precondition, as in LoadCadModelInProcess
   PLUMBLINE_CHECK(valid.ok(), valid.error().message);
   const std::string file = path.string();
