@@ -82,11 +82,14 @@ bool IsIfcFile(const fs::path& path) {
 // sees it. Headers are short; the first MiB is searched.
 Status CheckPlyHeader(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
-  std::string head(1 << 20, '\0');
-  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  std::string head(3, '\0');  // the magic first: only a PLY file is read further
+  in.read(head.data(), 3);
   head.resize(static_cast<std::size_t>(in.gcount()));
   const bool ply_extension = Lower(path.extension().string()) == ".ply";
-  if (!ply_extension && head.rfind("ply", 0) != 0) return Ok{};  // not a PLY file
+  if (!ply_extension && head != "ply") return Ok{};  // not a PLY file
+  head.resize(1 << 20);
+  in.read(head.data() + 3, static_cast<std::streamsize>(head.size() - 3));
+  head.resize(3 + static_cast<std::size_t>(in.gcount()));
   bool found = false;  // "end_header" at a line's start, then only blanks to the line's end
   for (std::size_t at = head.find("end_header"); at != std::string::npos && !found;
        at = head.find("end_header", at + 1)) {
