@@ -42,6 +42,23 @@ void WriteText(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
 }
 
+// A CAD fuzz-corpus input written as `file`: the corpus's first byte picks the format, the rest
+// is the file (tests/fuzz/fuzz_cad.cpp).
+void WriteCorpusInput(const std::string& name, const fs::path& file) {
+  const auto bytes =
+      ReadFileBytes(std::string(PLUMBLINE_SOURCE_DIR "/tests/fuzz/corpus/cad/") + name);
+  ASSERT_TRUE(bytes.ok()) << bytes.error().message;
+  WriteText(file, bytes->substr(1));
+}
+
+// After a damaged file, this process still loads a good model.
+void ExpectAGoodModelStillLoads(const fs::path& dir) {
+  WriteText(dir / "good.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const auto again = LoadCadModel(dir / "good.obj");
+  ASSERT_TRUE(again.ok()) << again.error().message;
+  EXPECT_EQ(again->TriangleCount(), 1u);
+}
+
 int AddVertex(CadElement* e, double x, double y, double z) {
   e->vertices.emplace_back(x, y, z);
   return static_cast<int>(e->vertices.size()) - 1;
@@ -246,19 +263,14 @@ TEST(LoadCadModel, TruncatedIfcIsAnErrorWithAssimpsReason) {
 // a message naming the file, and the process must live on to load the next model.
 TEST(LoadCadModel, AFileFailingAssimpsInternalCheckIsAnErrorNotAnAbort) {
   TempDir dir;
-  const auto bytes =
-      ReadFileBytes(PLUMBLINE_SOURCE_DIR "/tests/fuzz/corpus/cad/assimp-ply-assert-abort");
-  ASSERT_TRUE(bytes.ok()) << bytes.error().message;
-  WriteText(dir / "damaged.ply", bytes->substr(1));  // the first byte picks the format
+  WriteCorpusInput("assimp-ply-assert-abort", dir / "damaged.ply");
+  if (HasFatalFailure()) return;
   const auto r = LoadCadModel(dir / "damaged.ply");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("damaged.ply"), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("assimp's internal check failed"), std::string::npos)
       << r.error().message;
-  WriteText(dir / "good.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  const auto again = LoadCadModel(dir / "good.obj");
-  ASSERT_TRUE(again.ok()) << again.error().message;
-  EXPECT_EQ(again->TriangleCount(), 1u);
+  ExpectAGoodModelStillLoads(dir.path());
 }
 
 // Found by fuzzing (tests/fuzz/corpus/cad/assimp-ply-header-hang): assimp's PLY reader never
@@ -285,18 +297,13 @@ TEST(LoadCadModel, APlyHeaderWithoutEndHeaderIsRefusedNotAHang) {
 // message naming the file, and this process goes on.
 TEST(LoadCadModel, AnIfcThatCrashesAssimpIsAnErrorAndTheProgramLivesOn) {
   TempDir dir;
-  const auto bytes =
-      ReadFileBytes(PLUMBLINE_SOURCE_DIR "/tests/fuzz/corpus/cad/assimp-ifc-null-deref");
-  ASSERT_TRUE(bytes.ok()) << bytes.error().message;
-  WriteText(dir / "crash.ifc", bytes->substr(1));  // the first byte picks the format
+  WriteCorpusInput("assimp-ifc-null-deref", dir / "crash.ifc");
+  if (HasFatalFailure()) return;
   const auto r = LoadCadModel(dir / "crash.ifc");
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("crash.ifc"), std::string::npos) << r.error().message;
   EXPECT_NE(r.error().message.find("crashed on this file"), std::string::npos) << r.error().message;
-  WriteText(dir / "good.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-  const auto again = LoadCadModel(dir / "good.obj");
-  ASSERT_TRUE(again.ok()) << again.error().message;
-  EXPECT_EQ(again->TriangleCount(), 1u);
+  ExpectAGoodModelStillLoads(dir.path());
 }
 
 TEST(LoadCadModel, RandomBytesAsObjIsAnError) {
