@@ -4,6 +4,9 @@
 # folder), and writes BUILD/fuzz-report.md: executions, time, coverage and findings per harness.
 #   scripts/fuzz.sh BUILD_DIR SECONDS [NAME...]
 # FUZZ_RUNS=N stops each harness after N executions instead (SECONDS is then the limit).
+# FUZZ_MAX_LEN=B caps an input at B bytes (libFuzzer's -max_len; longer seeds are cut): a COLMAP
+# text seed of 100 KB runs ~30x slower than one of 8 KB, and a parser's corners are reached as well
+# in a short input as in a long one.
 set -uo pipefail
 BUILD=${1:?build folder}
 SECONDS_EACH=${2:-60}
@@ -38,6 +41,7 @@ for name in "${names[@]}"; do
     mode=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
   fi
   "$bin" "$work/corpus" -max_total_time="$SECONDS_EACH" ${FUZZ_RUNS:+-runs=$FUZZ_RUNS} \
+    ${FUZZ_MAX_LEN:+-max_len=$FUZZ_MAX_LEN} \
     "${mode[@]}" -timeout=20 -rss_limit_mb=4096 \
     -print_final_stats=1 -artifact_prefix="$work/findings/" > "$work/log.txt" 2>&1
   execs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$work/log.txt" | grep -o '[0-9]*$' | tail -1)
