@@ -151,6 +151,65 @@ RayCaster::RayCaster(const CadModel& model) : model_(model), impl_(std::make_uni
 
 RayCaster::~RayCaster() = default;
 
+namespace {
+
+// One Embree ray from a unit direction (origin already relative to the upload offset).
+void FillRay(const Eigen::Vector3d& org, const Eigen::Vector3d& dir, double t_min, double t_max,
+             RTCRayHit* rh) {
+  rh->ray.org_x = static_cast<float>(org.x());
+  rh->ray.org_y = static_cast<float>(org.y());
+  rh->ray.org_z = static_cast<float>(org.z());
+  rh->ray.dir_x = static_cast<float>(dir.x());
+  rh->ray.dir_y = static_cast<float>(dir.y());
+  rh->ray.dir_z = static_cast<float>(dir.z());
+  rh->ray.tnear = ClampToFloat(std::max(t_min, 0.0));
+  rh->ray.tfar = ClampToFloat(t_max);
+  rh->ray.time = 0.0f;
+  rh->ray.mask = 0xFFFFFFFFu;
+  rh->ray.id = 0;
+  rh->ray.flags = 0;
+  rh->hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rh->hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+}
+
+// What Embree found, made exact: Embree found the triangle in float; distance, point and normal
+// are recomputed in double against the model's own vertices, so that they are as exact as the
+// model.
+std::optional<RayHit> ExactHit(const CadModel& model, const RTCRayHit& rh,
+                               const Eigen::Vector3d& origin, const Eigen::Vector3d& dir) {
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  RayHit hit;
+  hit.element = static_cast<int>(rh.hit.geomID);
+  hit.triangle = static_cast<int>(rh.hit.primID);
+  hit.barycentric = Eigen::Vector2d(rh.hit.u, rh.hit.v);
+  const CadElement& e = model.elements[hit.element];
+  const Eigen::Vector3i& tri = e.triangles[hit.triangle];
+  const Eigen::Vector3d& a = e.vertices[tri[0]];
+  Eigen::Vector3d n = (e.vertices[tri[1]] - a).cross(e.vertices[tri[2]] - a);
+  const double denom = n.dot(dir);
+  double t = rh.ray.tfar;
+  const double n_norm = n.norm();
+  if (n_norm > 0 && std::abs(denom) > 1e-12 * n_norm) {
+    const double t_exact = n.dot(a - origin) / denom;
+    // Trust the refinement only where it agrees with Embree (it always should, barring
+    // near-grazing rays, where float and double may pick different sides of an edge).
+    if (std::isfinite(t_exact) && std::abs(t_exact - t) < 1e-3 * std::max(1.0, t)) t = t_exact;
+  }
+  if (n_norm > 0) {
+    n /= n_norm;
+  } else {
+    n = Eigen::Vector3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
+  }
+  if (n.dot(dir) > 0) n = -n;
+  hit.normal = n;
+  hit.distance = t;
+  hit.point = origin + t * dir;
+  return hit;
+}
+
+}  // namespace
+
 std::optional<RayHit> RayCaster::FirstHit(const Eigen::Vector3d& origin,
                                           const Eigen::Vector3d& direction, double t_min,
                                           double t_max) const {
@@ -166,52 +225,42 @@ std::optional<RayHit> RayCaster::FirstHit(const Eigen::Vector3d& origin,
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRayHit rh;
-  rh.ray.org_x = static_cast<float>(org.x());
-  rh.ray.org_y = static_cast<float>(org.y());
-  rh.ray.org_z = static_cast<float>(org.z());
-  rh.ray.dir_x = static_cast<float>(dir.x());
-  rh.ray.dir_y = static_cast<float>(dir.y());
-  rh.ray.dir_z = static_cast<float>(dir.z());
-  rh.ray.tnear = ClampToFloat(std::max(t_min, 0.0));
-  rh.ray.tfar = ClampToFloat(t_max);
-  rh.ray.time = 0.0f;
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  FillRay(org, dir, t_min, t_max, &rh);
   rtcIntersect1(impl_->scene, &context, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return ExactHit(model_, rh, origin, dir);
+}
 
-  RayHit hit;
-  hit.element = static_cast<int>(rh.hit.geomID);
-  hit.triangle = static_cast<int>(rh.hit.primID);
-  hit.barycentric = Eigen::Vector2d(rh.hit.u, rh.hit.v);
-  // Embree found the triangle in float; distance, point and normal are recomputed in double
-  // against the model's own vertices, so that they are as exact as the model.
-  const CadElement& e = model_.elements[hit.element];
-  const Eigen::Vector3i& tri = e.triangles[hit.triangle];
-  const Eigen::Vector3d& a = e.vertices[tri[0]];
-  Eigen::Vector3d n = (e.vertices[tri[1]] - a).cross(e.vertices[tri[2]] - a);
-  const double denom = n.dot(dir);
-  double t = rh.ray.tfar;
-  if (n.norm() > 0 && std::abs(denom) > 1e-12 * n.norm()) {
-    const double t_exact = n.dot(a - origin) / denom;
-    // Trust the refinement only where it agrees with Embree (it always should, barring
-    // near-grazing rays, where float and double may pick different sides of an edge).
-    if (std::isfinite(t_exact) && std::abs(t_exact - t) < 1e-3 * std::max(1.0, t)) t = t_exact;
+void RayCaster::FirstHits(const Eigen::Vector3d& origin,
+                          std::span<const Eigen::Vector3d> directions,
+                          std::span<std::optional<RayHit>> hits) const {
+  PLUMBLINE_CHECK(hits.size() == directions.size(), "one hit slot per ray");
+  PLUMBLINE_CHECK(origin.allFinite(), "ray needs a finite origin and a non-zero direction");
+  const Eigen::Vector3d org = origin - impl_->offset;
+  if (directions.empty()) return;
+  if (!FitsFloat(org)) {
+    std::fill(hits.begin(), hits.end(), std::nullopt);
+    return;
   }
-  if (n.norm() > 0) {
-    n.normalize();
-  } else {
-    n = Eigen::Vector3d(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z).normalized();
+  // One buffer per thread, reused: a row of a 4K keyframe is ~20k rays.
+  thread_local std::vector<RTCRayHit> stream;
+  thread_local std::vector<Eigen::Vector3d> unit;
+  stream.resize(directions.size());
+  unit.resize(directions.size());
+  for (std::size_t i = 0; i < directions.size(); ++i) {
+    const double norm = directions[i].norm();
+    PLUMBLINE_CHECK(norm > 0 && std::isfinite(norm),
+                    "ray needs a finite origin and a non-zero direction");
+    unit[i] = directions[i] / norm;
+    FillRay(org, unit[i], 0.0, 1e30, &stream[i]);
   }
-  if (n.dot(dir) > 0) n = -n;
-  hit.normal = n;
-  hit.distance = t;
-  hit.point = origin + t * dir;
-  return hit;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  // Rays of one view from one centre are coherent: Embree then traces them in packets.
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcIntersect1M(impl_->scene, &context, stream.data(), static_cast<unsigned>(stream.size()),
+                 sizeof(RTCRayHit));
+  for (std::size_t i = 0; i < directions.size(); ++i)
+    hits[i] = ExactHit(model_, stream[i], origin, unit[i]);
 }
 
 bool RayCaster::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,

@@ -23,11 +23,12 @@ int RunSynth(int argc, char** argv) {
       !e.empty())
     return Fail("synth", e);
   if (args.Has("--help")) {
-    std::cout << "usage: plumbline synth --out DIR [--preset tiny|sample|paper | --config FILE]\n"
-                 "                       [--set key=value ...] [--model CAD_FILE] [--force]\n"
-                 "                       [--threads N] [--quiet]\n"
-                 "Config keys: docs/synthetic-site.md. Presets: "
-              << PresetDir().string() << "\n";
+    std::cout
+        << "usage: plumbline synth --out DIR [--preset tiny|sample|paper|large | --config FILE]\n"
+           "                       [--set key=value ...] [--model CAD_FILE] [--force]\n"
+           "                       [--threads N] [--quiet]\n"
+           "Config keys: docs/synthetic-site.md. Presets: "
+        << PresetDir().string() << "\n";
     return 0;
   }
   const auto out = args.Get("--out");

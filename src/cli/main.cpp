@@ -17,7 +17,7 @@ usage: plumbline <command> [options]
 commands:
   info FILE_OR_SITE       JSON summary of a CAD model, a SLAM map, a site folder or a project
   synth --out DIR         generate a synthetic inspection site with exact ground truth
-        [--preset tiny|sample|paper | --config FILE] [--set key=value ...]
+        [--preset tiny|sample|paper|large | --config FILE] [--set key=value ...]
         [--model CAD_FILE] [--force] [--threads N]
   new PROJECT --model FILE --images DIR (--map PATH | --mapper colmap) [--video FILE]
                           an unregistered project from the engineer's own files, all checked

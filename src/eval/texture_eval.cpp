@@ -310,8 +310,9 @@ TruthViews RenderTruthViews(const Site& site, const RayCaster& asbuilt_scene,
   RenderOptions render;
   render.supersample = std::max(1, site.config.supersample);
   render.threads = options.threads;
+  const ViewRays rays(truth.camera, render.supersample, render.threads);
   for (const Rigid3d& pose : truth.poses) {
-    RenderedView view = RenderView(asbuilt_scene, truth.camera, pose, render);
+    RenderedView view = RenderView(asbuilt_scene, rays, pose, render);
     std::vector<std::uint8_t> rgb(view.bgr.size());
     for (size_t i = 0; i < rgb.size(); i += 3) {
       rgb[i] = view.bgr[i + 2];

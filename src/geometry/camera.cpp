@@ -3,8 +3,6 @@
 #include <cmath>
 #include <sstream>
 
-#include <Eigen/LU>
-
 namespace plumbline {
 
 Eigen::Vector2d Camera::Distort(const Eigen::Vector2d& xy) const {
@@ -15,21 +13,28 @@ Eigen::Vector2d Camera::Distort(const Eigen::Vector2d& xy) const {
 
 Eigen::Vector2d Camera::Undistort(const Eigen::Vector2d& xy_distorted) const {
   if (!HasDistortion()) return xy_distorted;
-  // Newton iteration on Distort(xy) = xy_distorted with a numeric Jacobian; fixed-point iteration
-  // alone converges slowly near the image corners.
-  Eigen::Vector2d xy = xy_distorted;
+  // Newton iteration on Distort(xy) = xy_distorted; fixed-point iteration alone converges slowly
+  // near the image corners. The Jacobian is DistortNormalized's, differentiated by hand: the
+  // numeric one cost four more Distort calls per step, and the synthetic renderer undistorts five
+  // rays per pixel (a third of its time went here, profiled 2026-12-24).
+  double x = xy_distorted.x(), y = xy_distorted.y();
   for (int it = 0; it < 20; ++it) {
-    const Eigen::Vector2d f = Distort(xy) - xy_distorted;
-    if (f.squaredNorm() < 1e-28) break;
-    const double h = 1e-7;
-    Eigen::Matrix2d J;
-    J.col(0) =
-        (Distort(xy + Eigen::Vector2d(h, 0)) - Distort(xy - Eigen::Vector2d(h, 0))) / (2 * h);
-    J.col(1) =
-        (Distort(xy + Eigen::Vector2d(0, h)) - Distort(xy - Eigen::Vector2d(0, h))) / (2 * h);
-    xy -= J.inverse() * f;
+    double xd, yd;
+    DistortNormalized(x, y, &xd, &yd);
+    const double fx_ = xd - xy_distorted.x(), fy_ = yd - xy_distorted.y();
+    if (fx_ * fx_ + fy_ * fy_ < 1e-28) break;
+    const double r2 = x * x + y * y;
+    const double radial = 1 + r2 * (k1 + r2 * (k2 + r2 * k3));
+    const double radial_dr2 = k1 + r2 * (2 * k2 + r2 * 3 * k3);
+    const double j00 = radial + 2 * x * x * radial_dr2 + 2 * p1 * y + 6 * p2 * x;
+    const double j01 = 2 * x * y * radial_dr2 + 2 * p1 * x + 2 * p2 * y;
+    const double j11 = radial + 2 * y * y * radial_dr2 + 6 * p1 * y + 2 * p2 * x;
+    const double det = j00 * j11 - j01 * j01;  // the Jacobian is symmetric: j10 == j01
+    if (!(std::abs(det) > 1e-300)) break;
+    x -= (j11 * fx_ - j01 * fy_) / det;
+    y -= (j00 * fy_ - j01 * fx_) / det;
   }
-  return xy;
+  return {x, y};
 }
 
 std::optional<Eigen::Vector2d> Camera::Project(const Eigen::Vector3d& p_in_cam) const {

@@ -10,25 +10,35 @@ namespace {
 using Eigen::Vector3d;
 using Eigen::Vector3f;
 
-// Integer hash -> [0, 1); stable across platforms.
-float Hash(std::int64_t x, std::int64_t y, std::int64_t z = 0) {
-  std::uint64_t h = static_cast<std::uint64_t>(x) * 0x9E3779B185EBCA87ull ^
-                    static_cast<std::uint64_t>(y) * 0xC2B2AE3D27D4EB4Full ^
-                    static_cast<std::uint64_t>(z) * 0x165667B19E3779F9ull;
+constexpr std::uint64_t kHashX = 0x9E3779B185EBCA87ull, kHashY = 0xC2B2AE3D27D4EB4Full,
+                        kHashZ = 0x165667B19E3779F9ull;
+
+// The hash's finaliser, of the three coordinates' products xor-ed -> [0, 1).
+float HashMix(std::uint64_t h) {
   h ^= h >> 33;
   h *= 0xFF51AFD7ED558CCDull;
   h ^= h >> 33;
   return static_cast<float>(h >> 40) / static_cast<float>(1ull << 24);
 }
 
-// Smooth value noise in 2D, in [0, 1).
+// Integer hash -> [0, 1); stable across platforms.
+float Hash(std::int64_t x, std::int64_t y, std::int64_t z = 0) {
+  return HashMix(static_cast<std::uint64_t>(x) * kHashX ^ static_cast<std::uint64_t>(y) * kHashY ^
+                 static_cast<std::uint64_t>(z) * kHashZ);
+}
+
+// Smooth value noise in 2D, in [0, 1). The four corners' hashes share their products:
+// (x + 1) * K = x * K + K in wrapping unsigned arithmetic, so the values are Hash's exactly.
 float ValueNoise(double x, double y, int salt) {
   const double fx = std::floor(x), fy = std::floor(y);
   const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
   const double tx = x - fx, ty = y - fy;
   const double sx = tx * tx * (3 - 2 * tx), sy = ty * ty * (3 - 2 * ty);
-  const float a = Hash(ix, iy, salt), b = Hash(ix + 1, iy, salt), c = Hash(ix, iy + 1, salt),
-              d = Hash(ix + 1, iy + 1, salt);
+  const std::uint64_t x0 = static_cast<std::uint64_t>(ix) * kHashX, x1 = x0 + kHashX;
+  const std::uint64_t y0 = static_cast<std::uint64_t>(iy) * kHashY, y1 = y0 + kHashY;
+  const std::uint64_t z = static_cast<std::uint64_t>(static_cast<std::int64_t>(salt)) * kHashZ;
+  const float a = HashMix(x0 ^ y0 ^ z), b = HashMix(x1 ^ y0 ^ z), c = HashMix(x0 ^ y1 ^ z),
+              d = HashMix(x1 ^ y1 ^ z);
   return static_cast<float>((a + (b - a) * sx) * (1 - sy) + (c + (d - c) * sx) * sy);
 }
 

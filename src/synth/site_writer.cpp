@@ -175,9 +175,10 @@ Status RenderKeyframes(const SiteConfig& config, const SynthOptions& options,
   render_options.supersample = config.supersample;
   render_options.threads = options.threads;
   const int n = static_cast<int>(flight.size());
+  const ViewRays rays(camera, render_options.supersample, render_options.threads);
   for (int k = 0; k < n; ++k) {
     ReportProgress(options, "keyframes", k, n);
-    const RenderedView view = RenderView(scene, camera, flight[k].cam_from_cad, render_options);
+    const RenderedView view = RenderView(scene, rays, flight[k].cam_from_cad, render_options);
     char name[32];
     std::snprintf(name, sizeof name, "kf_%04d.jpg", k);
     if (auto s = WriteJpeg(tmp / "images" / name, view, config.jpeg_quality); !s) return s.error();

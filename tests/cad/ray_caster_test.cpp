@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <random>
 #include <stdexcept>
 #include <thread>
@@ -194,6 +195,54 @@ TEST(RayCaster, ConcurrentQueriesAgreeWithSerialOnes) {
       EXPECT_EQ(serial[i], want) << o.transpose();
     }
   }
+}
+
+// FirstHits traces a stream (Embree's packets): every ray gets what FirstHit gives it alone.
+TEST(RayCaster, AStreamOfRaysHitsWhatEachRayHitsAlone) {
+  const CadModel m = TwoQuads(0.3, -0.2, 1.0);
+  const RayCaster caster(m);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> xy(-0.5, 0.5);
+  const Eigen::Vector3d origin(1.2, -0.17,
+                               0.2);        // off-centre: the near quad hides part of the far one
+  std::vector<Eigen::Vector3d> dirs(5003);  // not a multiple of a packet's width
+  for (auto& d : dirs) d = Eigen::Vector3d(xy(rng), xy(rng), 1.0) * 3.0;  // not unit
+  std::vector<std::optional<RayHit>> hits(dirs.size());
+  caster.FirstHits(origin, dirs, hits);
+  int hit_near = 0, hit_far = 0, missed = 0;
+  for (std::size_t i = 0; i < dirs.size(); ++i) {
+    const auto alone = caster.FirstHit(origin, dirs[i]);
+    ASSERT_EQ(alone.has_value(), hits[i].has_value()) << i;
+    if (!alone) {
+      ++missed;
+      continue;
+    }
+    EXPECT_EQ(hits[i]->element, alone->element) << i;
+    EXPECT_EQ(hits[i]->triangle, alone->triangle) << i;
+    EXPECT_EQ(hits[i]->distance, alone->distance) << i;
+    EXPECT_EQ(hits[i]->point, alone->point) << i;
+    EXPECT_EQ(hits[i]->normal, alone->normal) << i;
+    (alone->element == 1 ? hit_near : hit_far) += 1;
+  }
+  // The cone covers both quads and the sky around them.
+  std::printf("stream of %zu rays: near %d, far %d, missed %d\n", dirs.size(), hit_near, hit_far,
+              missed);
+  EXPECT_GT(hit_near, 100);
+  EXPECT_GT(hit_far, 100);
+  EXPECT_GT(missed, 100);
+}
+
+TEST(RayCaster, AStreamNeedsOneSlotPerRayAndNoZeroDirection) {
+  const CadModel m = TwoQuads();
+  const RayCaster caster(m);
+  std::vector<Eigen::Vector3d> dirs = {{0, 0, 1}, {0, 0, 0}};
+  std::vector<std::optional<RayHit>> hits(1);
+  EXPECT_THROW(caster.FirstHits({0, 0, 0}, dirs, hits), std::logic_error);
+  hits.resize(2);
+  EXPECT_THROW(caster.FirstHits({0, 0, 0}, dirs, hits), std::logic_error);
+  dirs.clear();
+  hits.clear();
+  caster.FirstHits({0, 0, 0}, dirs, hits);  // an empty stream is fine
 }
 
 TEST(RayCaster, ZeroDirectionIsAProgrammerError) {

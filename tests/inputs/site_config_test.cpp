@@ -6,7 +6,7 @@ namespace plumbline {
 namespace {
 
 TEST(SiteConfig, PresetsLoadAndValidate) {
-  for (const char* name : {"tiny", "sample", "paper"}) {
+  for (const char* name : {"tiny", "sample", "paper", "large"}) {
     auto c = LoadSiteConfig(name, {});
     ASSERT_TRUE(c.ok()) << c.error().message;
     EXPECT_EQ(c->name, name);
@@ -17,6 +17,12 @@ TEST(SiteConfig, PresetsLoadAndValidate) {
   EXPECT_EQ(paper->image_height, 1080);
   EXPECT_DOUBLE_EQ(paper->window_design_width_m, 1.8288);
   EXPECT_DOUBLE_EQ(paper->window_asbuilt_width_m, 2.01168);
+  // Issue 16's site: 12 storeys, all four facades, 4K keyframes.
+  auto large = LoadSiteConfig("large", {});
+  EXPECT_EQ(large->storeys, 12);
+  EXPECT_EQ(large->image_width, 3840);
+  EXPECT_EQ(large->image_height, 2160);
+  EXPECT_EQ(large->flight_facades.size(), 4u);
 }
 
 TEST(SiteConfig, SetOverridesTypedValuesAndStrings) {

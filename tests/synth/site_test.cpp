@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 
@@ -14,6 +17,7 @@
 #include "plumbline/slam/map_io.hpp"
 #include "plumbline/synth/building.hpp"
 #include "plumbline/synth/renderer.hpp"
+#include "plumbline/synth/shading.hpp"
 
 namespace plumbline {
 namespace {
@@ -133,6 +137,75 @@ TEST(TinySite, KeyframeImagesAreRendersOfTheAsBuiltAtTheTruePose) {
     ASSERT_EQ(on_disk.size(), rendered.size());
     const double psnr = cv::PSNR(on_disk, rendered);
     EXPECT_GT(psnr, 30.0) << kf.image;  // JPEG quality 95 on textured content
+  }
+}
+
+// The renderer traces each row as one Embree ray stream through rays unprojected once per camera
+// (ViewRays, float): the same image, to one grey level, as casting every sample alone through the
+// camera's own double-precision unprojection (the renderer before issue 16), and the same labels.
+TEST(TinySite, StreamedRenderIsTheRayByRayRender) {
+  const TinySite& t = Tiny();
+  const RayCaster scene(t.asbuilt);
+  const Camera& cam = t.site.camera;
+  const auto& kf = t.site.keyframes[t.site.keyframes.size() / 2];
+  RenderOptions o;
+  o.supersample = t.site.config.supersample;
+  const int ss = o.supersample;
+  ASSERT_GE(ss, 1);
+  const RenderedView view = RenderView(scene, cam, kf.cam_from_cad, o);
+  const Eigen::Vector3d centre = kf.cam_from_cad.Center();
+  const Eigen::Quaterniond cad_from_cam = kf.cam_from_cad.rotation.conjugate();
+  int pixels = 0, off_colour = 0, off_label = 0, worst = 0;
+  for (int v = 0; v < cam.height; v += 5)
+    for (int u = 0; u < cam.width; ++u) {
+      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+      for (int sy = 0; sy < ss; ++sy)
+        for (int sx = 0; sx < ss; ++sx) {
+          const Eigen::Vector2d px(u + (sx + 0.5) / ss - 0.5, v + (sy + 0.5) / ss - 0.5);
+          const Eigen::Vector3d dir = cad_from_cam * cam.RayFromPixel(px);
+          const auto hit = scene.FirstHit(centre, dir);
+          sum += hit ? ShadeSurface(MaterialOfHit(t.asbuilt, *hit), hit->point, hit->normal, dir)
+                     : ShadeSky(dir);
+        }
+      sum /= static_cast<float>(ss * ss);
+      const size_t idx = static_cast<size_t>(v) * cam.width + u;
+      int diff = 0;
+      for (int c = 0; c < 3; ++c) {
+        const int want = static_cast<int>(std::lround(std::clamp(sum[2 - c], 0.f, 1.f) * 255.f));
+        diff = std::max(diff, std::abs(want - static_cast<int>(view.bgr[idx * 3 + c])));
+      }
+      worst = std::max(worst, diff);
+      off_colour += diff > 1;
+      const auto centre_hit = scene.FirstHit(centre, cad_from_cam * cam.RayFromPixel({u, v}));
+      off_label += (centre_hit ? centre_hit->element : -1) != view.labels[idx];
+      ++pixels;
+    }
+  std::printf("pixels compared: %d, off by more than one level: %d (worst %d), labels off: %d\n",
+              pixels, off_colour, worst, off_label);
+  // A sample ray that grazes an edge may land on the other side in float: a handful of pixels.
+  EXPECT_LE(off_colour, pixels / 2000);
+  EXPECT_LE(off_label, pixels / 2000);
+}
+
+TEST(ViewRays, RaysAreTheCamerasUnprojectionAndTheCentreRayIsThePixelCentre) {
+  Camera cam = Tiny().site.camera;
+  ASSERT_TRUE(cam.HasDistortion());
+  for (int ss : {1, 2, 3}) {
+    const ViewRays rays(cam, ss, 2);
+    EXPECT_EQ(rays.rays_per_pixel(), ss % 2 == 1 ? ss * ss : ss * ss + 1);
+    double worst_rad = 0;
+    for (int v = 0; v < cam.height; v += 37)
+      for (int u = 0; u < cam.width; u += 29) {
+        const Eigen::Vector3d want = cam.RayFromPixel({u, v});
+        const Eigen::Vector3d got = rays.Direction(u, v, rays.centre_ray());
+        worst_rad = std::max(worst_rad, std::acos(std::min(1.0, want.dot(got))));
+        const Eigen::Vector3d first = rays.Direction(u, v, 0);
+        const double s0 = (0.5) / ss - 0.5;
+        const Eigen::Vector3d want0 = cam.RayFromPixel({u + s0, v + s0});
+        worst_rad = std::max(worst_rad, std::acos(std::min(1.0, want0.dot(first))));
+      }
+    // float (x, y): ~1e-7 rad, a ten-thousandth of a pixel at the tiny preset's focal length.
+    EXPECT_LT(worst_rad, 1e-6) << "supersample " << ss;
   }
 }
 

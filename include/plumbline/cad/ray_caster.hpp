@@ -4,6 +4,7 @@
 
 #include <memory>
 #include <optional>
+#include <span>
 
 #include <Eigen/Core>
 
@@ -40,6 +41,11 @@ class RayCaster {
   // Nearest hit of origin + t * direction for t in (t_min, t_max); direction need not be unit.
   std::optional<RayHit> FirstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                                  double t_min = 0.0, double t_max = 1e30) const;
+  // FirstHit of each direction from one origin (t in (0, 1e30)), traced together as an Embree
+  // ray stream: the rays of a rendered view, many times faster than one FirstHit each.
+  // hits.size() must equal directions.size().
+  void FirstHits(const Eigen::Vector3d& origin, std::span<const Eigen::Vector3d> directions,
+                 std::span<std::optional<RayHit>> hits) const;
   // True when anything lies on the ray for t in (t_min, t_max), with t measured in units of
   // |direction| normalised to 1.
   bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min,
