@@ -30,7 +30,7 @@ for step in "${steps[@]}"; do
 import json,sys; t=json.load(open('$SITE/ground_truth.json')); print(t['windows'][len(t['windows'])//2]['element'])
 " 2>/dev/null)" --top 5) ;;
     inspect) cmd=("$BIN" inspect "$PROJECT" --out "$WORK/inspection" --truth "$SITE" --quiet) ;;
-    eval-paper) cmd=("$BIN" eval paper "$SITE" --json) ;;
+    eval-paper) cmd=("$BIN" eval paper "$SITE" --json --out "$WORK/eval-paper") ;;
     texture) cmd=("$BIN" texture "$PROJECT" --out "$WORK/textured.glb") ;;
     *) echo "measure-scale: unknown step $step" >&2; exit 2 ;;
   esac

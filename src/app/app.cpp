@@ -145,6 +145,7 @@ int RunApp(const AppOptions& options) {
   int exit_code = 0;
   {
     AppState state;
+    state.layers.point_budget = options.point_budget;
     Controller controller(state);
     auto gpu = std::make_unique<Gpu>();
     std::string tried;

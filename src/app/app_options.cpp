@@ -6,7 +6,7 @@ namespace plumbline::app {
 
 const char* AppUsage() {
   return "usage: plumbline-app [PROJECT] [--script FILE] [--screenshot PATH] [--dump-state PATH]\n"
-         "                     [--size WxH] [--no-vsync] [--register SITE_DIR]\n"
+         "                     [--size WxH] [--no-vsync] [--register SITE_DIR] [--point-budget N]\n"
          "  PROJECT          a project: registered, it opens for inspection; made by plumbline "
          "new\n"
          "                   (or File > New project) and not registered, in the registration "
@@ -17,6 +17,7 @@ const char* AppUsage() {
          "  --dump-state P   write the app state as JSON at the end\n"
          "  --size WxH       window size in screen pixels (default 1600x1000)\n"
          "  --no-vsync       do not wait for the display between frames (frame-time runs)\n"
+         "  --point-budget N map points drawn at most, an even subsample (default 100000; 0: all)\n"
          "Without --script, --screenshot or --dump-state make the app wait until the project is\n"
          "open and everything is drawn, write them and exit.\n";
 }
@@ -42,6 +43,13 @@ Result<AppOptions> ParseAppOptions(const std::vector<std::string>& args) {
       if (!value(&o.register_site)) return Error{"--register needs a site folder"};
     } else if (a == "--no-vsync") {
       o.vsync = false;
+    } else if (a == "--point-budget") {
+      std::string n;
+      int budget = -1;
+      char extra = 0;
+      if (!value(&n) || std::sscanf(n.c_str(), "%d%c", &budget, &extra) != 1 || budget < 0)
+        return Error{"--point-budget needs a number of points >= 0 (0: all)"};
+      o.point_budget = budget;
     } else if (a == "--size") {
       std::string size;
       if (!value(&size)) return Error{"--size needs WxH, e.g. 1600x1000"};

@@ -1,6 +1,6 @@
 // Command line of plumbline-app:
 //   plumbline-app [PROJECT] [--script FILE] [--screenshot PATH] [--dump-state PATH] [--size WxH]
-//                 [--no-vsync] [--register SITE_DIR]
+//                 [--no-vsync] [--register SITE_DIR] [--point-budget N]
 #pragma once
 
 #include <string>
@@ -18,6 +18,8 @@ struct AppOptions {
   std::string dump_state;           // JSON of the app state, written at the end
   int width = 1600, height = 1000;  // window size, screen pixels
   bool vsync = true;
+  // Map points drawn at most, a uniform subsample of them (Layers::point_budget); 0: every point.
+  int point_budget = 100000;
   bool help = false;
 };
 

@@ -3,6 +3,8 @@
 // resources live in the painters (App), background work in the Controller's jobs.
 #pragma once
 
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -44,7 +46,16 @@ struct Layers {
   bool windows = false;      // detected windows on the image (metric/window_detector.hpp)
   bool corner_snap = false;  // snap image clicks to a corner (corner_snap_hook.hpp)
   bool deviation = true;     // windows coloured by deviation after Inspect all
+  // Level of detail for the map: at most this many points are drawn, an even subsample (the
+  // points are uploaded in a shuffled order and the first ones drawn); 0 draws every point. On
+  // llvmpipe the 395k points of the large preset cost most of a frame (docs/scale.md).
+  int point_budget = 100000;
 };
+
+// How many of `total` map points are drawn under a point budget (0: no budget).
+inline std::size_t MapPointsDrawn(std::size_t total, int budget) {
+  return budget > 0 ? std::min(total, static_cast<std::size_t>(budget)) : total;
+}
 
 // The keyframe shown in the image panel.
 struct ShownKeyframe {

@@ -2,6 +2,8 @@
 #include "glm_eigen.hpp"
 
 #include <algorithm>
+#include <numeric>
+#include <random>
 
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -51,8 +53,13 @@ void ModelPainter::Upload(const ModelMesh& mesh, const SpatialDatabase* db) {
 
   std::vector<float> positions, colors;
   if (db) {
-    for (const Eigen::Vector3d& p : db->project().point_in_cad) Push(positions, p);
-    PushColor(colors, 0.10f, 0.62f, 0.32f, db->project().point_in_cad.size());
+    // A fixed shuffle, so that the first N points drawn under a budget are an even subsample.
+    const std::vector<Eigen::Vector3d>& points = db->project().point_in_cad;
+    std::vector<std::size_t> order(points.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::shuffle(order.begin(), order.end(), std::mt19937(20261224u));
+    for (std::size_t i : order) Push(positions, points[i]);
+    PushColor(colors, 0.10f, 0.62f, 0.32f, points.size());
     // Frustums a few percent of the model's size: visible, not cluttering.
     frustum_depth_m_ = std::max(0.04 * db->cad().Bounds().diagonal().norm(), 0.2);
   }
@@ -175,7 +182,10 @@ void ModelPainter::Render(const AppState& s, int framebuffer_height, float scale
   color_program_->Set("u_point_size", 3.0f * scale);
   if (s.layers.edges) edges_->Draw(GL_LINES);
   glEnable(GL_PROGRAM_POINT_SIZE);
-  if (s.layers.points) points_->Draw(GL_POINTS);
+  if (s.layers.points)
+    points_->Draw(GL_POINTS, 0,
+                  static_cast<GLsizei>(MapPointsDrawn(
+                      static_cast<std::size_t>(points_->vertex_count()), s.layers.point_budget)));
   if (s.layers.frustums) frustums_->Draw(GL_LINES);
   // The snapped vertex is drawn through the model: it is a vertex of the surface, half hidden.
   glDisable(GL_DEPTH_TEST);

@@ -35,9 +35,24 @@ TEST(AppOptions, ParsesEveryOptionAndRefusesNonsense) {
   EXPECT_FALSE(ParseAppOptions({"--size", "100x100"}).ok());
   EXPECT_FALSE(ParseAppOptions({"--script"}).ok());
   EXPECT_FALSE(ParseAppOptions({"a", "b"}).ok());
+  EXPECT_EQ(o->point_budget, 100000);  // the default level of detail
+  const Result<AppOptions> budget = ParseAppOptions({"--point-budget", "2500"});
+  ASSERT_TRUE(budget.ok());
+  EXPECT_EQ(budget->point_budget, 2500);
+  EXPECT_EQ(ParseAppOptions({"--point-budget", "0"})->point_budget, 0);  // every point
+  EXPECT_FALSE(ParseAppOptions({"--point-budget", "-1"}).ok());
+  EXPECT_FALSE(ParseAppOptions({"--point-budget", "many"}).ok());
+  EXPECT_FALSE(ParseAppOptions({"--point-budget"}).ok());
   const Result<AppOptions> unknown = ParseAppOptions({"--fast"});
   ASSERT_FALSE(unknown.ok());
   EXPECT_NE(unknown.error().message.find("--fast"), std::string::npos);
+}
+
+TEST(MapPointsDrawn, AtMostTheBudgetAndZeroMeansEveryPoint) {
+  EXPECT_EQ(MapPointsDrawn(395423, 100000), 100000u);
+  EXPECT_EQ(MapPointsDrawn(4353, 100000), 4353u);
+  EXPECT_EQ(MapPointsDrawn(395423, 0), 395423u);
+  EXPECT_EQ(MapPointsDrawn(0, 10), 0u);
 }
 
 TEST(FrameTimer, MedianAndNearestRankP95) {

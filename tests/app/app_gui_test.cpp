@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -139,6 +140,42 @@ double HighlightShare(const cv::Mat& bgr, const Eigen::Vector2d& at) {
               std::abs(p[0] - kHighlight[2]) <= 10;
     }
   return total ? static_cast<double>(hits) / total : 0;
+}
+
+// Pixels of the map points' colour (model_painter.cpp: 0.10, 0.62, 0.32), within 12 a channel.
+int MapPointPixels(const cv::Mat& bgr) {
+  int n = 0;
+  for (int y = 0; y < bgr.rows; ++y)
+    for (int x = 0; x < bgr.cols; ++x) {
+      const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
+      n += std::abs(p[2] - 26) <= 12 && std::abs(p[1] - 158) <= 12 && std::abs(p[0] - 82) <= 12;
+    }
+  return n;
+}
+
+// The map's level of detail (issue 16): --point-budget N draws N of the points, an even
+// subsample; 0 draws every one. The tiny map's 4,353 points are under the default budget.
+TEST_F(AppGui, APointBudgetDrawsThatManyOfTheMapsPoints) {
+  const auto run = [&](const std::string& budget, const std::string& tag) {
+    const std::string script = "wait_idle\nwait_frames 2\nscreenshot " +
+                               (dir_ / (tag + ".png")).string() + "\ndump_state " +
+                               (dir_ / (tag + ".json")).string() + "\nquit\n";
+    EXPECT_EQ(RunApp(Q(project_) + budget, script, tag), 0);
+    return std::pair{cv::imread((dir_ / (tag + ".png")).string(), cv::IMREAD_COLOR),
+                     ReadJson(dir_ / (tag + ".json"))};
+  };
+  const auto [all_png, all] = run("", "all");
+  const auto [few_png, few] = run(" --point-budget 400", "few");
+  ASSERT_FALSE(all_png.empty());
+  ASSERT_FALSE(few_png.empty());
+  const std::size_t total = all["layers"]["points_drawn"].get<std::size_t>();
+  EXPECT_GT(total, 4000u);
+  EXPECT_EQ(all["layers"]["point_budget"].get<int>(), 100000);
+  EXPECT_EQ(few["layers"]["points_drawn"].get<std::size_t>(), 400u);
+  const int all_px = MapPointPixels(all_png), few_px = MapPointPixels(few_png);
+  std::printf("map point pixels: every point %d, 400 of %zu points %d\n", all_px, total, few_px);
+  EXPECT_GT(few_px, 0);
+  EXPECT_LT(few_px, all_px / 3);
 }
 
 TEST_F(AppGui, ClickingAWindowSelectsItShowsAViewOfItAndHighlightsIt) {
