@@ -241,7 +241,7 @@ void RayCaster::FirstHits(const Eigen::Vector3d& origin,
     std::fill(hits.begin(), hits.end(), std::nullopt);
     return;
   }
-  // One buffer per thread, reused: a row of a 4K keyframe is ~20k rays.
+  // One buffer per thread, reused: a row of a keyframe is up to ~20k rays (4K, or 2x2 samples).
   thread_local std::vector<RTCRayHit> stream;
   thread_local std::vector<Eigen::Vector3d> unit;
   stream.resize(directions.size());

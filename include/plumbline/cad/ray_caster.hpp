@@ -42,7 +42,8 @@ class RayCaster {
   std::optional<RayHit> FirstHit(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
                                  double t_min = 0.0, double t_max = 1e30) const;
   // FirstHit of each direction from one origin (t in (0, 1e30)), traced together as an Embree
-  // ray stream: the rays of a rendered view, many times faster than one FirstHit each.
+  // ray stream, which Embree traces in packets: the rays of a rendered view. In the synthetic
+  // renderer Embree's share of the time fell from a third to a twelfth (docs/scale.md).
   // hits.size() must equal directions.size().
   void FirstHits(const Eigen::Vector3d& origin, std::span<const Eigen::Vector3d> directions,
                  std::span<std::optional<RayHit>> hits) const;
