@@ -26,8 +26,8 @@ struct Camera {
 
   // Ideal normalised image coordinates -> distorted normalised coordinates.
   Eigen::Vector2d Distort(const Eigen::Vector2d& xy) const;
-  // Inverse of Distort by fixed-point iteration (converges for the mild distortion of real lenses);
-  // accurate to ~1e-12 for |k| typical of drone cameras.
+  // Inverse of Distort by Newton iteration with the analytic Jacobian (converges for the mild
+  // distortion of real lenses); accurate to ~1e-12 for |k| typical of drone cameras.
   Eigen::Vector2d Undistort(const Eigen::Vector2d& xy_distorted) const;
 
   // A point in the camera frame -> pixel (distorted). nullopt behind the camera (z <= 0).
