@@ -7,6 +7,7 @@
 # FUZZ_MAX_LEN=B caps an input at B bytes (libFuzzer's -max_len; longer seeds are cut): a COLMAP
 # text seed of 100 KB runs ~30x slower than one of 8 KB, and a parser's corners are reached as well
 # in a short input as in a long one.
+# FUZZ_JOBS=N runs the cad harness's fork mode with N jobs at once (default 1).
 set -uo pipefail
 BUILD=${1:?build folder}
 SECONDS_EACH=${2:-60}
@@ -38,7 +39,7 @@ for name in "${names[@]}"; do
   # goes on past each crash, keeping its input in findings/. FUZZ_RUNS does not apply there.
   mode=()
   if [ "$name" = cad ]; then
-    mode=(-fork=1 -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
+    mode=(-fork=${FUZZ_JOBS:-1} -ignore_crashes=1 -ignore_timeouts=1 -ignore_ooms=1)
   fi
   "$bin" "$work/corpus" -max_total_time="$SECONDS_EACH" ${FUZZ_RUNS:+-runs=$FUZZ_RUNS} \
     ${FUZZ_MAX_LEN:+-max_len=$FUZZ_MAX_LEN} \

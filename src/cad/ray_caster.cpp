@@ -293,6 +293,51 @@ bool RayCaster::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& d
   return ray.tfar == -std::numeric_limits<float>::infinity();
 }
 
+void RayCaster::OccludedTowards(const Eigen::Vector3d& origin,
+                                std::span<const Eigen::Vector3d> targets, double stop_short_m,
+                                std::span<bool> occluded) const {
+  PLUMBLINE_CHECK(occluded.size() == targets.size(), "one result slot per target");
+  PLUMBLINE_CHECK(origin.allFinite(), "ray needs a finite origin");
+  std::fill(occluded.begin(), occluded.end(), false);
+  const Eigen::Vector3d org = origin - impl_->offset;
+  if (!FitsFloat(org)) return;
+  thread_local std::vector<RTCRay> stream;
+  thread_local std::vector<std::size_t> slot;  // stream index -> target index
+  stream.clear();
+  slot.clear();
+  for (std::size_t i = 0; i < targets.size(); ++i) {
+    const Eigen::Vector3d d = targets[i] - origin;
+    const double norm = d.norm();
+    PLUMBLINE_CHECK(std::isfinite(norm), "ray needs a finite target");
+    // As Occluded: an empty segment (the target within stop_short_m, or at the origin) is clear.
+    if (!(norm - stop_short_m > 0) || !(norm > 0)) continue;
+    const Eigen::Vector3d dir = d / norm;
+    RTCRay ray;
+    ray.org_x = static_cast<float>(org.x());
+    ray.org_y = static_cast<float>(org.y());
+    ray.org_z = static_cast<float>(org.z());
+    ray.dir_x = static_cast<float>(dir.x());
+    ray.dir_y = static_cast<float>(dir.y());
+    ray.dir_z = static_cast<float>(dir.z());
+    ray.tnear = 0.0f;
+    ray.tfar = ClampToFloat(norm - stop_short_m);
+    ray.time = 0.0f;
+    ray.mask = 0xFFFFFFFFu;
+    ray.id = 0;
+    ray.flags = 0;
+    stream.push_back(ray);
+    slot.push_back(i);
+  }
+  if (stream.empty()) return;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcOccluded1M(impl_->scene, &context, stream.data(), static_cast<unsigned>(stream.size()),
+                sizeof(RTCRay));
+  for (std::size_t r = 0; r < stream.size(); ++r)
+    occluded[slot[r]] = stream[r].tfar == -std::numeric_limits<float>::infinity();
+}
+
 std::optional<SurfacePoint> RayCaster::Closest(const Eigen::Vector3d& query,
                                                double max_distance) const {
   PLUMBLINE_CHECK(query.allFinite(), "closest-point query needs a finite point");

@@ -56,6 +56,12 @@ Result<std::unique_ptr<SpatialDatabase>> SpatialDatabase::FromData(ProjectData p
         slack = std::max(slack, (cam.UndistortPixel(px) - px).norm() + 2.0);
       }
     db->slack_px_.push_back(slack);
+    const double left = cam.cx + slack, right = cam.width - 1 + slack - cam.cx;
+    const double top = cam.cy + slack, bottom = cam.height - 1 + slack - cam.cy;
+    Frustum f;
+    f.tests << 0, 0, 1, cam.fx, 0, left, -cam.fx, 0, right, 0, cam.fy, top, 0, -cam.fy, bottom;
+    for (int side = 0; side < 4; ++side) f.inward[side] = f.tests.row(side + 1).normalized();
+    db->frustum_.push_back(f);
   }
   db->excluded_.assign(db->project_.map.keyframes.size(), false);
   for (std::size_t k = 0; k < db->project_.keyframe_checks.size() && k < db->excluded_.size(); ++k)

@@ -3,7 +3,9 @@
 // Reports per-query latency percentiles (p50, p99) as counters, and the time to open the project
 // from disk (LoadProject + CAD model + BVH + kd-tree).
 //
-//   build/tests/spatial/query_benchmark [--scratch DIR] [benchmark flags]
+//   build/tests/spatial/query_benchmark [--scratch DIR] [--reuse] [benchmark flags]
+// --reuse opens the project an earlier run left in DIR instead of building it again (the build is
+// deterministic; it takes ~14 s).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -128,6 +130,41 @@ void BM_OpenProject(benchmark::State& state) {
 }
 BENCHMARK(BM_OpenProject)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
 
+// The open's parts, one at a time, to say where its time goes.
+void BM_OpenPartLoadProject(benchmark::State& state) {
+  for (auto _ : state) {
+    auto p = LoadProject(g_project);
+    if (!p) state.SkipWithError(p.error().message.c_str());
+    benchmark::DoNotOptimize(p);
+  }
+}
+BENCHMARK(BM_OpenPartLoadProject)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+void BM_OpenPartLoadCadModel(benchmark::State& state) {
+  for (auto _ : state) {
+    auto cad = LoadCadModel(g_db->project().cad_model);
+    if (!cad) state.SkipWithError(cad.error().message.c_str());
+    benchmark::DoNotOptimize(cad);
+  }
+}
+BENCHMARK(BM_OpenPartLoadCadModel)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+void BM_OpenPartBuildBvh(benchmark::State& state) {
+  for (auto _ : state) {
+    RayCaster scene(g_db->cad());
+    benchmark::DoNotOptimize(&scene);
+  }
+}
+BENCHMARK(BM_OpenPartBuildBvh)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
+void BM_OpenPartBuildKdTree(benchmark::State& state) {
+  for (auto _ : state) {
+    KdTree tree(g_db->project().point_in_cad);
+    benchmark::DoNotOptimize(tree.size());
+  }
+}
+BENCHMARK(BM_OpenPartBuildKdTree)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
+
 // Rays from keyframe centres through random pixels; only rays that hit count.
 void BM_QueryRay(benchmark::State& state) {
   std::mt19937_64 rng(11);
@@ -169,17 +206,23 @@ BENCHMARK(BM_QueryRay)->Unit(benchmark::kMicrosecond)->Iterations(2000);
 
 int main(int argc, char** argv) {
   fs::path scratch = fs::temp_directory_path() / "plumbline-query-benchmark";
+  bool reuse = false;
   std::vector<char*> rest = {argv[0]};
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--scratch") && i + 1 < argc)
       scratch = argv[++i];
+    else if (!std::strcmp(argv[i], "--reuse"))
+      reuse = true;
     else
       rest.push_back(argv[i]);
   }
-  const auto t0 = Clock::now();
-  Build(scratch);
-  std::cerr << "built the database in " << std::chrono::duration<double>(Clock::now() - t0).count()
-            << " s\n";
+  g_project = scratch / "big.plumbline";
+  if (!reuse || !fs::exists(g_project)) {
+    const auto t0 = Clock::now();
+    Build(scratch);
+    std::cerr << "built the database in "
+              << std::chrono::duration<double>(Clock::now() - t0).count() << " s\n";
+  }
   auto db = SpatialDatabase::Open(g_project);
   if (!db) return std::cerr << db.error().message << "\n", 2;
   g_db = std::move(*db);

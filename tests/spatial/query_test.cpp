@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <map>
 #include <optional>
@@ -74,6 +75,103 @@ TEST(Query, TopRankedViewShowsEveryWindowWhole) {
       share.windows_seen_whole, share.top_view_whole, share.source_keyframe_whole);
   EXPECT_GE(share.windows_seen_whole, 4);  // the south facade's four (only it is flown)
   EXPECT_EQ(share.top_view_whole, share.windows_seen_whole);
+}
+
+// The ranking by its definition, with none of RankViews' pruning: every keyframe not excluded,
+// every sample of the n x n grid a centimetre in front of the face, each projected with the lens
+// and tested against the image shrunk by the margin, each unoccluded by its own ray (up to 2 cm
+// short of it); views with a visible sample, ranked whole first, then by score, then keyframe.
+std::vector<RankedView> ReferenceRanking(const SpatialDatabase& db, const ElementFace& face,
+                                         const QueryOptions& o) {
+  const int n = o.samples_per_side;
+  std::vector<Eigen::Vector3d> samples;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double a = double(i) / (n - 1), b = double(j) / (n - 1);
+      const Eigen::Vector3d top = face.corners[0] + a * (face.corners[1] - face.corners[0]);
+      const Eigen::Vector3d bottom = face.corners[3] + a * (face.corners[2] - face.corners[3]);
+      samples.push_back(top + b * (bottom - top) + 0.01 * face.normal);
+    }
+  const auto corner = [&](size_t s) {
+    return s == 0 || s == size_t(n - 1) || s == samples.size() - n || s == samples.size() - 1;
+  };
+  std::vector<RankedView> views;
+  for (size_t k = 0; k < db.project().map.keyframes.size(); ++k) {
+    if (db.Excluded(k)) continue;
+    const auto& g = db.Geometry(k);
+    const Camera& cam = db.CameraOf(k);
+    const Eigen::Vector3d to_face = face.centre - g.centre;
+    if (to_face.dot(face.normal) >= 0 || (g.R * face.centre + g.t).z() <= 0) continue;
+    int visible = 0;
+    bool corners_ok = true;
+    for (size_t s = 0; s < samples.size(); ++s) {
+      const auto px = cam.Project(g.R * samples[s] + g.t);
+      const double m = o.image_margin_px;
+      bool ok = px && px->x() >= m && px->y() >= m && px->x() <= cam.width - 1 - m &&
+                px->y() <= cam.height - 1 - m;
+      const Eigen::Vector3d d = samples[s] - g.centre;
+      ok = ok && !db.scene().Occluded(g.centre, d, 0.0, d.norm() - 0.02);
+      visible += ok;
+      if (!ok && corner(s)) corners_ok = false;
+    }
+    if (visible == 0) continue;
+    RankedView v;
+    v.keyframe = db.project().map.keyframes[k].id;
+    v.visible_fraction = double(visible) / samples.size();
+    v.whole = corners_ok && visible == static_cast<int>(samples.size());
+    v.pixels_per_metre = cam.fx / to_face.norm();
+    const double cos_angle = std::clamp(-to_face.normalized().dot(face.normal), 0.0, 1.0);
+    v.score = v.visible_fraction * v.pixels_per_metre * cos_angle;
+    views.push_back(v);
+  }
+  std::sort(views.begin(), views.end(), [](const RankedView& a, const RankedView& b) {
+    if (a.whole != b.whole) return a.whole;
+    if (a.score != b.score) return a.score > b.score;
+    return a.keyframe < b.keyframe;
+  });
+  if (o.top_k >= 0 && static_cast<int>(views.size()) > o.top_k) views.resize(o.top_k);
+  return views;
+}
+
+void ExpectSameRanking(const std::vector<RankedView>& got, const std::vector<RankedView>& want,
+                       const std::string& what) {
+  ASSERT_EQ(got.size(), want.size()) << what;
+  for (size_t i = 0; i < got.size(); ++i) {
+    EXPECT_EQ(got[i].keyframe, want[i].keyframe) << what << ", view " << i;
+    EXPECT_EQ(got[i].whole, want[i].whole) << what << ", view " << i;
+    EXPECT_DOUBLE_EQ(got[i].visible_fraction, want[i].visible_fraction) << what << ", view " << i;
+    EXPECT_NEAR(got[i].score, want[i].score, 1e-9 * want[i].score) << what << ", view " << i;
+  }
+}
+
+// RankViews prunes (frustum and corner tests, an upper bound per keyframe, occlusion rays in
+// streams that stop once a view cannot enter the top k); none of it may change the ranking. Every
+// element of the tiny model, and each with a skewed face (not a parallelogram) and with top_k 1
+// and all.
+TEST(Query, RankViewsIsTheRankingByDefinitionForEveryElement) {
+  const Registered& s = Tiny();
+  const SpatialDatabase& db = *s.db;
+  int compared = 0, with_views = 0;
+  for (int e = 0; e < static_cast<int>(db.cad().elements.size()); ++e) {
+    if (db.cad().elements[e].triangles.empty()) continue;
+    ElementFace face = OutwardFace(db, e);
+    for (int variant = 0; variant < 4; ++variant) {
+      QueryOptions o;
+      o.max_evaluations = 0;  // no cap: the reference has none
+      o.top_k = variant == 1 ? 1 : variant == 2 ? -1 : 5;
+      ElementFace f = face;
+      if (variant == 3) f.corners[2] += 0.3 * (f.corners[2] - f.corners[3]);  // a trapezoid
+      bool exhaustive = false;
+      const auto got = RankViews(db, f, o, &exhaustive);
+      EXPECT_TRUE(exhaustive);
+      ExpectSameRanking(got, ReferenceRanking(db, f, o),
+                        db.cad().elements[e].name + " variant " + std::to_string(variant));
+      ++compared;
+      with_views += !got.empty();
+    }
+  }
+  std::printf("%d rankings compared, %d with views\n", compared, with_views);
+  EXPECT_GT(with_views, 40);
 }
 
 TEST(Query, PaperSiteAcceptance) {

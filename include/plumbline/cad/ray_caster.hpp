@@ -51,6 +51,11 @@ class RayCaster {
   // |direction| normalised to 1.
   bool Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& direction, double t_min,
                 double t_max) const;
+  // Occluded(origin, target - origin, 0, |target - origin| - stop_short_m) of each target, traced
+  // together as one coherent Embree stream: the occlusion rays from one camera centre to the
+  // samples of a face. occluded.size() must equal targets.size().
+  void OccludedTowards(const Eigen::Vector3d& origin, std::span<const Eigen::Vector3d> targets,
+                       double stop_short_m, std::span<bool> occluded) const;
 
   // Closest point on any triangle within max_distance of `query` (Embree point query over the
   // BVH), or nullopt when nothing is that close. Used for point-to-surface registration.

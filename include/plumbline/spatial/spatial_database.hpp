@@ -3,6 +3,7 @@
 // and a kd-tree over the points, ready for click-to-query.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -39,6 +40,18 @@ class SpatialDatabase {
   double DistortionSlackPx(std::size_t keyframe_index) const {
     return slack_px_[camera_index_[keyframe_index]];
   }
+  // The pinhole image of keyframe k's camera, widened by DistortionSlackPx, as tests in the
+  // camera frame without a division: p projects inside when (tests * p)[0] > 0 (in front) and the
+  // other four are >= 0 (u >= -slack <=> fx x + (cx + slack) z >= 0, and so on for the other
+  // sides). inward holds the unit normals of the four side planes (all through the centre), so
+  // that a sphere wholly outside one of them cannot show anywhere in the image.
+  struct Frustum {
+    Eigen::Matrix<double, 5, 3> tests;
+    std::array<Eigen::Vector3d, 4> inward;
+  };
+  const Frustum& WidenedFrustum(std::size_t keyframe_index) const {
+    return frustum_[camera_index_[keyframe_index]];
+  }
   // cam_from_cad of keyframe k as a matrix and its centre, precomputed for the per-query loops.
   struct KeyframeGeometry {
     Eigen::Matrix3d R;
@@ -62,6 +75,7 @@ class SpatialDatabase {
   std::vector<int> camera_index_;  // per keyframe, into project_.map.cameras
   std::vector<KeyframeGeometry> geometry_;
   std::vector<double> slack_px_;  // per camera
+  std::vector<Frustum> frustum_;  // per camera
   std::filesystem::path images_dir_;
   std::vector<bool> excluded_;
   Eigen::Vector3d model_centre_ =
