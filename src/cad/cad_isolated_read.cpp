@@ -1,11 +1,11 @@
-// LoadCadModel: the read in a child process (CadLoadOptions::isolate). assimp 5.2, as Debian ships
+// The read in a child process (CadLoadOptions::isolate). assimp 5.2, as Debian ships
 // it, dereferences null and loops forever on some damaged files (fuzzing found an IFC that
 // crashes its IFC reader, docs/reliability.md); no check of ours before the read can rule that
 // out, so the read happens where a crash cannot take the program with it. The child loads the
 // model with LoadCadModelInProcess and sends the result back through a pipe in the small binary
-// form below; the parent turns a crash, a timeout or a short message into an error naming the
-// file. fork() copies only the calling thread; glibc's malloc is safe to use after it, and the
-// child touches nothing but the file, assimp and the pipe, and leaves with _exit.
+// form of cad_encoding.hpp; the parent turns a crash, a timeout or a short message into an error
+// naming the file. fork() copies only the calling thread; glibc's malloc is safe to use after it,
+// and the child touches nothing but the file, assimp and the pipe, and leaves with _exit.
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -22,141 +22,12 @@
 #include <string_view>
 #include <system_error>
 
+#include "cad_encoding.hpp"
 #include "plumbline/cad/cad_io.hpp"
 
 namespace plumbline {
 
 namespace {
-
-constexpr std::uint32_t kMagic = 0x504c4341;  // "PLCA"
-
-class Writer {
- public:
-  template <typename T>
-  void Put(const T& value) {
-    bytes_.append(reinterpret_cast<const char*>(&value), sizeof(T));
-  }
-  void PutString(const std::string& s) {
-    Put<std::uint64_t>(s.size());
-    bytes_ += s;
-  }
-  template <typename T>
-  void PutArray(const std::vector<T>& values) {
-    Put<std::uint64_t>(values.size());
-    bytes_.append(reinterpret_cast<const char*>(values.data()), values.size() * sizeof(T));
-  }
-  const std::string& bytes() const { return bytes_; }
-
- private:
-  std::string bytes_;
-};
-
-// Reads what Writer wrote; any read past the end makes ok() false (a child that died midway).
-class Reader {
- public:
-  explicit Reader(std::string_view bytes) : bytes_(bytes) {}
-  template <typename T>
-  T Get() {
-    T value{};
-    if (!Take(sizeof(T))) return value;
-    std::memcpy(static_cast<void*>(&value), bytes_.data() + at_ - sizeof(T), sizeof(T));
-    return value;
-  }
-  std::string GetString() {
-    const auto n = Get<std::uint64_t>();
-    if (!Take(n)) return {};
-    return std::string(bytes_.substr(at_ - n, n));
-  }
-  template <typename T>
-  std::vector<T> GetArray() {
-    const auto n = Get<std::uint64_t>();
-    if (n > bytes_.size() / sizeof(T) || !Take(n * sizeof(T))) {
-      ok_ = false;
-      return {};
-    }
-    std::vector<T> values(n);
-    std::memcpy(static_cast<void*>(values.data()), bytes_.data() + at_ - n * sizeof(T),
-                n * sizeof(T));
-    return values;
-  }
-  bool failed() const { return !ok_; }
-  bool done() const { return ok_ && at_ == bytes_.size(); }  // all read, nothing left over
-
- private:
-  bool Take(std::uint64_t n) {
-    if (!ok_ || n > bytes_.size() - at_) return ok_ = false;
-    at_ += n;
-    return true;
-  }
-  std::string_view bytes_;
-  std::size_t at_ = 0;
-  bool ok_ = true;
-};
-
-std::string Encode(const Result<CadModel>& result) {
-  Writer w;
-  w.Put(kMagic);
-  w.Put<std::uint8_t>(result.ok());
-  if (!result.ok()) {
-    w.PutString(result.error().message);
-    return w.bytes();
-  }
-  const CadModel& m = *result;
-  w.PutString(m.source);
-  w.Put<std::uint64_t>(m.materials.size());
-  for (const std::string& name : m.materials) w.PutString(name);
-  w.Put(m.up_axis);
-  w.PutString(m.up_axis_source);
-  w.Put(m.metres_per_unit);
-  w.Put<std::uint64_t>(m.elements.size());
-  for (const CadElement& e : m.elements) {
-    w.PutString(e.name);
-    w.PutString(e.type);
-    w.PutString(e.guid);
-    w.PutArray(e.vertices);
-    w.PutArray(e.triangles);
-    w.PutArray(e.triangle_material);
-    w.Put(e.bbox.min());
-    w.Put(e.bbox.max());
-  }
-  return w.bytes();
-}
-
-Result<CadModel> Decode(std::string_view bytes, const std::string& file) {
-  Reader r(bytes);
-  const Error broken{file + ": cannot load model: the model reader's answer was cut short"};
-  if (r.Get<std::uint32_t>() != kMagic) return broken;
-  if (!r.Get<std::uint8_t>()) {
-    std::string message = r.GetString();
-    if (!r.done()) return broken;
-    return Error{message};
-  }
-  CadModel m;
-  m.source = r.GetString();
-  const auto materials = r.Get<std::uint64_t>();
-  for (std::uint64_t i = 0; i < materials && !r.failed(); ++i) {
-    m.materials.push_back(r.GetString());
-  }
-  m.up_axis = r.Get<Eigen::Vector3d>();
-  m.up_axis_source = r.GetString();
-  m.metres_per_unit = r.Get<double>();
-  const auto elements = r.Get<std::uint64_t>();
-  if (r.failed() || elements > bytes.size()) return broken;
-  m.elements.resize(elements);
-  for (CadElement& e : m.elements) {
-    e.name = r.GetString();
-    e.type = r.GetString();
-    e.guid = r.GetString();
-    e.vertices = r.GetArray<Eigen::Vector3d>();
-    e.triangles = r.GetArray<Eigen::Vector3i>();
-    e.triangle_material = r.GetArray<int>();
-    const auto lo = r.Get<Eigen::Vector3d>();
-    const auto hi = r.Get<Eigen::Vector3d>();
-    e.bbox = Eigen::AlignedBox3d(lo, hi);
-  }
-  if (!r.done()) return broken;
-  return m;
-}
 
 bool WriteAll(int fd, std::string_view bytes) {
   while (!bytes.empty()) {
@@ -172,9 +43,9 @@ bool WriteAll(int fd, std::string_view bytes) {
                            const CadLoadOptions& options) {
   int code = 0;
   try {
-    if (!WriteAll(fd, Encode(LoadCadModelInProcess(path, options)))) code = 3;
+    if (!WriteAll(fd, EncodeCadResult(LoadCadModelInProcess(path, options)))) code = 3;
   } catch (const std::exception& e) {  // out of memory, say: an answer rather than nothing
-    WriteAll(fd, Encode(Error{path.string() + ": cannot load model: " + e.what()}));
+    WriteAll(fd, EncodeCadResult(Error{path.string() + ": cannot load model: " + e.what()}));
   }
   _exit(code);
 }
@@ -201,8 +72,9 @@ bool OtherThreadsRunning() {
 
 }  // namespace
 
-Result<CadModel> LoadCadModel(const std::filesystem::path& path, const CadLoadOptions& options) {
-  if (!options.isolate || (kAllocatorForkUnsafe && OtherThreadsRunning())) {
+Result<CadModel> LoadCadModelIsolated(const std::filesystem::path& path,
+                                      const CadLoadOptions& options) {
+  if (kAllocatorForkUnsafe && OtherThreadsRunning()) {
     return LoadCadModelInProcess(path, options);
   }
   const Status valid = options.Check();  // a precondition, as in LoadCadModelInProcess
@@ -268,7 +140,7 @@ Result<CadModel> LoadCadModel(const std::filesystem::path& path, const CadLoadOp
     return Error{file + ": cannot load model: the model reader (assimp) crashed on this file (" +
                  how + "); the file is damaged or uses something assimp 5.2 cannot read"};
   }
-  return Decode(answer, file);
+  return DecodeCadResult(answer, file);
 }
 
 }  // namespace plumbline

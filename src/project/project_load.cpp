@@ -2,8 +2,14 @@
 // version (1: no planes; 2: planes and map_points.plane; 3: measurements; 4: the region; 5: the
 // keyframe checks; 6: the registration details) with typed, NULL-checked columns, then
 // runs the same consistency rules as the save.
+#include <algorithm>
 #include <cmath>
+#include <future>
+#include <memory>
+#include <numeric>
+#include <optional>
 #include <string>
+#include <type_traits>
 #include <unordered_map>
 #include <vector>
 
@@ -30,16 +36,18 @@ class Row {
     if (problem_.empty()) problem_ = table_ + " row " + std::to_string(row_) + ": " + why;
   }
 
-  bool IsNull(int c) const { return s_.Type(c) == SQLITE_NULL; }
+  bool IsNull(int c) const { return sqlite3_value_type(s_.Value(c)) == SQLITE_NULL; }
   double Real(int c, const char* column) {
-    const int t = s_.Type(c);
-    if (t == SQLITE_FLOAT || t == SQLITE_INTEGER) return s_.Real(c);
+    sqlite3_value* v = s_.Value(c);
+    const int t = sqlite3_value_type(v);
+    if (t == SQLITE_FLOAT || t == SQLITE_INTEGER) return sqlite3_value_double(v);
     Wrong(column, t, "a number");
     return 0.0;
   }
   std::int64_t Int(int c, const char* column) {
-    const int t = s_.Type(c);
-    if (t == SQLITE_INTEGER) return s_.Int(c);
+    sqlite3_value* v = s_.Value(c);
+    const int t = sqlite3_value_type(v);
+    if (t == SQLITE_INTEGER) return sqlite3_value_int64(v);
     Wrong(column, t, "an integer");
     return 0;
   }
@@ -223,29 +231,57 @@ std::string ReadKeyframes(Database& db, ProjectData& p) {
 
 // Map points with their CAD positions exactly when the project is registered, and from version 2
 // their plane. Version 1 has no plane column (a v1 project loads with no planes and no
-// assignment); from version 2 on, its absence is a damaged file.
+// assignment); from version 2 on, its absence is a damaged file. The table is read in its own
+// order (by id, as SQLite stores it) rather than ORDER BY ordinal, which looks each row up through
+// the ordinal index (a fifth of reading a 1M-point project); the rows are then put in ordinal
+// order where the two differ. A damaged table is read again in ordinal order, so that the problem
+// reported is the first in that order, with its row number, as ever.
 std::string ReadMapPoints(Database& db, ProjectData& p) {
   const bool has_planes = p.schema_version >= 2;
-  const char* const points_sql =
-      has_planes ? "SELECT id, map_x, map_y, map_z, cad_x, cad_y, cad_z, reference_keyframe, r, g, "
-                   "b, plane FROM map_points ORDER BY ordinal"
-                 : "SELECT id, map_x, map_y, map_z, cad_x, cad_y, cad_z, reference_keyframe, r, g, "
-                   "b FROM map_points ORDER BY ordinal";
-  SlamMap& map = p.map;
-  return ForEachRow(db, "map_points", points_sql, [&](Row& r) {
-    MapPoint m;
-    m.id = r.Int(0, "id");
-    m.position = r.Point(1, "map_xyz");
-    const bool no_cad = r.AllNull(4, 3, "cad_xyz");
-    if (no_cad && p.registered) r.Fail("cad_xyz is NULL in a registered project");
-    if (!no_cad && !p.registered) r.Fail("cad_xyz is set but there is no registration");
-    if (!no_cad) p.point_in_cad.push_back(r.Point(4, "cad_xyz"));
-    m.reference_keyframe = r.IsNull(7) ? -1 : r.Int(7, "reference_keyframe");
-    for (int c = 0; c < 3; ++c)
-      m.color[c] = static_cast<std::uint8_t>(r.SmallInt(8 + c, "rgb", 0, 255));
-    if (has_planes) ReadPointPlane(r, 11, map.points.size(), p.point_plane);
-    map.points.push_back(std::move(m));
-  });
+  std::vector<std::int64_t> ordinals;
+  const auto read = [&](bool in_ordinal_order) {
+    p.map.points.clear();
+    p.point_in_cad.clear();
+    p.point_plane.clear();
+    ordinals.clear();
+    const std::string sql = std::string(
+                                "SELECT id, map_x, map_y, map_z, cad_x, cad_y, cad_z, "
+                                "reference_keyframe, r, g, b, ordinal") +
+                            (has_planes ? ", plane" : "") + " FROM map_points" +
+                            (in_ordinal_order ? " ORDER BY ordinal" : "");
+    return ForEachRow(db, "map_points", sql.c_str(), [&](Row& r) {
+      MapPoint m;
+      m.id = r.Int(0, "id");
+      m.position = r.Point(1, "map_xyz");
+      const bool no_cad = r.AllNull(4, 3, "cad_xyz");
+      if (no_cad && p.registered) r.Fail("cad_xyz is NULL in a registered project");
+      if (!no_cad && !p.registered) r.Fail("cad_xyz is set but there is no registration");
+      if (!no_cad) p.point_in_cad.push_back(r.Point(4, "cad_xyz"));
+      m.reference_keyframe = r.IsNull(7) ? -1 : r.Int(7, "reference_keyframe");
+      for (int c = 0; c < 3; ++c)
+        m.color[c] = static_cast<std::uint8_t>(r.SmallInt(8 + c, "rgb", 0, 255));
+      ordinals.push_back(r.Int(11, "ordinal"));
+      if (has_planes) ReadPointPlane(r, 12, p.map.points.size(), p.point_plane);
+      p.map.points.push_back(std::move(m));
+    });
+  };
+  if (std::string why = read(false); !why.empty()) return read(true);
+  if (std::is_sorted(ordinals.begin(), ordinals.end())) return {};
+  std::vector<std::size_t> order(ordinals.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return ordinals[a] < ordinals[b]; });
+  const auto permute = [&](auto& values) {
+    if (values.size() != order.size()) return;  // absent (unregistered, no planes)
+    std::remove_reference_t<decltype(values)> sorted;
+    sorted.reserve(values.size());
+    for (const std::size_t i : order) sorted.push_back(std::move(values[i]));
+    values = std::move(sorted);
+  };
+  permute(p.map.points);
+  permute(p.point_in_cad);
+  permute(p.point_plane);
+  return {};
 }
 
 // Version 2 added the planes.
@@ -320,41 +356,121 @@ std::string ReadKeyframeChecks(Database& db, ProjectData& p) {
       });
 }
 
-// The observations, each attached to its map point (which must have been read).
-std::string ReadObservations(Database& db, SlamMap& map) {
+// The observation rows in the table's order (point id, then ordinal), up to the first bad row:
+// `problem` names it, and `rows` holds those before it.
+struct ObservationRows {
+  std::vector<std::pair<std::int64_t, Observation>> rows;
+  std::string problem;
+};
+
+ObservationRows ReadObservationRows(Database& db) {
+  ObservationRows read;
+  read.problem = ForEachRow(db, "observations",
+                            "SELECT point_id, keyframe_id, u, v FROM observations "
+                            "ORDER BY point_id, ordinal",
+                            [&](Row& r) {
+                              Observation o;
+                              const std::int64_t point_id = r.Int(0, "point_id");
+                              o.keyframe_id = r.Int(1, "keyframe_id");
+                              o.pixel = {r.Real(2, "u"), r.Real(3, "v")};
+                              if (r.problem().empty()) read.rows.emplace_back(point_id, o);
+                            });
+  return read;
+}
+
+// Attaches each observation to its map point (which must have been read); the first problem, in
+// row order, as reading row by row would have met it. The rows come in point id order, so where
+// the points are in id order too (as plumbline writes them) a cursor that moves forward finds
+// each one's point; otherwise a hash map.
+std::string AttachObservations(ObservationRows read, SlamMap& map) {
+  const bool ids_ascending =
+      std::is_sorted(map.points.begin(), map.points.end(),
+                     [](const MapPoint& a, const MapPoint& b) { return a.id < b.id; });
   std::unordered_map<std::int64_t, std::size_t> point_index;
-  point_index.reserve(map.points.size());
-  for (std::size_t i = 0; i < map.points.size(); ++i) point_index.emplace(map.points[i].id, i);
-  return ForEachRow(db, "observations",
-                    "SELECT point_id, keyframe_id, u, v FROM observations "
-                    "ORDER BY point_id, ordinal",
-                    [&](Row& r) {
-                      const std::int64_t point_id = r.Int(0, "point_id");
-                      Observation o;
-                      o.keyframe_id = r.Int(1, "keyframe_id");
-                      o.pixel = {r.Real(2, "u"), r.Real(3, "v")};
-                      const auto it = point_index.find(point_id);
-                      if (it == point_index.end())
-                        return r.Fail("refers to map point " + std::to_string(point_id) +
-                                      ", which is not in map_points");
-                      map.points[it->second].observations.push_back(o);
-                    });
+  if (!ids_ascending) {
+    point_index.reserve(map.points.size());
+    for (std::size_t i = 0; i < map.points.size(); ++i) point_index.emplace(map.points[i].id, i);
+  }
+  std::size_t cursor = 0;
+  const auto find = [&](std::int64_t point_id) -> MapPoint* {
+    if (!ids_ascending) {
+      const auto it = point_index.find(point_id);
+      return it == point_index.end() ? nullptr : &map.points[it->second];
+    }
+    if (cursor < map.points.size() && map.points[cursor].id > point_id) {  // rows out of order
+      cursor = static_cast<std::size_t>(
+          std::lower_bound(map.points.begin(), map.points.end(), point_id,
+                           [](const MapPoint& m, std::int64_t id) { return m.id < id; }) -
+          map.points.begin());
+    }
+    while (cursor < map.points.size() && map.points[cursor].id < point_id) ++cursor;
+    return cursor < map.points.size() && map.points[cursor].id == point_id ? &map.points[cursor]
+                                                                           : nullptr;
+  };
+  for (std::size_t i = 0; i < read.rows.size(); ++i) {
+    const auto& [point_id, o] = read.rows[i];
+    MapPoint* point = find(point_id);
+    if (!point)
+      return "observations row " + std::to_string(i + 1) + ": refers to map point " +
+             std::to_string(point_id) + ", which is not in map_points";
+    point->observations.push_back(o);
+  }
+  return read.problem;
 }
 
 // Every table of the file's version, in an order where each table's checks can rely on the
 // tables before it (the registration before the poses, the points before their observations);
-// the first problem found.
-std::string ReadTables(Database& db, ProjectData& p) {
+// the first problem found. The observations, the largest table, are read meanwhile on a second
+// connection by `observations` (valid() when started), or here after the others.
+std::string ReadTables(Database& db, ProjectData& p, std::future<ObservationRows>* observations) {
   using Reader = std::string (*)(Database&, ProjectData&);
   const Reader readers[] = {ReadRegistration, ReadCameras,        ReadKeyframes,
                             ReadMapPoints,    ReadPlanes,         ReadMeasurements,
                             ReadRegion,       ReadKeyframeChecks, ReadRegistrationDetails};
   for (const Reader read : readers)
     if (std::string why = read(db, p); !why.empty()) return why;
-  return ReadObservations(db, p.map);
+  std::optional<ObservationRows> rows;
+  if (observations->valid()) rows = observations->get();
+  if (!rows) rows = ReadObservationRows(db);
+  return AttachObservations(std::move(*rows), p.map);
+}
+
+// Starts reading the observations on a connection of its own, on another thread, when that
+// connection sees the same save as `opened` (the same meta.revision: a save between the two
+// opens would otherwise mix two versions of the project); an invalid future otherwise.
+std::future<ObservationRows> StartObservations(const std::filesystem::path& file,
+                                               const project_schema::OpenedProject& opened) {
+  const auto revision = opened.meta.find("revision");
+  if (revision == opened.meta.end()) return {};  // written before revisions: read them in line
+  Result<project_schema::OpenedProject> second = project_schema::OpenProjectFile(file);
+  if (!second.ok()) return {};
+  const auto again = second->meta.find("revision");
+  if (again == second->meta.end() || again->second != revision->second) return {};
+  return std::async(std::launch::async,
+                    [db = std::make_shared<Database>(std::move(second->db))]() mutable {
+                      return ReadObservationRows(*db);
+                    });
 }
 
 }  // namespace
+
+Result<ProjectFilePaths> LoadProjectPaths(const std::filesystem::path& file) {
+  const std::string name = file.string();
+  Result<project_schema::OpenedProject> opened = project_schema::OpenProjectFile(file);
+  if (!opened.ok()) return opened.error();
+  const std::string version_problem =
+      project_schema::VersionProblem(opened->schema_version, opened->written_by);
+  if (!version_problem.empty()) return Error{name + ": " + version_problem};
+  ProjectFilePaths inputs;
+  std::string* paths[] = {&inputs.site_dir, &inputs.cad_model, &inputs.images_dir};
+  const char* keys[] = {"site_dir", "cad_model", "images_dir"};
+  for (int i = 0; i < 3; ++i) {
+    const auto it = opened->meta.find(keys[i]);
+    if (it == opened->meta.end()) return Error{name + ": meta." + keys[i] + " is missing"};
+    *paths[i] = it->second;
+  }
+  return inputs;
+}
 
 Result<ProjectData> LoadProject(const std::filesystem::path& file) {
   const std::string name = file.string();
@@ -382,7 +498,8 @@ Result<ProjectData> LoadProject(const std::filesystem::path& file) {
   // Written since issue 15 (two writers).
   if (const auto it = opened->meta.find("revision"); it != opened->meta.end())
     project.revision = it->second;
-  if (const std::string why = ReadTables(opened->db, project); !why.empty())
+  std::future<ObservationRows> observations = StartObservations(file, *opened);
+  if (const std::string why = ReadTables(opened->db, project, &observations); !why.empty())
     return Error{name + ": " + why};
   if (const std::string why = project_schema::FindProblem(project); !why.empty())
     return Error{name + ": " + why};

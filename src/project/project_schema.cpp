@@ -151,7 +151,10 @@ Result<OpenedProject> OpenProjectFile(const std::filesystem::path& file) {
     return Error{name + ": is a folder, expected a project file"};
 
   std::string why;
-  std::optional<sqlite::Database> db = sqlite::Database::Open(file, SQLITE_OPEN_READONLY, why);
+  // NOMUTEX: a connection is used by one thread at a time here, and SQLite's per-call mutex was
+  // a tenth of reading a 1M-point project.
+  std::optional<sqlite::Database> db =
+      sqlite::Database::Open(file, SQLITE_OPEN_READONLY | SQLITE_OPEN_NOMUTEX, why);
   if (!db) return Error{name + ": cannot open: " + why};
   // The first query reads the header and schema: a text file, a truncated or damaged file fail
   // here.

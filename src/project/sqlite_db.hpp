@@ -37,6 +37,10 @@ class Statement {
   double Real(int c) const { return sqlite3_column_double(stmt_.get(), c); }
   std::int64_t Int(int c) const { return sqlite3_column_int64(stmt_.get(), c); }
   std::string Text(int c) const;
+  // The column as a value, to ask its type and read it with one call into the statement rather
+  // than two (sqlite3_column_* each take the statement's error path: a sixth of reading a
+  // 1M-point project). Valid until the next Step; sqlite3_value_type/double/int64 read it.
+  sqlite3_value* Value(int c) const { return sqlite3_column_value(stmt_.get(), c); }
 
  private:
   struct Finalize {

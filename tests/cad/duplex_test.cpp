@@ -279,11 +279,15 @@ TEST_F(Duplex, RaysThroughEachWindowHitThatWindow) {
 // The model read in a child process (the default, CadLoadOptions::isolate) is the model read
 // here, element by element and vertex by vertex: the pipe carries everything.
 TEST_F(Duplex, ReadInAChildProcessIsTheSameModelAsReadHere) {
-  CadLoadOptions here;
+  CadLoadOptions here, child;
   here.isolate = false;
+  here.cache_dir.clear();  // both read, neither from the model cache
+  child.cache_dir.clear();
   auto direct = LoadCadModel(kDuplex, here);
   ASSERT_TRUE(direct.ok()) << direct.error().message;
-  const CadModel& a = *model_;
+  auto isolated = LoadCadModel(kDuplex, child);
+  ASSERT_TRUE(isolated.ok()) << isolated.error().message;
+  const CadModel& a = *isolated;
   const CadModel& b = *direct;
   EXPECT_EQ(a.source, b.source);
   EXPECT_EQ(a.materials, b.materials);
@@ -309,6 +313,7 @@ TEST_F(Duplex, ReadInAChildProcessIsTheSameModelAsReadHere) {
 TEST(LoadCadModelIsolated, AReadPastItsTimeLimitIsStoppedAndRefused) {
   CadLoadOptions quick;
   quick.read_timeout_s = 0.001;  // duplex.ifc takes far longer than a millisecond to read
+  quick.cache_dir.clear();       // a model read before would come from the cache, unread
   const auto r = LoadCadModel(kDuplex, quick);
   ASSERT_FALSE(r.ok());
   EXPECT_NE(r.error().message.find("duplex.ifc"), std::string::npos) << r.error().message;

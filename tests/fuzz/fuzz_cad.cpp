@@ -9,6 +9,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const auto file = plumbline::fuzz::Scratch() / (std::string("model") + kExtensions[data[0] % 6]);
   plumbline::fuzz::WriteBytes(file, plumbline::fuzz::Bytes(data + 1, size - 1));
   plumbline::CadLoadOptions options;
+  options.cache_dir.clear();  // every input is new: a cache would only fill the disk
 #ifdef PLUMBLINE_LIBFUZZER
   // libFuzzer sees coverage of this process only, so it reads here; assimp's own crashes then end
   // the run, and scripts/fuzz.sh runs this harness in libFuzzer's fork mode to go on past them.

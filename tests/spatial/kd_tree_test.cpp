@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 
 namespace plumbline {
@@ -30,6 +31,36 @@ TEST(KdTree, NearestAndRadiusMatchBruteForce) {
     for (int i = 0; i < static_cast<int>(pts.size()); ++i)
       if ((pts[i] - p).norm() <= 1.5) brute.push_back(i);
     std::vector<int> got = tree.Radius(p, 1.5);
+    std::sort(got.begin(), got.end());
+    EXPECT_EQ(got, brute);
+  }
+}
+
+// A tree this large builds its halves on two threads; the answers are the brute force's still.
+TEST(KdTree, ALargeTreeBuiltInTwoHalvesMatchesBruteForce) {
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-100, 100);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 250000; ++i) pts.emplace_back(u(rng), 0.2 * u(rng), u(rng));
+  for (int i = 0; i < 1000; ++i) pts.push_back(pts[7 * i]);  // duplicates: ties to the lowest
+  const KdTree tree(pts);
+  EXPECT_EQ(tree.size(), pts.size());
+  EXPECT_EQ(tree.point(123), pts[123]);
+  for (int q = 0; q < 200; ++q) {
+    // Half the queries on a point itself (an exact tie with its duplicate, if it has one).
+    const Eigen::Vector3d p = q % 2 ? pts[97 * q] : Eigen::Vector3d(u(rng), u(rng), u(rng));
+    int best = -1;
+    double best_sq = 1e300;
+    for (int i = 0; i < static_cast<int>(pts.size()); ++i)
+      if ((pts[i] - p).squaredNorm() < best_sq) best_sq = (pts[i] - p).squaredNorm(), best = i;
+    const auto n = tree.Nearest(p);
+    ASSERT_TRUE(n);
+    EXPECT_EQ(n->index, best);
+    EXPECT_NEAR(n->distance, std::sqrt(best_sq), 1e-12);
+    std::vector<int> brute;
+    for (int i = 0; i < static_cast<int>(pts.size()); ++i)
+      if ((pts[i] - p).norm() <= 3.0) brute.push_back(i);
+    std::vector<int> got = tree.Radius(p, 3.0);
     std::sort(got.begin(), got.end());
     EXPECT_EQ(got, brute);
   }

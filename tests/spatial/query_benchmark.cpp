@@ -121,11 +121,15 @@ void Build(const fs::path& scratch) {
             << " points\n";
 }
 
+// Opening only: freeing the database again (a third of a second at 1M points) is left out.
 void BM_OpenProject(benchmark::State& state) {
   for (auto _ : state) {
     auto db = SpatialDatabase::Open(g_project);
     if (!db) state.SkipWithError(db.error().message.c_str());
     benchmark::DoNotOptimize(db);
+    state.PauseTiming();
+    db = Error{"closed"};
+    state.ResumeTiming();
   }
 }
 BENCHMARK(BM_OpenProject)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
@@ -136,6 +140,9 @@ void BM_OpenPartLoadProject(benchmark::State& state) {
     auto p = LoadProject(g_project);
     if (!p) state.SkipWithError(p.error().message.c_str());
     benchmark::DoNotOptimize(p);
+    state.PauseTiming();
+    p = Error{"closed"};
+    state.ResumeTiming();
   }
 }
 BENCHMARK(BM_OpenPartLoadProject)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);
@@ -145,6 +152,9 @@ void BM_OpenPartLoadCadModel(benchmark::State& state) {
     auto cad = LoadCadModel(g_db->project().cad_model);
     if (!cad) state.SkipWithError(cad.error().message.c_str());
     benchmark::DoNotOptimize(cad);
+    state.PauseTiming();
+    cad = Error{"closed"};
+    state.ResumeTiming();
   }
 }
 BENCHMARK(BM_OpenPartLoadCadModel)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(1);

@@ -10,6 +10,10 @@
 
 namespace plumbline {
 
+// Where LoadCadModel keeps the models it has read (CadLoadOptions::cache_dir): $PLUMBLINE_CACHE_DIR
+// if set, else $XDG_CACHE_HOME/plumbline, else $HOME/.cache/plumbline, else none (empty).
+std::filesystem::path DefaultCadCacheDir();
+
 struct CadLoadOptions {
   // Multiplies coordinates after loading, when the file's unit is not metres and carries no
   // unit metadata (e.g. an OBJ in millimetres: 0.001). 0 = take the file's metadata or metres.
@@ -22,6 +26,11 @@ struct CadLoadOptions {
   bool isolate = true;
   // With isolate: a read taking longer than this is stopped and refused (seconds).
   double read_timeout_s = 600.0;
+  // A folder for models already read: a file read once (its bytes, name extension, these options,
+  // this reader and assimp's version the same) is read again from there, without assimp, in a
+  // fraction of the time (a 1M-triangle OBJ: docs/spatial.md). Empty: no cache. Only what was
+  // read without error is kept; a damaged or foreign cache file is read past, as if absent.
+  std::filesystem::path cache_dir = DefaultCadCacheDir();
 
   // Ok, or an Error naming the field that is out of range and its value.
   Status Check() const;

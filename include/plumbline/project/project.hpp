@@ -204,4 +204,12 @@ Status SaveProjectMerging(const ProjectData& project, const std::filesystem::pat
 // killed midway left beside it, once their process is gone).
 Result<ProjectData> LoadProject(const std::filesystem::path& file);
 
+// The paths a project names, as stored (resolve them with ResolveInputPath), read from its meta
+// table alone: what opening a project needs before its tables are read, to start on the model
+// at once. Errors as LoadProject's for the file and its meta table.
+struct ProjectFilePaths {
+  std::string site_dir, cad_model, images_dir;
+};
+Result<ProjectFilePaths> LoadProjectPaths(const std::filesystem::path& file);
+
 }  // namespace plumbline

@@ -68,6 +68,9 @@ class SpatialDatabase {
 
  private:
   SpatialDatabase() = default;
+  static Status CheckAligned(const ProjectData& project);
+  // Takes the project in and builds what queries need of it; cad_ and scene_ are set already.
+  Status Assemble(ProjectData project);
   ProjectData project_;
   CadModel cad_;
   std::unique_ptr<RayCaster> scene_;
