@@ -9,28 +9,12 @@
 #include <ceres/ceres.h>
 #include <ceres/rotation.h>
 
+#include "point_to_plane_cost.hpp"
+
 namespace plumbline {
 namespace {
 
 // Parameters: log scale, rotation (Eigen quaternion storage x y z w), translation.
-template <typename T>
-Eigen::Matrix<T, 3, 1> CadFromMap(const T* log_s, const T* q_xyzw, const T* t,
-                                  const Eigen::Matrix<T, 3, 1>& p_map) {
-  const Eigen::Map<const Eigen::Quaternion<T>> q(q_xyzw);
-  return ceres::exp(log_s[0]) * (q * p_map) + Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t);
-}
-
-// n . (cad_from_map * p_map - q) / sigma: point-to-plane against the surface found last.
-struct PointToPlane {
-  Eigen::Vector3d p_map, q_cad, n_cad;
-  double inv_sigma;
-  template <typename T>
-  bool operator()(const T* log_s, const T* q, const T* t, T* r) const {
-    const Eigen::Matrix<T, 3, 1> p = CadFromMap(log_s, q, t, p_map.cast<T>().eval());
-    r[0] = n_cad.cast<T>().dot(p - q_cad.cast<T>()) * T(inv_sigma);
-    return true;
-  }
-};
 
 // A clicked CAD point reprojected into a keyframe whose pose is known in the map frame:
 // x_cam = cam_from_map * map_from_cad * X; projection is scale-free, so map units are fine.
@@ -121,6 +105,10 @@ struct SimParameters {
   double* log_s;
   double* q;
   double* t;
+  // The robust losses, one of each shared by every residual (the problem does not own them):
+  // a loss per residual was a tenth of the refinement in allocations alone.
+  ceres::LossFunction* cauchy;
+  ceres::LossFunction* tukey;
 };
 
 // Adds a point-to-plane residual for every point that found a surface; returns how many.
@@ -134,13 +122,12 @@ int AddSurfaceResiduals(ceres::Problem& problem, const RefineInput& in, const Re
     const auto& s = closest[k];
     if (!s || s->normal.isZero()) continue;
     problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<PointToPlane, 1, 1, 4, 3>(
-            new PointToPlane{in.points_in_map[idx], s->point, s->normal, inv_sigma[k]}),
+        // n . (cad_from_map * p_map - q) / sigma: point-to-plane against the surface found last.
+        new refine_detail::PointToPlaneCost(
+            {in.points_in_map[idx], s->point, s->normal, inv_sigma[k]}),
         // Cauchy while far; a redescending Tukey loss once close, so that systematic as-built
         // deviations (reveals of windows built wider) stop pulling instead of pulling weakly.
-        late ? static_cast<ceres::LossFunction*>(new ceres::TukeyLoss(o.tukey_sigmas))
-             : new ceres::CauchyLoss(1.0),
-        x.log_s, x.q, x.t);
+        late ? x.tukey : x.cauchy, x.log_s, x.q, x.t);
     ++residuals;
   }
   return residuals;
@@ -156,7 +143,7 @@ void AddClickResiduals(ceres::Problem& problem, const RefineInput& in, const Ref
               in.cad_points[i], k == 0 ? in.pixels0[i] : in.pixels1[i],
               k == 0 ? in.cam0_from_map : in.cam1_from_map,
               k == 0 || !in.camera1 ? *in.camera : *in.camera1, 1.0 / o.click_sigma_px}),
-          new ceres::CauchyLoss(1.0), x.log_s, x.q, x.t);
+          x.cauchy, x.log_s, x.q, x.t);
 }
 
 // Uncertainty of the parameters at the solution (Gauss-Newton covariance of the robustified
@@ -228,8 +215,12 @@ RefineReport RefineOnce(const RefineInput& in, const Sim3d& initial, const Refin
       return report;
     }
     const bool late = outer >= n_outer - o.tukey_iterations;
-    ceres::Problem problem;
-    const SimParameters x{&log_s, q.coeffs().data(), t.data()};
+    ceres::Problem::Options po;
+    po.loss_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+    ceres::Problem problem(po);
+    ceres::CauchyLoss cauchy(1.0);
+    ceres::TukeyLoss tukey(o.tukey_sigmas);
+    const SimParameters x{&log_s, q.coeffs().data(), t.data(), &cauchy, &tukey};
     const std::vector<std::optional<SurfacePoint>> closest =
         ClosestSurfaces(in, order, current, gate, threads);
     const int residuals = AddSurfaceResiduals(problem, in, o, order, closest, inv_sigma, late, x);

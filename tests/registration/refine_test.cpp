@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include "../../src/registration/point_to_plane_cost.hpp"
+
 namespace plumbline {
 namespace {
 
@@ -69,6 +71,41 @@ std::unique_ptr<Scene> MakeScene(double noise_m) {
   s->input.scene = s->caster.get();
   s->input.anchor_in_map = map_from_cad * Eigen::Vector3d(4.9, 1.8, 0);
   return s;
+}
+
+// The point-to-plane residual's written-out Jacobian is automatic differentiation's of the same
+// expression, for unit quaternions (as the manifold keeps them) and others, at many points.
+TEST(RefineCost, ThePointToPlaneJacobianIsTheAutomaticOne) {
+  using refine_detail::PointToPlane;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  double worst = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const PointToPlane f{Eigen::Vector3d(u(rng), u(rng), u(rng)) * 30,
+                         Eigen::Vector3d(u(rng), u(rng), u(rng)) * 30,
+                         Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized(), 1 / 0.02};
+    double log_s[1] = {0.3 * u(rng)};
+    Eigen::Vector4d q(u(rng), u(rng), u(rng), u(rng));
+    if (trial % 2 == 0) q.normalize();
+    double t[3] = {5 * u(rng), 5 * u(rng), 5 * u(rng)};
+    const double* params[3] = {log_s, q.data(), t};
+    double r_fast, r_auto, j_fast[3][4], j_auto[3][4];
+    double* jf[3] = {j_fast[0], j_fast[1], j_fast[2]};
+    double* ja[3] = {j_auto[0], j_auto[1], j_auto[2]};
+    refine_detail::PointToPlaneCost fast(f);
+    ceres::AutoDiffCostFunction<PointToPlane, 1, 1, 4, 3> automatic(new PointToPlane(f));
+    ASSERT_TRUE(fast.Evaluate(params, &r_fast, jf));
+    ASSERT_TRUE(automatic.Evaluate(params, &r_auto, ja));
+    EXPECT_NEAR(r_fast, r_auto, 1e-9 * std::max(1.0, std::abs(r_auto)));
+    const int sizes[3] = {1, 4, 3};
+    for (int b = 0; b < 3; ++b)
+      for (int i = 0; i < sizes[b]; ++i) {
+        const double scale = std::max(1.0, std::abs(j_auto[b][i]));
+        worst = std::max(worst, std::abs(j_fast[b][i] - j_auto[b][i]) / scale);
+        EXPECT_NEAR(j_fast[b][i], j_auto[b][i], 1e-9 * scale) << "block " << b << " entry " << i;
+      }
+  }
+  std::printf("largest relative difference: %.2e\n", worst);
 }
 
 TEST(Refine, RecoversFromAFivePercentScaleErrorAndARotatedStart) {
