@@ -25,7 +25,15 @@ bool Sample(const SpatialDatabase& db, std::size_t k, const GrayImage& image,
     if (!px) return false;
     const Eigen::Vector2d h = ToHalf(*px);
     if (!image.Contains(h.x(), h.y(), 1)) return false;
-    out->push_back(image.Sample(h.x(), h.y()));
+    // GrayImage::Sample without its clamps, which cannot act a pixel inside the border: the same
+    // value, in the same float arithmetic (this loop was a third of plumbline register).
+    const int x0 = static_cast<int>(h.x()), y0 = static_cast<int>(h.y());
+    const float fx = static_cast<float>(h.x() - x0), fy = static_cast<float>(h.y() - y0);
+    const float* row0 = &image.pixels[static_cast<std::size_t>(y0) * image.width + x0];
+    const float* row1 = row0 + image.width;
+    const float top = row0[0] * (1 - fx) + row0[1] * fx;
+    const float bottom = row1[0] * (1 - fx) + row1[1] * fx;
+    out->push_back(top * (1 - fy) + bottom * fy);
   }
   return true;
 }
@@ -106,12 +114,13 @@ PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>&
         // The surface grid: spacing from keyframe k's pixel footprint at the point.
         const double step = o.sample_spacing_px * (c - gk.centre).norm() / db.CameraOf(k).fx;
         const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
-        auto grid = [&](int du, int dv) {
-          std::vector<Eigen::Vector3d> g;
+        std::vector<Eigen::Vector3d> points;  // one buffer for every grid of this sample
+        auto grid = [&](int du, int dv) -> const std::vector<Eigen::Vector3d>& {
+          points.clear();
           for (int v = -r; v <= r; ++v)
             for (int u = -r; u <= r; ++u)
-              g.push_back(c + 0.005 * normal + step * ((u + du) * t1 + (v + dv) * t2));
-          return g;
+              points.push_back(c + 0.005 * normal + step * ((u + du) * t1 + (v + dv) * t2));
+          return points;
         };
         if (!Sample(db, k, images[k], grid(0, 0), &a)) continue;
         const bool flat_k = !Normalise(a);
