@@ -1,9 +1,15 @@
 #include "plumbline/metric/inspect.hpp"
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <future>
 #include <iomanip>
 #include <map>
+#include <mutex>
+#include <optional>
 #include <sstream>
+#include <thread>
 
 #include <nlohmann/json.hpp>
 
@@ -45,26 +51,49 @@ std::optional<ViewMeasure> MeasureQuad(const SpatialDatabase& db, std::size_t k,
   return v;
 }
 
-// Detections per keyframe, each image read once: neighbouring windows share their best views.
+// Detections per keyframe, each image read once: neighbouring windows share their best views. The
+// windows are inspected on several threads: the first to ask for a keyframe decodes it and runs the
+// detector, outside the lock; one asking meanwhile waits for that answer. Only the detections are
+// kept, never the image, so memory does not grow with the site.
 class DetectionCache {
  public:
   DetectionCache(const SpatialDatabase& db, const WindowDetectorOptions& detector)
       : db_(db), detector_(detector) {}
   // The windows detected in keyframe k's image; an error when it cannot be read.
   Result<const std::vector<DetectedWindow>*> Of(std::size_t k) {
-    auto it = detections_.find(k);
-    if (it == detections_.end()) {
-      auto image = LoadGrayImage(db_.ImagePath(k));
-      if (!image) return image.error();
-      it = detections_.emplace(k, DetectWindows(*image, detector_)).first;
+    std::shared_future<Result<std::vector<DetectedWindow>>> answer;
+    std::promise<Result<std::vector<DetectedWindow>>> mine;
+    bool compute = false;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      auto it = detections_.find(k);
+      if (it == detections_.end()) {
+        it = detections_.emplace(k, mine.get_future().share()).first;
+        compute = true;
+      }
+      answer = it->second;
     }
-    return &it->second;
+    if (compute) {
+      try {
+        auto image = LoadGrayImage(db_.ImagePath(k));
+        if (!image)
+          mine.set_value(image.error());
+        else
+          mine.set_value(DetectWindows(*image, detector_));
+      } catch (...) {
+        mine.set_exception(std::current_exception());  // rethrown to every window asking
+      }
+    }
+    const Result<std::vector<DetectedWindow>>& found = answer.get();
+    if (!found) return found.error();
+    return &*found;
   }
 
  private:
   const SpatialDatabase& db_;
   const WindowDetectorOptions& detector_;
-  std::map<std::size_t, std::vector<DetectedWindow>> detections_;
+  std::mutex mutex_;
+  std::map<std::size_t, std::shared_future<Result<std::vector<DetectedWindow>>>> detections_;
 };
 
 // The face's corners in keyframe k's image; nullopt when one does not project.
@@ -183,13 +212,38 @@ InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions&
   MeasureOptions mo;
   mo.click_sigma_px = o.corner_sigma_px;
   DetectionCache detections(db, o.detector);
-  int done = 0, failed = 0;
+  // Each window on its own, on as many threads as there are cores (each decode of a 4K keyframe
+  // and its detector run is the long part), into its own slot; the report is then put together
+  // in the model's order, as it was on one thread.
+  std::vector<WindowInspection> inspected(window_elements.size());
+  std::vector<std::optional<Result<WindowViews>>> outcome(window_elements.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex progress_mutex;
+  int done = 0;
+  const auto work = [&] {
+    for (std::size_t i; (i = next++) < window_elements.size();) {
+      const int e = window_elements[i];
+      WindowInspection& w = inspected[i];
+      w.element = cad.elements[e].name;
+      w.guid = cad.elements[e].guid;
+      outcome[i] = InspectOne(db, e, qo, index_of, detections, o, mo, w);
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      if (o.progress) o.progress(++done, static_cast<int>(window_elements.size()));
+    }
+  };
+  const unsigned threads =
+      std::clamp<unsigned>(std::thread::hardware_concurrency(), 1,
+                           static_cast<unsigned>(std::min<std::size_t>(8, window_elements.size())));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+
+  int failed = 0;
   std::string first_failure;
-  for (int e : window_elements) {
-    WindowInspection w;
-    w.element = cad.elements[e].name;
-    w.guid = cad.elements[e].guid;
-    const Result<WindowViews> views = InspectOne(db, e, qo, index_of, detections, o, mo, w);
+  for (std::size_t i = 0; i < window_elements.size(); ++i) {
+    WindowInspection& w = inspected[i];
+    const Result<WindowViews>& views = *outcome[i];
     if (!views) {
       // This window only: the others are still measured.
       WindowInspection refused;
@@ -208,7 +262,6 @@ InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions&
       r.mean_deviation_height_m += w.deviation_height_m;
     }
     r.windows.push_back(std::move(w));
-    if (o.progress) o.progress(++done, static_cast<int>(window_elements.size()));
   }
   if (failed > 0 && r.measured == 0) {  // nothing at all inspected: the images folder is wrong
     r.error = "no window could be inspected (" + std::to_string(failed) + " failed), e.g. " +
