@@ -1,7 +1,11 @@
 #include "view_consistency.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <mutex>
+#include <thread>
 
 #include "plumbline/cad/visibility.hpp"
 
@@ -81,84 +85,121 @@ GrayImage HalfResolution(const GrayImage& image) {
   return h;
 }
 
+namespace {
+
+// One keyframe's comparisons, in the order they are made: (pair, NCC) for each point compared.
+using Comparisons = std::vector<std::pair<std::pair<std::size_t, std::size_t>, double>>;
+
+Comparisons CompareKeyframe(const SpatialDatabase& db, const std::vector<GrayImage>& images,
+                            const std::vector<KeyframeView>& views, std::size_t k,
+                            const Options& o) {
+  Comparisons out;
+  const std::size_t n = db.project().map.keyframes.size();
+  const double cos_max = std::cos(o.max_view_angle_deg * M_PI / 180);
+  const int r = o.patch_radius, s = o.search_radius;
+  std::vector<double> a, b;
+  if (images[k].pixels.empty()) return out;
+  const auto& gk = db.Geometry(k);
+  // Where keyframe k's pose says it sees the model: a grid of pixels cast onto it. Sampling
+  // what the model predicts (not only where k found features) also tests where k's image shows
+  // sky or another wall while the model says wall: the corners of the building.
+  const Camera& cam_k = db.CameraOf(k);
+  const int cols = 8, rows = std::max(2, o.samples_per_keyframe / cols);
+  for (int gy = 0; gy < rows; ++gy)
+    for (int gx = 0; gx < cols; ++gx) {
+      const Eigen::Vector2d pixel((gx + 0.5) * cam_k.width / cols,
+                                  (gy + 0.5) * cam_k.height / rows);
+      const Eigen::Vector3d ray_in_cad = gk.R.transpose() * cam_k.RayFromPixel(pixel);
+      const auto hit = db.scene().FirstHit(gk.centre, ray_in_cad);
+      if (!hit) continue;
+      const Eigen::Vector3d c = hit->point;
+      Eigen::Vector3d normal = hit->normal;
+      if (normal.dot(gk.centre - c) < 0) normal = -normal;  // the side keyframe k sees
+      const Eigen::Vector3d ray_k = (c - gk.centre).normalized();
+      // The surface grid: spacing from keyframe k's pixel footprint at the point.
+      const double step = o.sample_spacing_px * (c - gk.centre).norm() / db.CameraOf(k).fx;
+      const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
+      std::vector<Eigen::Vector3d> points;  // one buffer for every grid of this sample
+      auto grid = [&](int du, int dv) -> const std::vector<Eigen::Vector3d>& {
+        points.clear();
+        for (int v = -r; v <= r; ++v)
+          for (int u = -r; u <= r; ++u)
+            points.push_back(c + 0.005 * normal + step * ((u + du) * t1 + (v + dv) * t2));
+        return points;
+      };
+      if (!Sample(db, k, images[k], grid(0, 0), &a)) continue;
+      const bool flat_k = !Normalise(a);
+      // Neighbours: keyframes that see the point from nearly the same side, nearest first.
+      std::vector<std::pair<double, std::size_t>> near;
+      for (std::size_t j = 0; j < n; ++j) {
+        if (j == k || images[j].pixels.empty()) continue;
+        const auto& gj = db.Geometry(j);
+        const Eigen::Vector3d to = c - gj.centre;
+        if (normal.dot(-to) <= 0 || to.normalized().dot(ray_k) < cos_max) continue;
+        if (!ProjectIntoView(views[j], c, kVisibility).visible()) continue;
+        near.push_back({(gj.centre - gk.centre).norm(), j});
+      }
+      std::sort(near.begin(), near.end());
+      int compared = 0;
+      for (const auto& [distance, j] : near) {
+        if (compared >= o.neighbours) break;
+        if (!Unoccluded(db.scene(), views[j], c + 0.01 * normal, kVisibility)) continue;
+        // Flat in one and textured in the other is a disagreement (0); flat in both says nothing.
+        if (!Sample(db, j, images[j], grid(0, 0), &b)) continue;
+        const bool flat_j = !Normalise(b);
+        ++compared;
+        const std::pair<std::size_t, std::size_t> pair{std::min(k, j), std::max(k, j)};
+        if (flat_k || flat_j) {
+          if (flat_k != flat_j) out.push_back({pair, 0.0});
+          continue;
+        }
+        double best = -1;
+        for (int dv = -s; dv <= s; ++dv)
+          for (int du = -s; du <= s; ++du) {
+            if (!Sample(db, j, images[j], grid(du, dv), &b) || !Normalise(b)) continue;
+            double dot = 0;
+            for (std::size_t q = 0; q < a.size(); ++q) dot += a[q] * b[q];
+            best = std::max(best, dot);
+          }
+        if (best > -1) out.push_back({pair, best});
+      }
+    }
+  return out;
+}
+
+}  // namespace
+
 PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images,
                         const Options& o) {
   const Status valid = o.Check();  // no message channel: bad options are the caller's error
   PLUMBLINE_CHECK(valid.ok(), valid.error().message);
-  PairScores scores;
-  const ProjectData& p = db.project();
-  const std::size_t n = p.map.keyframes.size();
-  const double cos_max = std::cos(o.max_view_angle_deg * M_PI / 180);
-  const int r = o.patch_radius, s = o.search_radius;
+  const std::size_t n = db.project().map.keyframes.size();
   const std::vector<KeyframeView> views = KeyframeViews(db);
-  std::vector<double> a, b;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (images[k].pixels.empty()) continue;
-    const auto& gk = db.Geometry(k);
-    // Where keyframe k's pose says it sees the model: a grid of pixels cast onto it. Sampling
-    // what the model predicts (not only where k found features) also tests where k's image shows
-    // sky or another wall while the model says wall: the corners of the building.
-    const Camera& cam_k = db.CameraOf(k);
-    const int cols = 8, rows = std::max(2, o.samples_per_keyframe / cols);
-    for (int gy = 0; gy < rows; ++gy)
-      for (int gx = 0; gx < cols; ++gx) {
-        const Eigen::Vector2d pixel((gx + 0.5) * cam_k.width / cols,
-                                    (gy + 0.5) * cam_k.height / rows);
-        const Eigen::Vector3d ray_in_cad = gk.R.transpose() * cam_k.RayFromPixel(pixel);
-        const auto hit = db.scene().FirstHit(gk.centre, ray_in_cad);
-        if (!hit) continue;
-        const Eigen::Vector3d c = hit->point;
-        Eigen::Vector3d normal = hit->normal;
-        if (normal.dot(gk.centre - c) < 0) normal = -normal;  // the side keyframe k sees
-        const Eigen::Vector3d ray_k = (c - gk.centre).normalized();
-        // The surface grid: spacing from keyframe k's pixel footprint at the point.
-        const double step = o.sample_spacing_px * (c - gk.centre).norm() / db.CameraOf(k).fx;
-        const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
-        std::vector<Eigen::Vector3d> points;  // one buffer for every grid of this sample
-        auto grid = [&](int du, int dv) -> const std::vector<Eigen::Vector3d>& {
-          points.clear();
-          for (int v = -r; v <= r; ++v)
-            for (int u = -r; u <= r; ++u)
-              points.push_back(c + 0.005 * normal + step * ((u + du) * t1 + (v + dv) * t2));
-          return points;
-        };
-        if (!Sample(db, k, images[k], grid(0, 0), &a)) continue;
-        const bool flat_k = !Normalise(a);
-        // Neighbours: keyframes that see the point from nearly the same side, nearest first.
-        std::vector<std::pair<double, std::size_t>> near;
-        for (std::size_t j = 0; j < n; ++j) {
-          if (j == k || images[j].pixels.empty()) continue;
-          const auto& gj = db.Geometry(j);
-          const Eigen::Vector3d to = c - gj.centre;
-          if (normal.dot(-to) <= 0 || to.normalized().dot(ray_k) < cos_max) continue;
-          if (!ProjectIntoView(views[j], c, kVisibility).visible()) continue;
-          near.push_back({(gj.centre - gk.centre).norm(), j});
-        }
-        std::sort(near.begin(), near.end());
-        int compared = 0;
-        for (const auto& [distance, j] : near) {
-          if (compared >= o.neighbours) break;
-          if (!Unoccluded(db.scene(), views[j], c + 0.01 * normal, kVisibility)) continue;
-          // Flat in one and textured in the other is a disagreement (0); flat in both says nothing.
-          if (!Sample(db, j, images[j], grid(0, 0), &b)) continue;
-          const bool flat_j = !Normalise(b);
-          ++compared;
-          if (flat_k || flat_j) {
-            if (flat_k != flat_j) scores[{std::min(k, j), std::max(k, j)}].push_back(0.0);
-            continue;
-          }
-          double best = -1;
-          for (int dv = -s; dv <= s; ++dv)
-            for (int du = -s; du <= s; ++du) {
-              if (!Sample(db, j, images[j], grid(du, dv), &b) || !Normalise(b)) continue;
-              double dot = 0;
-              for (std::size_t q = 0; q < a.size(); ++q) dot += a[q] * b[q];
-              best = std::max(best, dot);
-            }
-          if (best > -1) scores[{std::min(k, j), std::max(k, j)}].push_back(best);
-        }
+  // Each keyframe's comparisons on as many threads as there are cores, then gathered in keyframe
+  // order: the scores and their order are those of one thread.
+  std::vector<Comparisons> per_keyframe(n);
+  std::atomic<std::size_t> next{0};
+  std::exception_ptr failure;
+  std::mutex failure_mutex;
+  const auto work = [&] {
+    for (std::size_t k; (k = next++) < n;) {
+      try {
+        per_keyframe[k] = CompareKeyframe(db, images, views, k, o);
+      } catch (...) {
+        std::lock_guard<std::mutex> lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
       }
-  }
+    }
+  };
+  const unsigned threads = std::clamp<unsigned>(std::thread::hardware_concurrency(), 1, 8);
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads && t < n; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  if (failure) std::rethrow_exception(failure);
+  PairScores scores;
+  for (const Comparisons& list : per_keyframe)
+    for (const auto& [pair, ncc] : list) scores[pair].push_back(ncc);
   return scores;
 }
 
