@@ -187,6 +187,41 @@ Result<WindowViews> InspectOne(const SpatialDatabase& db, int element, const Que
   }
 }
 
+// Each window on its own, on as many threads as there are cores (each decode of a 4K keyframe and
+// its detector run is the long part), into its own slot of `inspected` and of the result; the
+// report is then put together in the model's order, as it was on one thread.
+std::vector<std::optional<Result<WindowViews>>> InspectEach(
+    const SpatialDatabase& db, const std::vector<int>& window_elements, const QueryOptions& qo,
+    const std::map<std::int64_t, std::size_t>& index_of, const InspectOptions& o,
+    const MeasureOptions& mo, std::vector<WindowInspection>& inspected) {
+  const CadModel& cad = db.cad();
+  DetectionCache detections(db, o.detector);
+  inspected.assign(window_elements.size(), {});
+  std::vector<std::optional<Result<WindowViews>>> outcome(window_elements.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex progress_mutex;
+  int done = 0;
+  const auto work = [&] {
+    for (std::size_t i; (i = next++) < window_elements.size();) {
+      const int e = window_elements[i];
+      WindowInspection& w = inspected[i];
+      w.element = cad.elements[e].name;
+      w.guid = cad.elements[e].guid;
+      outcome[i] = InspectOne(db, e, qo, index_of, detections, o, mo, w);
+      std::lock_guard<std::mutex> lock(progress_mutex);
+      if (o.progress) o.progress(++done, static_cast<int>(window_elements.size()));
+    }
+  };
+  const unsigned threads =
+      std::clamp<unsigned>(std::thread::hardware_concurrency(), 1,
+                           static_cast<unsigned>(std::min<std::size_t>(8, window_elements.size())));
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
+  return outcome;
+}
+
 }  // namespace
 
 InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions& o) {
@@ -211,33 +246,9 @@ InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions&
   qo.top_k = o.max_views_tried;
   MeasureOptions mo;
   mo.click_sigma_px = o.corner_sigma_px;
-  DetectionCache detections(db, o.detector);
-  // Each window on its own, on as many threads as there are cores (each decode of a 4K keyframe
-  // and its detector run is the long part), into its own slot; the report is then put together
-  // in the model's order, as it was on one thread.
-  std::vector<WindowInspection> inspected(window_elements.size());
-  std::vector<std::optional<Result<WindowViews>>> outcome(window_elements.size());
-  std::atomic<std::size_t> next{0};
-  std::mutex progress_mutex;
-  int done = 0;
-  const auto work = [&] {
-    for (std::size_t i; (i = next++) < window_elements.size();) {
-      const int e = window_elements[i];
-      WindowInspection& w = inspected[i];
-      w.element = cad.elements[e].name;
-      w.guid = cad.elements[e].guid;
-      outcome[i] = InspectOne(db, e, qo, index_of, detections, o, mo, w);
-      std::lock_guard<std::mutex> lock(progress_mutex);
-      if (o.progress) o.progress(++done, static_cast<int>(window_elements.size()));
-    }
-  };
-  const unsigned threads =
-      std::clamp<unsigned>(std::thread::hardware_concurrency(), 1,
-                           static_cast<unsigned>(std::min<std::size_t>(8, window_elements.size())));
-  std::vector<std::thread> pool;
-  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
+  std::vector<WindowInspection> inspected;
+  const std::vector<std::optional<Result<WindowViews>>> outcome =
+      InspectEach(db, window_elements, qo, index_of, o, mo, inspected);
 
   int failed = 0;
   std::string first_failure;
