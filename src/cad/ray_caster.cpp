@@ -155,19 +155,25 @@ namespace {
 
 // One Embree ray from a unit direction (origin already relative to the upload offset).
 void FillRay(const Eigen::Vector3d& org, const Eigen::Vector3d& dir, double t_min, double t_max,
+             RTCRay* ray) {
+  ray->org_x = static_cast<float>(org.x());
+  ray->org_y = static_cast<float>(org.y());
+  ray->org_z = static_cast<float>(org.z());
+  ray->dir_x = static_cast<float>(dir.x());
+  ray->dir_y = static_cast<float>(dir.y());
+  ray->dir_z = static_cast<float>(dir.z());
+  ray->tnear = ClampToFloat(std::max(t_min, 0.0));
+  ray->tfar = ClampToFloat(t_max);
+  ray->time = 0.0f;
+  ray->mask = 0xFFFFFFFFu;
+  ray->id = 0;
+  ray->flags = 0;
+}
+
+// The same, with no hit yet.
+void FillRay(const Eigen::Vector3d& org, const Eigen::Vector3d& dir, double t_min, double t_max,
              RTCRayHit* rh) {
-  rh->ray.org_x = static_cast<float>(org.x());
-  rh->ray.org_y = static_cast<float>(org.y());
-  rh->ray.org_z = static_cast<float>(org.z());
-  rh->ray.dir_x = static_cast<float>(dir.x());
-  rh->ray.dir_y = static_cast<float>(dir.y());
-  rh->ray.dir_z = static_cast<float>(dir.z());
-  rh->ray.tnear = ClampToFloat(std::max(t_min, 0.0));
-  rh->ray.tfar = ClampToFloat(t_max);
-  rh->ray.time = 0.0f;
-  rh->ray.mask = 0xFFFFFFFFu;
-  rh->ray.id = 0;
-  rh->ray.flags = 0;
+  FillRay(org, dir, t_min, t_max, &rh->ray);
   rh->hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rh->hit.primID = RTC_INVALID_GEOMETRY_ID;
   rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
@@ -276,18 +282,7 @@ bool RayCaster::Occluded(const Eigen::Vector3d& origin, const Eigen::Vector3d& d
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRay ray;
-  ray.org_x = static_cast<float>(org.x());
-  ray.org_y = static_cast<float>(org.y());
-  ray.org_z = static_cast<float>(org.z());
-  ray.dir_x = static_cast<float>(dir.x());
-  ray.dir_y = static_cast<float>(dir.y());
-  ray.dir_z = static_cast<float>(dir.z());
-  ray.tnear = ClampToFloat(std::max(t_min, 0.0));
-  ray.tfar = ClampToFloat(t_max);
-  ray.time = 0.0f;
-  ray.mask = 0xFFFFFFFFu;
-  ray.id = 0;
-  ray.flags = 0;
+  FillRay(org, dir, t_min, t_max, &ray);
   rtcOccluded1(impl_->scene, &context, &ray);
   // Embree marks an occluded ray by setting tfar to -inf.
   return ray.tfar == -std::numeric_limits<float>::infinity();
@@ -311,20 +306,8 @@ void RayCaster::OccludedTowards(const Eigen::Vector3d& origin,
     PLUMBLINE_CHECK(std::isfinite(norm), "ray needs a finite target");
     // As Occluded: an empty segment (the target within stop_short_m, or at the origin) is clear.
     if (!(norm - stop_short_m > 0) || !(norm > 0)) continue;
-    const Eigen::Vector3d dir = d / norm;
     RTCRay ray;
-    ray.org_x = static_cast<float>(org.x());
-    ray.org_y = static_cast<float>(org.y());
-    ray.org_z = static_cast<float>(org.z());
-    ray.dir_x = static_cast<float>(dir.x());
-    ray.dir_y = static_cast<float>(dir.y());
-    ray.dir_z = static_cast<float>(dir.z());
-    ray.tnear = 0.0f;
-    ray.tfar = ClampToFloat(norm - stop_short_m);
-    ray.time = 0.0f;
-    ray.mask = 0xFFFFFFFFu;
-    ray.id = 0;
-    ray.flags = 0;
+    FillRay(org, d / norm, 0.0, norm - stop_short_m, &ray);
     stream.push_back(ray);
     slot.push_back(i);
   }

@@ -452,9 +452,14 @@ std::future<ObservationRows> StartObservations(const std::filesystem::path& file
                     });
 }
 
-}  // namespace
+// The project file opened and checked against this build, with the paths its meta table names:
+// what LoadProjectPaths answers and LoadProject begins with.
+struct OpenedWithPaths {
+  project_schema::OpenedProject opened;
+  ProjectFilePaths paths;
+};
 
-Result<ProjectFilePaths> LoadProjectPaths(const std::filesystem::path& file) {
+Result<OpenedWithPaths> OpenWithPaths(const std::filesystem::path& file) {
   const std::string name = file.string();
   Result<project_schema::OpenedProject> opened = project_schema::OpenProjectFile(file);
   if (!opened.ok()) return opened.error();
@@ -469,27 +474,29 @@ Result<ProjectFilePaths> LoadProjectPaths(const std::filesystem::path& file) {
     if (it == opened->meta.end()) return Error{name + ": meta." + keys[i] + " is missing"};
     *paths[i] = it->second;
   }
-  return inputs;
+  return OpenedWithPaths{std::move(*opened), std::move(inputs)};
+}
+
+}  // namespace
+
+Result<ProjectFilePaths> LoadProjectPaths(const std::filesystem::path& file) {
+  Result<OpenedWithPaths> opened = OpenWithPaths(file);
+  if (!opened) return opened.error();
+  return std::move(opened->paths);
 }
 
 Result<ProjectData> LoadProject(const std::filesystem::path& file) {
   const std::string name = file.string();
-  Result<project_schema::OpenedProject> opened = project_schema::OpenProjectFile(file);
-  if (!opened.ok()) return opened.error();
-  const std::string version_problem =
-      project_schema::VersionProblem(opened->schema_version, opened->written_by);
-  if (!version_problem.empty()) return Error{name + ": " + version_problem};
+  Result<OpenedWithPaths> opened_paths = OpenWithPaths(file);
+  if (!opened_paths) return opened_paths.error();
+  project_schema::OpenedProject* opened = &opened_paths->opened;
 
   project_schema::RemoveStaleSaveFiles(file);
   ProjectData project;
   project.schema_version = opened->schema_version;
-  std::string* paths[] = {&project.site_dir, &project.cad_model, &project.images_dir};
-  const char* keys[] = {"site_dir", "cad_model", "images_dir"};
-  for (int i = 0; i < 3; ++i) {
-    const auto it = opened->meta.find(keys[i]);
-    if (it == opened->meta.end()) return Error{name + ": meta." + keys[i] + " is missing"};
-    *paths[i] = it->second;
-  }
+  project.site_dir = opened_paths->paths.site_dir;
+  project.cad_model = opened_paths->paths.cad_model;
+  project.images_dir = opened_paths->paths.images_dir;
   // Optional keys: files written before issue 12 lack them.
   if (const auto it = opened->meta.find("map_source"); it != opened->meta.end())
     project.map_source = it->second;
