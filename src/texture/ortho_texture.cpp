@@ -11,10 +11,12 @@
 //     its own samples where it sees the facade (the mosaic elsewhere), so that the blended bands
 //     never mix in a column that hides the wall from that view.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <mutex>
 #include <numbers>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -27,6 +29,7 @@
 #include "plumbline/geometry/image_projector.hpp"
 #include "plumbline/util/parallel.hpp"
 #include "view_alignment.hpp"
+#include "view_cull.hpp"
 #include "window_openings.hpp"
 
 namespace plumbline::texture_detail {
@@ -37,6 +40,7 @@ struct View {
   KeyframeView view;  // the spatial database's pose, through the camera's guarded projector
   double focal = 0;
   const ViewCorrection* correction = nullptr;  // AlignViews' image-space correction, if any
+  NormalizedBounds bounds;                     // of its camera, for the tile cull (view_cull.hpp)
 
   // Where the texture samples a point that projects to px (view_alignment.hpp).
   Eigen::Vector2d Corrected(const Eigen::Vector2d& px) const {
@@ -119,19 +123,27 @@ TexelGrid GridOf(const TexturePlane& plane, double texel) {
   return grid;
 }
 
-std::vector<View> ViewsOf(const SpatialDatabase& db, const TexturePlane& plane,
+std::vector<View> ViewsOf(const SpatialDatabase& db, const TexturePlane& plane, double margin_px,
                           std::vector<ImageProjector>* projectors,
                           const ViewCorrections* corrections = nullptr) {
   projectors->clear();
   projectors->reserve(plane.keyframes.size());
   std::vector<View> views;
+  std::vector<std::pair<const Camera*, NormalizedBounds>> bounds;  // per camera: a site has few
   for (int k : plane.keyframes) {
-    projectors->emplace_back(db.CameraOf(k));
+    const Camera& camera = db.CameraOf(k);
+    projectors->emplace_back(camera);
     const auto& g = db.Geometry(k);
-    views.push_back({k, KeyframeView(g.R, g.t, g.centre, db.CameraOf(k), &projectors->back()),
-                     0.5 * (db.CameraOf(k).fx + db.CameraOf(k).fy)});
-    if (corrections && k < static_cast<int>(corrections->keyframes.size()))
-      views.back().correction = &corrections->keyframes[k];
+    auto known = std::find_if(bounds.begin(), bounds.end(),
+                              [&](const auto& b) { return b.first == &camera; });
+    if (known == bounds.end())
+      known = bounds.insert(bounds.end(), {&camera, NormalizedBoundsOf(camera, margin_px)});
+    const ViewCorrection* correction =
+        corrections && k < static_cast<int>(corrections->keyframes.size())
+            ? &corrections->keyframes[k]
+            : nullptr;
+    views.push_back({k, KeyframeView(g.R, g.t, g.centre, camera, &projectors->back()),
+                     0.5 * (camera.fx + camera.fy), correction, known->second});
   }
   return views;
 }
@@ -188,44 +200,64 @@ struct TexelLabels {
   std::int64_t proxied = 0;  // texels labelled at a proud CAD face's front (offset > 0)
 };
 
-// The best-scoring view that sees p within cos_limit and unoccluded by margin_m, or -1. Occlusion
-// rays are cast best view first, so a texel usually costs one ray. scored: scratch space.
-int BestView(const OrthoInputs& in, const Eigen::Vector3d& p, double margin_m, double cos_limit,
-             std::vector<std::pair<double, int>>* scored) {
-  const int view_count = static_cast<int>(in.views.size());
+// The views that may see some point of a tile, best score bound first (view_cull.hpp).
+struct Candidates {
+  std::vector<int> views;     // indices into OrthoInputs::views
+  std::vector<double> bound;  // each one's ScoreBound over the tile, descending
+};
+
+// The best-scoring view of candidates that sees p within cos_limit and unoccluded by margin_m, or
+// -1: the view BestView would pick scoring every view, found scoring the views in the order of
+// their bound and stopping where the next bound falls below the best score in hand. Occlusion rays
+// are cast best view first, so a texel usually costs one ray. scored: scratch space.
+int BestView(const OrthoInputs& in, const Candidates& candidates, const Eigen::Vector3d& p,
+             double margin_m, double cos_limit, std::vector<std::pair<double, int>>* scored) {
   Eigen::Vector2d px;
   scored->clear();
-  for (int v = 0; v < view_count; ++v)
-    if (const double s = ViewScore(in.views[v], in.grid, p, cos_limit, in.margin_px, &px); s > 0)
-      scored->emplace_back(s, v);
-  // Best first; the first unoccluded view wins.
-  while (!scored->empty()) {
-    auto best = std::max_element(scored->begin(), scored->end());
+  const size_t n = candidates.views.size();
+  size_t next = 0;
+  double best_score = 0;
+  while (true) {
+    for (; next < n && candidates.bound[next] >= best_score; ++next) {
+      const int v = candidates.views[next];
+      if (const double s = ViewScore(in.views[v], in.grid, p, cos_limit, in.margin_px, &px);
+          s > 0) {
+        scored->emplace_back(s, v);
+        best_score = std::max(best_score, s);
+      }
+    }
+    if (scored->empty()) return -1;
+    // Ties go to the lower view index, as when every view was scored in index order.
+    auto best = std::max_element(scored->begin(), scored->end(), [](const auto& a, const auto& b) {
+      return a.first < b.first || (a.first == b.first && a.second > b.second);
+    });
     if (in.visible(in.views[best->second], p, margin_m)) return best->second;
     *best = scored->back();
     scored->pop_back();
+    best_score = 0;
+    for (const auto& [s, v] : *scored) best_score = std::max(best_score, s);
   }
-  return -1;
 }
 
-// Texel (i, j)'s view, or -1. Where it shows a proud CAD face, *offset_m takes how far its sample
-// point moved out along the normal and *proxied counts it.
-int LabelTexel(const OrthoInputs& in, int i, int j, std::vector<std::pair<double, int>>* scored,
-               float* offset_m, std::int64_t* proxied) {
+// Texel (i, j)'s view of candidates, or -1. Where it shows a proud CAD face, *offset_m takes how
+// far its sample point moved out along the normal and *proxied counts it.
+int LabelTexel(const OrthoInputs& in, const Candidates& candidates, int i, int j,
+               std::vector<std::pair<double, int>>* scored, float* offset_m,
+               std::int64_t* proxied) {
   const TexelGrid& grid = in.grid;
   const TextureOptions& options = in.options;
   const Eigen::Vector3d p = grid.Centre(i, j);
-  int v = BestView(in, p, options.occlusion_margin_m, in.cos_min, scored);
+  int v = BestView(in, candidates, p, options.occlusion_margin_m, in.cos_min, scored);
   // A CAD face chart (a column's side) is often seen only edge-on by a drone flying along the
   // facade: a texel no view sees within max_view_angle_deg takes the best grazing view. So
   // do the reveals of a window opening (plane -1 too), which every view sees obliquely.
   if (v < 0 && in.plane.plane < 0 && in.cos_grazing < in.cos_min)
-    v = BestView(in, p, options.occlusion_margin_m, in.cos_grazing, scored);
+    v = BestView(in, candidates, p, options.occlusion_margin_m, in.cos_grazing, scored);
   if (v < 0 && options.proud_reach_m > 0 && !in.plane.through) {
     if (const auto hit =
             in.scene.FirstHit(p + 0.005 * grid.outward, grid.outward, 0, options.proud_reach_m)) {
       const float along = static_cast<float>(hit->distance + 0.005 + 0.002);
-      v = BestView(in, p + along * grid.outward, 0.004, in.cos_min, scored);
+      v = BestView(in, candidates, p + along * grid.outward, 0.004, in.cos_min, scored);
       if (v >= 0) {
         *offset_m = along;
         (*proxied)++;
@@ -233,6 +265,58 @@ int LabelTexel(const OrthoInputs& in, int i, int j, std::vector<std::pair<double
     }
   }
   return v;
+}
+
+// Texels are labelled in square tiles, each against the views that may see some point of it.
+constexpr int kTile = 16;
+
+// The texels [i0, i1) x [j0, j1) of the grid.
+struct Tile {
+  int i0 = 0, j0 = 0, i1 = 0, j1 = 0;
+};
+
+Tile TileAt(const TexelGrid& grid, int tx, int ty) {
+  return {tx * kTile, ty * kTile, std::min(grid.width, (tx + 1) * kTile),
+          std::min(grid.height, (ty + 1) * kTile)};
+}
+
+// The views that may see a sample point of tile t within cos_limit: its texel centres, and their
+// sample points moved out to a proud face's front (up to proud_reach_m and the 7 mm LabelTexel
+// adds). only_view >= 0: that view alone, if it may.
+Candidates TileViews(const OrthoInputs& in, const Tile& t, double cos_limit, int only_view = -1) {
+  const TexelGrid& grid = in.grid;
+  const double reach =
+      in.options.proud_reach_m > 0 && !in.plane.through ? in.options.proud_reach_m + 0.01 : 0.0;
+  std::array<Eigen::Vector3d, 8> corners;
+  int n = 0;
+  for (int i : {t.i0, t.i1 - 1})
+    for (int j : {t.j0, t.j1 - 1}) {
+      corners[n++] = grid.Centre(i, j);
+      if (reach > 0) corners[n++] = grid.Centre(i, j) + reach * grid.outward;
+    }
+  const std::span<const Eigen::Vector3d> hull(corners.data(), n);
+  std::vector<std::pair<double, int>> found;
+  const int first = only_view >= 0 ? only_view : 0;
+  const int last = only_view >= 0 ? only_view + 1 : static_cast<int>(in.views.size());
+  for (int v = first; v < last; ++v) {
+    const View& view = in.views[v];
+    if (MaySee(view.view, view.bounds, hull, grid.outward, cos_limit))
+      found.emplace_back(ScoreBound(view.view, hull, grid.outward, view.focal), v);
+  }
+  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
+    return a.first > b.first || (a.first == b.first && a.second < b.second);
+  });
+  Candidates out;
+  for (const auto& [bound, v] : found) {
+    out.views.push_back(v);
+    out.bound.push_back(bound);
+  }
+  return out;
+}
+
+// The least cosine any BestView call of LabelTexel uses.
+double LeastCosine(const OrthoInputs& in) {
+  return in.plane.plane < 0 ? std::min(in.cos_min, in.cos_grazing) : in.cos_min;
 }
 
 // 1. Labels. A texel that no view sees because a CAD element stands proud of the plane in front
@@ -245,14 +329,23 @@ TexelLabels LabelTexels(const OrthoInputs& in) {
   out.labels = cv::Mat(grid.height, grid.width, CV_16S, cv::Scalar(-1));
   out.offset = cv::Mat(grid.height, grid.width, CV_32F, cv::Scalar(0));
   std::vector<std::int64_t> proxied_rows(grid.height, 0);
-  ParallelFor(grid.height, in.options.threads, [&](int j) {
+  const int tiles_x = (grid.width + kTile - 1) / kTile;
+  const int tiles_y = (grid.height + kTile - 1) / kTile;
+  const double cos_limit = LeastCosine(in);
+  ParallelFor(tiles_y, in.options.threads, [&](int ty) {
     std::vector<std::pair<double, int>> scored;
     scored.reserve(in.views.size());
-    std::int16_t* row = out.labels.ptr<std::int16_t>(j);
-    float* row_offset = out.offset.ptr<float>(j);
-    for (int i = 0; i < grid.width; ++i)
-      row[i] = static_cast<std::int16_t>(
-          LabelTexel(in, i, j, &scored, &row_offset[i], &proxied_rows[j]));
+    for (int tx = 0; tx < tiles_x; ++tx) {
+      const Tile t = TileAt(grid, tx, ty);
+      const Candidates candidates = TileViews(in, t, cos_limit);
+      for (int j = t.j0; j < t.j1; ++j) {
+        std::int16_t* row = out.labels.ptr<std::int16_t>(j);
+        float* row_offset = out.offset.ptr<float>(j);
+        for (int i = t.i0; i < t.i1; ++i)
+          row[i] = static_cast<std::int16_t>(
+              LabelTexel(in, candidates, i, j, &scored, &row_offset[i], &proxied_rows[j]));
+      }
+    }
   });
   for (auto n : proxied_rows) out.proxied += n;
   return out;
@@ -338,36 +431,51 @@ struct SeamFeed {
 // sees the facade (so that the blended bands never mix in a column that hides the wall from it),
 // the hole-filled context elsewhere.
 void FillSeamFeed(const OrthoInputs& in, const TexelLabels& labels, const cv::Mat& mosaic,
-                  const cv::Mat& context, int v, const cv::Mat& img, SeamFeed* out) {
+                  const cv::Mat& context, int v, int reach, const cv::Mat& img, SeamFeed* out) {
   const TexelGrid& grid = in.grid;
   const cv::Rect r = out->rect;
   cv::Mat feed(r.size(), CV_16SC3), mask(r.size(), CV_8U, cv::Scalar(0));
+  // The view's own samples are wanted within the blur's reach of its label region only; farther
+  // out the context serves (a view's labels are often scattered over a large rectangle).
+  cv::Mat near;
+  cv::dilate(labels.labels(r) == v, near,
+             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
   Eigen::Vector2d px;
-  for (int j = r.y; j < r.y + r.height; ++j) {
-    const std::int16_t* row = labels.labels.ptr<std::int16_t>(j);
-    const cv::Vec3b* mos = mosaic.ptr<cv::Vec3b>(j);
-    const cv::Vec3b* ctx = context.ptr<cv::Vec3b>(j);
-    cv::Vec3s* dst = feed.ptr<cv::Vec3s>(j - r.y);
-    std::uint8_t* m = mask.ptr<std::uint8_t>(j - r.y);
-    for (int i = r.x; i < r.x + r.width; ++i) {
-      if (row[i] == v) {
-        dst[i - r.x] = cv::Vec3s(mos[i][0], mos[i][1], mos[i][2]);
-        m[i - r.x] = 255;
-        continue;
-      }
-      const Eigen::Vector3d p = SamplePoint(grid, labels.offset, i, j);
-      const double margin_m =
-          labels.offset.at<float>(j, i) > 0 ? 0.004 : in.options.occlusion_margin_m;
-      if (ViewScore(in.views[v], grid, p, in.cos_min, in.margin_px, &px) > 0 &&
-          in.visible(in.views[v], p, margin_m)) {
-        const cv::Vec3f c = SampleTexel(img, in.views[v], grid, p, px, in.options.texel_samples);
-        dst[i - r.x] = cv::Vec3s(static_cast<short>(c[0] + 0.5f), static_cast<short>(c[1] + 0.5f),
-                                 static_cast<short>(c[2] + 0.5f));
-      } else {
-        dst[i - r.x] = cv::Vec3s(ctx[i][0], ctx[i][1], ctx[i][2]);
+  // Tile by tile: where view v cannot see the tile, its texels are the mosaic's or the context's.
+  for (int ty = r.y / kTile; ty <= (r.y + r.height - 1) / kTile; ++ty)
+    for (int tx = r.x / kTile; tx <= (r.x + r.width - 1) / kTile; ++tx) {
+      const Tile t = TileAt(grid, tx, ty);
+      const bool may_see = !TileViews(in, t, in.cos_min, v).views.empty();
+      for (int j = std::max(t.j0, r.y); j < std::min(t.j1, r.y + r.height); ++j) {
+        const std::int16_t* row = labels.labels.ptr<std::int16_t>(j);
+        const cv::Vec3b* mos = mosaic.ptr<cv::Vec3b>(j);
+        const cv::Vec3b* ctx = context.ptr<cv::Vec3b>(j);
+        cv::Vec3s* dst = feed.ptr<cv::Vec3s>(j - r.y);
+        std::uint8_t* m = mask.ptr<std::uint8_t>(j - r.y);
+        const std::uint8_t* own = near.ptr<std::uint8_t>(j - r.y);
+        for (int i = std::max(t.i0, r.x); i < std::min(t.i1, r.x + r.width); ++i) {
+          if (row[i] == v) {
+            dst[i - r.x] = cv::Vec3s(mos[i][0], mos[i][1], mos[i][2]);
+            m[i - r.x] = 255;
+            continue;
+          }
+          const Eigen::Vector3d p = SamplePoint(grid, labels.offset, i, j);
+          const double margin_m =
+              labels.offset.at<float>(j, i) > 0 ? 0.004 : in.options.occlusion_margin_m;
+          if (may_see && own[i - r.x] &&
+              ViewScore(in.views[v], grid, p, in.cos_min, in.margin_px, &px) > 0 &&
+              in.visible(in.views[v], p, margin_m)) {
+            const cv::Vec3f c =
+                SampleTexel(img, in.views[v], grid, p, px, in.options.texel_samples);
+            dst[i - r.x] =
+                cv::Vec3s(static_cast<short>(c[0] + 0.5f), static_cast<short>(c[1] + 0.5f),
+                          static_cast<short>(c[2] + 0.5f));
+          } else {
+            dst[i - r.x] = cv::Vec3s(ctx[i][0], ctx[i][1], ctx[i][2]);
+          }
+        }
       }
     }
-  }
   out->bgr = feed;
   out->mask = mask;
 }
@@ -388,7 +496,7 @@ std::vector<SeamFeed> SeamFeeds(const OrthoInputs& in, const TexelLabels& labels
     feeds[u].rect = r;
     auto image = images.Get(in.views[v].keyframe);
     if (!image) return;  // reported by step 2 already
-    FillSeamFeed(in, labels, mosaic, context, v, **image, &feeds[u]);
+    FillSeamFeed(in, labels, mosaic, context, v, reach, **image, &feeds[u]);
   });
   return feeds;
 }
@@ -414,7 +522,7 @@ void CountSeenTexels(const SpatialDatabase& db, const TexturePlane& plane,
                      std::int64_t* seen, std::int64_t* textured_seen) {
   const TexelGrid grid = GridOf(plane, options.texel_size_m);
   std::vector<ImageProjector> projectors;
-  const std::vector<View> views = ViewsOf(db, plane, &projectors);
+  const std::vector<View> views = ViewsOf(db, plane, options.image_margin_px, &projectors);
   const double cos_min = std::cos(options.max_view_angle_deg * std::numbers::pi / 180);
   const int rows = (grid.height + stride - 1) / stride;
   std::vector<std::int64_t> seen_rows(rows, 0), textured_rows(rows, 0);
@@ -456,7 +564,8 @@ Result<PlaneTexture> OrthoTexture(const SpatialDatabase& db, const TexturePlane&
   out.report.candidate_views = static_cast<int>(plane.keyframes.size());
 
   std::vector<ImageProjector> projectors;
-  const std::vector<View> views = ViewsOf(db, plane, &projectors, corrections);
+  const std::vector<View> views =
+      ViewsOf(db, plane, options.image_margin_px, &projectors, corrections);
   const TexelVisibility visible = VisibilityOf(db.scene(), plane, options.occlusion_margin_m);
   const double cos_min = std::cos(options.max_view_angle_deg * std::numbers::pi / 180);
   const double cos_grazing = std::cos(options.cad_face_grazing_angle_deg * std::numbers::pi / 180);

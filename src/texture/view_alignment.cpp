@@ -85,17 +85,22 @@ void RenderPatch(const cv::Mat& bgr, const KeyframeView& v, const ViewCorrection
                  int n, double cos_min, cv::Mat* grey, cv::Mat* mask) {
   grey->create(n, n, CV_32F);
   *mask = cv::Mat(n, n, CV_8U, cv::Scalar(0));
+  // The patch is planar: its samples move into the camera frame by one step per column, so each
+  // costs the guarded projection alone (ProjectIntoView's, margin 1 px).
+  PLUMBLINE_CHECK(v.projector, "the patch projection needs the view's ImageProjector");
+  const ImageProjector& projector = *v.projector;
+  const Eigen::Vector3d step_in_cam = v.InCamera(f.At(sample, 0)) - v.InCamera(f.At(0, 0));
   for (int j = 0; j < n; ++j) {
     float* g = grey->ptr<float>(j);
     std::uint8_t* m = mask->ptr<std::uint8_t>(j);
+    const Eigen::Vector3d row_in_cam = v.InCamera(f.At(x0 + 0.5 * sample, y0 + (j + 0.5) * sample));
     for (int i = 0; i < n; ++i) {
-      const Eigen::Vector3d p = f.At(x0 + (i + 0.5) * sample, y0 + (j + 0.5) * sample);
-      const VisibilityResult px = ProjectIntoView(v, p, {.margin_px = 1});
-      if (!px.visible()) {
+      const auto px = projector.Project(row_in_cam + i * step_in_cam, 1.0);
+      if (!px) {
         g[i] = 0;
         continue;
       }
-      const Eigen::Vector2d q = px.pixel + correction.At(px.pixel);
+      const Eigen::Vector2d q = *px + correction.At(*px);
       const cv::Vec3f c = SampleBilinear(bgr, q.x(), q.y());
       g[i] = 0.114f * c[0] + 0.587f * c[1] + 0.299f * c[2];
       m[i] = 255;
