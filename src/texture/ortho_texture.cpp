@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <mutex>
 #include <numbers>
 #include <optional>
@@ -206,67 +207,6 @@ struct Candidates {
   std::vector<double> bound;  // each one's ScoreBound over the tile, descending
 };
 
-// The best-scoring view of candidates that sees p within cos_limit and unoccluded by margin_m, or
-// -1: the view BestView would pick scoring every view, found scoring the views in the order of
-// their bound and stopping where the next bound falls below the best score in hand. Occlusion rays
-// are cast best view first, so a texel usually costs one ray. scored: scratch space.
-int BestView(const OrthoInputs& in, const Candidates& candidates, const Eigen::Vector3d& p,
-             double margin_m, double cos_limit, std::vector<std::pair<double, int>>* scored) {
-  Eigen::Vector2d px;
-  scored->clear();
-  const size_t n = candidates.views.size();
-  size_t next = 0;
-  double best_score = 0;
-  while (true) {
-    for (; next < n && candidates.bound[next] >= best_score; ++next) {
-      const int v = candidates.views[next];
-      if (const double s = ViewScore(in.views[v], in.grid, p, cos_limit, in.margin_px, &px);
-          s > 0) {
-        scored->emplace_back(s, v);
-        best_score = std::max(best_score, s);
-      }
-    }
-    if (scored->empty()) return -1;
-    // Ties go to the lower view index, as when every view was scored in index order.
-    auto best = std::max_element(scored->begin(), scored->end(), [](const auto& a, const auto& b) {
-      return a.first < b.first || (a.first == b.first && a.second > b.second);
-    });
-    if (in.visible(in.views[best->second], p, margin_m)) return best->second;
-    *best = scored->back();
-    scored->pop_back();
-    best_score = 0;
-    for (const auto& [s, v] : *scored) best_score = std::max(best_score, s);
-  }
-}
-
-// Texel (i, j)'s view of candidates, or -1. Where it shows a proud CAD face, *offset_m takes how
-// far its sample point moved out along the normal and *proxied counts it.
-int LabelTexel(const OrthoInputs& in, const Candidates& candidates, int i, int j,
-               std::vector<std::pair<double, int>>* scored, float* offset_m,
-               std::int64_t* proxied) {
-  const TexelGrid& grid = in.grid;
-  const TextureOptions& options = in.options;
-  const Eigen::Vector3d p = grid.Centre(i, j);
-  int v = BestView(in, candidates, p, options.occlusion_margin_m, in.cos_min, scored);
-  // A CAD face chart (a column's side) is often seen only edge-on by a drone flying along the
-  // facade: a texel no view sees within max_view_angle_deg takes the best grazing view. So
-  // do the reveals of a window opening (plane -1 too), which every view sees obliquely.
-  if (v < 0 && in.plane.plane < 0 && in.cos_grazing < in.cos_min)
-    v = BestView(in, candidates, p, options.occlusion_margin_m, in.cos_grazing, scored);
-  if (v < 0 && options.proud_reach_m > 0 && !in.plane.through) {
-    if (const auto hit =
-            in.scene.FirstHit(p + 0.005 * grid.outward, grid.outward, 0, options.proud_reach_m)) {
-      const float along = static_cast<float>(hit->distance + 0.005 + 0.002);
-      v = BestView(in, candidates, p + along * grid.outward, 0.004, in.cos_min, scored);
-      if (v >= 0) {
-        *offset_m = along;
-        (*proxied)++;
-      }
-    }
-  }
-  return v;
-}
-
 // Texels are labelled in square tiles, each against the views that may see some point of it.
 constexpr int kTile = 16;
 
@@ -314,9 +254,146 @@ Candidates TileViews(const OrthoInputs& in, const Tile& t, double cos_limit, int
   return out;
 }
 
-// The least cosine any BestView call of LabelTexel uses.
+// The least cosine any BestView call of the label pass uses.
 double LeastCosine(const OrthoInputs& in) {
   return in.plane.plane < 0 ? std::min(in.cos_min, in.cos_grazing) : in.cos_min;
+}
+
+// The views of candidates that see p within cos_limit, best score first, scored lazily: in the
+// order of their bounds, no further than where the next bound falls below the best score in hand.
+// Its order is the one scoring every view would give (ties to the lower view index).
+class ViewRanking {
+ public:
+  void Start(const OrthoInputs& in, const Candidates& candidates, const Eigen::Vector3d& p,
+             double cos_limit) {
+    in_ = &in;
+    candidates_ = &candidates;
+    p_ = p;
+    cos_limit_ = cos_limit;
+    scored_.clear();
+    next_ = 0;
+  }
+  const Eigen::Vector3d& point() const { return p_; }
+
+  // The best-scoring view not yet rejected, or -1 when none is left.
+  int Top() {
+    double best_score = 0;
+    for (const auto& [s, v] : scored_) best_score = std::max(best_score, s);
+    Eigen::Vector2d px;
+    const size_t n = candidates_->views.size();
+    for (; next_ < n && candidates_->bound[next_] >= best_score; ++next_) {
+      const int v = candidates_->views[next_];
+      if (const double s = ViewScore(in_->views[v], in_->grid, p_, cos_limit_, in_->margin_px, &px);
+          s > 0) {
+        scored_.emplace_back(s, v);
+        best_score = std::max(best_score, s);
+      }
+    }
+    if (scored_.empty()) return -1;
+    top_ =
+        std::max_element(scored_.begin(), scored_.end(),
+                         [](const auto& a, const auto& b) {
+                           return a.first < b.first || (a.first == b.first && a.second > b.second);
+                         }) -
+        scored_.begin();
+    return scored_[top_].second;
+  }
+  // The view Top returned is occluded: the next one.
+  void RejectTop() {
+    scored_[top_] = scored_.back();
+    scored_.pop_back();
+  }
+
+ private:
+  const OrthoInputs* in_ = nullptr;
+  const Candidates* candidates_ = nullptr;
+  Eigen::Vector3d p_ = Eigen::Vector3d::Zero();
+  double cos_limit_ = 1;
+  std::vector<std::pair<double, int>> scored_;
+  size_t next_ = 0;
+  std::ptrdiff_t top_ = 0;
+};
+
+// The best-scoring view of candidates that sees p within cos_limit and unoccluded by margin_m, or
+// -1. Occlusion rays are cast best view first, so a texel usually costs one ray.
+int BestView(const OrthoInputs& in, const Candidates& candidates, const Eigen::Vector3d& p,
+             double margin_m, double cos_limit, ViewRanking* ranking) {
+  ranking->Start(in, candidates, p, cos_limit);
+  for (int v; (v = ranking->Top()) >= 0; ranking->RejectTop())
+    if (in.visible(in.views[v], p, margin_m)) return v;
+  return -1;
+}
+
+// Texel (i, j)'s view of candidates when none sees it within max_view_angle_deg, or -1: the
+// grazing views of a CAD face chart or a reveal, else a proud CAD face's front (then *offset_m
+// takes how far its sample point moved out along the normal and *proxied counts it).
+int LabelUnseenTexel(const OrthoInputs& in, const Candidates& candidates, int i, int j,
+                     ViewRanking* ranking, float* offset_m, std::int64_t* proxied) {
+  const TexelGrid& grid = in.grid;
+  const TextureOptions& options = in.options;
+  const Eigen::Vector3d p = grid.Centre(i, j);
+  int v = -1;
+  // A CAD face chart (a column's side) is often seen only edge-on by a drone flying along the
+  // facade: a texel no view sees within max_view_angle_deg takes the best grazing view. So
+  // do the reveals of a window opening (plane -1 too), which every view sees obliquely.
+  if (in.plane.plane < 0 && in.cos_grazing < in.cos_min)
+    v = BestView(in, candidates, p, options.occlusion_margin_m, in.cos_grazing, ranking);
+  if (v < 0 && options.proud_reach_m > 0 && !in.plane.through) {
+    if (const auto hit =
+            in.scene.FirstHit(p + 0.005 * grid.outward, grid.outward, 0, options.proud_reach_m)) {
+      const float along = static_cast<float>(hit->distance + 0.005 + 0.002);
+      v = BestView(in, candidates, p + along * grid.outward, 0.004, in.cos_min, ranking);
+      if (v >= 0) {
+        *offset_m = along;
+        (*proxied)++;
+      }
+    }
+  }
+  return v;
+}
+
+// Each texel's best view within max_view_angle_deg, for the texels of a tile at once: every round
+// casts each unresolved texel's occlusion ray towards its best view not yet found occluded, the
+// rays towards one view as one coherent stream (RayCaster::OccludedTowards). The same views as
+// BestView one texel at a time. *view: per texel of the tile, row by row, its view or -1.
+void BestViewsOfTile(const OrthoInputs& in, const Candidates& candidates, const Tile& t,
+                     std::vector<ViewRanking>* rankings, std::vector<int>* view) {
+  const int w = t.i1 - t.i0, count = w * (t.j1 - t.j0);
+  if (static_cast<int>(rankings->size()) < count) rankings->resize(count);
+  view->assign(count, -1);
+  std::vector<std::pair<int, int>> pending;  // (its best view, texel)
+  std::vector<int> unresolved(count);
+  for (int k = 0; k < count; ++k) {
+    (*rankings)[k].Start(in, candidates, in.grid.Centre(t.i0 + k % w, t.j0 + k / w), in.cos_min);
+    unresolved[k] = k;
+  }
+  std::vector<Eigen::Vector3d> targets;
+  while (!unresolved.empty()) {
+    pending.clear();
+    for (int k : unresolved)
+      if (const int v = (*rankings)[k].Top(); v >= 0) pending.emplace_back(v, k);
+    std::sort(pending.begin(), pending.end());
+    unresolved.clear();
+    for (size_t a = 0, b; a < pending.size(); a = b) {
+      const int v = pending[a].first;
+      for (b = a; b < pending.size() && pending[b].first == v; ++b) {
+      }
+      targets.clear();
+      for (size_t r = a; r < b; ++r) targets.push_back((*rankings)[pending[r].second].point());
+      std::unique_ptr<bool[]> occluded(new bool[targets.size()]);
+      in.scene.OccludedTowards(in.views[v].view.centre, targets, in.options.occlusion_margin_m,
+                               std::span<bool>(occluded.get(), targets.size()));
+      for (size_t r = a; r < b; ++r) {
+        const int k = pending[r].second;
+        if (!occluded[r - a]) {
+          (*view)[k] = v;
+        } else {
+          (*rankings)[k].RejectTop();
+          unresolved.push_back(k);
+        }
+      }
+    }
+  }
 }
 
 // 1. Labels. A texel that no view sees because a CAD element stands proud of the plane in front
@@ -333,17 +410,32 @@ TexelLabels LabelTexels(const OrthoInputs& in) {
   const int tiles_y = (grid.height + kTile - 1) / kTile;
   const double cos_limit = LeastCosine(in);
   ParallelFor(tiles_y, in.options.threads, [&](int ty) {
-    std::vector<std::pair<double, int>> scored;
-    scored.reserve(in.views.size());
+    std::vector<ViewRanking> rankings;
+    std::vector<int> view;
     for (int tx = 0; tx < tiles_x; ++tx) {
       const Tile t = TileAt(grid, tx, ty);
       const Candidates candidates = TileViews(in, t, cos_limit);
+      const int w = t.i1 - t.i0;
+      // A chart seen through an opening tests its rays one by one (TexelVisibility).
+      if (in.plane.through) {
+        view.assign(w * (t.j1 - t.j0), -1);
+        if (rankings.empty()) rankings.resize(1);
+        for (size_t k = 0; k < view.size(); ++k)
+          view[k] = BestView(in, candidates, grid.Centre(t.i0 + k % w, t.j0 + k / w),
+                             in.options.occlusion_margin_m, in.cos_min, &rankings[0]);
+      } else {
+        BestViewsOfTile(in, candidates, t, &rankings, &view);
+      }
       for (int j = t.j0; j < t.j1; ++j) {
         std::int16_t* row = out.labels.ptr<std::int16_t>(j);
         float* row_offset = out.offset.ptr<float>(j);
-        for (int i = t.i0; i < t.i1; ++i)
-          row[i] = static_cast<std::int16_t>(
-              LabelTexel(in, candidates, i, j, &scored, &row_offset[i], &proxied_rows[j]));
+        for (int i = t.i0; i < t.i1; ++i) {
+          int v = view[(j - t.j0) * w + (i - t.i0)];
+          if (v < 0)
+            v = LabelUnseenTexel(in, candidates, i, j, &rankings[0], &row_offset[i],
+                                 &proxied_rows[j]);
+          row[i] = static_cast<std::int16_t>(v);
+        }
       }
     }
   });

@@ -78,6 +78,42 @@ std::optional<Eigen::Vector2d> ProjectGuarded(const KeyframeView& v, const Eigen
   return r.visible() ? std::optional<Eigen::Vector2d>(r.pixel) : std::nullopt;
 }
 
+// The corrected pixel of every kNodeStep-th sample of a patch (and one past its far edges), where
+// the guarded projection (ProjectIntoView's, margin 1 px) passes. Within a cell of four such nodes
+// the samples' pixels are interpolated bilinearly: the projection's curvature over a cell (2 cm on
+// the facade) moves a pixel by under 0.01 px even 60 degrees off the normal, a fifth of what the
+// measured shifts resolve, and the projection was two thirds of the patch's time.
+constexpr int kNodeStep = 4;
+
+struct PatchNodes {
+  int count = 0;                                  // per side
+  std::vector<Eigen::Vector2d> px;                // row by row
+  std::vector<char> ok;                           // projection passed
+  Eigen::Vector3d origin_in_cam, step_x, step_y;  // sample (0, 0) and one sample along each axis
+};
+
+PatchNodes ProjectNodes(const KeyframeView& v, const ViewCorrection& correction,
+                        const PlaneFrame& f, double x0, double y0, double sample, int n) {
+  PLUMBLINE_CHECK(v.projector, "the patch projection needs the view's ImageProjector");
+  PatchNodes nodes;
+  nodes.count = (n + kNodeStep - 1) / kNodeStep + 1;
+  nodes.origin_in_cam = v.InCamera(f.At(x0 + 0.5 * sample, y0 + 0.5 * sample));
+  nodes.step_x = v.InCamera(f.At(sample, 0)) - v.InCamera(f.At(0, 0));
+  nodes.step_y = v.InCamera(f.At(0, sample)) - v.InCamera(f.At(0, 0));
+  nodes.px.resize(nodes.count * nodes.count);
+  nodes.ok.resize(nodes.count * nodes.count);
+  for (int b = 0; b < nodes.count; ++b)
+    for (int a = 0; a < nodes.count; ++a) {
+      const Eigen::Vector3d p_in_cam =
+          nodes.origin_in_cam + (a * kNodeStep) * nodes.step_x + (b * kNodeStep) * nodes.step_y;
+      const auto px = v.projector->Project(p_in_cam, 1.0);
+      const int k = b * nodes.count + a;
+      nodes.ok[k] = px.has_value();
+      if (px) nodes.px[k] = *px + correction.At(*px);
+    }
+  return nodes;
+}
+
 // The n x n patch with top-left (x0, y0) (plane metres) of view v's image, grey (CV_32F), and the
 // samples v sees on the surface (CV_8U, 255).
 void RenderPatch(const cv::Mat& bgr, const KeyframeView& v, const ViewCorrection& correction,
@@ -85,23 +121,29 @@ void RenderPatch(const cv::Mat& bgr, const KeyframeView& v, const ViewCorrection
                  int n, double cos_min, cv::Mat* grey, cv::Mat* mask) {
   grey->create(n, n, CV_32F);
   *mask = cv::Mat(n, n, CV_8U, cv::Scalar(0));
-  // The patch is planar: its samples move into the camera frame by one step per column, so each
-  // costs the guarded projection alone (ProjectIntoView's, margin 1 px).
-  PLUMBLINE_CHECK(v.projector, "the patch projection needs the view's ImageProjector");
-  const ImageProjector& projector = *v.projector;
-  const Eigen::Vector3d step_in_cam = v.InCamera(f.At(sample, 0)) - v.InCamera(f.At(0, 0));
+  const PatchNodes nodes = ProjectNodes(v, correction, f, x0, y0, sample, n);
   for (int j = 0; j < n; ++j) {
     float* g = grey->ptr<float>(j);
     std::uint8_t* m = mask->ptr<std::uint8_t>(j);
-    const Eigen::Vector3d row_in_cam = v.InCamera(f.At(x0 + 0.5 * sample, y0 + (j + 0.5) * sample));
+    const int b = j / kNodeStep;
+    const double fy = static_cast<double>(j % kNodeStep) / kNodeStep;
     for (int i = 0; i < n; ++i) {
-      const auto px = projector.Project(row_in_cam + i * step_in_cam, 1.0);
-      if (!px) {
+      const int a = i / kNodeStep, k = b * nodes.count + a;
+      std::optional<Eigen::Vector2d> q;
+      if (nodes.ok[k] && nodes.ok[k + 1] && nodes.ok[k + nodes.count] &&
+          nodes.ok[k + nodes.count + 1]) {
+        const double fx = static_cast<double>(i % kNodeStep) / kNodeStep;
+        q = (1 - fy) * ((1 - fx) * nodes.px[k] + fx * nodes.px[k + 1]) +
+            fy * ((1 - fx) * nodes.px[k + nodes.count] + fx * nodes.px[k + nodes.count + 1]);
+      } else if (const auto px = v.projector->Project(
+                     nodes.origin_in_cam + i * nodes.step_x + j * nodes.step_y, 1.0)) {
+        q = *px + correction.At(*px);  // near the image's border: each sample projected
+      }
+      if (!q) {
         g[i] = 0;
         continue;
       }
-      const Eigen::Vector2d q = *px + correction.At(*px);
-      const cv::Vec3f c = SampleBilinear(bgr, q.x(), q.y());
+      const cv::Vec3f c = SampleBilinear(bgr, q->x(), q->y());
       g[i] = 0.114f * c[0] + 0.587f * c[1] + 0.299f * c[2];
       m[i] = 255;
     }
