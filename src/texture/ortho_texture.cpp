@@ -220,13 +220,17 @@ Tile TileAt(const TexelGrid& grid, int tx, int ty) {
           std::min(grid.height, (ty + 1) * kTile)};
 }
 
+// How far out along the normal a texel's sample point can move: to a proud face's front (up to
+// proud_reach_m and the 7 mm LabelUnseenTexel adds).
+double ProudReach(const OrthoInputs& in) {
+  return in.options.proud_reach_m > 0 && !in.plane.through ? in.options.proud_reach_m + 0.01 : 0.0;
+}
+
 // The views that may see a sample point of tile t within cos_limit: its texel centres, and their
-// sample points moved out to a proud face's front (up to proud_reach_m and the 7 mm LabelTexel
-// adds). only_view >= 0: that view alone, if it may.
-Candidates TileViews(const OrthoInputs& in, const Tile& t, double cos_limit, int only_view = -1) {
+// sample points up to reach out along the normal. only_view >= 0: that view alone, if it may.
+Candidates TileViews(const OrthoInputs& in, const Tile& t, double cos_limit, double reach,
+                     int only_view = -1) {
   const TexelGrid& grid = in.grid;
-  const double reach =
-      in.options.proud_reach_m > 0 && !in.plane.through ? in.options.proud_reach_m + 0.01 : 0.0;
   std::array<Eigen::Vector3d, 8> corners;
   int n = 0;
   for (int i : {t.i0, t.i1 - 1})
@@ -408,13 +412,16 @@ TexelLabels LabelTexels(const OrthoInputs& in) {
   std::vector<std::int64_t> proxied_rows(grid.height, 0);
   const int tiles_x = (grid.width + kTile - 1) / kTile;
   const int tiles_y = (grid.height + kTile - 1) / kTile;
-  const double cos_limit = LeastCosine(in);
+  const double cos_limit = LeastCosine(in), reach = ProudReach(in);
   ParallelFor(tiles_y, in.options.threads, [&](int ty) {
     std::vector<ViewRanking> rankings;
     std::vector<int> view;
     for (int tx = 0; tx < tiles_x; ++tx) {
       const Tile t = TileAt(grid, tx, ty);
-      const Candidates candidates = TileViews(in, t, cos_limit);
+      // The texel centres' views, their bounds tight; the fallbacks' (grazing views, proud faces'
+      // fronts) only for a tile that needs them.
+      const Candidates candidates = TileViews(in, t, in.cos_min, 0.0);
+      std::optional<Candidates> fallback;
       const int w = t.i1 - t.i0;
       // A chart seen through an opening tests its rays one by one (TexelVisibility).
       if (in.plane.through) {
@@ -431,9 +438,11 @@ TexelLabels LabelTexels(const OrthoInputs& in) {
         float* row_offset = out.offset.ptr<float>(j);
         for (int i = t.i0; i < t.i1; ++i) {
           int v = view[(j - t.j0) * w + (i - t.i0)];
-          if (v < 0)
-            v = LabelUnseenTexel(in, candidates, i, j, &rankings[0], &row_offset[i],
+          if (v < 0) {
+            if (!fallback) fallback = TileViews(in, t, cos_limit, reach);
+            v = LabelUnseenTexel(in, *fallback, i, j, &rankings[0], &row_offset[i],
                                  &proxied_rows[j]);
+          }
           row[i] = static_cast<std::int16_t>(v);
         }
       }
@@ -519,77 +528,125 @@ struct SeamFeed {
   cv::Rect rect;
 };
 
-// View v's feed over feed->rect: its mosaic texels where it won them, its own samples where it
-// sees the facade (so that the blended bands never mix in a column that hides the wall from it),
-// the hole-filled context elsewhere.
+// A feed of view v over feed->rect: its mosaic texels where `mine` (CV_8U over the rect) is set,
+// its own samples where `own` is set and it sees the facade (so that the blended bands never mix
+// in a column that hides the wall from it), the hole-filled context elsewhere.
 void FillSeamFeed(const OrthoInputs& in, const TexelLabels& labels, const cv::Mat& mosaic,
-                  const cv::Mat& context, int v, int reach, const cv::Mat& img, SeamFeed* out) {
+                  const cv::Mat& context, int v, const cv::Mat& mine, const cv::Mat& own,
+                  const cv::Mat& img, SeamFeed* out) {
   const TexelGrid& grid = in.grid;
+  const View& view = in.views[v];
   const cv::Rect r = out->rect;
-  cv::Mat feed(r.size(), CV_16SC3), mask(r.size(), CV_8U, cv::Scalar(0));
-  // The view's own samples are wanted within the blur's reach of its label region only; farther
-  // out the context serves (a view's labels are often scattered over a large rectangle).
-  cv::Mat near;
-  cv::dilate(labels.labels(r) == v, near,
-             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
-  Eigen::Vector2d px;
-  // Tile by tile: where view v cannot see the tile, its texels are the mosaic's or the context's.
+  cv::Mat feed(r.size(), CV_16SC3);
+  // A texel the view may sample, waiting for its occlusion ray.
+  struct Candidate {
+    int i, j;
+    Eigen::Vector3d p;
+    Eigen::Vector2d px;
+    bool proud;  // sampled at a proud face's front: its ray stops 4 mm short
+  };
+  std::vector<Candidate> pending;
+  std::vector<Eigen::Vector3d> targets;
+  auto sample = [&](const Candidate& c) {
+    const cv::Vec3f colour = SampleTexel(img, view, grid, c.p, c.px, in.options.texel_samples);
+    feed.at<cv::Vec3s>(c.j - r.y, c.i - r.x) =
+        cv::Vec3s(static_cast<short>(colour[0] + 0.5f), static_cast<short>(colour[1] + 0.5f),
+                  static_cast<short>(colour[2] + 0.5f));
+  };
+  // Tile by tile: where the view cannot see the tile, its texels are the mosaic's or the context's;
+  // the occlusion rays of the rest go out as one stream per margin (RayCaster::OccludedTowards).
   for (int ty = r.y / kTile; ty <= (r.y + r.height - 1) / kTile; ++ty)
     for (int tx = r.x / kTile; tx <= (r.x + r.width - 1) / kTile; ++tx) {
       const Tile t = TileAt(grid, tx, ty);
-      const bool may_see = !TileViews(in, t, in.cos_min, v).views.empty();
+      const bool may_see = !TileViews(in, t, in.cos_min, ProudReach(in), v).views.empty();
+      pending.clear();
       for (int j = std::max(t.j0, r.y); j < std::min(t.j1, r.y + r.height); ++j) {
-        const std::int16_t* row = labels.labels.ptr<std::int16_t>(j);
         const cv::Vec3b* mos = mosaic.ptr<cv::Vec3b>(j);
         const cv::Vec3b* ctx = context.ptr<cv::Vec3b>(j);
         cv::Vec3s* dst = feed.ptr<cv::Vec3s>(j - r.y);
-        std::uint8_t* m = mask.ptr<std::uint8_t>(j - r.y);
-        const std::uint8_t* own = near.ptr<std::uint8_t>(j - r.y);
+        const std::uint8_t* m = mine.ptr<std::uint8_t>(j - r.y);
+        const std::uint8_t* o = own.ptr<std::uint8_t>(j - r.y);
         for (int i = std::max(t.i0, r.x); i < std::min(t.i1, r.x + r.width); ++i) {
-          if (row[i] == v) {
-            dst[i - r.x] = cv::Vec3s(mos[i][0], mos[i][1], mos[i][2]);
-            m[i - r.x] = 255;
-            continue;
-          }
-          const Eigen::Vector3d p = SamplePoint(grid, labels.offset, i, j);
-          const double margin_m =
-              labels.offset.at<float>(j, i) > 0 ? 0.004 : in.options.occlusion_margin_m;
-          if (may_see && own[i - r.x] &&
-              ViewScore(in.views[v], grid, p, in.cos_min, in.margin_px, &px) > 0 &&
-              in.visible(in.views[v], p, margin_m)) {
-            const cv::Vec3f c =
-                SampleTexel(img, in.views[v], grid, p, px, in.options.texel_samples);
-            dst[i - r.x] =
-                cv::Vec3s(static_cast<short>(c[0] + 0.5f), static_cast<short>(c[1] + 0.5f),
-                          static_cast<short>(c[2] + 0.5f));
-          } else {
-            dst[i - r.x] = cv::Vec3s(ctx[i][0], ctx[i][1], ctx[i][2]);
-          }
+          const cv::Vec3b& c = m[i - r.x] ? mos[i] : ctx[i];
+          dst[i - r.x] = cv::Vec3s(c[0], c[1], c[2]);
+          if (m[i - r.x] || !may_see || !o[i - r.x]) continue;
+          Candidate candidate{
+              i, j, SamplePoint(grid, labels.offset, i, j), {}, labels.offset.at<float>(j, i) > 0};
+          if (ViewScore(view, grid, candidate.p, in.cos_min, in.margin_px, &candidate.px) > 0)
+            pending.push_back(candidate);
         }
+      }
+      if (in.plane.through) {  // rays through the opening, one by one (TexelVisibility)
+        for (const Candidate& c : pending)
+          if (in.visible(view, c.p, c.proud ? 0.004 : in.options.occlusion_margin_m)) sample(c);
+        continue;
+      }
+      for (const bool proud : {false, true}) {
+        targets.clear();
+        for (const Candidate& c : pending)
+          if (c.proud == proud) targets.push_back(c.p);
+        if (targets.empty()) continue;
+        std::unique_ptr<bool[]> occluded(new bool[targets.size()]);
+        in.scene.OccludedTowards(view.view.centre, targets,
+                                 proud ? 0.004 : in.options.occlusion_margin_m,
+                                 std::span<bool>(occluded.get(), targets.size()));
+        size_t k = 0;
+        for (const Candidate& c : pending)
+          if (c.proud == proud && !occluded[k++]) sample(c);
       }
     }
   out->bgr = feed;
-  out->mask = mask;
+  out->mask = mine.clone();
 }
 
-// Per used view its feed, covering its region grown by the blur's reach.
+// View v's feeds: one per cluster of its labels (texels within twice the blur's reach of one
+// another), each over the cluster's box grown by the reach. A view's labels are often a block and
+// a few slivers far from it (a slab edge's row, a column's side), whose one box would be several
+// times the block; the multi-band blender's time goes with the boxes' area (8.6 times the plane's
+// on the paper site's largest wall in one box per view, 5.0 times in clusters).
+std::vector<SeamFeed> FeedsOfView(const OrthoInputs& in, const TexelLabels& labels,
+                                  const cv::Rect& region, int v, const cv::Mat& mosaic,
+                                  const cv::Mat& context, int reach, const cv::Mat& img) {
+  const cv::Rect whole(0, 0, in.grid.width, in.grid.height);
+  const cv::Rect r = cv::Rect(region.x - reach, region.y - reach, region.width + 2 * reach,
+                              region.height + 2 * reach) &
+                     whole;
+  const cv::Mat labelled = labels.labels(r) == v;
+  // Own samples are wanted within the blur's reach of the labels only; farther out the context
+  // serves.
+  cv::Mat near, cluster, stats, centroids;
+  cv::dilate(labelled, near,
+             cv::getStructuringElement(cv::MORPH_RECT, cv::Size(2 * reach + 1, 2 * reach + 1)));
+  const int clusters = cv::connectedComponentsWithStats(near, cluster, stats, centroids, 8, CV_32S);
+  std::vector<SeamFeed> feeds;
+  for (int c = 1; c < clusters; ++c) {
+    const cv::Rect box(stats.at<int>(c, cv::CC_STAT_LEFT), stats.at<int>(c, cv::CC_STAT_TOP),
+                       stats.at<int>(c, cv::CC_STAT_WIDTH), stats.at<int>(c, cv::CC_STAT_HEIGHT));
+    const cv::Mat mine = labelled(box) & (cluster(box) == c);
+    SeamFeed feed;
+    feed.rect = box + r.tl();
+    FillSeamFeed(in, labels, mosaic, context, v, mine, near(box), img, &feed);
+    feeds.push_back(std::move(feed));
+  }
+  return feeds;
+}
+
+// Every used view's feeds, in the order of used.
 std::vector<SeamFeed> SeamFeeds(const OrthoInputs& in, const TexelLabels& labels,
                                 const std::vector<cv::Rect>& region, const std::vector<int>& used,
                                 const cv::Mat& mosaic, const cv::Mat& context, int bands,
                                 KeyframeImageCache& images) {
   const int reach = (1 << bands) + 2;
-  const cv::Rect whole(0, 0, in.grid.width, in.grid.height);
-  std::vector<SeamFeed> feeds(used.size());
+  std::vector<std::vector<SeamFeed>> per_view(used.size());
   ParallelFor(static_cast<int>(used.size()), in.options.threads, [&](int u) {
     const int v = used[u];
-    const cv::Rect r = cv::Rect(region[v].x - reach, region[v].y - reach,
-                                region[v].width + 2 * reach, region[v].height + 2 * reach) &
-                       whole;
-    feeds[u].rect = r;
     auto image = images.Get(in.views[v].keyframe);
     if (!image) return;  // reported by step 2 already
-    FillSeamFeed(in, labels, mosaic, context, v, reach, **image, &feeds[u]);
+    per_view[u] = FeedsOfView(in, labels, region[v], v, mosaic, context, reach, **image);
   });
+  std::vector<SeamFeed> feeds;
+  for (auto& f : per_view)
+    for (SeamFeed& feed : f) feeds.push_back(std::move(feed));
   return feeds;
 }
 

@@ -1,14 +1,18 @@
 // TextureRegion: the region's planes, one texture each by the chosen method, one atlas.
 #include "plumbline/texture/texture.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <opencv2/imgproc.hpp>
 
 #include "atlas.hpp"
 #include "plane_texture.hpp"
+#include "plumbline/util/parallel.hpp"
 #include "view_alignment.hpp"
 #include "window_openings.hpp"
 
@@ -99,9 +103,47 @@ PlaneTexture RefusedPlane(const SpatialDatabase& db, const TexturePlane& plane,
   return t;
 }
 
-// One texture per plane by the chosen method, timed, its report appended to r.planes. A plane
-// whose texturing fails is refused (RefusedPlane) and the others still textured; errors:
-// cancelled, or every plane refused (nothing at all textured).
+// Charts of at most this many texels (column and slab sides, reveals, narrow planes) are textured
+// side by side, one thread each: inside one, each stage's parallel loop has too few rows or views
+// to keep every core busy (on the paper site 145 of its 147 charts, 1.8 s of the 6.4 s). Larger
+// ones are textured one at a time on every thread.
+constexpr std::int64_t kSideBySideTexels = 250'000;
+// Charts textured side by side between two polls of progress and cancellation.
+constexpr size_t kSideBySideBatch = 16;
+
+std::int64_t TexelsOf(const TexturePlane& plane, const TextureOptions& options) {
+  return static_cast<std::int64_t>(
+             texture_detail::TexelsAlong(plane.width_m, options.texel_size_m)) *
+         texture_detail::TexelsAlong(plane.height_m, options.texel_size_m);
+}
+
+// The options a chart textured side by side with others gets: one thread, no callbacks (the
+// callbacks are the calling thread's).
+TextureOptions OneThread(const TextureOptions& options) {
+  TextureOptions one = options;
+  one.threads = 1;
+  one.progress = nullptr;
+  one.cancelled = nullptr;
+  return one;
+}
+
+// fn(i, options) for every i in [first, last): side by side, one thread each, when side_by_side;
+// else in turn with the options as they are.
+template <class Fn>
+void ForCharts(size_t first, size_t last, bool side_by_side, const TextureOptions& options,
+               Fn&& fn) {
+  if (!side_by_side) {
+    for (size_t i = first; i < last; ++i) fn(i, options);
+    return;
+  }
+  const TextureOptions one = OneThread(options);
+  ParallelFor(static_cast<int>(last - first), options.threads,
+              [&](int k) { fn(first + static_cast<size_t>(k), one); });
+}
+
+// One texture per plane by the chosen method, timed, its report appended to r.planes in the
+// planes' order. A plane whose texturing fails is refused (RefusedPlane) and the others still
+// textured; errors: cancelled, or every plane refused (nothing at all textured).
 Status TextureEachPlane(const SpatialDatabase& db, const std::vector<TexturePlane>& planes,
                         const TextureOptions& options, KeyframeImageCache& images,
                         const texture_detail::ViewCorrections* corrected, TextureReport& r,
@@ -109,23 +151,36 @@ Status TextureEachPlane(const SpatialDatabase& db, const std::vector<TexturePlan
   const char* stage = options.method == TextureMethod::kOrtho ? "ortho" : "stitch";
   size_t refused = 0;
   std::string first_refusal;
-  for (size_t p = 0; p < planes.size(); ++p) {
-    Progress(options, stage, static_cast<int>(p), static_cast<int>(planes.size()));
+  for (size_t first = 0, last; first < planes.size(); first = last) {
+    Progress(options, stage, static_cast<int>(first), static_cast<int>(planes.size()));
     if (Cancelled(options, r)) return Error{r.message};
-    const auto plane_start = Clock::now();
-    const TexturePlane& plane = planes[p];
-    auto texture = TextureOnePlane(db, plane, options, images, corrected);
-    if (!texture && texture.error().message == texture_detail::kCancelledMessage) {
-      r.message = texture.error().message;
-      return texture.error();
+    // A batch of small charts, or one large one.
+    const bool small = TexelsOf(planes[first], options) <= kSideBySideTexels;
+    for (last = first + 1; small && last < planes.size() && last - first < kSideBySideBatch &&
+                           TexelsOf(planes[last], options) <= kSideBySideTexels;
+         ++last) {
     }
-    if (!texture) {
-      texture = RefusedPlane(db, plane, options, texture.error().message);
-      if (refused++ == 0) first_refusal = texture->report.message;
+    std::vector<std::optional<Result<PlaneTexture>>> done(last - first);
+    std::vector<double> seconds(last - first);
+    ForCharts(first, last, small, options, [&](size_t p, const TextureOptions& o) {
+      const auto plane_start = Clock::now();
+      done[p - first] = TextureOnePlane(db, planes[p], o, images, corrected);
+      seconds[p - first] = std::chrono::duration<double>(Clock::now() - plane_start).count();
+    });
+    for (size_t p = first; p < last; ++p) {
+      Result<PlaneTexture>& texture = *done[p - first];
+      if (!texture && texture.error().message == texture_detail::kCancelledMessage) {
+        r.message = texture.error().message;
+        return texture.error();
+      }
+      if (!texture) {
+        texture = RefusedPlane(db, planes[p], options, texture.error().message);
+        if (refused++ == 0) first_refusal = texture->report.message;
+      }
+      texture->report.seconds = seconds[p - first];
+      r.planes.push_back(texture->report);
+      textures->push_back(std::move(*texture));
     }
-    texture->report.seconds = std::chrono::duration<double>(Clock::now() - plane_start).count();
-    r.planes.push_back(texture->report);
-    textures->push_back(std::move(*texture));
   }
   Progress(options, stage, static_cast<int>(planes.size()), static_cast<int>(planes.size()));
   if (!planes.empty() && refused == planes.size()) {
@@ -175,6 +230,21 @@ Status TextureOpeningCharts(const SpatialDatabase& db, const std::vector<Texture
   return Ok{};
 }
 
+// An opening's charts, textured as window_<provisional>_<part>, renamed window_<n>_<part>.
+void RenumberOpeningCharts(int provisional, int n, std::vector<TexturePlane>* charts,
+                           std::vector<PlaneTexture>* textured) {
+  const std::string from = "window_" + std::to_string(provisional) + "_";
+  const std::string to = "window_" + std::to_string(n) + "_";
+  auto rename = [&](std::string* name) {
+    if (name->rfind(from, 0) == 0) name->replace(0, from.size(), to);
+  };
+  for (TexturePlane& chart : *charts) rename(&chart.name);
+  for (PlaneTexture& texture : *textured) {
+    rename(&texture.report.name);
+    rename(&texture.report.message);
+  }
+}
+
 // Window openings: found in the walls' finished textures, then their glass and reveals textured.
 // A window whose glass no keyframe sees through the opening stays closed (a grey box would
 // replace a wall texture that shows it).
@@ -185,34 +255,47 @@ Status OpenWindows(const SpatialDatabase& db, const TextureOptions& options,
   auto openings = FindOpenings(db, *planes, *textures, options, r);
   std::vector<TexturePlane> insert_planes;
   std::vector<PlaneTexture> insert_textures;
-  for (size_t i = 0; i < openings.size(); ++i) {
-    Progress(options, "windows", static_cast<int>(i), static_cast<int>(openings.size()));
+  // Openings are textured side by side (their charts are small), kSideBySideBatch at a time, under
+  // provisional numbers (their index); the ones opened are numbered in order afterwards.
+  for (size_t first = 0; first < openings.size(); first += kSideBySideBatch) {
+    Progress(options, "windows", static_cast<int>(first), static_cast<int>(openings.size()));
     if (Cancelled(options, r)) return Error{r.message};
-    const auto& [host, o] = openings[i];
-    const std::string& element = db.cad().elements[o.element].name;
-    std::vector<TexturePlane> charts = texture_detail::OpeningCharts(
-        db, (*planes)[host], o, r.windows_opened, options.region.frustum_samples_per_side);
-    std::vector<PlaneTexture> charts_textured;
-    if (Status s = TextureOpeningCharts(db, charts, options, images, corrected, &charts_textured);
-        !s) {
-      if (s.error().message == texture_detail::kCancelledMessage) {
-        r.message = s.error().message;
-        return s.error();
+    const size_t last = std::min(openings.size(), first + kSideBySideBatch);
+    std::vector<std::vector<TexturePlane>> charts(last - first);
+    std::vector<std::vector<PlaneTexture>> textured(last - first);
+    std::vector<Status> status(last - first, Ok{});
+    ForCharts(first, last, true, options, [&](size_t i, const TextureOptions& o) {
+      const auto& [host, opening] = openings[i];
+      charts[i - first] = texture_detail::OpeningCharts(
+          db, (*planes)[host], opening, static_cast<int>(i), o.region.frustum_samples_per_side);
+      status[i - first] =
+          TextureOpeningCharts(db, charts[i - first], o, images, corrected, &textured[i - first]);
+    });
+    for (size_t i = first; i < last; ++i) {
+      const auto& [host, o] = openings[i];
+      const std::string& element = db.cad().elements[o.element].name;
+      const std::string who = element.empty() ? "(unnamed window)" : element;
+      if (const Status& s = status[i - first]; !s) {
+        if (s.error().message == texture_detail::kCancelledMessage) {
+          r.message = s.error().message;
+          return s.error();
+        }
+        r.window_messages.push_back(who + ": refused, left closed: " + s.error().message);
+        continue;
       }
-      r.window_messages.push_back((element.empty() ? "(unnamed window)" : element) +
-                                  ": refused, left closed: " + s.error().message);
-      continue;
-    }
-    if (charts_textured.empty() || charts_textured[0].report.textured_texels == 0) {
-      r.window_messages.push_back((element.empty() ? "(unnamed window)" : element) +
-                                  ": no keyframe sees its glass through the opening");
-      continue;
-    }
-    (*planes)[host].holes.push_back(o.hole);
-    ++r.windows_opened;
-    for (size_t c = 0; c < charts.size(); ++c) {
-      insert_textures.push_back(std::move(charts_textured[c]));
-      insert_planes.push_back(std::move(charts[c]));
+      std::vector<PlaneTexture>& charts_textured = textured[i - first];
+      if (charts_textured.empty() || charts_textured[0].report.textured_texels == 0) {
+        r.window_messages.push_back(who + ": no keyframe sees its glass through the opening");
+        continue;
+      }
+      (*planes)[host].holes.push_back(o.hole);
+      RenumberOpeningCharts(static_cast<int>(i), r.windows_opened, &charts[i - first],
+                            &charts_textured);
+      ++r.windows_opened;
+      for (size_t c = 0; c < charts[i - first].size(); ++c) {
+        insert_textures.push_back(std::move(charts_textured[c]));
+        insert_planes.push_back(std::move(charts[i - first][c]));
+      }
     }
   }
   Progress(options, "windows", static_cast<int>(openings.size()),

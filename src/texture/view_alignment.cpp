@@ -9,13 +9,16 @@
 #include "view_alignment.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <numbers>
 #include <optional>
 #include <set>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -69,7 +72,7 @@ constexpr double kLkStepSamples = 0.005;  // converged when a step is below this
 // Samples this close to where a view does not see the surface are not measured on: the as-built
 // deviates from the design by centimetres (its window openings are wider than the CAD's).
 constexpr double kClearanceM = 0.2;
-constexpr int kChunk = 16;  // jobs measured between progress reports and cancellation checks
+constexpr int kChunk = 64;  // jobs measured between progress reports and cancellation checks
 
 // The pixel of p through the field-of-view guard alone: the linearisation at a patch centre may
 // reach past the image border.
@@ -245,24 +248,29 @@ struct MeasureInputs {
   const PatchGeometry& geometry;
 };
 
-// The shift (samples) of job's patch from view u to view v, both rendered with their corrections
-// and smoothed; nullopt where too few samples are seen on the surface by both or MeasureShift
-// finds none.
-std::optional<Eigen::Vector2d> MeasurePatchShift(const cv::Mat& image_u, const cv::Mat& image_v,
-                                                 const Job& job, const MeasureInputs& in) {
-  const PlaneFrame& f = in.frames[job.plane];
-  const double sample = in.geometry.sample;
-  const int n = in.geometry.n;
-  cv::Mat grey_u, grey_v, mask_u, mask_v;
-  RenderPatch(image_u, in.views[job.u], in.corrections.keyframes[job.u], f, in.scene, job.x0,
-              job.y0, sample, n, in.geometry.cos_min, &grey_u, &mask_u);
-  RenderPatch(image_v, in.views[job.v], in.corrections.keyframes[job.v], f, in.scene, job.x0,
-              job.y0, sample, n, in.geometry.cos_min, &grey_v, &mask_v);
-  // Smoothing widens Gauss-Newton's reach and averages the JPEG noise; the mask shrinks by
-  // the blur's reach and the largest shift so that no sample outside either view counts.
-  cv::GaussianBlur(grey_u, grey_u, cv::Size(7, 7), 1.0);
-  cv::GaussianBlur(grey_v, grey_v, cv::Size(7, 7), 1.0);
-  cv::Mat mask = mask_u & mask_v;
+// A view's patch, rendered (RenderPatch) and smoothed: smoothing widens Gauss-Newton's reach and
+// averages the JPEG noise.
+struct RenderedPatch {
+  cv::Mat grey;  // CV_32F, smoothed; empty where the view's image could not be read
+  cv::Mat mask;  // CV_8U
+};
+
+RenderedPatch RenderSmoothed(const cv::Mat& image, int view, const Job& job,
+                             const MeasureInputs& in) {
+  RenderedPatch r;
+  RenderPatch(image, in.views[view], in.corrections.keyframes[view], in.frames[job.plane], in.scene,
+              job.x0, job.y0, in.geometry.sample, in.geometry.n, in.geometry.cos_min, &r.grey,
+              &r.mask);
+  cv::GaussianBlur(r.grey, r.grey, cv::Size(7, 7), 1.0);
+  return r;
+}
+
+// The shift (samples) of a job's patch from view u to view v; nullopt where too few samples are
+// seen on the surface by both or MeasureShift finds none. The mask shrinks by the blur's reach and
+// the largest shift so that no sample outside either view counts.
+std::optional<Eigen::Vector2d> MeasurePatchShift(const RenderedPatch& u, const RenderedPatch& v,
+                                                 int n) {
+  cv::Mat mask = u.mask & v.mask;
   cv::erode(mask, mask, cv::getStructuringElement(cv::MORPH_RECT, cv::Size(7, 7)));
   const int border = static_cast<int>(kMaxShiftSamples) + 4;
   mask(cv::Rect(0, 0, n, border)) = 0;
@@ -271,7 +279,7 @@ std::optional<Eigen::Vector2d> MeasurePatchShift(const cv::Mat& image_u, const c
   mask(cv::Rect(n - border, 0, border, n)) = 0;
   if (cv::countNonZero(mask) < kMinValidFraction * n * n) return std::nullopt;
   double rho = 0;
-  return MeasureShift(grey_u, grey_v, mask, &rho);
+  return MeasureShift(u.grey, v.grey, mask, &rho);
 }
 
 // The linearisation at the patch centre: registered pixels and d pixel / d plane point of both
@@ -298,9 +306,9 @@ bool LineariseAtCentre(const Job& job, const std::vector<KeyframeView>& views, c
   return true;
 }
 
-std::optional<Measurement> MeasureJob(const cv::Mat& image_u, const cv::Mat& image_v,
+std::optional<Measurement> MeasureJob(const RenderedPatch& u, const RenderedPatch& v,
                                       const Job& job, const MeasureInputs& in) {
-  const auto t = MeasurePatchShift(image_u, image_v, job, in);
+  const auto t = MeasurePatchShift(u, v, in.geometry.n);
   if (!t) return std::nullopt;
   Measurement meas;
   meas.u = job.u;
@@ -320,31 +328,52 @@ int ChunkCount(const std::vector<Job>& jobs) {
 }
 
 // Every job measured (nullopt where it gave no measurement), kChunk jobs at a time between
-// progress reports and cancellation checks. A job whose image cannot be read gives no
-// measurement, and the error (naming the file) is added to *unreadable once. Errors: cancelled.
+// progress reports and cancellation checks. A chunk renders each (view, patch) it needs once: a
+// view's patch is shared by its pairs with different partners (on the paper site 968 renders were
+// 506 distinct). A job whose image cannot be read gives no measurement, and the error (naming the
+// file) is added to *unreadable once. Errors: cancelled.
 Result<std::vector<std::optional<Measurement>>> MeasurePass(
     const std::vector<Job>& jobs, const MeasureInputs& in, const TextureOptions& options,
     KeyframeImageCache& images, int pass, int passes, std::vector<std::string>* unreadable) {
   const int chunks = ChunkCount(jobs);
   std::vector<std::optional<Measurement>> measured(jobs.size());
   std::mutex load_mutex;
+  using Key = std::tuple<int, int, double, double>;  // plane, view, x0, y0
   for (int chunk = 0; chunk < chunks; ++chunk) {
     ReportProgress(options, pass * chunks + chunk, passes * chunks);
     if (options.cancelled && options.cancelled()) return Error{kCancelledMessage};
     const int first = chunk * kChunk,
               last = std::min<int>(first + kChunk, static_cast<int>(jobs.size()));
-    ParallelFor(last - first, options.threads, [&](int i) {
-      const Job& job = jobs[first + i];
-      auto image_u = images.Get(job.u);
-      auto image_v = images.Get(job.v);
-      if (!image_u || !image_v) {
-        const std::string why = (!image_u ? image_u : image_v).error().message;
+    std::map<Key, int> index;
+    std::vector<std::pair<int, int>> renders;  // (job, view) of each distinct patch
+    std::vector<std::array<int, 2>> slots(last - first);
+    for (int i = first; i < last; ++i)
+      for (int side = 0; side < 2; ++side) {
+        const Job& job = jobs[i];
+        const int view = side == 0 ? job.u : job.v;
+        auto [it, added] = index.try_emplace(Key{job.plane, view, job.x0, job.y0},
+                                             static_cast<int>(renders.size()));
+        if (added) renders.emplace_back(i, view);
+        slots[i - first][side] = it->second;
+      }
+    std::vector<RenderedPatch> rendered(renders.size());
+    ParallelFor(static_cast<int>(renders.size()), options.threads, [&](int k) {
+      const auto [i, view] = renders[k];
+      auto image = images.Get(view);
+      if (!image) {
         std::lock_guard<std::mutex> lock(load_mutex);
-        if (std::find(unreadable->begin(), unreadable->end(), why) == unreadable->end())
-          unreadable->push_back(why);
+        if (std::find(unreadable->begin(), unreadable->end(), image.error().message) ==
+            unreadable->end())
+          unreadable->push_back(image.error().message);
         return;
       }
-      measured[first + i] = MeasureJob(**image_u, **image_v, job, in);
+      rendered[k] = RenderSmoothed(**image, view, jobs[i], in);
+    });
+    ParallelFor(last - first, options.threads, [&](int i) {
+      const RenderedPatch& u = rendered[slots[i][0]];
+      const RenderedPatch& v = rendered[slots[i][1]];
+      if (u.grey.empty() || v.grey.empty()) return;
+      measured[first + i] = MeasureJob(u, v, jobs[first + i], in);
     });
   }
   std::sort(unreadable->begin(), unreadable->end());  // the threads' order is not the files'

@@ -244,7 +244,8 @@ TEST(OrthoTexture, StopsWhenCancelled) {
   EXPECT_FALSE(report.success);
   EXPECT_EQ(polls, 1);  // in the alignment, before any plane
   EXPECT_TRUE(report.planes.empty());
-  // Without the alignment, cancelled at the second poll: the first plane was done.
+  // Without the alignment, cancelled at the second poll: the first batch of planes was done (small
+  // charts are textured side by side, at most 16 between two polls), not all of them.
   options.align_views = false;
   polls = 0;
   options.cancelled = [&polls] { return ++polls > 1; };
@@ -252,7 +253,11 @@ TEST(OrthoTexture, StopsWhenCancelled) {
   ASSERT_FALSE(model.ok());
   EXPECT_EQ(model.error().message, "texturing cancelled");
   EXPECT_EQ(polls, 2);
-  EXPECT_EQ(report.planes.size(), 1u);
+  EXPECT_GE(report.planes.size(), 1u);
+  EXPECT_LE(report.planes.size(), 16u);
+  auto planes = FindTexturePlanes(*Tiny().db, options.region);
+  ASSERT_TRUE(planes.ok());
+  EXPECT_LT(report.planes.size(), planes->size());
 }
 
 TEST(OrthoTexture, BlendingDoesNotLoseToHardSeams) {
