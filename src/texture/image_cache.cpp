@@ -32,14 +32,30 @@ Result<cv::Mat> DecodeColour(const std::filesystem::path& path) {
 }  // namespace
 
 Result<std::shared_ptr<const cv::Mat>> KeyframeImageCache::Get(int keyframe) {
+  std::promise<Result<std::shared_ptr<const cv::Mat>>> promise;
   {
-    std::lock_guard<std::mutex> lock(mutex_);
+    std::unique_lock<std::mutex> lock(mutex_);
     if (auto it = images_.find(keyframe); it != images_.end()) {
       recent_.splice(recent_.begin(), recent_, it->second.second);
       return it->second.first;
     }
+    if (auto it = decoding_.find(keyframe); it != decoding_.end()) {
+      auto pending = it->second;
+      lock.unlock();
+      return pending.get();
+    }
+    decoding_.emplace(keyframe, promise.get_future().share());
   }
-  // Decode outside the lock so that threads decode different keyframes at once.
+  // Decoded outside the lock, so that threads decode different keyframes at once.
+  Result<std::shared_ptr<const cv::Mat>> result = Decode(keyframe);
+  std::lock_guard<std::mutex> lock(mutex_);
+  decoding_.erase(keyframe);
+  if (result) Insert(keyframe, *result);
+  promise.set_value(result);
+  return result;
+}
+
+Result<std::shared_ptr<const cv::Mat>> KeyframeImageCache::Decode(int keyframe) const {
   const std::filesystem::path path = db_.ImagePath(keyframe);
   auto decoded = DecodeColour(path);
   if (!decoded) return decoded.error();
@@ -49,12 +65,13 @@ Result<std::shared_ptr<const cv::Mat>> KeyframeImageCache::Get(int keyframe) {
     return Error{path.string() + ": image is " + std::to_string(image.cols) + "x" +
                  std::to_string(image.rows) + " but its camera is " + std::to_string(camera.width) +
                  "x" + std::to_string(camera.height)};
-  auto shared = std::make_shared<const cv::Mat>(std::move(image));
-  std::lock_guard<std::mutex> lock(mutex_);
-  if (auto it = images_.find(keyframe); it != images_.end()) return it->second.first;  // raced
+  return std::make_shared<const cv::Mat>(std::move(image));
+}
+
+void KeyframeImageCache::Insert(int keyframe, const std::shared_ptr<const cv::Mat>& image) {
   recent_.push_front(keyframe);
-  images_[keyframe] = {shared, recent_.begin()};
-  bytes_ += static_cast<std::int64_t>(shared->total() * shared->elemSize());
+  images_[keyframe] = {image, recent_.begin()};
+  bytes_ += static_cast<std::int64_t>(image->total() * image->elemSize());
   while (bytes_ > budget_ && recent_.size() > 1) {  // holders keep evicted images alive
     const int oldest = recent_.back();
     recent_.pop_back();
@@ -62,7 +79,6 @@ Result<std::shared_ptr<const cv::Mat>> KeyframeImageCache::Get(int keyframe) {
     bytes_ -= static_cast<std::int64_t>(m->total() * m->elemSize());
     images_.erase(oldest);
   }
-  return shared;
 }
 
 }  // namespace plumbline::texture_detail

@@ -1,8 +1,12 @@
 // Decoded keyframe images shared by the planes of one texturing run, least recently used first
-// out when over budget. Thread-safe. Private to src/texture/ (OpenCV stays in this module).
+// out when over budget. Thread-safe: a keyframe is decoded by the first thread that asks for it,
+// and a thread asking meanwhile waits for that decode (the alignment's two threads often want the
+// same image at once: on the paper site 87 of 96 keyframes were decoded twice before).
+// Private to src/texture/ (OpenCV stays in this module).
 #pragma once
 
 #include <cstdint>
+#include <future>
 #include <list>
 #include <map>
 #include <memory>
@@ -26,12 +30,19 @@ class KeyframeImageCache {
   Result<std::shared_ptr<const cv::Mat>> Get(int keyframe);
 
  private:
+  // The keyframe's image decoded and checked against its camera.
+  Result<std::shared_ptr<const cv::Mat>> Decode(int keyframe) const;
+  // Under the lock: a decoded image in, the least recently used out while over budget.
+  void Insert(int keyframe, const std::shared_ptr<const cv::Mat>& image);
+
   const SpatialDatabase& db_;
   std::int64_t budget_;
   std::int64_t bytes_ = 0;
   std::mutex mutex_;
   std::list<int> recent_;  // most recent first
   std::map<int, std::pair<std::shared_ptr<const cv::Mat>, std::list<int>::iterator>> images_;
+  // Keyframes being decoded, for the threads that ask for them meanwhile.
+  std::map<int, std::shared_future<Result<std::shared_ptr<const cv::Mat>>>> decoding_;
 };
 
 // Bilinear sample of a BGR 8-bit image at a pixel position (pixel centres at integers), clamped
