@@ -356,6 +356,14 @@ Result<std::vector<std::optional<Measurement>>> MeasurePass(
         if (added) renders.emplace_back(i, view);
         slots[i - first][side] = it->second;
       }
+    // The chunk's images first, each decoded by one thread, so that no render waits on another's
+    // decode (the cache makes a second asker wait).
+    std::vector<int> views;
+    for (const auto& [i, view] : renders) views.push_back(view);
+    std::sort(views.begin(), views.end());
+    views.erase(std::unique(views.begin(), views.end()), views.end());
+    ParallelFor(static_cast<int>(views.size()), options.threads,
+                [&](int k) { (void)images.Get(views[k]); });
     std::vector<RenderedPatch> rendered(renders.size());
     ParallelFor(static_cast<int>(renders.size()), options.threads, [&](int k) {
       const auto [i, view] = renders[k];
