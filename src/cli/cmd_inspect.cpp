@@ -85,7 +85,7 @@ void PrintFailedWindows(const InspectionReport& r) {
 
 int RunInspect(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--tolerance", "--views", "--truth"},
+  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--tolerance", "--views", "--truth", "--threads"},
                          {"--help", "--quiet"}, &args);
       !e.empty())
     return Fail("inspect", e);
@@ -93,13 +93,15 @@ int RunInspect(int argc, char** argv) {
     std::cout
         << "usage: plumbline inspect PROJECT [--out DIR] [--tolerance M] [--views N] [--truth "
            "SITE_DIR]\n"
+           "                         [--threads N]\n"
            "  measures every window of the model in its best views (detected corners on the "
            "plane)\n"
            "  and flags those whose width or height differs from the design by more than the\n"
            "  tolerance (default 0.02 m); writes DIR/inspection.json and DIR/inspection.csv\n"
            "  (default DIR: PROJECT's name + '-inspection', beside it). --views: views averaged "
            "per\n"
-           "  window (default 3). --truth: check against a synthetic site's ground truth.\n";
+           "  window (default 3). --truth: check against a synthetic site's ground truth.\n"
+           "  --threads: windows measured at once (default 0: every core, at most 8).\n";
     return args.Has("--help") ? 0 : 1;
   }
   InspectOptions options;
@@ -112,6 +114,12 @@ int RunInspect(int argc, char** argv) {
       return Fail("inspect", "--views needs a number from 1 to 100");
     options.views = static_cast<int>(n);
     options.max_views_tried = std::max(options.max_views_tried, options.views + 5);
+  }
+  if (auto t = args.Get("--threads")) {
+    long n = 0;
+    if (!ParseInt(*t, &n) || n < 0 || n > 256)
+      return Fail("inspect", "--threads needs a number from 0 (every core) to 256");
+    options.threads = static_cast<int>(n);
   }
   if (auto s = options.Check(); !s) return Fail("inspect", s.error().message);
   const std::filesystem::path project = args.positional[0];

@@ -16,6 +16,7 @@
 #include "plumbline/image/gray_image.hpp"
 #include "plumbline/spatial/query.hpp"
 #include "plumbline/util/files.hpp"
+#include "plumbline/util/parallel.hpp"
 
 namespace plumbline {
 namespace {
@@ -212,9 +213,9 @@ std::vector<std::optional<Result<WindowViews>>> InspectEach(
       if (o.progress) o.progress(++done, static_cast<int>(window_elements.size()));
     }
   };
-  const unsigned threads =
-      std::clamp<unsigned>(std::thread::hardware_concurrency(), 1,
-                           static_cast<unsigned>(std::min<std::size_t>(8, window_elements.size())));
+  const unsigned threads = static_cast<unsigned>(
+      std::clamp<std::size_t>(static_cast<std::size_t>(ThreadCount(o.threads)), 1,
+                              std::min<std::size_t>(8, window_elements.size())));
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
   work();

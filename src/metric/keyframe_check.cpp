@@ -162,7 +162,9 @@ PairVerdicts JudgePairs(const SpatialDatabase& db, std::vector<GrayImage>& half,
   PairVerdicts v{std::vector<std::vector<std::size_t>>(n),
                  std::vector<std::vector<std::size_t>>(n)};
   if (!views_test) return v;
-  const view_consistency::PairScores scores = view_consistency::ComparePairs(db, half, {});
+  view_consistency::Options compare;
+  compare.threads = o.threads;
+  const view_consistency::PairScores scores = view_consistency::ComparePairs(db, half, compare);
   half.clear();
   for (const auto& [pair, nccs] : scores) {
     if (static_cast<int>(nccs.size()) < o.min_pair_samples) continue;

@@ -68,6 +68,7 @@ Status InspectOptions::Check() const {
       rule::AtLeast("match_area_ratio", match_area_ratio, 1),  // areas within [1/r, r]
       rule::NotNegative("corner_sigma_px", corner_sigma_px),
       rule::Within("detector", detector.Check()),
+      rule::CountAtLeast("threads", threads, 0),
   });
 }
 
@@ -98,6 +99,7 @@ Status Options::Check() const {
       rule::CountAtLeast("patch_radius", patch_radius, 1),  // NCC needs more than one sample
       rule::Positive("sample_spacing_px", sample_spacing_px),
       rule::CountAtLeast("search_radius", search_radius, 0),
+      rule::CountAtLeast("threads", threads, 0),
   });
 }
 

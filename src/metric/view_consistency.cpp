@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "plumbline/cad/visibility.hpp"
+#include "plumbline/util/parallel.hpp"
 
 namespace plumbline::view_consistency {
 namespace {
@@ -191,7 +192,7 @@ PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>&
       }
     }
   };
-  const unsigned threads = std::clamp<unsigned>(std::thread::hardware_concurrency(), 1, 8);
+  const unsigned threads = static_cast<unsigned>(std::clamp(ThreadCount(o.threads), 1, 8));
   std::vector<std::thread> pool;
   for (unsigned t = 1; t < threads && t < n; ++t) pool.emplace_back(work);
   work();

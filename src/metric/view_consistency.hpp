@@ -23,6 +23,7 @@ struct Options {
   int patch_radius = 5;            // 11 x 11 samples on the surface
   double sample_spacing_px = 4;    // in the first keyframe's full-resolution pixels
   int search_radius = 4;           // grid steps searched in each surface direction
+  int threads = 0;  // keyframes compared at once; 0 = every hardware thread (at most 8)
 
   // Ok, or an Error naming the field that is out of range and its value.
   Status Check() const;

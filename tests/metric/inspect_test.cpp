@@ -70,6 +70,27 @@ TEST(Inspect, TinySiteFlagsEveryWindowSeenWholeAsWider) {
   EXPECT_LT(c.report.measured, static_cast<int>(c.report.windows.size()));
 }
 
+TEST(Inspect, OneThreadMeasuresWhatEveryCoreDoes) {
+  // The windows are measured side by side and put in the model's order: one thread (threads = 1)
+  // gives the same report, number for number.
+  auto s = testing::RegisterSite(TINY_SITE, /*fit_planes=*/true);
+  InspectOptions one;
+  one.threads = 1;
+  const InspectionReport a = InspectWindows(*s->db, one);
+  const InspectionReport b = InspectWindows(*s->db, InspectOptions{});
+  ASSERT_TRUE(a.ok && b.ok) << a.error << b.error;
+  ASSERT_EQ(a.windows.size(), b.windows.size());
+  EXPECT_GT(a.measured, 0);
+  EXPECT_EQ(a.measured, b.measured);
+  for (std::size_t i = 0; i < a.windows.size(); ++i) {
+    EXPECT_EQ(a.windows[i].element, b.windows[i].element);
+    EXPECT_EQ(a.windows[i].measured, b.windows[i].measured) << a.windows[i].element;
+    EXPECT_EQ(a.windows[i].measured_width_m, b.windows[i].measured_width_m) << a.windows[i].element;
+    EXPECT_EQ(a.windows[i].measured_height_m, b.windows[i].measured_height_m);
+    EXPECT_EQ(a.windows[i].keyframes, b.windows[i].keyframes);
+  }
+}
+
 TEST(Inspect, SiteBuiltToDesignHasNoFlag) {
   const Checked c = InspectSite(TINY_SITE_ASDESIGNED);
   ExpectAllSeenMeasured(c);

@@ -97,6 +97,7 @@ TEST(MetricOptionsCheck, EachRuleRefusesABadValue) {
       {[](auto& o) { o.match_area_ratio = 0.9; }, "match_area_ratio"},
       {[](auto& o) { o.corner_sigma_px = -0.5; }, "corner_sigma_px"},
       {[](auto& o) { o.detector.threshold_step = -6; }, "detector.threshold_step"},
+      {[](auto& o) { o.threads = -1; }, "threads"},
   });
   ExpectEachRefused<RelocaliseOptions>({
       {[](auto& o) { o.keyframes_per_run = 0; }, "keyframes_per_run"},
@@ -115,6 +116,7 @@ TEST(MetricOptionsCheck, EachRuleRefusesABadValue) {
       {[](auto& o) { o.patch_radius = 0; }, "patch_radius"},
       {[](auto& o) { o.sample_spacing_px = 0; }, "sample_spacing_px"},
       {[](auto& o) { o.search_radius = -1; }, "search_radius"},
+      {[](auto& o) { o.threads = -2; }, "threads"},
   });
 }
 

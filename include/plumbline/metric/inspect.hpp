@@ -34,6 +34,9 @@ struct InspectOptions {
   double match_area_ratio = 1.8;
   double corner_sigma_px = 0.5;  // one-sigma of a detected corner, for the propagated sigma
   WindowDetectorOptions detector;
+  // Windows measured at once, each keyframe decoded once for all of them; 0 = every hardware
+  // thread (at most 8).
+  int threads = 0;
   // Called after each window: windows done, windows in all.
   std::function<void(int done, int total)> progress;
 
