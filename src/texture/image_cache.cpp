@@ -1,5 +1,7 @@
 #include "image_cache.hpp"
 
+#include <exception>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include "plumbline/util/files.hpp"
@@ -46,8 +48,14 @@ Result<std::shared_ptr<const cv::Mat>> KeyframeImageCache::Get(int keyframe) {
     }
     decoding_.emplace(keyframe, promise.get_future().share());
   }
-  // Decoded outside the lock, so that threads decode different keyframes at once.
-  Result<std::shared_ptr<const cv::Mat>> result = Decode(keyframe);
+  // Decoded outside the lock, so that threads decode different keyframes at once. What the decoder
+  // throws is this keyframe's error, for the threads waiting too (the promise must be kept).
+  Result<std::shared_ptr<const cv::Mat>> result = Error{"not decoded"};
+  try {
+    result = Decode(keyframe);
+  } catch (const std::exception& e) {
+    result = Error{db_.ImagePath(keyframe).string() + ": decoding threw: " + e.what()};
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   decoding_.erase(keyframe);
   if (result) Insert(keyframe, *result);
