@@ -29,7 +29,7 @@ target_link_libraries(plumbline_imgui_backends PUBLIC PkgConfig::IMGUI PkgConfig
 
 add_executable(plumbline-app
   main.cpp app.cpp controller.cpp controller_jobs.cpp image_loader.cpp corner_snap_hook.cpp
-  shader_dir.cpp gl_program.cpp gl_mesh.cpp gl_texture.cpp gl_readback.cpp model_painter.cpp
+  shader_dir.cpp gl_program.cpp gl_mesh.cpp gl_texture.cpp gl_readback.cpp model_painter.cpp offscreen_target.cpp
   view_input.cpp script_player.cpp panel_left.cpp panel_image.cpp panel_views.cpp
   panel_status.cpp image_overlays.cpp controller_register.cpp panel_register.cpp
   controller_region.cpp controller_fly.cpp texture_job.cpp textured_painter.cpp region_mask.cpp

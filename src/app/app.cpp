@@ -146,6 +146,7 @@ int RunApp(const AppOptions& options) {
   {
     AppState state;
     state.layers.point_budget = options.point_budget;
+    if (options.full_resolution) state.layers.motion_divisor = 1;
     Controller controller(state);
     auto gpu = std::make_unique<Gpu>();
     std::string tried;
@@ -180,6 +181,7 @@ int RunApp(const AppOptions& options) {
         !player && (!options.screenshot.empty() || !options.dump_state.empty());
     int idle_frames = 0;
     const auto started = std::chrono::steady_clock::now();
+    std::optional<glm::dmat4> last_clip_from_cad;  // the orbit view's, last frame
 
     while (!glfwWindowShouldClose(window) && !state.quit) {
       state.frames.Tick();
@@ -214,10 +216,13 @@ int RunApp(const AppOptions& options) {
       glClearColor(0.1f, 0.1f, 0.11f, 1.0f);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
       const float scale = win_w > 0 ? static_cast<float>(fb_w) / win_w : 1.0f;
+      const glm::dmat4 clip_from_cad = state.camera.ClipFromCad(state.view3d);
+      state.view_moving = last_clip_from_cad && *last_clip_from_cad != clip_from_cad;
+      last_clip_from_cad = clip_from_cad;
       if (state.fly.active && gpu->textured_ok) {
         gpu->textured.Render(state, fb_h, scale);
       } else if (gpu->model_ok) {
-        gpu->model.Render(state, fb_h, scale);
+        if (gpu->model.Render(state, fb_h, scale) > 1) ++state.frames_reduced;
       }
       glViewport(0, 0, fb_w, fb_h);
       ImGui_ImplOpenGL3_RenderDrawData(ImGui::GetDrawData());

@@ -7,6 +7,7 @@ namespace plumbline::app {
 const char* AppUsage() {
   return "usage: plumbline-app [PROJECT] [--script FILE] [--screenshot PATH] [--dump-state PATH]\n"
          "                     [--size WxH] [--no-vsync] [--register SITE_DIR] [--point-budget N]\n"
+         "                     [--full-resolution]\n"
          "  PROJECT          a project: registered, it opens for inspection; made by plumbline "
          "new\n"
          "                   (or File > New project) and not registered, in the registration "
@@ -18,6 +19,8 @@ const char* AppUsage() {
          "  --size WxH       window size in screen pixels (default 1600x1000)\n"
          "  --no-vsync       do not wait for the display between frames (frame-time runs)\n"
          "  --point-budget N map points drawn at most, an even subsample (default 100000; 0: all)\n"
+         "  --full-resolution  draw the 3D view at full resolution while it moves too (default:\n"
+         "                   half resolution while the camera moves, full when it stops)\n"
          "Without --script, --screenshot or --dump-state make the app wait until the project is\n"
          "open and everything is drawn, write them and exit.\n";
 }
@@ -43,6 +46,8 @@ Result<AppOptions> ParseAppOptions(const std::vector<std::string>& args) {
       if (!value(&o.register_site)) return Error{"--register needs a site folder"};
     } else if (a == "--no-vsync") {
       o.vsync = false;
+    } else if (a == "--full-resolution") {
+      o.full_resolution = true;
     } else if (a == "--point-budget") {
       std::string n;
       int budget = -1;

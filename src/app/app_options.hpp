@@ -20,6 +20,9 @@ struct AppOptions {
   bool vsync = true;
   // Map points drawn at most, a uniform subsample of them (Layers::point_budget); 0: every point.
   int point_budget = 100000;
+  // The 3D view drawn at half resolution while its camera moves (Layers::motion_divisor 2);
+  // --full-resolution keeps every frame at full resolution.
+  bool full_resolution = false;
   bool help = false;
 };
 

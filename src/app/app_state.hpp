@@ -50,11 +50,21 @@ struct Layers {
   // points are uploaded in a shuffled order and the first ones drawn); 0 draws every point. On
   // llvmpipe the 395k points of the large preset cost most of a frame (docs/scale.md).
   int point_budget = 100000;
+  // While the orbit camera moves, the 3D view is drawn at 1/motion_divisor of its resolution and
+  // scaled up; a still view is drawn at full resolution. On llvmpipe the frame is mostly filling
+  // pixels: the large preset's orbit took 2.4-2.8 times as long at 1600x1000 as at 800x500
+  // (docs/scale.md). 1: always full resolution (--full-resolution).
+  int motion_divisor = 2;
 };
 
 // How many of `total` map points are drawn under a point budget (0: no budget).
 inline std::size_t MapPointsDrawn(std::size_t total, int budget) {
   return budget > 0 ? std::min(total, static_cast<std::size_t>(budget)) : total;
+}
+
+// The divisor of the 3D view's resolution this frame (Layers::motion_divisor while moving).
+inline int ViewDivisor(bool view_moving, const Layers& layers) {
+  return view_moving ? std::max(1, layers.motion_divisor) : 1;
 }
 
 // The keyframe shown in the image panel.
@@ -114,6 +124,10 @@ struct Thumbnail {
 
 struct AppState {
   Mode mode = Mode::kInspect;
+  // The orbit camera moved since the last frame (set by the main loop before drawing), and the
+  // frames whose 3D view was drawn at reduced resolution (Layers::motion_divisor).
+  bool view_moving = false;
+  int frames_reduced = 0;
 
   // The project: path as given; the database once it is open (immutable, shared with jobs).
   std::string project_path;

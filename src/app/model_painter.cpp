@@ -135,22 +135,32 @@ void ModelPainter::SetElementTextures(const AppState& s) {
   mesh_program_->Set("u_colored_elements", element_colors_.element_count());
 }
 
-void ModelPainter::Render(const AppState& s, int framebuffer_height, float scale) {
+int ModelPainter::Render(const AppState& s, int framebuffer_height, float scale) {
   const ScreenRect& v = s.view3d;
   const GLint x = static_cast<GLint>(v.x * scale);
   const GLint y = static_cast<GLint>(framebuffer_height - (v.y + v.height) * scale);
   const GLsizei w = static_cast<GLsizei>(v.width * scale),
                 h = static_cast<GLsizei>(v.height * scale);
-  glViewport(x, y, w, h);
-  glEnable(GL_SCISSOR_TEST);
-  glScissor(x, y, w, h);
+  const CadModel* cad = s.db ? &s.db->cad() : s.wizard.session ? &s.wizard.session->cad : nullptr;
+  // While the camera moves, at a fraction of the resolution into the offscreen target.
+  const int divisor = uploaded_ && cad ? ViewDivisor(s.view_moving, s.layers) : 1;
+  const bool reduced =
+      divisor > 1 && reduced_.Bind(std::max(1, w / divisor), std::max(1, h / divisor));
+  if (!reduced) {
+    glViewport(x, y, w, h);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(x, y, w, h);
+  }
   glClearColor(0.30f, 0.33f, 0.37f, 1.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  const CadModel* cad = s.db ? &s.db->cad() : s.wizard.session ? &s.wizard.session->cad : nullptr;
-  if (!uploaded_ || !cad) {
-    glDisable(GL_SCISSOR_TEST);
-    return;
-  }
+  if (uploaded_ && cad) Draw(s, *cad, scale / (reduced ? divisor : 1), reduced ? divisor : 1);
+  glDisable(GL_SCISSOR_TEST);
+  if (reduced) reduced_.BlitTo(x, y, w, h);
+  return reduced ? divisor : 1;
+}
+
+void ModelPainter::Draw(const AppState& s, const CadModel& cad, float point_scale, int divisor) {
+  const ScreenRect& v = s.view3d;
   // An unregistered site has no aligned map: no points, no frustums.
   if (s.db && frustums_shown_ != s.shown.index) UploadFrustums(*s.db, s.shown.index);
   UploadMarker(s);
@@ -167,7 +177,7 @@ void ModelPainter::Render(const AppState& s, int framebuffer_height, float scale
   mesh_program_->Set("u_clip_from_cad", clip_from_cad);
   // The light comes from over the viewer's shoulder, so that the facade facing the view is lit.
   const glm::dvec3 eye_dir = glm::normalize(s.camera.Eye() - s.camera.target());
-  const glm::dvec3 up = Glm(cad->up_axis);
+  const glm::dvec3 up = Glm(cad.up_axis);
   mesh_program_->Set("u_light_dir_in_cad", glm::vec3(glm::normalize(eye_dir + 0.6 * up)));
   mesh_program_->Set("u_highlight_element", s.has_selection ? s.selection.element : -1);
   mesh_program_->Set(
@@ -179,22 +189,25 @@ void ModelPainter::Render(const AppState& s, int framebuffer_height, float scale
 
   color_program_->Use();
   color_program_->Set("u_clip_from_cad", clip_from_cad);
-  color_program_->Set("u_point_size", 3.0f * scale);
+  color_program_->Set("u_point_size", std::max(1.0f, 3.0f * point_scale));
   if (s.layers.edges) edges_->Draw(GL_LINES);
   glEnable(GL_PROGRAM_POINT_SIZE);
+  // At a reduced resolution, as many points per pixel: a quarter of them at half resolution (the
+  // first ones of the shuffled order, an even subsample still).
   if (s.layers.points)
-    points_->Draw(GL_POINTS, 0,
-                  static_cast<GLsizei>(MapPointsDrawn(
-                      static_cast<std::size_t>(points_->vertex_count()), s.layers.point_budget)));
+    points_->Draw(
+        GL_POINTS, 0,
+        static_cast<GLsizei>(MapPointsDrawn(static_cast<std::size_t>(points_->vertex_count()),
+                                            s.layers.point_budget) /
+                             (divisor * divisor)));
   if (s.layers.frustums) frustums_->Draw(GL_LINES);
   // The snapped vertex is drawn through the model: it is a vertex of the surface, half hidden.
   glDisable(GL_DEPTH_TEST);
   glLineWidth(1.0f);
   marker_->Draw(GL_LINES, 0, 6);
-  color_program_->Set("u_point_size", 9.0f * scale);
+  color_program_->Set("u_point_size", std::max(1.0f, 9.0f * point_scale));
   marker_->Draw(GL_POINTS, 6, 1);
   glDisable(GL_PROGRAM_POINT_SIZE);
-  glDisable(GL_SCISSOR_TEST);
 }
 
 }  // namespace plumbline::app

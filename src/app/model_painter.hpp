@@ -11,6 +11,7 @@
 #include "gl_mesh.hpp"
 #include "gl_program.hpp"
 #include "model_mesh.hpp"
+#include "offscreen_target.hpp"
 #include "region_mask.hpp"
 
 namespace plumbline::app {
@@ -22,8 +23,9 @@ class ModelPainter {
   // A new project: its model, points and frustums; without a database (a site being registered)
   // the model alone.
   void Upload(const ModelMesh& mesh, const SpatialDatabase* db);
-  // framebuffer_scale: framebuffer pixels per screen pixel (HiDPI).
-  void Render(const AppState& state, int framebuffer_height, float framebuffer_scale);
+  // framebuffer_scale: framebuffer pixels per screen pixel (HiDPI). Returns the divisor of the
+  // resolution the view was drawn at (1: full).
+  int Render(const AppState& state, int framebuffer_height, float framebuffer_scale);
 
  private:
   void UploadFrustums(const SpatialDatabase& db, int shown_index);
@@ -31,6 +33,9 @@ class ModelPainter {
   // The per-element textures mesh.frag reads (the region's tint, the deviation colours), bound
   // to units 1 and 2 with their uniforms; the mesh program in use.
   void SetElementTextures(const AppState& state);
+  // The model, edges, points, frustums and marker into the bound target (the viewport set), at
+  // 1/divisor of the view's resolution.
+  void Draw(const AppState& state, const CadModel& cad, float point_scale, int divisor);
 
   std::unique_ptr<GlProgram> mesh_program_, color_program_;
   std::unique_ptr<GlMesh> triangles_, edges_, points_, frustums_, marker_;
@@ -39,6 +44,7 @@ class ModelPainter {
   bool uploaded_ = false;
   RegionMask region_mask_;        // the inspection region's tint
   ElementColors element_colors_;  // the windows' deviation colours after Inspect all
+  OffscreenTarget reduced_;       // the view at reduced resolution while its camera moves
 };
 
 }  // namespace plumbline::app

@@ -178,6 +178,37 @@ TEST_F(AppGui, APointBudgetDrawsThatManyOfTheMapsPoints) {
   EXPECT_LT(few_px, all_px / 3);
 }
 
+// While the orbit camera moves the 3D view is drawn at half resolution with a quarter of the
+// points (issue 16 item 7); a still view is the full-resolution view, pixel for pixel.
+TEST_F(AppGui, TheViewIsDrawnAtHalfResolutionWhileItMovesAndInFullWhenStill) {
+  const auto run = [&](const std::string& flag, const std::string& tag) {
+    const std::string script =
+        "wait_idle\nwait_frames 2\ndrag 600 400 720 430 left 20\n"
+        "wait_frames 3\nscreenshot " +
+        (dir_ / (tag + ".png")).string() + "\ndump_state " + (dir_ / (tag + ".json")).string() +
+        "\nquit\n";
+    EXPECT_EQ(RunApp(Q(project_) + flag, script, tag), 0);
+    return std::pair{cv::imread((dir_ / (tag + ".png")).string(), cv::IMREAD_COLOR),
+                     ReadJson(dir_ / (tag + ".json"))};
+  };
+  const auto [half_png, half] = run("", "half");
+  const auto [full_png, full] = run(" --full-resolution", "full");
+  ASSERT_FALSE(half_png.empty());
+  ASSERT_FALSE(full_png.empty());
+  EXPECT_EQ(half["layers"]["motion_divisor"].get<int>(), 2);
+  EXPECT_EQ(full["layers"]["motion_divisor"].get<int>(), 1);
+  // The drag moved the camera in most of its 20 frames, each drawn reduced; none with the flag.
+  EXPECT_GE(half["layers"]["frames_reduced"].get<int>(), 10);
+  EXPECT_EQ(full["layers"]["frames_reduced"].get<int>(), 0);
+  EXPECT_FALSE(half["layers"]["view_moving"].get<bool>());
+  // Both runs end at the same camera, and there the view is the same, pixel for pixel.
+  EXPECT_EQ(half["view_camera"]["eye"], full["view_camera"]["eye"]);
+  const json& r = half["view_camera"]["viewport"];
+  const cv::Rect view(r[0].get<int>(), r[1].get<int>(), r[2].get<int>(), r[3].get<int>());
+  ASSERT_GT(view.area(), 0);
+  EXPECT_EQ(cv::norm(half_png(view), full_png(view), cv::NORM_INF), 0);
+}
+
 TEST_F(AppGui, ClickingAWindowSelectsItShowsAViewOfItAndHighlightsIt) {
   const int w = SeenWindow();
   ASSERT_GE(w, 0) << "no window of the tiny site is seen whole";
