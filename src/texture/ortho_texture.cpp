@@ -226,23 +226,28 @@ double ProudReach(const OrthoInputs& in) {
   return in.options.proud_reach_m > 0 && !in.plane.through ? in.options.proud_reach_m + 0.01 : 0.0;
 }
 
-// The views that may see a sample point of tile t within cos_limit: its texel centres, and their
-// sample points up to reach out along the normal. only_view >= 0: that view alone, if it may.
-Candidates TileViews(const OrthoInputs& in, const Tile& t, double cos_limit, double reach,
-                     int only_view = -1) {
-  const TexelGrid& grid = in.grid;
+// The corners of tile t's sample points: its texel centres, and those points up to reach out along
+// the normal (*n of them, 4 or 8).
+std::array<Eigen::Vector3d, 8> TileHull(const TexelGrid& grid, const Tile& t, double reach,
+                                        int* n) {
   std::array<Eigen::Vector3d, 8> corners;
-  int n = 0;
+  *n = 0;
   for (int i : {t.i0, t.i1 - 1})
     for (int j : {t.j0, t.j1 - 1}) {
-      corners[n++] = grid.Centre(i, j);
-      if (reach > 0) corners[n++] = grid.Centre(i, j) + reach * grid.outward;
+      corners[(*n)++] = grid.Centre(i, j);
+      if (reach > 0) corners[(*n)++] = grid.Centre(i, j) + reach * grid.outward;
     }
+  return corners;
+}
+
+// The views that may see a sample point of tile t within cos_limit (TileHull's, up to reach out).
+Candidates TileViews(const OrthoInputs& in, const Tile& t, double cos_limit, double reach) {
+  const TexelGrid& grid = in.grid;
+  int n = 0;
+  const std::array<Eigen::Vector3d, 8> corners = TileHull(grid, t, reach, &n);
   const std::span<const Eigen::Vector3d> hull(corners.data(), n);
   std::vector<std::pair<double, int>> found;
-  const int first = only_view >= 0 ? only_view : 0;
-  const int last = only_view >= 0 ? only_view + 1 : static_cast<int>(in.views.size());
-  for (int v = first; v < last; ++v) {
+  for (int v = 0; v < static_cast<int>(in.views.size()); ++v) {
     const View& view = in.views[v];
     if (MaySee(view.view, view.bounds, hull, grid.outward, cos_limit))
       found.emplace_back(ScoreBound(view.view, hull, grid.outward, view.focal), v);
@@ -558,7 +563,10 @@ void FillSeamFeed(const OrthoInputs& in, const TexelLabels& labels, const cv::Ma
   for (int ty = r.y / kTile; ty <= (r.y + r.height - 1) / kTile; ++ty)
     for (int tx = r.x / kTile; tx <= (r.x + r.width - 1) / kTile; ++tx) {
       const Tile t = TileAt(grid, tx, ty);
-      const bool may_see = !TileViews(in, t, in.cos_min, ProudReach(in), v).views.empty();
+      int n = 0;
+      const std::array<Eigen::Vector3d, 8> corners = TileHull(grid, t, ProudReach(in), &n);
+      const bool may_see =
+          MaySee(view.view, view.bounds, std::span(corners.data(), n), grid.outward, in.cos_min);
       pending.clear();
       for (int j = std::max(t.j0, r.y); j < std::min(t.j1, r.y + r.height); ++j) {
         const cv::Vec3b* mos = mosaic.ptr<cv::Vec3b>(j);

@@ -42,21 +42,31 @@ NormalizedBounds NormalizedBoundsOf(const Camera& camera, double margin_px) {
 
 namespace {
 
-// Facing: (centre - p) . outward is linear in p, so its largest value over the hull is at a
-// corner; |centre - p| is at least the distance to the corners' bounding box.
-bool MayFace(const KeyframeView& view, std::span<const Eigen::Vector3d> corners,
-             const Eigen::Vector3d& outward, double cos_limit) {
+// Over the hull of corners: the largest (centre - p) . outward (linear in p, so at a corner) and
+// a lower bound on |centre - p| (the distance to the corners' bounding box).
+struct Facing {
   double h_max = -std::numeric_limits<double>::infinity();
+  double d_min = 0;
+};
+
+Facing FacingOf(const KeyframeView& view, std::span<const Eigen::Vector3d> corners,
+                const Eigen::Vector3d& outward) {
+  Facing f;
   Eigen::AlignedBox3d box;
   for (const Eigen::Vector3d& p : corners) {
-    h_max = std::max(h_max, (view.centre - p).dot(outward));
+    f.h_max = std::max(f.h_max, (view.centre - p).dot(outward));
     box.extend(p);
   }
+  f.d_min = std::sqrt(box.squaredExteriorDistance(view.centre));
+  return f;
+}
+
+// Facing within cos_limit somewhere on the hull: cos <= h_max / d_min.
+bool MayFace(const Facing& f, double cos_limit) {
   if (cos_limit < 0) return true;
-  if (h_max <= 0) return false;  // cos <= 0 everywhere: no positive score
-  const double d_min = std::sqrt(box.squaredExteriorDistance(view.centre));
+  if (f.h_max <= 0) return false;  // cos <= 0 everywhere: no positive score
   // Padded by a part in a million against rounding in ViewScore's own arithmetic.
-  return h_max * (1 + 1e-6) + 1e-9 >= cos_limit * d_min;
+  return f.h_max * (1 + 1e-6) + 1e-9 >= cos_limit * f.d_min;
 }
 
 // In the image: every corner behind the camera, or every corner beyond one side of the bounds,
@@ -87,23 +97,17 @@ bool MayProject(const KeyframeView& view, const NormalizedBounds& b,
 bool MaySee(const KeyframeView& view, const NormalizedBounds& bounds,
             std::span<const Eigen::Vector3d> corners, const Eigen::Vector3d& outward,
             double cos_limit) {
-  return MayFace(view, corners, outward, cos_limit) && MayProject(view, bounds, corners);
+  return MayFace(FacingOf(view, corners, outward), cos_limit) && MayProject(view, bounds, corners);
 }
 
 double ScoreBound(const KeyframeView& view, std::span<const Eigen::Vector3d> corners,
                   const Eigen::Vector3d& outward, double focal) {
-  double h_max = -std::numeric_limits<double>::infinity();
-  Eigen::AlignedBox3d box;
-  for (const Eigen::Vector3d& p : corners) {
-    h_max = std::max(h_max, (view.centre - p).dot(outward));
-    box.extend(p);
-  }
-  if (h_max <= 0) return 0;
-  const double d_min = std::sqrt(box.squaredExteriorDistance(view.centre));
-  if (d_min <= 0) return std::numeric_limits<double>::infinity();
-  const double cos_max = std::min(1.0, h_max / d_min);
+  const Facing f = FacingOf(view, corners, outward);
+  if (f.h_max <= 0) return 0;
+  if (f.d_min <= 0) return std::numeric_limits<double>::infinity();
+  const double cos_max = std::min(1.0, f.h_max / f.d_min);
   // Padded by a part in a million against rounding in ViewScore's own arithmetic.
-  return focal * cos_max * cos_max / d_min * (1 + 1e-6);
+  return focal * cos_max * cos_max / f.d_min * (1 + 1e-6);
 }
 
 }  // namespace plumbline::texture_detail
