@@ -51,9 +51,9 @@ struct Layers {
   // llvmpipe the 395k points of the large preset cost most of a frame (docs/scale.md).
   int point_budget = 100000;
   // While the orbit camera moves, the 3D view is drawn at 1/motion_divisor of its resolution and
-  // scaled up; a still view is drawn at full resolution. On llvmpipe the frame is mostly filling
-  // pixels: the large preset's orbit took 2.4-2.8 times as long at 1600x1000 as at 800x500
-  // (docs/scale.md). 1: always full resolution (--full-resolution).
+  // scaled up, with a quarter of the map points; a still view is drawn at full resolution. On
+  // llvmpipe the large preset's orbit went from 87.5 to 48.4 ms a frame (median; docs/scale.md).
+  // 1: always full resolution (--full-resolution).
   int motion_divisor = 2;
 };
 

@@ -64,8 +64,9 @@ namespace {
 // glibc maps every allocation over its (adaptive) threshold, 128 KiB to 32 MiB, with a fresh mmap
 // and gives it back on free, so the many image-sized buffers of a batch command (decoded keyframes,
 // texture patches, pyramids) are page-faulted in anew each time: 9.5 % of `texture`'s samples were
-// in the kernel. Kept in the heap instead, and trimmed only past 1 GiB free, `texture` on the paper
-// site took 10 % less (5.57 -> 5.01 s, peak RSS +40 MiB). A command runs once and exits.
+// in the kernel. Kept in the heap instead, and trimmed only past 1 GiB free (the same settings
+// through GLIBC_TUNABLES, two pairs of runs), `texture` on the paper site took 6.47 -> 5.50 s and
+// 5.57 -> 5.01 s, peak RSS +40 MiB. A command runs once and exits.
 void KeepLargeAllocationsInTheHeap() {
   mallopt(M_MMAP_THRESHOLD, 256 << 20);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);

@@ -83,9 +83,10 @@ std::optional<Eigen::Vector2d> ProjectGuarded(const KeyframeView& v, const Eigen
 
 // The corrected pixel of every kNodeStep-th sample of a patch (and one past its far edges), where
 // the guarded projection (ProjectIntoView's, margin 1 px) passes. Within a cell of four such nodes
-// the samples' pixels are interpolated bilinearly: the projection's curvature over a cell (2 cm on
-// the facade) moves a pixel by under 0.01 px even 60 degrees off the normal, a fifth of what the
-// measured shifts resolve, and the projection was two thirds of the patch's time.
+// the samples' pixels are interpolated bilinearly. The projection's curvature over a cell (2 cm on
+// the facade) is estimated, from its second derivative at drone distances, to move a pixel by well
+// under 0.01 px; measured on the paper site, the solved corrections moved by 1e-4 px (residual
+// 0.17622 px before and after). The projection was about half of the patch's time (perf).
 constexpr int kNodeStep = 4;
 
 struct PatchNodes {
@@ -329,9 +330,9 @@ int ChunkCount(const std::vector<Job>& jobs) {
 
 // Every job measured (nullopt where it gave no measurement), kChunk jobs at a time between
 // progress reports and cancellation checks. A chunk renders each (view, patch) it needs once: a
-// view's patch is shared by its pairs with different partners (on the paper site 968 renders were
-// 506 distinct). A job whose image cannot be read gives no measurement, and the error (naming the
-// file) is added to *unreadable once. Errors: cancelled.
+// view's patch is shared by its pairs with different partners (over all of the paper site's jobs
+// 968 renders were 506 distinct; a chunk shares fewer). A job whose image cannot be read gives no
+// measurement, and the error (naming the file) is added to *unreadable once. Errors: cancelled.
 Result<std::vector<std::optional<Measurement>>> MeasurePass(
     const std::vector<Job>& jobs, const MeasureInputs& in, const TextureOptions& options,
     KeyframeImageCache& images, int pass, int passes, std::vector<std::string>* unreadable) {
