@@ -26,10 +26,13 @@ build: configure
 test: build
 	@cd $(BUILD) && ctest --output-on-failure -j$(JOBS) --timeout 1200
 
-# The demo builds only what it runs (the CLI and the window), not every test and benchmark.
+# The demo builds only what it runs, not every test and benchmark: the CLI first, whose results
+# come while the window is still to build (docs/scale.md, "First result from a fresh clone").
 demo: configure
-	@cmake --build $(BUILD) -j$(JOBS) --target plumbline plumbline-app
-	@bash scripts/demo.sh $(BUILD) $(SAMPLE) $(DEMO_OUT)
+	@cmake --build $(BUILD) -j$(JOBS) --target plumbline
+	@bash scripts/demo.sh $(BUILD) $(SAMPLE) $(DEMO_OUT) results
+	@cmake --build $(BUILD) -j$(JOBS) --target plumbline-app
+	@bash scripts/demo.sh $(BUILD) $(SAMPLE) $(DEMO_OUT) window
 
 # Fuzzing (issue 15, docs/reliability.md): clang + libFuzzer + ASan/UBSan in a build folder of its
 # own; each harness runs FUZZ_SECONDS, the table of executions and findings goes to

@@ -6,7 +6,29 @@ set -euo pipefail
 BUILD=${1:-build}
 SAMPLE=${2:-$BUILD/sites/sample}
 OUT=${3:-$BUILD/demo}
+# PART: results (the headless pipeline), window (open the workstation on them) or all.
+PART=${4:-all}
 BIN="$BUILD/src/cli/plumbline"
+APP="$BUILD/src/app/plumbline-app"
+# The workstation window on the registered sample (docs/workstation.md).
+open_window() {
+  if [ ! -x "$APP" ]; then
+    echo "demo: $APP is not built; run make build"
+  elif [ -n "${DISPLAY:-}" ]; then
+    echo "demo: opening the workstation on $OUT/sample.plumbline (close the window to finish)"
+    "$APP" "$OUT/sample.plumbline"
+  else
+    echo "demo: no display (\$DISPLAY unset). Open the workstation on a desktop with"
+    echo "  $APP $OUT/sample.plumbline"
+    echo "or headless, as a picture:"
+    echo "  xvfb-run -a -s '-screen 0 1600x1000x24' $APP $OUT/sample.plumbline --screenshot $OUT/workstation.png"
+  fi
+}
+if [ "$PART" = window ]; then
+  if [ ! -f "$OUT/sample.plumbline" ]; then echo "demo: no $OUT/sample.plumbline (run the results first)"; exit 1; fi
+  open_window
+  exit 0
+fi
 
 if [ ! -f "$SAMPLE/site.json" ]; then
   echo "demo: generating the sample site into $SAMPLE (under a minute on 2 cores)"
@@ -40,7 +62,6 @@ ls -1 "$OUT" | sed 's/^/  /'
 
 # The workstation window on the registered sample (docs/workstation.md): click a window on the
 # model, measure it on the image. Planes first, so that measurements use the as-built facade.
-APP="$BUILD/src/app/plumbline-app"
 "$BIN" planes "$OUT/sample.plumbline" > "$OUT/planes.json"
 # Every window inspected against the design (docs/metric.md), checked against the site's truth.
 "$BIN" inspect "$OUT/sample.plumbline" --out "$OUT/inspection" --truth "$SAMPLE" --quiet > "$OUT/inspection_summary.json"
@@ -52,14 +73,8 @@ print(f"demo: inspect: {j['measured']} of {j['windows']} windows measured ({j['n
       f"{j['flagged']} flagged; built {100*j['mean_deviation_width_m']:+.1f} cm wider on average; "
       f"width error vs truth at most {100*t['max_abs_width_error_m']:.2f} cm")
 PY
-if [ ! -x "$APP" ]; then
-  echo "demo: $APP is not built; run make build"
-elif [ -n "${DISPLAY:-}" ]; then
-  echo "demo: opening the workstation on $OUT/sample.plumbline (close the window to finish)"
-  "$APP" "$OUT/sample.plumbline"
+if [ "$PART" = results ]; then
+  echo "demo: results done; building the workstation window next"
 else
-  echo "demo: no display (\$DISPLAY unset). Open the workstation on a desktop with"
-  echo "  $APP $OUT/sample.plumbline"
-  echo "or headless, as a picture:"
-  echo "  xvfb-run -a -s '-screen 0 1600x1000x24' $APP $OUT/sample.plumbline --screenshot $OUT/workstation.png"
+  open_window
 fi

@@ -86,7 +86,7 @@ PointCounts CountPointsOnModel(const SpatialDatabase& db, const KeyframeIndex& i
 // the image at half resolution for the views test.
 struct ImageEvidence {
   std::vector<int> agreeing, detected;
-  std::vector<GrayImage> half;
+  std::vector<view_consistency::HalfImage> half;
   std::vector<std::string> errors;  // per keyframe, why its image could not be read (or empty)
   int read = 0, failed = 0;         // images read, images that could not be
 };
@@ -116,8 +116,8 @@ Status ReadOneImage(const SpatialDatabase& db, std::size_t k, const std::vector<
 ImageEvidence ReadImages(const SpatialDatabase& db, const std::vector<std::vector<Quad>>& expected,
                          bool views_test, const KeyframeCheckOptions& o) {
   const std::size_t n = expected.size();
-  ImageEvidence out{std::vector<int>(n, 0), std::vector<int>(n, 0), std::vector<GrayImage>(n),
-                    std::vector<std::string>(n)};
+  ImageEvidence out{std::vector<int>(n, 0), std::vector<int>(n, 0),
+                    std::vector<view_consistency::HalfImage>(n), std::vector<std::string>(n)};
   std::vector<std::size_t> work;
   for (std::size_t k = 0; k < n; ++k)
     if (views_test || static_cast<int>(expected[k].size()) >= o.min_windows) work.push_back(k);
@@ -157,8 +157,9 @@ struct PairVerdicts {
 
 // The views test's pairs (median NCC of their comparisons), counted into the report; `half` is
 // released once compared. Empty lists without the views test.
-PairVerdicts JudgePairs(const SpatialDatabase& db, std::vector<GrayImage>& half, std::size_t n,
-                        bool views_test, const KeyframeCheckOptions& o, KeyframeCheckReport& r) {
+PairVerdicts JudgePairs(const SpatialDatabase& db, std::vector<view_consistency::HalfImage>& half,
+                        std::size_t n, bool views_test, const KeyframeCheckOptions& o,
+                        KeyframeCheckReport& r) {
   PairVerdicts v{std::vector<std::vector<std::size_t>>(n),
                  std::vector<std::vector<std::size_t>>(n)};
   if (!views_test) return v;

@@ -20,7 +20,7 @@ Eigen::Vector2d ToHalf(const Eigen::Vector2d& full) {
 
 // Samples of `image` (half resolution) at the projections of `points` through `k`'s pose; false
 // when one falls outside.
-bool Sample(const SpatialDatabase& db, std::size_t k, const GrayImage& image,
+bool Sample(const SpatialDatabase& db, std::size_t k, const HalfImage& image,
             const std::vector<Eigen::Vector3d>& points, std::vector<double>* out) {
   const auto& g = db.Geometry(k);
   const Camera& cam = db.CameraOf(k);
@@ -34,10 +34,10 @@ bool Sample(const SpatialDatabase& db, std::size_t k, const GrayImage& image,
     // value, in the same float arithmetic (this loop was a third of plumbline register).
     const int x0 = static_cast<int>(h.x()), y0 = static_cast<int>(h.y());
     const float fx = static_cast<float>(h.x() - x0), fy = static_cast<float>(h.y() - y0);
-    const float* row0 = &image.pixels[static_cast<std::size_t>(y0) * image.width + x0];
-    const float* row1 = row0 + image.width;
-    const float top = row0[0] * (1 - fx) + row0[1] * fx;
-    const float bottom = row1[0] * (1 - fx) + row1[1] * fx;
+    const std::size_t i0 = static_cast<std::size_t>(y0) * image.width + x0;
+    const std::size_t i1 = i0 + image.width;
+    const float top = image.value(i0) * (1 - fx) + image.value(i0 + 1) * fx;
+    const float bottom = image.value(i1) * (1 - fx) + image.value(i1 + 1) * fx;
     out->push_back(top * (1 - fy) + bottom * fy);
   }
   return true;
@@ -73,16 +73,19 @@ const VisibilityOptions kVisibility{
 
 }  // namespace
 
-GrayImage HalfResolution(const GrayImage& image) {
-  GrayImage h;
+HalfImage HalfResolution(const GrayImage& image) {
+  HalfImage h;
   h.width = image.width / 2;
   h.height = image.height / 2;
-  h.pixels.resize(static_cast<std::size_t>(h.width) * h.height);
+  h.sums.resize(static_cast<std::size_t>(h.width) * h.height);
+  const auto level = [&](int x, int y) {
+    return static_cast<int>(std::lround(std::clamp(image.at(x, y), 0.0f, 255.0f)));
+  };
   for (int y = 0; y < h.height; ++y)
     for (int x = 0; x < h.width; ++x)
-      h.pixels[static_cast<std::size_t>(y) * h.width + x] =
-          0.25f * (image.at(2 * x, 2 * y) + image.at(2 * x + 1, 2 * y) +
-                   image.at(2 * x, 2 * y + 1) + image.at(2 * x + 1, 2 * y + 1));
+      h.sums[static_cast<std::size_t>(y) * h.width + x] =
+          static_cast<std::uint16_t>(level(2 * x, 2 * y) + level(2 * x + 1, 2 * y) +
+                                     level(2 * x, 2 * y + 1) + level(2 * x + 1, 2 * y + 1));
   return h;
 }
 
@@ -91,7 +94,7 @@ namespace {
 // One keyframe's comparisons, in the order they are made: (pair, NCC) for each point compared.
 using Comparisons = std::vector<std::pair<std::pair<std::size_t, std::size_t>, double>>;
 
-Comparisons CompareKeyframe(const SpatialDatabase& db, const std::vector<GrayImage>& images,
+Comparisons CompareKeyframe(const SpatialDatabase& db, const std::vector<HalfImage>& images,
                             const std::vector<KeyframeView>& views, std::size_t k,
                             const Options& o) {
   Comparisons out;
@@ -99,7 +102,7 @@ Comparisons CompareKeyframe(const SpatialDatabase& db, const std::vector<GrayIma
   const double cos_max = std::cos(o.max_view_angle_deg * M_PI / 180);
   const int r = o.patch_radius, s = o.search_radius;
   std::vector<double> a, b;
-  if (images[k].pixels.empty()) return out;
+  if (images[k].empty()) return out;
   const auto& gk = db.Geometry(k);
   // Where keyframe k's pose says it sees the model: a grid of pixels cast onto it. Sampling
   // what the model predicts (not only where k found features) also tests where k's image shows
@@ -133,7 +136,7 @@ Comparisons CompareKeyframe(const SpatialDatabase& db, const std::vector<GrayIma
       // Neighbours: keyframes that see the point from nearly the same side, nearest first.
       std::vector<std::pair<double, std::size_t>> near;
       for (std::size_t j = 0; j < n; ++j) {
-        if (j == k || images[j].pixels.empty()) continue;
+        if (j == k || images[j].empty()) continue;
         const auto& gj = db.Geometry(j);
         const Eigen::Vector3d to = c - gj.centre;
         if (normal.dot(-to) <= 0 || to.normalized().dot(ray_k) < cos_max) continue;
@@ -170,7 +173,7 @@ Comparisons CompareKeyframe(const SpatialDatabase& db, const std::vector<GrayIma
 
 }  // namespace
 
-PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images,
+PairScores ComparePairs(const SpatialDatabase& db, const std::vector<HalfImage>& images,
                         const Options& o) {
   const Status valid = o.Check();  // no message channel: bad options are the caller's error
   PLUMBLINE_CHECK(valid.ok(), valid.error().message);

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <map>
 #include <utility>
 #include <vector>
@@ -32,12 +33,27 @@ struct Options {
 // One keyframe pair's comparisons: the NCC of each compared point.
 using PairScores = std::map<std::pair<std::size_t, std::size_t>, std::vector<double>>;
 
+// A keyframe's image at half resolution, held as the sum of each 2x2 block: exact for 8-bit images
+// (sums 0..1020) in half the memory of floats (the large preset's 400 keyframes held 3.3 GB as
+// floats). value(x, y) is the block's mean, the same float the mean of the four floats gives.
+struct HalfImage {
+  int width = 0, height = 0;
+  std::vector<std::uint16_t> sums;  // row-major
+
+  bool empty() const { return sums.empty(); }
+  float value(std::size_t index) const { return 0.25f * static_cast<float>(sums[index]); }
+  bool Contains(double x, double y, double margin) const {
+    return x >= margin && y >= margin && x <= width - 1 - margin && y <= height - 1 - margin;
+  }
+};
+
 // `images`: every keyframe's image at half resolution (index-aligned with the map's keyframes; an
 // empty image is skipped). Pairs are keyed (smaller index, larger index).
-PairScores ComparePairs(const SpatialDatabase& db, const std::vector<GrayImage>& images,
+PairScores ComparePairs(const SpatialDatabase& db, const std::vector<HalfImage>& images,
                         const Options& options);
 
-// Half resolution by 2x2 means (pixel (i, j) covers full-resolution pixels 2i..2i+1).
-GrayImage HalfResolution(const GrayImage& image);
+// Half resolution by 2x2 blocks (pixel (i, j) covers full-resolution pixels 2i..2i+1); each
+// intensity is rounded to an integer first (LoadGrayImage's are integers already).
+HalfImage HalfResolution(const GrayImage& image);
 
 }  // namespace plumbline::view_consistency
