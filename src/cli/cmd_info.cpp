@@ -81,13 +81,21 @@ bool LooksLikeMap(const fs::path& p) {
   return false;
 }
 
+// The chosen flight, as info prints it.
+json FlightJson(const ProjectFlight& f) {
+  return {{"id", f.flight_id}, {"date", f.date}, {"keyframes", f.map.keyframes.size()}};
+}
+
 }  // namespace
 
 int RunInfo(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {}, {"--help"}, &args); !e.empty()) return Fail("info", e);
+  if (auto e = ParseArgs(argc, argv, 2, {"--flight"}, {"--help"}, &args); !e.empty())
+    return Fail("info", e);
   if (args.Has("--help") || args.positional.size() != 1) {
-    std::cout << "usage: plumbline info FILE_OR_SITE\n"
+    std::cout << "usage: plumbline info FILE_OR_SITE [--flight DATE|N]\n"
+                 "  a project (its flights, and the chosen flight's map and registration: the\n"
+                 "  latest unless --flight names one),\n"
                  "  a CAD model (IFC, FBX, OBJ, DAE, glTF/GLB, PLY), a SLAM map (COLMAP folder,\n"
                  "  stella_vslam .msg, plumbline .json) or a site folder (with site.json)\n";
     return args.Has("--help") ? 0 : 1;
@@ -99,6 +107,8 @@ int RunInfo(int argc, char** argv) {
   if (path.extension() == ".plumbline") {
     auto project = LoadProject(path);
     if (!project) return Fail("info", project.error().message);
+    if (Status chosen = SelectFlight(*project, args.Get("--flight").value_or("")); !chosen)
+      return Fail("info", path.string() + ": " + chosen.error().message);
     out = {{"kind", "project"},
            {"file", path.string()},
            {"schema_version", project->schema_version},
@@ -129,6 +139,13 @@ int RunInfo(int argc, char** argv) {
       out["method"] = project->registration.method;
       out["cad_from_map"] = SimJson(project->registration.cad_from_map);
     }
+    out["flight"] = FlightJson(*project);
+    out["flights"] = json::array();
+    for (const FlightSummary& f : ListFlights(*project))
+      out["flights"].push_back({{"id", f.flight_id},
+                                {"date", f.date},
+                                {"keyframes", f.keyframes},
+                                {"registered", f.registered}});
   } else if (fs::is_directory(path, ec) && fs::exists(path / "site.json", ec)) {
     auto site = LoadSite(path);
     if (!site) return Fail("info", site.error().message);

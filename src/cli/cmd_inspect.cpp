@@ -85,7 +85,8 @@ void PrintFailedWindows(const InspectionReport& r) {
 
 int RunInspect(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--tolerance", "--views", "--truth", "--threads"},
+  if (auto e = ParseArgs(argc, argv, 2,
+                         {"--out", "--tolerance", "--views", "--truth", "--threads", "--flight"},
                          {"--help", "--quiet"}, &args);
       !e.empty())
     return Fail("inspect", e);
@@ -93,7 +94,7 @@ int RunInspect(int argc, char** argv) {
     std::cout
         << "usage: plumbline inspect PROJECT [--out DIR] [--tolerance M] [--views N] [--truth "
            "SITE_DIR]\n"
-           "                         [--threads N]\n"
+           "                         [--threads N] [--flight DATE|N]\n"
            "  measures every window of the model in its best views (detected corners on the "
            "plane)\n"
            "  and flags those whose width or height differs from the design by more than the\n"
@@ -133,7 +134,7 @@ int RunInspect(int argc, char** argv) {
   }
   const bool quiet = args.Has("--quiet");
   if (!quiet) std::fprintf(stderr, "opening %s\n", project.c_str());
-  auto db = SpatialDatabase::Open(project);
+  auto db = SpatialDatabase::Open(project, args.Get("--flight").value_or(""));
   if (!db) return Fail("inspect", db.error().message);
   if (!quiet)
     options.progress = [](int done, int total) {

@@ -23,15 +23,15 @@ bool ParsePixel(const std::string& text, Eigen::Vector2d* out) {
 
 int RunMeasure(int argc, char** argv) {
   Args args;
-  if (auto e =
-          ParseArgs(argc, argv, 2, {"--keyframe", "--from", "--to", "--method", "--click-sigma"},
-                    {"--help", "--snap"}, &args);
+  if (auto e = ParseArgs(argc, argv, 2,
+                         {"--keyframe", "--from", "--to", "--method", "--click-sigma", "--flight"},
+                         {"--help", "--snap"}, &args);
       !e.empty())
     return Fail("measure", e);
   if (args.Has("--help") || args.positional.size() != 1) {
     std::cout
         << "usage: plumbline measure PROJECT --keyframe K --from u,v --to u,v [--method "
-           "plane|paper] [--click-sigma PX] [--snap]\n"
+           "plane|paper] [--click-sigma PX] [--snap] [--flight DATE|N]\n"
            "  the distance (m) between two clicked pixels of keyframe K: on the element's plane\n"
            "  (plane, default) or by the scale of the nearest detected window (paper);\n"
            "  --snap moves each click to the sub-pixel corner near it (cv::cornerSubPix)\n";
@@ -54,7 +54,7 @@ int RunMeasure(int argc, char** argv) {
       return Fail("measure", "--click-sigma needs a number >= 0");
   }
   if (auto s = options.Check(); !s) return Fail("measure", s.error().message);
-  auto db = SpatialDatabase::Open(args.positional[0]);
+  auto db = SpatialDatabase::Open(args.positional[0], args.Get("--flight").value_or(""));
   if (!db) return Fail("measure", db.error().message);
   const auto& kfs = (*db)->project().map.keyframes;
   size_t index = kfs.size();

@@ -25,12 +25,14 @@ using nlohmann::json;
 
 int RunPlace(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--clicks", "--truth"}, {"--help"}, &args); !e.empty())
+  if (auto e = ParseArgs(argc, argv, 2, {"--clicks", "--truth", "--flight"}, {"--help"}, &args);
+      !e.empty())
     return Fail("place", e);
   const std::vector<std::string> clicks_files = args.GetAll("--clicks");
   if (args.Has("--help") || args.positional.size() != 1 || clicks_files.empty()) {
     std::cout
         << "usage: plumbline place PROJECT --clicks FILE [--clicks FILE ...] [--truth SITE_DIR]\n"
+           "                       [--flight DATE|N]\n"
            "  places keyframes that the check after `register` excluded, by clicks of their own: "
            "four\n"
            "  CAD<->pixel corners in one excluded keyframe (the clicks file of docs/inputs.md) "
@@ -44,6 +46,8 @@ int RunPlace(int argc, char** argv) {
   const std::string file = args.positional[0];
   auto project = LoadProject(file);
   if (!project) return Fail("place", project.error().message);
+  if (Status chosen = SelectFlight(*project, args.Get("--flight").value_or("")); !chosen)
+    return Fail("place", file + ": " + chosen.error().message);
   const std::vector<MissingInput> missing = MissingInputs(*project, file);
   if (!missing.empty())
     return Fail("place", file + ": input not found: " + missing.front().Describe() +

@@ -12,19 +12,21 @@ namespace plumbline::cli {
 
 int RunPlanes(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--threshold", "--min-inliers", "--threads"},
+  if (auto e = ParseArgs(argc, argv, 2, {"--threshold", "--min-inliers", "--threads", "--flight"},
                          {"--help", "--dry-run"}, &args);
       !e.empty())
     return Fail("planes", e);
   if (args.Has("--help") || args.positional.size() != 1) {
     std::cout << "usage: plumbline planes PROJECT [--threshold M] [--min-inliers N] [--threads N] "
-                 "[--dry-run]\n"
+                 "[--dry-run] [--flight DATE|N]\n"
                  "  fits planes to the registered map (CAD frame) and saves them in PROJECT\n";
     return args.Has("--help") ? 0 : 1;
   }
   const std::string file = args.positional[0];
   auto project = LoadProject(file);
   if (!project) return Fail("planes", project.error().message);
+  if (Status chosen = SelectFlight(*project, args.Get("--flight").value_or("")); !chosen)
+    return Fail("planes", file + ": " + chosen.error().message);
   if (!project->registered)
     return Fail("planes", file + ": not registered yet (run plumbline register)");
   if (project->point_in_cad.empty()) return Fail("planes", file + ": the map has no points");

@@ -26,14 +26,15 @@ json V(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 int RunQuery(int argc, char** argv) {
   Args args;
-  if (auto e =
-          ParseArgs(argc, argv, 2, {"--ray", "--point", "--element", "--top"}, {"--help"}, &args);
+  if (auto e = ParseArgs(argc, argv, 2, {"--ray", "--point", "--element", "--top", "--flight"},
+                         {"--help"}, &args);
       !e.empty())
     return JsonFail(e);
   if (args.Has("--help") || args.positional.size() != 1) {
     std::cout << "usage: plumbline query PROJECT (--ray ox,oy,oz,dx,dy,dz | --point X,Y,Z | "
                  "--element NAME)"
-                 " [--top K]\n  CAD frame, metres. Prints the hit, the element, the snapped "
+                 " [--top K] [--flight DATE|N]\n  CAD frame, metres. Prints the hit, the element, "
+                 "the snapped "
                  "vertex, the nearest\n"
                  "  map point, the paper's source keyframe and the ranked views.\n";
     return args.Has("--help") ? 0 : 1;
@@ -47,7 +48,7 @@ int RunQuery(int argc, char** argv) {
       return JsonFail("--top needs a number >= 0");
     options.top_k = static_cast<int>(top);
   }
-  auto db = SpatialDatabase::Open(args.positional[0]);
+  auto db = SpatialDatabase::Open(args.positional[0], args.Get("--flight").value_or(""));
   if (!db) return JsonFail(db.error().message);
 
   QueryResult r;

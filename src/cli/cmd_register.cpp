@@ -43,6 +43,15 @@ int RegisterProjectInPlace(const std::string& file, const Args& args,
   if (args.Get("--out")) return Fail("register", "a project is registered in place: drop --out");
   auto project = LoadProject(file);
   if (!project) return Fail("register", project.error().message);
+  if (Status chosen = SelectFlight(*project, args.Get("--flight").value_or("")); !chosen)
+    return Fail("register", file + ": " + chosen.error().message);
+  if (auto date = args.Get("--date")) {
+    if (!project->date.empty() && project->date != *date)
+      return Fail("register", file + ": flight " + std::to_string(project->flight_id) +
+                                  " was flown on " + project->date + ", not " + *date);
+    if (!IsFlightDate(*date)) return Fail("register", "--date '" + *date + "' is not YYYY-MM-DD");
+    project->date = *date;
+  }
   auto clicks = ReadClicksJson(*clicks_file);
   if (!clicks) return Fail("register", clicks.error().message);
   if (auto id = ResolveClickedKeyframe(*clicks, project->map); !id)
@@ -83,8 +92,9 @@ int RegisterProjectInPlace(const std::string& file, const Args& args,
 
 int RunRegister(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, {"--out", "--clicks", "--method", "--map"},
-                         {"--help", "--no-check", "--sideways"}, &args);
+  if (auto e =
+          ParseArgs(argc, argv, 2, {"--out", "--clicks", "--method", "--map", "--date", "--flight"},
+                    {"--help", "--no-check", "--sideways"}, &args);
       !e.empty())
     return Fail("register", e);
   if (args.Has("--help") || args.positional.size() != 1) {
@@ -92,7 +102,7 @@ int RunRegister(int argc, char** argv) {
         << "usage: plumbline register PROJECT --clicks FILE [--method paper|refined] [--no-check]\n"
            "       plumbline register SITE_DIR --out PROJECT [--clicks FILE] [--map PATH] "
            "[--method paper|refined]\n"
-           "                          [--no-check]\n"
+           "                          [--no-check] [--date YYYY-MM-DD]\n"
            "  four CAD<->keyframe clicks align the SLAM map to the CAD model. A project made by\n"
            "  plumbline new is registered in place; a site folder (default clicks: its\n"
            "  ground_truth.json; --map: another map of the same images, e.g. COLMAP's) is saved to "
@@ -100,7 +110,9 @@ int RunRegister(int argc, char** argv) {
            "  Then every keyframe is checked against the model; those that disagree are excluded\n"
            "  from queries, inspection and texturing (--no-check: skip).\n"
            "  --sideways: the clicked image may be turned a quarter (a portrait photo whose\n"
-           "  rotation was never applied); by default its up must be the model's up.\n";
+           "  rotation was never applied); by default its up must be the model's up.\n"
+           "  --date: the day the site was flown (the project's first flight; later flights:\n"
+           "  plumbline add-flight). --flight DATE|N: the flight of PROJECT to register again.\n";
     return args.Has("--help") ? 0 : 1;
   }
   RegisterProjectOptions options;
@@ -117,6 +129,9 @@ int RunRegister(int argc, char** argv) {
 
   const auto out = args.Get("--out");
   if (!out) return Fail("register", "--out PROJECT is required");
+  if (auto date = args.Get("--date"); date && !IsFlightDate(*date))
+    return Fail("register", "--date '" + *date + "' is not YYYY-MM-DD");
+  if (args.Get("--flight")) return Fail("register", "--flight is for a project: drop it");
   auto site = LoadSite(target);
   if (!site) return Fail("register", site.error().message);
   std::filesystem::path clicks_file = args.Get("--clicks").value_or("");
@@ -150,6 +165,7 @@ int RunRegister(int argc, char** argv) {
   project.map = std::move(map);
   project.map_source = PortableInputPath(map_input->source, *out);
   project.cad_fingerprint = CadFingerprint(*cad);
+  project.date = args.Get("--date").value_or("");
   options.registration.compute_both = site->has_ground_truth;
   const RegisterProjectReport registered =
       RegisterProject(project, *cad, scene, *clicks, site->images_dir, options);

@@ -36,7 +36,7 @@ Status ParseFormats(const std::string& list, ReportOptions* o) {
 void Usage() {
   std::cout
       << "usage: plumbline report PROJECT --out DIR [--formats bcf,html,csv] [--tolerance M]\n"
-         "         [--author NAME] [--bcf-version 2.1|3.0] [--all]\n"
+         "         [--author NAME] [--bcf-version 2.1|3.0] [--all] [--flight DATE|N]\n"
          "  inspects every window (as `plumbline inspect`) and writes the findings:\n"
          "  DIR/<project>.bcfzip  one BCF topic per flagged window: the element selected by\n"
          "                        its IfcGuid, the camera of the photo that measured it (IFC\n"
@@ -51,10 +51,10 @@ void Usage() {
 
 int RunReport(int argc, char** argv) {
   Args args;
-  if (auto e =
-          ParseArgs(argc, argv, 2,
-                    {"--out", "--formats", "--tolerance", "--author", "--bcf-version", "--truth"},
-                    {"--help", "--quiet", "--all", "--measurements"}, &args);
+  if (auto e = ParseArgs(
+          argc, argv, 2,
+          {"--out", "--formats", "--tolerance", "--author", "--bcf-version", "--truth", "--flight"},
+          {"--help", "--quiet", "--all", "--measurements"}, &args);
       !e.empty())
     return Fail("report", e);
   if (args.Has("--help") || args.positional.size() != 1) {
@@ -85,7 +85,7 @@ int RunReport(int argc, char** argv) {
 
   const bool quiet = args.Has("--quiet");
   if (!quiet) std::fprintf(stderr, "opening %s\n", project.c_str());
-  auto db = SpatialDatabase::Open(project);
+  auto db = SpatialDatabase::Open(project, args.Get("--flight").value_or(""));
   if (!db) return Fail("report", db.error().message);
   if (!quiet) {
     inspect.progress = [](int done, int total) {

@@ -67,6 +67,7 @@ int RunSynth(int argc, char** argv) {
                       {"windows", report->windows},
                       {"cad_triangles", report->cad_triangles},
                       {"seconds", report->seconds}};
+  if (!config->stages.empty()) j["flights"] = report->flights;
   std::cout << j.dump(2) << "\n";
   return 0;
 }

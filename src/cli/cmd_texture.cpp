@@ -314,8 +314,9 @@ std::string EvaluationsTable(const std::vector<MethodEvaluation>& evaluations) {
 
 int RunTexture(int argc, char** argv) {
   Args args;
-  if (auto e = ParseArgs(argc, argv, 2, kTextureValueKeys, {"--help", "--quiet"}, &args);
-      !e.empty())
+  std::vector<std::string> keys = kTextureValueKeys;
+  keys.push_back("--flight");
+  if (auto e = ParseArgs(argc, argv, 2, keys, {"--help", "--quiet"}, &args); !e.empty())
     return Fail("texture", e);
   if (args.Has("--help") || args.positional.size() != 1 || !args.Get("--out")) {
     std::cout
@@ -323,6 +324,7 @@ int RunTexture(int argc, char** argv) {
            "                         [--region NAME,GUID,PREFIX...] [--texel-size M] [--bands N] "
            "[--threads N]\n"
            "                         [--cad-faces on|off] [--align on|off] [--windows on|off]\n"
+           "                         [--flight DATE|N]\n"
            "  textures the facade planes of the region (default: the project's saved region, else "
            "every\n"
            "  plane a keyframe sees) from the registered keyframes, and (--cad-faces on, the "
@@ -341,7 +343,7 @@ int RunTexture(int argc, char** argv) {
       return Fail("texture", out + ": --out must end in .glb or .obj");
   }
   if (!args.Has("--quiet")) options.progress = StderrProgress("texture");
-  auto db = SpatialDatabase::Open(project);
+  auto db = SpatialDatabase::Open(project, args.Get("--flight").value_or(""));
   if (!db) return Fail("texture", db.error().message);
   // Without --region, the region the engineer marked in the workstation (saved in the project).
   if (options.region.elements.empty() && !(*db)->project().region.empty()) {

@@ -21,6 +21,8 @@ int RunNew(int argc, char** argv);
 int RunRelink(int argc, char** argv);
 int RunMap(int argc, char** argv);
 int RunPlace(int argc, char** argv);
+int RunAddFlight(int argc, char** argv);
+int RunHistory(int argc, char** argv);
 int RunEvalClicks(int argc, char** argv);  // plumbline eval clicks ...
 int RunEvalClickFaults(int argc, char** argv);
 

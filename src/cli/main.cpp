@@ -29,6 +29,10 @@ commands:
                           align the project's map to its CAD model from four clicks, in place
   register SITE_DIR --out PROJECT [--clicks FILE] [--map PATH] [--method paper|refined]
                           the same for a synthetic site folder, saved as a new project
+  add-flight PROJECT --images DIR (--map PATH | --mapper colmap) --date YYYY-MM-DD --clicks FILE
+                          a later flight over the same building, registered and kept beside the others
+  history PROJECT [--element NAME] [--json]
+                          each window's state and size through the flights, and what changed when
   place PROJECT --clicks FILE [--clicks FILE ...]
                           place keyframes the check excluded by clicks of their own
   relink PROJECT [--model FILE] [--images DIR]
@@ -53,6 +57,8 @@ commands:
   query PROJECT (--ray ox,oy,oz,dx,dy,dz | --point X,Y,Z | --element NAME) [--top K]
                           the images that show an element, best first
 
+A project may hold several flights (add-flight); query, measure, planes, inspect, report,
+texture, place and info take --flight DATE|N (default: the latest).
 'plumbline <command> --help' shows a command's options.
 )";
 }
@@ -87,6 +93,8 @@ int main(int argc, char** argv) {
     if (command == "synth") return plumbline::cli::RunSynth(argc, argv);
     if (command == "register") return plumbline::cli::RunRegister(argc, argv);
     if (command == "new") return plumbline::cli::RunNew(argc, argv);
+    if (command == "add-flight") return plumbline::cli::RunAddFlight(argc, argv);
+    if (command == "history") return plumbline::cli::RunHistory(argc, argv);
     if (command == "place") return plumbline::cli::RunPlace(argc, argv);
     if (command == "relink") return plumbline::cli::RunRelink(argc, argv);
     if (command == "map") return plumbline::cli::RunMap(argc, argv);

@@ -1,11 +1,14 @@
 #include "plumbline/inputs/site_config.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <functional>
 #include <map>
 
 #include <nlohmann/json.hpp>
 
+#include "plumbline/project/project.hpp"
 #include "plumbline/util/files.hpp"
 
 #ifndef PLUMBLINE_DATA_DIR
@@ -28,6 +31,24 @@ Field F(T SiteConfig::*member) {
   return {[member](const json& j, SiteConfig& c) { c.*member = j.get<T>(); },
           [member](const SiteConfig& c) { return json(c.*member); }};
 }
+
+// Stages are objects in JSON and their text in SiteConfig (the header stays free of JSON).
+Field StagesField() {
+  return {[](const json& j, SiteConfig& c) {
+            c.stages.clear();
+            for (const json& stage : j.get<std::vector<json>>()) {
+              if (!stage.is_object()) throw json::type_error::create(302, "stage", nullptr);
+              c.stages.push_back(stage.dump());
+            }
+          },
+          [](const SiteConfig& c) {
+            json stages = json::array();
+            for (const std::string& text : c.stages) stages.push_back(json::parse(text));
+            return stages;
+          }};
+}
+
+bool IsWindowState(const std::string& s) { return s == "glazed" || s == "frame" || s == "opening"; }
 
 const std::map<std::string, Field>& Fields() {
   static const std::map<std::string, Field> fields = {
@@ -53,6 +74,9 @@ const std::map<std::string, Field>& Fields() {
       {"window_asbuilt_height_m", F(&SiteConfig::window_asbuilt_height_m)},
       {"window_deviation_m", F(&SiteConfig::window_deviation_m)},
       {"window_facades", F(&SiteConfig::window_facades)},
+      {"window_state_default", F(&SiteConfig::window_state_default)},
+      {"window_states", F(&SiteConfig::window_states)},
+      {"window_extra_width_m", F(&SiteConfig::window_extra_width_m)},
       {"model", F(&SiteConfig::model)},
       {"model_window_widen_ratio", F(&SiteConfig::model_window_widen_ratio)},
       {"image_width", F(&SiteConfig::image_width)},
@@ -69,6 +93,11 @@ const std::map<std::string, Field>& Fields() {
       {"flight_margin_m", F(&SiteConfig::flight_margin_m)},
       {"yaw_sway_deg", F(&SiteConfig::yaw_sway_deg)},
       {"pitch_deg", F(&SiteConfig::pitch_deg)},
+      {"flight_seed", F(&SiteConfig::flight_seed)},
+      {"sun_direction", F(&SiteConfig::sun_direction)},
+      {"exposure", F(&SiteConfig::exposure)},
+      {"texture_salt", F(&SiteConfig::texture_salt)},
+      {"stages", StagesField()},
       {"corners_per_keyframe", F(&SiteConfig::corners_per_keyframe)},
       {"association_radius_px", F(&SiteConfig::association_radius_px)},
       {"map_noise", F(&SiteConfig::map_noise)},
@@ -178,7 +207,71 @@ std::string ValidateSiteConfig(const SiteConfig& c) {
       if (f != "south" && f != "east" && f != "north" && f != "west")
         return "unknown facade '" + f + "' (south, east, north, west)";
   if (c.flight_facades.empty()) return "flight_facades is empty";
+  if (!IsWindowState(c.window_state_default))
+    return "window_state_default '" + c.window_state_default + "' is not glazed, frame or opening";
+  for (const auto& [label, state] : c.window_states)
+    if (!IsWindowState(state))
+      return "window_states: " + label + " '" + state + "' is not glazed, frame or opening";
+  for (const auto& [label, extra] : c.window_extra_width_m)
+    if (!(extra > -1 && extra < 1))
+      return "window_extra_width_m: " + label + " must be within (-1, 1) m";
+  if (c.sun_direction.size() != 3 ||
+      !(std::abs(c.sun_direction[0]) + std::abs(c.sun_direction[1]) + std::abs(c.sun_direction[2]) >
+        1e-6))
+    return "sun_direction must be 3 numbers, not all 0";
+  if (!(c.exposure > 0.05 && c.exposure < 5)) return "exposure must be in (0.05, 5)";
+  if (c.texture_salt < 0 || c.texture_salt > 1000) return "texture_salt must be in 0..1000";
+  if (!c.stages.empty() && !c.model.empty())
+    return "stages need the procedural building (no model)";
+  if (!c.stages.empty() && c.registration_window_as_designed)
+    return "stages set each window's state: registration_window_as_designed cannot be set";
+  std::string previous_date;
+  for (std::size_t i = 0; i < c.stages.size(); ++i) {
+    std::string date;
+    auto stage = StageConfig(c, i, &date);
+    if (!stage) return stage.error().message;
+    if (!IsFlightDate(date))
+      return "stage " + std::to_string(i + 1) + ": date '" + date + "' is not YYYY-MM-DD";
+    if (date <= previous_date)
+      return "stage " + std::to_string(i + 1) + " (" + date +
+             "): stages must be in date order, each on its own day";
+    previous_date = date;
+    if (std::string why = ValidateSiteConfig(*stage); !why.empty())
+      return "stage " + std::to_string(i + 1) + " (" + date + "): " + why;
+  }
   return "";
+}
+
+const std::vector<std::string>& StageKeys() {
+  static const std::vector<std::string> keys = {"window_state_default", "window_states",
+                                                "window_extra_width_m", "flight_seed",
+                                                "sun_direction",        "exposure",
+                                                "flight_facades",       "pass_standoff_m",
+                                                "pass_height_m",        "keyframe_spacing_m",
+                                                "yaw_sway_deg",         "pitch_deg",
+                                                "flight_margin_m",      "name"};
+  return keys;
+}
+
+Result<SiteConfig> StageConfig(const SiteConfig& config, std::size_t index, std::string* date) {
+  const std::string name = "stage " + std::to_string(index + 1);
+  if (index >= config.stages.size())
+    return Error{name + ": there are " + std::to_string(config.stages.size()) + " stages"};
+  const json stage = json::parse(config.stages[index]);
+  SiteConfig c = config;
+  c.stages.clear();
+  const auto d = stage.find("date");
+  if (d == stage.end() || !d->is_string()) return Error{name + ": needs \"date\": \"YYYY-MM-DD\""};
+  *date = d->get<std::string>();
+  for (const auto& [key, value] : stage.items()) {
+    if (key == "date") continue;
+    const auto& allowed = StageKeys();
+    if (std::find(allowed.begin(), allowed.end(), key) == allowed.end())
+      return Error{name + " (" + *date + "): '" + key +
+                   "' cannot change between flights (the building is the same)"};
+    if (auto s = ApplyKey(key, value, c, name); !s) return s.error();
+  }
+  return c;
 }
 
 }  // namespace plumbline

@@ -68,6 +68,9 @@ void ParseGroundTruth(const json& j, Site& s) {
     t.design_height_m = w.at("design_height_m");
     t.asbuilt_width_m = w.at("asbuilt_width_m");
     t.asbuilt_height_m = w.at("asbuilt_height_m");
+    // Sites written before issue 17 have every window glazed.
+    t.state = w.value("state", std::string("glazed"));
+    t.label = w.value("label", std::string());
     s.windows.push_back(t);
   }
   const json& k = j.at("clicks");

@@ -265,8 +265,10 @@ InspectionReport InspectWindows(const SpatialDatabase& db, const InspectOptions&
       w = std::move(refused);
       if (failed++ == 0) first_failure = w.element + ": " + w.reason;
     } else if (views->got.empty()) {
+      w.views_whole = views->whole;
       w.reason = views->whole == 0 ? "no keyframe sees it whole" : views->last_error;
     } else {
+      w.views_whole = views->whole;
       Conclude(views->got, o.tolerance_m, w);
       ++r.measured;
       r.flagged += w.flagged;

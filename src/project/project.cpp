@@ -3,7 +3,7 @@
 
 namespace plumbline {
 
-void ApplyRegistration(ProjectData& project) {
+void ApplyRegistration(ProjectFlight& project) {
   const Sim3d& cad_from_map = project.registration.cad_from_map;
   const SlamMap& map = project.map;
   project.keyframe_cam_from_cad.clear();

@@ -121,6 +121,23 @@ std::string ForEachRow(Database& db, const char* table, const char* sql, ReadRow
   return {};
 }
 
+// "flight 2 (2025-03-14)", for messages.
+std::string FlightName(const ProjectFlight& f) {
+  return "flight " + std::to_string(f.flight_id) + (f.date.empty() ? "" : " (" + f.date + ")");
+}
+
+// Which flight's rows a reader reads: every row of an older file (one flight), the rows of one
+// flight of a version 7 file.
+struct Scope {
+  int version = kProjectSchemaVersion;
+  std::int64_t flight_id = 1;
+  // The WHERE clause that keeps this flight's rows, on `column` (empty before version 7).
+  std::string Where(const char* column = "flight") const {
+    if (version < 7) return {};
+    return std::string(" WHERE ") + column + " = " + std::to_string(flight_id);
+  }
+};
+
 // map_points.plane of the point at `index`: NULL in every row (no assignment) or set in every row
 // (-1 = outlier, else a planes.id); whether a plane id exists is FindProblem's to check.
 void ReadPointPlane(Row& r, int c, std::size_t index, std::vector<int>& point_plane) {
@@ -135,10 +152,10 @@ void ReadPointPlane(Row& r, int c, std::size_t index, std::vector<int>& point_pl
 
 // Version 6 keeps the registration's uncertainty and keyframes in registration_details; older
 // files had them only inside report_json, which is read for them here, once, on load.
-std::string ReadRegistrationDetails(Database& db, ProjectData& p) {
+std::string ReadRegistrationDetails(Database& db, const Scope& scope, ProjectFlight& p) {
   if (!p.registered) return {};
   RegistrationRecord& reg = p.registration;
-  if (p.schema_version < 6) {
+  if (scope.version < 6) {
     const nlohmann::json j = nlohmann::json::parse(reg.report_json, nullptr, false);
     if (!j.is_object()) return {};
     if (const auto u = j.find("uncertainty"); u != j.end() && u->is_object()) {
@@ -157,8 +174,10 @@ std::string ReadRegistrationDetails(Database& db, ProjectData& p) {
   int rows = 0;
   std::string why = ForEachRow(
       db, "registration_details",
-      "SELECT scale_sigma_rel, rotation_sigma_deg, translation_sigma_m, keyframe0, keyframe1 "
-      "FROM registration_details",
+      ("SELECT scale_sigma_rel, rotation_sigma_deg, translation_sigma_m, keyframe0, keyframe1 "
+       "FROM registration_details" +
+       scope.Where("id"))
+          .c_str(),
       [&](Row& r) {
         ++rows;
         reg.scale_sigma_rel = r.Real(0, "scale_sigma_rel");
@@ -173,10 +192,12 @@ std::string ReadRegistrationDetails(Database& db, ProjectData& p) {
 }
 
 // The registration table: at most one row.
-std::string ReadRegistration(Database& db, ProjectData& p) {
+std::string ReadRegistration(Database& db, const Scope& scope, ProjectFlight& p) {
   return ForEachRow(
       db, "registration",
-      "SELECT method, scale, qw, qx, qy, qz, tx, ty, tz, report_json FROM registration",
+      ("SELECT method, scale, qw, qx, qy, qz, tx, ty, tz, report_json FROM registration" +
+       scope.Where("id"))
+          .c_str(),
       [&](Row& r) {
         if (p.registered) return r.Fail("more than one registration");
         p.registered = true;
@@ -189,10 +210,11 @@ std::string ReadRegistration(Database& db, ProjectData& p) {
       });
 }
 
-std::string ReadCameras(Database& db, ProjectData& p) {
+std::string ReadCameras(Database& db, const Scope& scope, ProjectFlight& p) {
   return ForEachRow(db, "cameras",
-                    "SELECT id, width, height, fx, fy, cx, cy, k1, k2, p1, p2, k3 FROM cameras "
-                    "ORDER BY ordinal",
+                    ("SELECT id, width, height, fx, fy, cx, cy, k1, k2, p1, p2, k3 FROM cameras" +
+                     scope.Where() + " ORDER BY ordinal")
+                        .c_str(),
                     [&](Row& r) {
                       Camera c;
                       c.id = r.SmallInt(0, "id", INT32_MIN, INT32_MAX);
@@ -207,13 +229,15 @@ std::string ReadCameras(Database& db, ProjectData& p) {
 }
 
 // Keyframes with their map poses, and their CAD poses exactly when the project is registered.
-std::string ReadKeyframes(Database& db, ProjectData& p) {
+std::string ReadKeyframes(Database& db, const Scope& scope, ProjectFlight& p) {
   return ForEachRow(
       db, "keyframes",
-      "SELECT id, image, timestamp, camera_id, cam_from_map_qw, cam_from_map_qx, cam_from_map_qy,"
-      " cam_from_map_qz, cam_from_map_tx, cam_from_map_ty, cam_from_map_tz, cam_from_cad_qw,"
-      " cam_from_cad_qx, cam_from_cad_qy, cam_from_cad_qz, cam_from_cad_tx, cam_from_cad_ty,"
-      " cam_from_cad_tz FROM keyframes ORDER BY ordinal",
+      ("SELECT id, image, timestamp, camera_id, cam_from_map_qw, cam_from_map_qx, cam_from_map_qy,"
+       " cam_from_map_qz, cam_from_map_tx, cam_from_map_ty, cam_from_map_tz, cam_from_cad_qw,"
+       " cam_from_cad_qx, cam_from_cad_qy, cam_from_cad_qz, cam_from_cad_tx, cam_from_cad_ty,"
+       " cam_from_cad_tz FROM keyframes" +
+       scope.Where() + " ORDER BY ordinal")
+          .c_str(),
       [&](Row& r) {
         Keyframe k;
         k.id = r.Int(0, "id");
@@ -236,8 +260,8 @@ std::string ReadKeyframes(Database& db, ProjectData& p) {
 // the ordinal index (a fifth of reading a 1M-point project); the rows are then put in ordinal
 // order where the two differ. A damaged table is read again in ordinal order, so that the problem
 // reported is the first in that order, with its row number, as ever.
-std::string ReadMapPoints(Database& db, ProjectData& p) {
-  const bool has_planes = p.schema_version >= 2;
+std::string ReadMapPoints(Database& db, const Scope& scope, ProjectFlight& p) {
+  const bool has_planes = scope.version >= 2;
   std::vector<std::int64_t> ordinals;
   const auto read = [&](bool in_ordinal_order) {
     p.map.points.clear();
@@ -247,7 +271,7 @@ std::string ReadMapPoints(Database& db, ProjectData& p) {
     const std::string sql = std::string(
                                 "SELECT id, map_x, map_y, map_z, cad_x, cad_y, cad_z, "
                                 "reference_keyframe, r, g, b, ordinal") +
-                            (has_planes ? ", plane" : "") + " FROM map_points" +
+                            (has_planes ? ", plane" : "") + " FROM map_points" + scope.Where() +
                             (in_ordinal_order ? " ORDER BY ordinal" : "");
     return ForEachRow(db, "map_points", sql.c_str(), [&](Row& r) {
       MapPoint m;
@@ -285,11 +309,13 @@ std::string ReadMapPoints(Database& db, ProjectData& p) {
 }
 
 // Version 2 added the planes.
-std::string ReadPlanes(Database& db, ProjectData& p) {
-  if (p.schema_version < 2) return {};
+std::string ReadPlanes(Database& db, const Scope& scope, ProjectFlight& p) {
+  if (scope.version < 2) return {};
   return ForEachRow(db, "planes",
-                    "SELECT id, nx, ny, nz, offset, min_x, min_y, min_z, max_x, max_y, max_z, "
-                    "rms_m, inlier_count FROM planes ORDER BY id",
+                    ("SELECT id, nx, ny, nz, offset, min_x, min_y, min_z, max_x, max_y, max_z, "
+                     "rms_m, inlier_count FROM planes" +
+                     scope.Where() + " ORDER BY id")
+                        .c_str(),
                     [&](Row& r) {
                       // map_points.plane holds indices into the vector: ids must be 0, 1, 2, ...
                       const std::int64_t id = r.Int(0, "id");
@@ -309,11 +335,13 @@ std::string ReadPlanes(Database& db, ProjectData& p) {
 }
 
 // Version 3 added the measurements; older files have none.
-std::string ReadMeasurements(Database& db, ProjectData& p) {
-  if (p.schema_version < 3) return {};
+std::string ReadMeasurements(Database& db, const Scope& scope, ProjectFlight& p) {
+  if (scope.version < 3) return {};
   return ForEachRow(db, "measurements",
-                    "SELECT id, keyframe_id, from_u, from_v, to_u, to_v, distance_m, sigma_m, "
-                    "method, element, created FROM measurements ORDER BY ordinal",
+                    ("SELECT id, keyframe_id, from_u, from_v, to_u, to_v, distance_m, sigma_m, "
+                     "method, element, created FROM measurements" +
+                     scope.Where() + " ORDER BY ordinal")
+                        .c_str(),
                     [&](Row& r) {
                       ProjectMeasurement m;
                       m.id = r.Int(0, "id");
@@ -337,12 +365,14 @@ std::string ReadRegion(Database& db, ProjectData& p) {
 }
 
 // Version 5 added the keyframe checks.
-std::string ReadKeyframeChecks(Database& db, ProjectData& p) {
-  if (p.schema_version < 5) return {};
+std::string ReadKeyframeChecks(Database& db, const Scope& scope, ProjectFlight& p) {
+  if (scope.version < 5) return {};
   return ForEachRow(
       db, "keyframe_checks",
-      "SELECT keyframe_id, state, windows_expected, windows_agreeing, points, points_on_model, "
-      "reason FROM keyframe_checks ORDER BY ordinal",
+      ("SELECT keyframe_id, state, windows_expected, windows_agreeing, points, points_on_model, "
+       "reason FROM keyframe_checks" +
+       scope.Where() + " ORDER BY ordinal")
+          .c_str(),
       [&](Row& r) {
         KeyframeCheck c;
         c.keyframe_id = r.Int(0, "keyframe_id");
@@ -356,33 +386,41 @@ std::string ReadKeyframeChecks(Database& db, ProjectData& p) {
       });
 }
 
-// The observation rows in the table's order (point id, then ordinal), up to the first bad row:
-// `problem` names it, and `rows` holds those before it.
+// The observation rows in the table's order (flight, point id, then ordinal), up to the first bad
+// row: `problem` names it, and `rows` holds those before it.
+struct ObservationRow {
+  std::int64_t flight_id = 1, point_id = 0;
+  Observation observation;
+};
 struct ObservationRows {
-  std::vector<std::pair<std::int64_t, Observation>> rows;
+  std::vector<ObservationRow> rows;
   std::string problem;
 };
 
-ObservationRows ReadObservationRows(Database& db) {
+ObservationRows ReadObservationRows(Database& db, int version) {
   ObservationRows read;
-  read.problem = ForEachRow(db, "observations",
-                            "SELECT point_id, keyframe_id, u, v FROM observations "
-                            "ORDER BY point_id, ordinal",
-                            [&](Row& r) {
-                              Observation o;
-                              const std::int64_t point_id = r.Int(0, "point_id");
-                              o.keyframe_id = r.Int(1, "keyframe_id");
-                              o.pixel = {r.Real(2, "u"), r.Real(3, "v")};
-                              if (r.problem().empty()) read.rows.emplace_back(point_id, o);
-                            });
+  const bool flights = version >= 7;
+  const std::string sql = flights ? "SELECT point_id, keyframe_id, u, v, flight FROM observations "
+                                    "ORDER BY flight, point_id, ordinal"
+                                  : "SELECT point_id, keyframe_id, u, v FROM observations "
+                                    "ORDER BY point_id, ordinal";
+  read.problem = ForEachRow(db, "observations", sql.c_str(), [&](Row& r) {
+    ObservationRow row;
+    row.point_id = r.Int(0, "point_id");
+    row.observation.keyframe_id = r.Int(1, "keyframe_id");
+    row.observation.pixel = {r.Real(2, "u"), r.Real(3, "v")};
+    if (flights) row.flight_id = r.Int(4, "flight");
+    if (r.problem().empty()) read.rows.push_back(row);
+  });
   return read;
 }
 
-// Attaches each observation to its map point (which must have been read); the first problem, in
-// row order, as reading row by row would have met it. The rows come in point id order, so where
-// the points are in id order too (as plumbline writes them) a cursor that moves forward finds
-// each one's point; otherwise a hash map.
-std::string AttachObservations(ObservationRows read, SlamMap& map) {
+// Attaches rows [begin, end) (one flight's) to their map points (which must have been read); the
+// first problem, in row order, as reading row by row would have met it. The rows come in point id
+// order, so where the points are in id order too (as plumbline writes them) a cursor that moves
+// forward finds each one's point; otherwise a hash map.
+std::string AttachObservations(const std::vector<ObservationRow>& rows, std::size_t begin,
+                               std::size_t end, SlamMap& map) {
   const bool ids_ascending =
       std::is_sorted(map.points.begin(), map.points.end(),
                      [](const MapPoint& a, const MapPoint& b) { return a.id < b.id; });
@@ -407,32 +445,88 @@ std::string AttachObservations(ObservationRows read, SlamMap& map) {
     return cursor < map.points.size() && map.points[cursor].id == point_id ? &map.points[cursor]
                                                                            : nullptr;
   };
-  for (std::size_t i = 0; i < read.rows.size(); ++i) {
-    const auto& [point_id, o] = read.rows[i];
-    MapPoint* point = find(point_id);
+  for (std::size_t i = begin; i < end; ++i) {
+    const ObservationRow& row = rows[i];
+    MapPoint* point = find(row.point_id);
     if (!point)
       return "observations row " + std::to_string(i + 1) + ": refers to map point " +
-             std::to_string(point_id) + ", which is not in map_points";
-    point->observations.push_back(o);
+             std::to_string(row.point_id) + ", which is not in map_points";
+    point->observations.push_back(row.observation);
+  }
+  return {};
+}
+
+// Each flight's observations attached to its points; a row of a flight the file does not list is
+// a problem.
+std::string AttachEveryFlight(const ObservationRows& read, std::vector<ProjectFlight>& flights) {
+  const std::vector<ObservationRow>& rows = read.rows;
+  for (std::size_t begin = 0, end = 0; begin < rows.size(); begin = end) {
+    end = begin;
+    while (end < rows.size() && rows[end].flight_id == rows[begin].flight_id) ++end;
+    const auto flight = std::find_if(flights.begin(), flights.end(), [&](const ProjectFlight& f) {
+      return f.flight_id == rows[begin].flight_id;
+    });
+    if (flight == flights.end())
+      return "observations row " + std::to_string(begin + 1) + ": flight " +
+             std::to_string(rows[begin].flight_id) + " is not in the flights table";
+    const std::string why = AttachObservations(rows, begin, end, flight->map);
+    if (!why.empty()) return flights.size() > 1 ? FlightName(*flight) + ": " + why : why;
   }
   return read.problem;
 }
 
+// The flights of a version 7 file (the flights table, by id); an older file's one flight, id 1,
+// undated, with the paths of its meta table (already in `first`).
+std::string ReadFlights(Database& db, int version, const ProjectFlight& first,
+                        std::vector<ProjectFlight>& flights) {
+  if (version < 7) {
+    flights.push_back(first);
+    return {};
+  }
+  std::string why =
+      ForEachRow(db, "flights", "SELECT id, date, images_dir, map_source FROM flights ORDER BY id",
+                 [&](Row& r) {
+                   ProjectFlight f;
+                   f.flight_id = r.Int(0, "id");
+                   f.date = r.Text(1, "date");
+                   f.images_dir = r.Text(2, "images_dir");
+                   f.map_source = r.Text(3, "map_source");
+                   if (!f.date.empty() && !IsFlightDate(f.date))
+                     r.Fail("date '" + f.date + "' is not a date YYYY-MM-DD");
+                   flights.push_back(std::move(f));
+                 });
+  if (why.empty() && flights.empty()) why = "table flights: no flight";
+  return why;
+}
+
 // Every table of the file's version, in an order where each table's checks can rely on the
 // tables before it (the registration before the poses, the points before their observations);
-// the first problem found. The observations, the largest table, are read meanwhile on a second
-// connection by `observations` (valid() when started), or here after the others.
+// the first problem found, naming the flight in a file of several. The observations, the largest
+// table, are read meanwhile on a second connection by `observations` (valid() when started), or
+// here after the others. The latest flight is the chosen one.
 std::string ReadTables(Database& db, ProjectData& p, std::future<ObservationRows>* observations) {
-  using Reader = std::string (*)(Database&, ProjectData&);
-  const Reader readers[] = {ReadRegistration, ReadCameras,        ReadKeyframes,
-                            ReadMapPoints,    ReadPlanes,         ReadMeasurements,
-                            ReadRegion,       ReadKeyframeChecks, ReadRegistrationDetails};
-  for (const Reader read : readers)
-    if (std::string why = read(db, p); !why.empty()) return why;
+  std::vector<ProjectFlight> flights;
+  if (std::string why = ReadFlights(db, p.schema_version, p, flights); !why.empty()) return why;
+  if (std::string why = ReadRegion(db, p); !why.empty()) return why;
+  using Reader = std::string (*)(Database&, const Scope&, ProjectFlight&);
+  const Reader readers[] = {
+      ReadRegistration, ReadCameras,      ReadKeyframes,      ReadMapPoints,
+      ReadPlanes,       ReadMeasurements, ReadKeyframeChecks, ReadRegistrationDetails};
+  for (ProjectFlight& flight : flights) {
+    const Scope scope{p.schema_version, flight.flight_id};
+    for (const Reader read : readers)
+      if (std::string why = read(db, scope, flight); !why.empty())
+        return flights.size() > 1 ? FlightName(flight) + ": " + why : why;
+  }
   std::optional<ObservationRows> rows;
   if (observations->valid()) rows = observations->get();
-  if (!rows) rows = ReadObservationRows(db);
-  return AttachObservations(std::move(*rows), p.map);
+  if (!rows) rows = ReadObservationRows(db, p.schema_version);
+  if (std::string why = AttachEveryFlight(*rows, flights); !why.empty()) return why;
+  static_cast<ProjectFlight&>(p) = std::move(flights.front());
+  p.other_flights.assign(std::make_move_iterator(flights.begin() + 1),
+                         std::make_move_iterator(flights.end()));
+  const Status chosen = SelectFlight(p, "");
+  return chosen.ok() ? std::string() : chosen.error().message;
 }
 
 // Starts reading the observations on a connection of its own, on another thread, when that
@@ -446,10 +540,10 @@ std::future<ObservationRows> StartObservations(const std::filesystem::path& file
   if (!second.ok()) return {};
   const auto again = second->meta.find("revision");
   if (again == second->meta.end() || again->second != revision->second) return {};
-  return std::async(std::launch::async,
-                    [db = std::make_shared<Database>(std::move(second->db))]() mutable {
-                      return ReadObservationRows(*db);
-                    });
+  return std::async(std::launch::async, [db = std::make_shared<Database>(std::move(second->db)),
+                                         version = opened.schema_version]() mutable {
+    return ReadObservationRows(*db, version);
+  });
 }
 
 // The project file opened and checked against this build, with the paths its meta table names:

@@ -79,6 +79,10 @@ Status SaveProjectMerging(const ProjectData& project, const std::filesystem::pat
                    ": not saved: another program changed it and it cannot be read "
                    "back: " +
                    on_disk.error().message};
+    // The edits are of this writer's flight, whichever the other writer had chosen.
+    if (Status same = SelectFlight(*on_disk, std::to_string(project.flight_id)); !same.ok())
+      return Error{file.string() + ": not saved: another program changed it and its flight " +
+                   std::to_string(project.flight_id) + " is gone: " + same.error().message};
     if (Status redone = reapply(*on_disk); !redone.ok())
       return Error{file.string() + ": not saved: another program changed it since it was opened, " +
                    "and this change does not apply to its version: " + redone.error().message};

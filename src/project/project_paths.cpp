@@ -34,9 +34,15 @@ fs::path ResolveInputPath(const std::string& stored, const fs::path& project_fil
 }
 
 void RebaseInputPaths(ProjectData& project, const fs::path& from_file, const fs::path& to_file) {
-  for (std::string* stored :
-       {&project.site_dir, &project.cad_model, &project.images_dir, &project.map_source})
+  for (std::string* stored : {&project.site_dir, &project.cad_model})
     *stored = PortableInputPath(ResolveInputPath(*stored, from_file), to_file);
+  // Every flight's inputs, the chosen one's and the others'.
+  auto rebase_flight = [&](ProjectFlight& flight) {
+    for (std::string* stored : {&flight.images_dir, &flight.map_source})
+      *stored = PortableInputPath(ResolveInputPath(*stored, from_file), to_file);
+  };
+  rebase_flight(project);
+  for (ProjectFlight& flight : project.other_flights) rebase_flight(flight);
 }
 
 }  // namespace plumbline

@@ -141,11 +141,7 @@ bool ApplySettings(Database& db) {
   return db.Exec("PRAGMA journal_mode = DELETE") && db.Exec("PRAGMA synchronous = FULL");
 }
 
-bool CreateTables(Database& db) {
-  return db.Exec(project_schema::kTablesV2) && db.Exec(project_schema::kMeasurementsTable) &&
-         db.Exec(project_schema::kRegionTable) && db.Exec(project_schema::kKeyframeChecksTable) &&
-         db.Exec(project_schema::kRegistrationDetailsTable);
-}
+bool CreateTables(Database& db) { return db.Exec(project_schema::kTablesV7); }
 
 // Empty on success, otherwise what failed. The transaction rolls back on every early return, and
 // the caller deletes the file.

@@ -7,123 +7,129 @@
 
 namespace plumbline::project_schema {
 
-// Column order and meaning: docs/project-format.md. REFERENCES clauses document the links;
-// SQLite does not enforce them (foreign_keys is off), FindProblem does, with messages that name
-// the row. Version 2 is version 1 plus map_points.plane and the planes table.
-const char* const kTablesV2 = R"sql(
+// Column order and meaning: docs/project-format.md, which also gives the layouts of versions 1-6
+// (read by project_load.cpp). REFERENCES clauses document the links; SQLite does not enforce them
+// (foreign_keys is off), FindProblem does, with messages that name the row.
+// Version 7 (issue 17): several flights. Every table of a flight's data has a flight column
+// (-> flights.id), last, and its keys are the old keys within a flight; the tables are stored in
+// key order (WITHOUT ROWID), so that one flight's rows are one range, read without an index
+// lookup per row. registration and registration_details have one row per registered flight.
+const char* const kTablesV7 = R"sql(
 CREATE TABLE meta (
   key   TEXT PRIMARY KEY NOT NULL,
   value TEXT NOT NULL
 );
+CREATE TABLE flights (
+  id         INTEGER PRIMARY KEY,
+  date       TEXT NOT NULL,
+  images_dir TEXT NOT NULL,
+  map_source TEXT NOT NULL
+);
 CREATE TABLE cameras (
-  id      INTEGER PRIMARY KEY,
-  ordinal INTEGER NOT NULL UNIQUE,
+  id      INTEGER NOT NULL,
+  ordinal INTEGER NOT NULL,
   width   INTEGER NOT NULL,
   height  INTEGER NOT NULL,
   fx REAL NOT NULL, fy REAL NOT NULL, cx REAL NOT NULL, cy REAL NOT NULL,
-  k1 REAL NOT NULL, k2 REAL NOT NULL, p1 REAL NOT NULL, p2 REAL NOT NULL, k3 REAL NOT NULL
-);
+  k1 REAL NOT NULL, k2 REAL NOT NULL, p1 REAL NOT NULL, p2 REAL NOT NULL, k3 REAL NOT NULL,
+  flight  INTEGER NOT NULL REFERENCES flights(id),
+  PRIMARY KEY (flight, id), UNIQUE (flight, ordinal)
+) WITHOUT ROWID;
 CREATE TABLE keyframes (
-  id        INTEGER PRIMARY KEY,
-  ordinal   INTEGER NOT NULL UNIQUE,
+  id        INTEGER NOT NULL,
+  ordinal   INTEGER NOT NULL,
   image     TEXT NOT NULL,
   timestamp REAL NOT NULL,
-  camera_id INTEGER NOT NULL REFERENCES cameras(id),
+  camera_id INTEGER NOT NULL,
   cam_from_map_qw REAL NOT NULL, cam_from_map_qx REAL NOT NULL,
   cam_from_map_qy REAL NOT NULL, cam_from_map_qz REAL NOT NULL,
   cam_from_map_tx REAL NOT NULL, cam_from_map_ty REAL NOT NULL, cam_from_map_tz REAL NOT NULL,
   cam_from_cad_qw REAL, cam_from_cad_qx REAL, cam_from_cad_qy REAL, cam_from_cad_qz REAL,
-  cam_from_cad_tx REAL, cam_from_cad_ty REAL, cam_from_cad_tz REAL
-);
+  cam_from_cad_tx REAL, cam_from_cad_ty REAL, cam_from_cad_tz REAL,
+  flight    INTEGER NOT NULL REFERENCES flights(id),
+  PRIMARY KEY (flight, id), UNIQUE (flight, ordinal)
+) WITHOUT ROWID;
 CREATE TABLE map_points (
-  id      INTEGER PRIMARY KEY,
-  ordinal INTEGER NOT NULL UNIQUE,
+  id      INTEGER NOT NULL,
+  ordinal INTEGER NOT NULL,
   map_x REAL NOT NULL, map_y REAL NOT NULL, map_z REAL NOT NULL,
   cad_x REAL, cad_y REAL, cad_z REAL,
-  reference_keyframe INTEGER REFERENCES keyframes(id),
+  reference_keyframe INTEGER,
   r INTEGER NOT NULL, g INTEGER NOT NULL, b INTEGER NOT NULL,
-  plane INTEGER REFERENCES planes(id)
-);
+  plane INTEGER,
+  flight  INTEGER NOT NULL REFERENCES flights(id),
+  PRIMARY KEY (flight, id), UNIQUE (flight, ordinal)
+) WITHOUT ROWID;
 CREATE TABLE observations (
-  point_id    INTEGER NOT NULL REFERENCES map_points(id),
+  point_id    INTEGER NOT NULL,
   ordinal     INTEGER NOT NULL,
-  keyframe_id INTEGER NOT NULL REFERENCES keyframes(id),
+  keyframe_id INTEGER NOT NULL,
   u REAL NOT NULL,
   v REAL NOT NULL,
-  PRIMARY KEY (point_id, ordinal)
+  flight      INTEGER NOT NULL REFERENCES flights(id),
+  PRIMARY KEY (flight, point_id, ordinal)
 ) WITHOUT ROWID;
 CREATE TABLE registration (
-  id     INTEGER PRIMARY KEY CHECK (id = 1),
+  id     INTEGER PRIMARY KEY REFERENCES flights(id),
   method TEXT NOT NULL,
   scale  REAL NOT NULL,
   qw REAL NOT NULL, qx REAL NOT NULL, qy REAL NOT NULL, qz REAL NOT NULL,
   tx REAL NOT NULL, ty REAL NOT NULL, tz REAL NOT NULL,
   report_json TEXT NOT NULL
 );
-CREATE TABLE planes (
-  id INTEGER PRIMARY KEY,
-  nx REAL NOT NULL, ny REAL NOT NULL, nz REAL NOT NULL,
-  offset REAL NOT NULL,
-  min_x REAL NOT NULL, min_y REAL NOT NULL, min_z REAL NOT NULL,
-  max_x REAL NOT NULL, max_y REAL NOT NULL, max_z REAL NOT NULL,
-  rms_m REAL NOT NULL,
-  inlier_count INTEGER NOT NULL
-);
-)sql";
-
-// Version 3. Pixels as distorted image pixels, metres; created as ISO 8601 UTC text.
-const char* const kMeasurementsTable = R"sql(
-CREATE TABLE measurements (
-  id          INTEGER PRIMARY KEY,
-  ordinal     INTEGER NOT NULL UNIQUE,
-  keyframe_id INTEGER NOT NULL REFERENCES keyframes(id),
-  from_u REAL NOT NULL, from_v REAL NOT NULL,
-  to_u   REAL NOT NULL, to_v   REAL NOT NULL,
-  distance_m REAL NOT NULL,
-  sigma_m    REAL NOT NULL,
-  method     TEXT NOT NULL,
-  element    TEXT NOT NULL,
-  created    TEXT NOT NULL
-);
-)sql";
-
-// Version 4. One row per element of the inspection region, in the order ProjectData::region
-// lists them; element is a CadElement::name.
-const char* const kRegionTable = R"sql(
-CREATE TABLE region (
-  ordinal INTEGER PRIMARY KEY,
-  element TEXT NOT NULL UNIQUE
-);
-)sql";
-
-// Version 5. One row per keyframe checked against the model, in map order.
-const char* const kKeyframeChecksTable = R"sql(
-CREATE TABLE keyframe_checks (
-  keyframe_id      INTEGER PRIMARY KEY REFERENCES keyframes(id),
-  ordinal          INTEGER NOT NULL UNIQUE,
-  state            TEXT NOT NULL,
-  windows_expected INTEGER NOT NULL,
-  windows_agreeing INTEGER NOT NULL,
-  points           INTEGER NOT NULL,
-  points_on_model  INTEGER NOT NULL,
-  reason           TEXT NOT NULL
-);
-)sql";
-
-// Version 6. The registration's typed fields beside its row (RegistrationRecord); one row when
-// registered.
-const char* const kRegistrationDetailsTable = R"sql(
 CREATE TABLE registration_details (
-  id                  INTEGER PRIMARY KEY CHECK (id = 1) REFERENCES registration(id),
+  id                  INTEGER PRIMARY KEY REFERENCES registration(id),
   scale_sigma_rel     REAL NOT NULL,
   rotation_sigma_deg  REAL NOT NULL,
   translation_sigma_m REAL NOT NULL,
   keyframe0           INTEGER NOT NULL,
   keyframe1           INTEGER NOT NULL
 );
+CREATE TABLE planes (
+  id INTEGER NOT NULL,
+  nx REAL NOT NULL, ny REAL NOT NULL, nz REAL NOT NULL,
+  offset REAL NOT NULL,
+  min_x REAL NOT NULL, min_y REAL NOT NULL, min_z REAL NOT NULL,
+  max_x REAL NOT NULL, max_y REAL NOT NULL, max_z REAL NOT NULL,
+  rms_m REAL NOT NULL,
+  inlier_count INTEGER NOT NULL,
+  flight INTEGER NOT NULL REFERENCES flights(id),
+  PRIMARY KEY (flight, id)
+) WITHOUT ROWID;
+CREATE TABLE measurements (
+  id          INTEGER NOT NULL,
+  ordinal     INTEGER NOT NULL,
+  keyframe_id INTEGER NOT NULL,
+  from_u REAL NOT NULL, from_v REAL NOT NULL,
+  to_u   REAL NOT NULL, to_v   REAL NOT NULL,
+  distance_m REAL NOT NULL,
+  sigma_m    REAL NOT NULL,
+  method     TEXT NOT NULL,
+  element    TEXT NOT NULL,
+  created    TEXT NOT NULL,
+  flight      INTEGER NOT NULL REFERENCES flights(id),
+  PRIMARY KEY (flight, id), UNIQUE (flight, ordinal)
+) WITHOUT ROWID;
+CREATE TABLE region (
+  ordinal INTEGER PRIMARY KEY,
+  element TEXT NOT NULL UNIQUE
+);
+CREATE TABLE keyframe_checks (
+  keyframe_id      INTEGER NOT NULL,
+  ordinal          INTEGER NOT NULL,
+  state            TEXT NOT NULL,
+  windows_expected INTEGER NOT NULL,
+  windows_agreeing INTEGER NOT NULL,
+  points           INTEGER NOT NULL,
+  points_on_model  INTEGER NOT NULL,
+  reason           TEXT NOT NULL,
+  flight           INTEGER NOT NULL REFERENCES flights(id),
+  PRIMARY KEY (flight, keyframe_id), UNIQUE (flight, ordinal)
+) WITHOUT ROWID;
 )sql";
 
-const char* const kIndexes = "CREATE INDEX observations_by_keyframe ON observations (keyframe_id);";
+const char* const kIndexes =
+    "CREATE INDEX observations_by_keyframe ON observations (flight, keyframe_id);";
 
 std::string DescribeFailure(const sqlite::Database& db) {
   if (db.ExtendedCode() == SQLITE_READONLY_ROLLBACK)

@@ -15,18 +15,11 @@ namespace plumbline::project_schema {
 // meta.format of every plumbline project.
 inline constexpr const char* kFormat = "plumbline-project";
 
-// Schema version 6 (the one every save writes; version 5 added kKeyframeChecksTable, version 6
-// kRegistrationDetailsTable): every table and index, created inside the save's
-// transaction. The index on observations(keyframe_id) is created after the rows are in
-// (kIndexes): building it once from sorted keys is several times faster than maintaining it
-// through 500k inserts. Version 1 lacked map_points.plane and the planes table; LoadProject reads
-// both layouts. Version 3 is version 2 plus the measurements table (kMeasurementsTable); version 4
-// adds the region table (kRegionTable). Older files lack them.
-extern const char* const kTablesV2;
-extern const char* const kMeasurementsTable;
-extern const char* const kRegionTable;
-extern const char* const kKeyframeChecksTable;
-extern const char* const kRegistrationDetailsTable;
+// Schema version 7, the one every save writes (several flights): every table, created inside the
+// save's transaction. The index on observations(flight, keyframe_id) is created after the rows are
+// in (kIndexes): building it once from sorted keys is several times faster than maintaining it
+// through 500k inserts. Older versions (docs/project-format.md) are read, never written.
+extern const char* const kTablesV7;
 extern const char* const kIndexes;
 
 // A file opened read-only whose meta table says it is a plumbline project. schema_version is

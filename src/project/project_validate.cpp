@@ -1,5 +1,6 @@
 // FindProblem: the consistency rules that SaveProject enforces before writing and LoadProject
 // after reading, so that a saved project always loads and a loaded one is always usable.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <unordered_set>
@@ -54,7 +55,7 @@ std::string FindMapProblem(const SlamMap& map) {
 // Planes are fitted to point_in_cad (paper section 5.3), so they and the assignment exist only in
 // a registered project; inlier_count is redundant with the assignment and is checked against it,
 // so that a hand-edited or truncated assignment cannot pass as the fitted one.
-std::string FindPlaneProblem(const ProjectData& project) {
+std::string FindPlaneProblem(const ProjectFlight& project) {
   const std::vector<ProjectPlane>& planes = project.planes;
   const std::vector<int>& point_plane = project.point_plane;
   if (planes.empty() && point_plane.empty()) return {};
@@ -92,7 +93,7 @@ std::string FindPlaneProblem(const ProjectData& project) {
 
 // Measurements refer to keyframes by id; their numbers are what the list shows, so they must be
 // finite and a distance or sigma never negative.
-std::string FindMeasurementProblem(const ProjectData& project) {
+std::string FindMeasurementProblem(const ProjectFlight& project) {
   std::unordered_set<std::int64_t> keyframe_ids, ids;
   for (const Keyframe& k : project.map.keyframes) keyframe_ids.insert(k.id);
   for (const ProjectMeasurement& m : project.measurements) {
@@ -122,7 +123,7 @@ std::string FindRegionProblem(const ProjectData& project) {
 }
 
 // One check per keyframe, in map order, only for a registered map, with a known state.
-std::string FindKeyframeCheckProblem(const ProjectData& project) {
+std::string FindKeyframeCheckProblem(const ProjectFlight& project) {
   if (project.keyframe_checks.empty()) return {};
   if (!project.registered) return "keyframe checks in a project that is not registered";
   if (project.keyframe_checks.size() != project.map.keyframes.size())
@@ -146,14 +147,11 @@ std::string FindKeyframeCheckProblem(const ProjectData& project) {
   return {};
 }
 
-}  // namespace
-
-std::string FindProblem(const ProjectData& project) {
+std::string FindFlightProblem(const ProjectFlight& project) {
   if (std::string why = FindKeyframeCheckProblem(project); !why.empty()) return why;
   if (std::string why = FindMapProblem(project.map); !why.empty()) return why;
   if (std::string why = FindPlaneProblem(project); !why.empty()) return why;
   if (std::string why = FindMeasurementProblem(project); !why.empty()) return why;
-  if (std::string why = FindRegionProblem(project); !why.empty()) return why;
   if (!project.registered) return {};
   const RegistrationRecord& r = project.registration;
   const Sim3d& sim = r.cad_from_map;
@@ -179,6 +177,41 @@ std::string FindProblem(const ProjectData& project) {
       return "map point " + std::to_string(project.map.points[i].id) +
              ": CAD-frame position is not finite";
   return {};
+}
+
+// Flight ids unique and positive; dates YYYY-MM-DD, each once (undated: only older files' one).
+std::string FindFlightListProblem(const std::vector<const ProjectFlight*>& flights) {
+  std::unordered_set<std::int64_t> ids;
+  std::unordered_set<std::string> dates;
+  for (const ProjectFlight* f : flights) {
+    const std::string name = "flight " + std::to_string(f->flight_id);
+    if (f->flight_id < 1) return name + ": id is not positive";
+    if (!ids.insert(f->flight_id).second) return name + ": id is used twice";
+    if (f->date.empty()) continue;
+    if (!IsFlightDate(f->date)) return name + ": date '" + f->date + "' is not YYYY-MM-DD";
+    if (!dates.insert(f->date).second) return name + ": date " + f->date + " is used twice";
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string FindProblem(const ProjectData& project) {
+  // In id order, whichever is chosen: the same file gets the same message.
+  std::vector<const ProjectFlight*> flights{&project};
+  for (const ProjectFlight& f : project.other_flights) flights.push_back(&f);
+  std::sort(flights.begin(), flights.end(), [](const ProjectFlight* a, const ProjectFlight* b) {
+    return a->flight_id < b->flight_id;
+  });
+  if (std::string why = FindFlightListProblem(flights); !why.empty()) return why;
+  for (const ProjectFlight* f : flights) {
+    std::string why = FindFlightProblem(*f);
+    if (why.empty()) continue;
+    if (flights.size() == 1) return why;
+    return "flight " + std::to_string(f->flight_id) +
+           (f->date.empty() ? "" : " (" + f->date + ")") + ": " + why;
+  }
+  return FindRegionProblem(project);
 }
 
 }  // namespace plumbline::project_schema

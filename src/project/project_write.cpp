@@ -1,6 +1,8 @@
 #include "project_write.hpp"
 
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "project_schema.hpp"
 
@@ -26,11 +28,9 @@ void BindNulls(Statement& s, int first, int count) {
   for (int i = 0; i < count; ++i) s.BindNull(first + i);
 }
 
-}  // namespace
-
-bool WriteCameras(sqlite::Database& db, const ProjectData& project) {
+bool WriteCamerasOf(sqlite::Database& db, const ProjectFlight& project) {
   std::optional<Statement> s =
-      db.Prepare("INSERT INTO cameras VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      db.Prepare("INSERT INTO cameras VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!s) return false;
   const std::vector<Camera>& cameras = project.map.cameras;
   for (std::size_t i = 0; i < cameras.size(); ++i) {
@@ -41,14 +41,15 @@ bool WriteCameras(sqlite::Database& db, const ProjectData& project) {
     s->Bind(4, c.height);
     const double params[] = {c.fx, c.fy, c.cx, c.cy, c.k1, c.k2, c.p1, c.p2, c.k3};
     for (int k = 0; k < 9; ++k) s->Bind(5 + k, params[k]);
+    s->Bind(14, project.flight_id);
     if (!s->Run()) return false;
   }
   return true;
 }
 
-bool WriteKeyframes(sqlite::Database& db, const ProjectData& project) {
+bool WriteKeyframesOf(sqlite::Database& db, const ProjectFlight& project) {
   std::optional<Statement> s = db.Prepare(
-      "INSERT INTO keyframes VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "INSERT INTO keyframes VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!s) return false;
   const std::vector<Keyframe>& keyframes = project.map.keyframes;
   for (std::size_t i = 0; i < keyframes.size(); ++i) {
@@ -64,14 +65,15 @@ bool WriteKeyframes(sqlite::Database& db, const ProjectData& project) {
     } else {
       BindNulls(*s, 13, 7);
     }
+    s->Bind(20, project.flight_id);
     if (!s->Run()) return false;
   }
   return true;
 }
 
-bool WriteMapPoints(sqlite::Database& db, const ProjectData& project) {
+bool WriteMapPointsOf(sqlite::Database& db, const ProjectFlight& project) {
   std::optional<Statement> s =
-      db.Prepare("INSERT INTO map_points VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      db.Prepare("INSERT INTO map_points VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!s) return false;
   const std::vector<MapPoint>& points = project.map.points;
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -99,38 +101,39 @@ bool WriteMapPoints(sqlite::Database& db, const ProjectData& project) {
     } else {
       s->Bind(13, project.point_plane[i]);
     }
+    s->Bind(14, project.flight_id);
     if (!s->Run()) return false;
   }
   return true;
 }
 
-bool WriteObservations(sqlite::Database& db, const ProjectData& project) {
-  {
-    std::optional<Statement> s = db.Prepare("INSERT INTO observations VALUES (?, ?, ?, ?, ?)");
-    if (!s) return false;
-    for (const MapPoint& p : project.map.points) {
-      for (std::size_t j = 0; j < p.observations.size(); ++j) {
-        const Observation& o = p.observations[j];
-        s->Bind(1, p.id);
-        s->Bind(2, static_cast<std::int64_t>(j));
-        s->Bind(3, o.keyframe_id);
-        s->Bind(4, o.pixel.x());
-        s->Bind(5, o.pixel.y());
-        if (!s->Run()) return false;
-      }
+bool WriteObservationsOf(sqlite::Database& db, const ProjectFlight& project) {
+  std::optional<Statement> s = db.Prepare("INSERT INTO observations VALUES (?, ?, ?, ?, ?, ?)");
+  if (!s) return false;
+  for (const MapPoint& p : project.map.points) {
+    for (std::size_t j = 0; j < p.observations.size(); ++j) {
+      const Observation& o = p.observations[j];
+      s->Bind(1, p.id);
+      s->Bind(2, static_cast<std::int64_t>(j));
+      s->Bind(3, o.keyframe_id);
+      s->Bind(4, o.pixel.x());
+      s->Bind(5, o.pixel.y());
+      s->Bind(6, project.flight_id);
+      if (!s->Run()) return false;
     }
   }
-  return db.Exec(project_schema::kIndexes);
+  return true;
 }
 
-bool WriteRegistration(sqlite::Database& db, const ProjectData& project) {
+bool WriteRegistrationOf(sqlite::Database& db, const ProjectFlight& project) {
   if (!project.registered) return true;  // no row: not registered
   std::optional<Statement> s =
-      db.Prepare("INSERT INTO registration VALUES (1, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      db.Prepare("INSERT INTO registration VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!s) return false;
   const RegistrationRecord& r = project.registration;
-  s->Bind(1, r.method);
-  s->Bind(2, r.cad_from_map.scale);
+  s->Bind(1, project.flight_id);
+  s->Bind(2, r.method);
+  s->Bind(3, r.cad_from_map.scale);
   const Eigen::Quaterniond& q = r.cad_from_map.rotation;
   const double v[] = {q.w(),
                       q.x(),
@@ -139,23 +142,24 @@ bool WriteRegistration(sqlite::Database& db, const ProjectData& project) {
                       r.cad_from_map.translation.x(),
                       r.cad_from_map.translation.y(),
                       r.cad_from_map.translation.z()};
-  for (int i = 0; i < 7; ++i) s->Bind(3 + i, v[i]);
-  s->Bind(10, r.report_json);
+  for (int i = 0; i < 7; ++i) s->Bind(4 + i, v[i]);
+  s->Bind(11, r.report_json);
   if (!s->Run()) return false;
   std::optional<Statement> details =
-      db.Prepare("INSERT INTO registration_details VALUES (1, ?, ?, ?, ?, ?)");
+      db.Prepare("INSERT INTO registration_details VALUES (?, ?, ?, ?, ?, ?)");
   if (!details) return false;
-  details->Bind(1, r.scale_sigma_rel);
-  details->Bind(2, r.rotation_sigma_deg);
-  details->Bind(3, r.translation_sigma_m);
-  details->Bind(4, r.keyframe0);
-  details->Bind(5, r.keyframe1);
+  details->Bind(1, project.flight_id);
+  details->Bind(2, r.scale_sigma_rel);
+  details->Bind(3, r.rotation_sigma_deg);
+  details->Bind(4, r.translation_sigma_m);
+  details->Bind(5, r.keyframe0);
+  details->Bind(6, r.keyframe1);
   return details->Run();
 }
 
-bool WritePlanes(sqlite::Database& db, const ProjectData& project) {
+bool WritePlanesOf(sqlite::Database& db, const ProjectFlight& project) {
   std::optional<Statement> s =
-      db.Prepare("INSERT INTO planes VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      db.Prepare("INSERT INTO planes VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!s) return false;
   for (std::size_t i = 0; i < project.planes.size(); ++i) {
     const ProjectPlane& plane = project.planes[i];
@@ -167,14 +171,15 @@ bool WritePlanes(sqlite::Database& db, const ProjectData& project) {
     BindPoint(*s, 9, plane.bounds.max());
     s->Bind(12, plane.rms_m);
     s->Bind(13, plane.inlier_count);
+    s->Bind(14, project.flight_id);
     if (!s->Run()) return false;
   }
   return true;
 }
 
-bool WriteMeasurements(sqlite::Database& db, const ProjectData& project) {
+bool WriteMeasurementsOf(sqlite::Database& db, const ProjectFlight& project) {
   std::optional<Statement> s =
-      db.Prepare("INSERT INTO measurements VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      db.Prepare("INSERT INTO measurements VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!s) return false;
   for (std::size_t i = 0; i < project.measurements.size(); ++i) {
     const ProjectMeasurement& m = project.measurements[i];
@@ -187,25 +192,15 @@ bool WriteMeasurements(sqlite::Database& db, const ProjectData& project) {
     s->Bind(10, m.method);
     s->Bind(11, m.element);
     s->Bind(12, m.created);
+    s->Bind(13, project.flight_id);
     if (!s->Run()) return false;
   }
   return true;
 }
 
-bool WriteRegion(sqlite::Database& db, const ProjectData& project) {
-  std::optional<Statement> s = db.Prepare("INSERT INTO region VALUES (?, ?)");
-  if (!s) return false;
-  for (std::size_t i = 0; i < project.region.size(); ++i) {
-    s->Bind(1, static_cast<std::int64_t>(i));
-    s->Bind(2, project.region[i]);
-    if (!s->Run()) return false;
-  }
-  return true;
-}
-
-bool WriteKeyframeChecks(sqlite::Database& db, const ProjectData& project) {
+bool WriteKeyframeChecksOf(sqlite::Database& db, const ProjectFlight& project) {
   std::optional<Statement> s =
-      db.Prepare("INSERT INTO keyframe_checks VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+      db.Prepare("INSERT INTO keyframe_checks VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!s) return false;
   for (std::size_t i = 0; i < project.keyframe_checks.size(); ++i) {
     const KeyframeCheck& c = project.keyframe_checks[i];
@@ -217,6 +212,75 @@ bool WriteKeyframeChecks(sqlite::Database& db, const ProjectData& project) {
     s->Bind(6, c.points);
     s->Bind(7, c.points_on_model);
     s->Bind(8, c.reason);
+    s->Bind(9, project.flight_id);
+    if (!s->Run()) return false;
+  }
+  return true;
+}
+
+// The project's flights in flight_id order: the chosen one among the others.
+std::vector<const ProjectFlight*> FlightsOf(const ProjectData& project) {
+  std::vector<const ProjectFlight*> flights{&project};
+  for (const ProjectFlight& f : project.other_flights) flights.push_back(&f);
+  std::sort(flights.begin(), flights.end(), [](const ProjectFlight* a, const ProjectFlight* b) {
+    return a->flight_id < b->flight_id;
+  });
+  return flights;
+}
+
+bool EveryFlight(sqlite::Database& db, const ProjectData& project,
+                 bool (*write)(sqlite::Database&, const ProjectFlight&)) {
+  for (const ProjectFlight* flight : FlightsOf(project))
+    if (!write(db, *flight)) return false;
+  return true;
+}
+
+}  // namespace
+
+bool WriteFlights(sqlite::Database& db, const ProjectData& project) {
+  std::optional<Statement> s = db.Prepare("INSERT INTO flights VALUES (?, ?, ?, ?)");
+  if (!s) return false;
+  for (const ProjectFlight* f : FlightsOf(project)) {
+    s->Bind(1, f->flight_id);
+    s->Bind(2, f->date);
+    s->Bind(3, f->images_dir);
+    s->Bind(4, f->map_source);
+    if (!s->Run()) return false;
+  }
+  return true;
+}
+
+bool WriteCameras(sqlite::Database& db, const ProjectData& project) {
+  return EveryFlight(db, project, WriteCamerasOf);
+}
+bool WriteKeyframes(sqlite::Database& db, const ProjectData& project) {
+  return EveryFlight(db, project, WriteKeyframesOf);
+}
+bool WriteMapPoints(sqlite::Database& db, const ProjectData& project) {
+  return EveryFlight(db, project, WriteMapPointsOf);
+}
+bool WriteObservations(sqlite::Database& db, const ProjectData& project) {
+  return EveryFlight(db, project, WriteObservationsOf) && db.Exec(project_schema::kIndexes);
+}
+bool WriteRegistration(sqlite::Database& db, const ProjectData& project) {
+  return EveryFlight(db, project, WriteRegistrationOf);
+}
+bool WritePlanes(sqlite::Database& db, const ProjectData& project) {
+  return EveryFlight(db, project, WritePlanesOf);
+}
+bool WriteMeasurements(sqlite::Database& db, const ProjectData& project) {
+  return EveryFlight(db, project, WriteMeasurementsOf);
+}
+bool WriteKeyframeChecks(sqlite::Database& db, const ProjectData& project) {
+  return EveryFlight(db, project, WriteKeyframeChecksOf);
+}
+
+bool WriteRegion(sqlite::Database& db, const ProjectData& project) {
+  std::optional<Statement> s = db.Prepare("INSERT INTO region VALUES (?, ?)");
+  if (!s) return false;
+  for (std::size_t i = 0; i < project.region.size(); ++i) {
+    s->Bind(1, static_cast<std::int64_t>(i));
+    s->Bind(2, project.region[i]);
     if (!s->Run()) return false;
   }
   return true;

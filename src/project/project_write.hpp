@@ -1,4 +1,5 @@
-// One writer per table of schema version 5, in the order SaveProject writes them. Private to
+// One writer per table of schema version 7, in the order SaveProject writes them; a flight's
+// tables get the rows of every flight. Private to
 // src/project/.
 #pragma once
 
@@ -16,6 +17,7 @@ struct Table {
   TableWriter write;
 };
 
+bool WriteFlights(sqlite::Database& db, const ProjectData& project);
 bool WriteCameras(sqlite::Database& db, const ProjectData& project);
 bool WriteKeyframes(sqlite::Database& db, const ProjectData& project);
 bool WriteMapPoints(sqlite::Database& db, const ProjectData& project);
@@ -30,6 +32,7 @@ bool WriteMeta(sqlite::Database& db, const ProjectData& project);
 // meta goes last: should the pages of an unfinished transaction ever reach a file without their
 // journal, that file has no meta rows and LoadProject refuses it as "not a plumbline project".
 inline constexpr Table kTables[] = {
+    {"flights", WriteFlights},
     {"cameras", WriteCameras},
     {"keyframes", WriteKeyframes},
     {"map_points", WriteMapPoints},

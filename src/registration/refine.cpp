@@ -41,8 +41,23 @@ struct ClickReprojection {
   }
 };
 
+// A known map-to-CAD correspondence: (cad_from_map * a - b) / sigma.
+struct AnchorResidual {
+  Eigen::Vector3d in_map, in_cad;
+  double inv_sigma;
+  template <typename T>
+  bool operator()(const T* log_s, const T* q_xyzw, const T* t, T* r) const {
+    const Eigen::Map<const Eigen::Quaternion<T>> q(q_xyzw);
+    const Eigen::Matrix<T, 3, 1> t_v = Eigen::Map<const Eigen::Matrix<T, 3, 1>>(t);
+    const Eigen::Matrix<T, 3, 1> p = ceres::exp(log_s[0]) * (q * in_map.cast<T>()) + t_v;
+    for (int i = 0; i < 3; ++i) r[i] = (p[i] - T(in_cad[i])) * T(inv_sigma);
+    return true;
+  }
+};
+
 double ClickRms(const RefineInput& in, const Sim3d& cad_from_map, const Rigid3d& cam_from_map,
                 const std::array<Eigen::Vector2d, 4>& pixels) {
+  if (!in.camera) return 0;  // no clicks
   const Rigid3d cam_from_cad = TransformPose(cam_from_map, cad_from_map);
   double sum = 0;
   for (int i = 0; i < 4; ++i) {
@@ -133,9 +148,15 @@ int AddSurfaceResiduals(ceres::Problem& problem, const RefineInput& in, const Re
   return residuals;
 }
 
-// Adds the reprojections of the four clicked CAD points in keyframes 0 and 1.
+// Adds the anchors and the reprojections of the four clicked CAD points in keyframes 0 and 1.
 void AddClickResiduals(ceres::Problem& problem, const RefineInput& in, const RefineOptions& o,
                        const SimParameters& x) {
+  for (std::size_t i = 0; i < in.anchors_in_map.size(); ++i)
+    problem.AddResidualBlock(
+        new ceres::AutoDiffCostFunction<AnchorResidual, 3, 1, 4, 3>(new AnchorResidual{
+            in.anchors_in_map[i], in.anchors_in_cad[i], 1.0 / in.anchors_sigma_m}),
+        x.cauchy, x.log_s, x.q, x.t);
+  if (!in.camera) return;  // no clicks
   for (int k = 0; k < 2; ++k)
     for (int i = 0; i < 4; ++i)
       problem.AddResidualBlock(
@@ -264,7 +285,10 @@ RefineReport RefineCadFromMap(const RefineInput& in, const Sim3d& initial, const
     refused.message = s.error().message;
     return refused;
   }
-  PLUMBLINE_CHECK(in.camera && in.scene, "RefineInput needs a camera and a scene");
+  PLUMBLINE_CHECK(in.scene, "RefineInput needs a scene");
+  PLUMBLINE_CHECK(in.camera || !in.anchors_in_map.empty(), "RefineInput needs clicks or anchors");
+  PLUMBLINE_CHECK(in.anchors_in_map.size() == in.anchors_in_cad.size() && in.anchors_sigma_m > 0,
+                  "RefineInput's anchors: one CAD point per map point, a positive sigma");
   // Scale starts about the anchor: the anchor keeps its CAD position, scale varies.
   std::vector<double> factors = {1.0};
   if (o.scale_search_range > 0 && o.scale_search_step > 0)

@@ -9,7 +9,8 @@
 
 namespace plumbline {
 
-Result<std::unique_ptr<SpatialDatabase>> SpatialDatabase::Open(const std::filesystem::path& file) {
+Result<std::unique_ptr<SpatialDatabase>> SpatialDatabase::Open(const std::filesystem::path& file,
+                                                               const std::string& flight) {
   // The model's path is in the project's meta table: the model and its BVH are read and built on
   // a second thread while this one reads the project's tables (at 1M points and 1M triangles each
   // is about half the open). Errors keep their order: the project's first, then the model's.
@@ -35,6 +36,8 @@ Result<std::unique_ptr<SpatialDatabase>> SpatialDatabase::Open(const std::filesy
   auto project = LoadProject(file);
   const std::optional<Error> scene_error = scene.get();  // rethrows what the thread threw
   if (!project) return project.error();
+  if (Status chosen = SelectFlight(*project, flight); !chosen)
+    return Error{file.string() + ": " + chosen.error().message};
   if (project->cad_model.empty()) return Error{file.string() + ": the project names no CAD model"};
   if (scene_error) return *scene_error;
   const std::filesystem::path images = ResolveInputPath(project->images_dir, file);

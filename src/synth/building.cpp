@@ -85,14 +85,18 @@ void AddWallWithOpenings(CadElement& e, const Local& L, double length, double y0
   AddQuad(e, L(0, y0, thickness), L(length, y0, thickness), L(length, y0, 0), L(0, y0, 0), m);
 }
 
-// Window: an outer frame of four bars flush with the wall face and the glass at the recess.
-void AddWindow(CadElement& e, const Local& L, const Opening& o, const SiteConfig& c) {
+// Window: an outer frame of four bars flush with the wall face and the glass at the recess; a
+// window built as far as its frame has no glass, an opening has neither.
+void AddWindow(CadElement& e, const Local& L, const Opening& o, const SiteConfig& c,
+               const std::string& state = "glazed") {
+  if (state == "opening") return;
   const double fw = c.frame_width_m, depth = std::max(c.frame_depth_m, c.glass_recess_m);
   const auto fm = SynthMaterial::kFrame;
   AddLocalBox(e, L, o.s0, o.s0 + fw, o.y0, o.y1, 0, depth, fm);
   AddLocalBox(e, L, o.s1 - fw, o.s1, o.y0, o.y1, 0, depth, fm);
   AddLocalBox(e, L, o.s0 + fw, o.s1 - fw, o.y1 - fw, o.y1, 0, depth, fm);
   AddLocalBox(e, L, o.s0 + fw, o.s1 - fw, o.y0, o.y0 + fw, 0, depth, fm);
+  if (state == "frame") return;
   const double g = c.glass_recess_m;
   AddQuad(e, L(o.s0 + fw, o.y0 + fw, g), L(o.s1 - fw, o.y0 + fw, g), L(o.s1 - fw, o.y1 - fw, g),
           L(o.s0 + fw, o.y1 - fw, g), SynthMaterial::kGlass);
@@ -120,8 +124,11 @@ void AddWindowPair(const SiteConfig& c, const Facade& f, const std::string& labe
   const Local L{f};
   CadElement wd, wb;
   wd.name = wb.name = ElementName(c, "IfcWindow", label);
+  const auto state = c.window_states.find(label);
+  const std::string& built =
+      state == c.window_states.end() ? c.window_state_default : state->second;
   AddWindow(wd, L, od, c);
-  AddWindow(wb, L, ob, c);
+  AddWindow(wb, L, ob, c, built);
   WindowTruth t;
   t.element = wd.name;
   t.facade = f.name;
@@ -132,6 +139,8 @@ void AddWindowPair(const SiteConfig& c, const Facade& f, const std::string& labe
   t.asbuilt_width_m = ob.s1 - ob.s0;
   t.asbuilt_height_m = ob.y1 - ob.y0;
   t.normal = f.normal;
+  t.label = label;
+  t.state = built;
   b->windows.push_back(t);
   AddBoth(std::move(wd), std::move(wb), b);
 }
@@ -153,12 +162,16 @@ void AddStorey(const SiteConfig& c, const Facade& f, const std::string& tag, int
     const double w = c.window_asbuilt_width_m + c.window_deviation_m * dev(rng);
     const double h = c.window_asbuilt_height_m + c.window_deviation_m * dev(rng);
     const double s_off = c.window_deviation_m * dev(rng), y_off = c.window_deviation_m * dev(rng);
-    const Opening ob{sc + s_off - w / 2, sc + s_off + w / 2, sill + y_off, sill + y_off + h};
+    char label[32];
+    std::snprintf(label, sizeof label, "%s%d-%02d", tag.c_str(), storey + 1, bay + 1);
+    // A window replaced by a wider (or narrower) one: the opening widened about its centre.
+    const auto extra = c.window_extra_width_m.find(label);
+    const double widen = extra == c.window_extra_width_m.end() ? 0 : extra->second / 2;
+    const Opening ob{sc + s_off - w / 2 - widen, sc + s_off + w / 2 + widen, sill + y_off,
+                     sill + y_off + h};
     design_openings.push_back(od);
     built_openings.push_back(ob);
 
-    char label[32];
-    std::snprintf(label, sizeof label, "%s%d-%02d", tag.c_str(), storey + 1, bay + 1);
     AddWindowPair(c, f, label, od, ob, b);
   }
   CadElement wall_d, wall_b;

@@ -90,8 +90,9 @@ RenderedView RenderView(const RayCaster& scene, const ViewRays& rays, const Rigi
       for (int s = 0; s < ss * ss; ++s) {
         const auto& hit = hits[first + s];
         const Eigen::Vector3d& dir = dirs[first + s];
-        sum += hit ? ShadeSurface(MaterialOfHit(scene.model(), *hit), hit->point, hit->normal, dir)
-                   : ShadeSky(dir);
+        sum += hit ? ShadeSurface(MaterialOfHit(scene.model(), *hit), hit->point, hit->normal, dir,
+                                  options.light)
+                   : ShadeSky(dir, options.light);
       }
       sum /= static_cast<float>(ss * ss);
       for (int c = 0; c < 3; ++c) {

@@ -62,29 +62,33 @@ Eigen::Vector2d SurfaceUv(const Vector3d& p, const Vector3d& n) {
   return {p.dot(along), p.y()};
 }
 
-const Vector3d kSun = Vector3d(0.45, 0.75, 0.5).normalized();
-
-float Lighting(const Vector3d& n) {
-  return 0.42f + 0.58f * static_cast<float>(std::max(0.0, n.dot(kSun)));
+float Lighting(const Vector3d& n, const Vector3d& sun) {
+  return 0.42f + 0.58f * static_cast<float>(std::max(0.0, n.dot(sun)));
 }
 
-Vector3f Brick(const Eigen::Vector2d& uv) {
+// The sky before exposure (glass reflects it, and is exposed once).
+Vector3f Sky(const Vector3d& dir) {
+  const float t = static_cast<float>(std::clamp(dir.y(), -1.0, 1.0) * 0.5 + 0.5);
+  return Vector3f(0.75f, 0.82f, 0.9f) * (1 - t) + Vector3f(0.35f, 0.55f, 0.85f) * t;
+}
+
+Vector3f Brick(const Eigen::Vector2d& uv, int salt) {
   const double bw = 0.225, bh = 0.075;  // brick + mortar module, metres
   const double row = std::floor(uv.y() / bh);
   const double shift = (static_cast<std::int64_t>(row) & 1) ? 0.5 * bw : 0.0;
   const double col = std::floor((uv.x() + shift) / bw);
   const double lx = uv.x() + shift - col * bw, ly = uv.y() - row * bh;
   const double mortar = 0.011;
-  const float grain = Fbm(uv.x() * 60, uv.y() * 60, 7, 3);
+  const float grain = Fbm(uv.x() * 60, uv.y() * 60, 7 + salt, 3);
   if (lx < mortar || ly < mortar) return Vector3f(0.62f, 0.6f, 0.56f) * (0.85f + 0.3f * grain);
-  const float tone = Hash(static_cast<std::int64_t>(col), static_cast<std::int64_t>(row), 3);
+  const float tone = Hash(static_cast<std::int64_t>(col), static_cast<std::int64_t>(row), 3 + salt);
   const Vector3f base(0.55f + 0.2f * tone, 0.25f + 0.1f * tone, 0.17f + 0.06f * tone);
   return base * (0.8f + 0.4f * grain);
 }
 
-Vector3f Concrete(const Eigen::Vector2d& uv) {
-  const float n = Fbm(uv.x() * 3.0, uv.y() * 3.0, 11, 5);
-  const float fine = ValueNoise(uv.x() * 90, uv.y() * 90, 13);
+Vector3f Concrete(const Eigen::Vector2d& uv, int salt) {
+  const float n = Fbm(uv.x() * 3.0, uv.y() * 3.0, 11 + salt, 5);
+  const float fine = ValueNoise(uv.x() * 90, uv.y() * 90, 13 + salt);
   float v = 0.55f + 0.25f * n + 0.08f * fine;
   // Formwork tie holes on a 0.6 m grid: small dark dots, good corners for a detector.
   const double gx = uv.x() / 0.6 - std::floor(uv.x() / 0.6),
@@ -93,24 +97,24 @@ Vector3f Concrete(const Eigen::Vector2d& uv) {
   return {v, v * 0.98f, v * 0.95f};
 }
 
-Vector3f Frame(const Eigen::Vector2d& uv) {
-  const float n = ValueNoise(uv.x() * 40, uv.y() * 40, 17);
+Vector3f Frame(const Eigen::Vector2d& uv, int salt) {
+  const float n = ValueNoise(uv.x() * 40, uv.y() * 40, 17 + salt);
   return Vector3f(0.86f, 0.87f, 0.88f) * (0.95f + 0.05f * n);
 }
 
-Vector3f Glass(const Vector3d& p, const Vector3d& n, const Vector3d& view) {
+Vector3f Glass(const Vector3d& p, const Vector3d& n, const Vector3d& view, int salt) {
   // Dark interior plus a reflection of the sky: depends on the view, as real glass does.
   const Vector3d r = view - 2 * view.dot(n) * n;
-  const Vector3f sky = ShadeSky(r);
+  const Vector3f sky = Sky(r);
   const Eigen::Vector2d uv = SurfaceUv(p, n);
-  const float interior = 0.08f + 0.06f * Fbm(uv.x() * 2, uv.y() * 2, 23, 3);
+  const float interior = 0.08f + 0.06f * Fbm(uv.x() * 2, uv.y() * 2, 23 + salt, 3);
   const float fresnel = 0.25f + 0.5f * static_cast<float>(std::pow(1 - std::abs(view.dot(n)), 3));
   return Vector3f(interior, interior * 1.1f, interior * 1.25f) * (1 - fresnel) + sky * fresnel;
 }
 
-Vector3f Ground(const Eigen::Vector2d& uv) {
-  const float n = Fbm(uv.x() * 0.8, uv.y() * 0.8, 29, 4);
-  const float fine = ValueNoise(uv.x() * 25, uv.y() * 25, 31);
+Vector3f Ground(const Eigen::Vector2d& uv, int salt) {
+  const float n = Fbm(uv.x() * 0.8, uv.y() * 0.8, 29 + salt, 4);
+  const float fine = ValueNoise(uv.x() * 25, uv.y() * 25, 31 + salt);
   const float v = 0.3f + 0.15f * n + 0.1f * fine;
   // Paving joints every 1.2 m.
   const double jx = uv.x() / 1.2 - std::floor(uv.x() / 1.2),
@@ -121,33 +125,35 @@ Vector3f Ground(const Eigen::Vector2d& uv) {
 
 }  // namespace
 
-Vector3f ShadeSky(const Vector3d& dir) {
-  const float t = static_cast<float>(std::clamp(dir.y(), -1.0, 1.0) * 0.5 + 0.5);
-  return Vector3f(0.75f, 0.82f, 0.9f) * (1 - t) + Vector3f(0.35f, 0.55f, 0.85f) * t;
+Vector3f ShadeSky(const Vector3d& dir, const SceneLight& light) {
+  return Sky(dir) * light.exposure;
 }
 
-Vector3f ShadeSurface(SynthMaterial m, const Vector3d& p, const Vector3d& n, const Vector3d& view) {
+Vector3f ShadeSurface(SynthMaterial m, const Vector3d& p, const Vector3d& n, const Vector3d& view,
+                      const SceneLight& light) {
   const Eigen::Vector2d uv = SurfaceUv(p, n);
+  // Another building's surfaces: other noise streams (a salt of 0 is every site before issue 17).
+  const int salt = 1000 * light.texture_salt;
   Vector3f albedo;
   switch (m) {
     case SynthMaterial::kBrick:
-      albedo = Brick(uv);
+      albedo = Brick(uv, salt);
       break;
     case SynthMaterial::kConcrete:
-      albedo = Concrete(uv);
+      albedo = Concrete(uv, salt);
       break;
     case SynthMaterial::kFrame:
-      albedo = Frame(uv);
+      albedo = Frame(uv, salt);
       break;
     case SynthMaterial::kGlass:
-      return Glass(p, n, view);
+      return Glass(p, n, view, salt) * light.exposure;
     case SynthMaterial::kGround:
-      albedo = Ground(uv);
+      albedo = Ground(uv, salt);
       break;
     default:
       albedo = Vector3f(1, 0, 1);
   }
-  return albedo * Lighting(n);
+  return albedo * (Lighting(n, light.sun) * light.exposure);
 }
 
 }  // namespace plumbline

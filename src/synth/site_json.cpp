@@ -54,7 +54,9 @@ json GroundTruthJson(const SiteConfig& config, const Camera& camera, const Simul
                        {"design_width_m", w.design_width_m},
                        {"design_height_m", w.design_height_m},
                        {"asbuilt_width_m", w.asbuilt_width_m},
-                       {"asbuilt_height_m", w.asbuilt_height_m}});
+                       {"asbuilt_height_m", w.asbuilt_height_m},
+                       {"label", w.label},
+                       {"state", w.state}});
   j["windows"] = windows;
   json cad_points = json::array(), pixels = json::array(), pixels_true = json::array();
   for (int i = 0; i < 4; ++i) {

@@ -166,6 +166,15 @@ Status ExportCadFiles(const SynthBuilding& building, const fs::path& tmp) {
   return Ok{};
 }
 
+SceneLight LightOf(const SiteConfig& c) {
+  SceneLight light;
+  light.sun =
+      Eigen::Vector3d(c.sun_direction[0], c.sun_direction[1], c.sun_direction[2]).normalized();
+  light.exposure = static_cast<float>(c.exposure);
+  light.texture_salt = c.texture_salt;
+  return light;
+}
+
 // Renders each keyframe, writes it as images/kf_NNNN.jpg and hands it to the map simulator.
 Status RenderKeyframes(const SiteConfig& config, const SynthOptions& options,
                        const RayCaster& scene, const Camera& camera,
@@ -174,6 +183,7 @@ Status RenderKeyframes(const SiteConfig& config, const SynthOptions& options,
   RenderOptions render_options;
   render_options.supersample = config.supersample;
   render_options.threads = options.threads;
+  render_options.light = LightOf(config);
   const int n = static_cast<int>(flight.size());
   const ViewRays rays(camera, render_options.supersample, render_options.threads);
   for (int k = 0; k < n; ++k) {
@@ -230,11 +240,78 @@ Status MoveIntoPlace(const fs::path& tmp, const fs::path& out_dir) {
   return Ok{};
 }
 
+// A construction sequence: each stage's site generated into flights/<date>/ of one partial folder,
+// sequence.json beside them naming each flight's folder, date and window states.
+Result<SynthReport> GenerateSequence(const SiteConfig& config, const fs::path& out_dir,
+                                     const SynthOptions& options) {
+  auto partial = MakePartialFolder(out_dir, options.overwrite);
+  if (!partial) return partial.error();
+  const fs::path tmp = *partial;
+  struct Cleanup {
+    fs::path dir;
+    bool keep = false;
+    ~Cleanup() {
+      std::error_code e;
+      if (!keep) fs::remove_all(dir, e);
+    }
+  } cleanup{tmp};
+  std::error_code ec;
+  fs::remove(tmp / "images", ec);
+  SynthReport total;
+  total.flights = static_cast<int>(config.stages.size());
+  json flights = json::array();
+  for (std::size_t i = 0; i < config.stages.size(); ++i) {
+    std::string date;
+    auto stage = StageConfig(config, i, &date);
+    if (!stage) return stage.error();
+    SynthOptions one = options;
+    one.overwrite = false;
+    const std::string prefix =
+        "flight " + std::to_string(i + 1) + "/" + std::to_string(config.stages.size()) + " ";
+    one.progress = [&](const std::string& what, int done, int n) {
+      ReportProgress(options, prefix + what, done, n);
+    };
+    auto report = GenerateSite(*stage, tmp / "flights" / date, one);
+    if (!report)
+      return Error{"stage " + std::to_string(i + 1) + " (" + date + "): " + report.error().message};
+    total.keyframes += report->keyframes;
+    total.map_points += report->map_points;
+    total.observations += report->observations;
+    total.windows = report->windows;
+    total.cad_triangles = report->cad_triangles;
+    json states = json::object();
+    for (const auto& [label, state] : stage->window_states) states[label] = state;
+    flights.push_back({{"date", date},
+                       {"folder", "flights/" + date},
+                       {"keyframes", report->keyframes},
+                       {"window_state_default", stage->window_state_default},
+                       {"window_states", states},
+                       {"window_extra_width_m", stage->window_extra_width_m}});
+  }
+  const json index = {
+      {"format", "plumbline-sequence"}, {"name", config.name}, {"flights", flights}};
+  if (auto s = WriteFileAtomic(tmp / "sequence.json", index.dump(2)); !s) return s.error();
+  if (auto s = WriteFileAtomic(tmp / "config.json", SiteConfigToJson(config)); !s) return s.error();
+  if (auto s = MoveIntoPlace(tmp, out_dir); !s) return s.error();
+  cleanup.keep = true;
+  return total;
+}
+
 }  // namespace
 
 Result<SynthReport> GenerateSite(const SiteConfig& config, const fs::path& out_dir,
                                  const SynthOptions& options) {
   if (Status s = options.Check(); !s) return s.error();
+  if (!config.stages.empty()) {
+    if (const std::string why = ValidateSiteConfig(config); !why.empty())
+      return Error{"config: " + why};
+    const auto t_start = std::chrono::steady_clock::now();
+    auto report = GenerateSequence(config, out_dir, options);
+    if (report)
+      report->seconds =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return report;
+  }
   const auto t_start = std::chrono::steady_clock::now();
   if (const std::string why = ValidateSiteConfig(config); !why.empty())
     return Error{"config: " + why};
@@ -259,6 +336,8 @@ Result<SynthReport> GenerateSite(const SiteConfig& config, const fs::path& out_d
   const Camera camera = MakeCamera(config);
   SitePlan plan;
   if (auto s = PlanSite(config, camera, rng, &plan); !s) return s.error();
+  // A flight of its own: its draws (map noise, clicks) from its own seed, the building the same.
+  if (config.flight_seed != 0) rng.seed(config.flight_seed);
   progress("building", 1, 1);
 
   progress("cad export", 0, 1);

@@ -42,3 +42,27 @@ target_compile_definitions(cli_kill_test PRIVATE
   SCRATCH_DIR="${CMAKE_BINARY_DIR}/test-scratch")
 add_dependencies(cli_kill_test plumbline)
 gtest_discover_tests(cli_kill_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_900} FIXTURES_REQUIRED tiny_site)
+
+# Flights over time (issue 17): the tiny sequence registered flight after flight, the later ones
+# without clicks, against each flight's truth; refusals that change nothing.
+add_executable(cli_flights_test cli_flights_test.cpp)
+target_link_libraries(cli_flights_test PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_flights_test PRIVATE
+  PLUMBLINE_SHARED_DIR="${PLUMBLINE_SHARED_DIR}"
+  PLUMBLINE_BIN="$<TARGET_FILE:plumbline>"
+  SEQUENCE_SITE="${SEQUENCE_SITE}"
+  OTHER_SITE="${OTHER_BUILDING_SITE}"
+  NORTH_ONLY_SITE="${NORTH_ONLY_SITE}"
+  EAST_ONLY_SITE="${EAST_ONLY_SITE}"
+  SCRATCH_DIR="${CMAKE_BINARY_DIR}/test-scratch")
+add_dependencies(cli_flights_test plumbline)
+# The project of the three flights, made once by the real CLI; the tests read it, and each refusal
+# is tried on a copy of its own (the tests run in parallel).
+set(FLIGHTS_PROJECT_DIR ${CMAKE_BINARY_DIR}/test-scratch/flights)
+add_test(NAME cli_flights_setup
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/flights_setup.sh $<TARGET_FILE:plumbline> ${SEQUENCE_SITE}
+          ${FLIGHTS_PROJECT_DIR})
+set_tests_properties(cli_flights_setup PROPERTIES FIXTURES_REQUIRED sequence_site
+  FIXTURES_SETUP flights_project TIMEOUT ${PLUMBLINE_TIMEOUT_600})
+target_compile_definitions(cli_flights_test PRIVATE FLIGHTS_PROJECT_DIR="${FLIGHTS_PROJECT_DIR}")
+gtest_discover_tests(cli_flights_test DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_900} FIXTURES_REQUIRED flights_project)

@@ -42,8 +42,13 @@ inline std::string DumpTables(const std::filesystem::path& file) {
   std::string out;
   for (const std::string& table : tables) {
     out += "[" + table + "]\n";
-    sqlite3_prepare_v2(db, ("SELECT * FROM \"" + table + "\" ORDER BY rowid").c_str(), -1, &s,
-                       nullptr);
+    // A WITHOUT ROWID table (schema v7's per-flight tables) has no rowid; it is read in its
+    // primary key's order, which is as fixed.
+    if (sqlite3_prepare_v2(db, ("SELECT * FROM \"" + table + "\" ORDER BY rowid").c_str(), -1, &s,
+                           nullptr) != SQLITE_OK &&
+        sqlite3_prepare_v2(db, ("SELECT * FROM \"" + table + "\"").c_str(), -1, &s, nullptr) !=
+            SQLITE_OK)
+      out += "cannot read: " + std::string(sqlite3_errmsg(db)) + "\n";
     while (sqlite3_step(s) == SQLITE_ROW) {
       std::string row;
       for (int c = 0; c < sqlite3_column_count(s); ++c) {

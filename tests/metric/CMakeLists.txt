@@ -1,5 +1,6 @@
 add_executable(metric_test window_detector_test.cpp measure_test.cpp inspect_test.cpp
-  corner_snap_test.cpp keyframe_check_test.cpp keyframe_place_test.cpp options_check_test.cpp)
+  corner_snap_test.cpp keyframe_check_test.cpp keyframe_place_test.cpp options_check_test.cpp
+  window_history_test.cpp)
 target_link_libraries(metric_test PRIVATE plumbline_eval plumbline_metric plumbline_registration plumbline_planes plumbline_synth GTest::gtest_main nlohmann_json::nlohmann_json)
 target_compile_definitions(metric_test PRIVATE
   TINY_SITE="${CMAKE_BINARY_DIR}/test-sites/tiny"

@@ -65,9 +65,9 @@ TEST(ProjectMeasurements, AFailedSaveKeepsThePreviousList) {
   ProjectData more = first;
   more.measurements.push_back(first.measurements[0]);
   more.measurements.back().id = 77;
-  // Table 7 is measurements: fail after it is written, before meta and COMMIT.
+  // Table 8 is measurements: fail after it is written, before meta and COMMIT.
   ProjectSaveOptions options;
-  options.fail_after_tables_for_test = 7;
+  options.fail_after_tables_for_test = 8;
   ExpectErrorNaming(SaveProject(more, file, options), file, "previous project is unchanged");
   const Result<ProjectData> back = LoadProject(file);
   ASSERT_TRUE(back.ok()) << back.error().message;

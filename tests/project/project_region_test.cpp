@@ -89,9 +89,9 @@ TEST(ProjectRegion, AFailedSaveKeepsThePreviousRegion) {
   ASSERT_TRUE(SaveProject(first, file).ok());
   ProjectData changed = first;
   changed.region = {"IfcDoor_D1"};
-  // Table 8 is region: fail after it is written, before meta and COMMIT.
+  // Table 9 is region: fail after it is written, before meta and COMMIT.
   ProjectSaveOptions options;
-  options.fail_after_tables_for_test = 8;
+  options.fail_after_tables_for_test = 9;
   ExpectErrorNaming(SaveProject(changed, file, options), file, "previous project is unchanged");
   const Result<ProjectData> back = LoadProject(file);
   ASSERT_TRUE(back.ok()) << back.error().message;

@@ -24,9 +24,9 @@ using test::MakeSyntheticProject;
 using test::ReadBytes;
 using test::ScratchDir;
 
-// ProjectSaveOptions::fail_after_tables_for_test from 0 (before the first table) to 9 (every
-// table written, before COMMIT).
-constexpr int kTables = 9;
+// ProjectSaveOptions::fail_after_tables_for_test from 0 (before the first table) to 11 (every
+// table written, meta included, before the stamp and COMMIT).
+constexpr int kTables = 11;
 
 ProjectData SecondProject() {
   ProjectData p = MakeSyntheticProject(12, /*registered=*/false);

@@ -141,13 +141,12 @@ inline void ExpectSamePose(const Rigid3d& want, const Rigid3d& got, const std::s
     ExpectSameBits(want.translation[k], got.translation[k], what + " translation");
 }
 
-inline void ExpectProjectsEqual(const ProjectData& want, const ProjectData& got) {
-  EXPECT_EQ(want.schema_version, got.schema_version);
-  EXPECT_EQ(want.site_dir, got.site_dir);
-  EXPECT_EQ(want.cad_model, got.cad_model);
+// One flight's fields, bit for bit.
+inline void ExpectFlightsEqual(const ProjectFlight& want, const ProjectFlight& got) {
+  EXPECT_EQ(want.flight_id, got.flight_id);
+  EXPECT_EQ(want.date, got.date);
   EXPECT_EQ(want.images_dir, got.images_dir);
   EXPECT_EQ(want.map_source, got.map_source);
-  EXPECT_EQ(want.cad_fingerprint, got.cad_fingerprint);
   ASSERT_EQ(want.keyframe_checks.size(), got.keyframe_checks.size());
   for (std::size_t i = 0; i < want.keyframe_checks.size(); ++i) {
     const KeyframeCheck &a = want.keyframe_checks[i], &b = got.keyframe_checks[i];
@@ -229,7 +228,6 @@ inline void ExpectProjectsEqual(const ProjectData& want, const ProjectData& got)
     EXPECT_EQ(w.inlier_count, g.inlier_count) << name;
   }
   EXPECT_EQ(want.point_plane, got.point_plane);
-  EXPECT_EQ(want.region, got.region);
   ASSERT_EQ(want.measurements.size(), got.measurements.size());
   for (std::size_t i = 0; i < want.measurements.size(); ++i) {
     const ProjectMeasurement &w = want.measurements[i], &g = got.measurements[i];
@@ -246,6 +244,19 @@ inline void ExpectProjectsEqual(const ProjectData& want, const ProjectData& got)
     EXPECT_EQ(w.element, g.element) << name;
     EXPECT_EQ(w.created, g.created) << name;
   }
+}
+
+// The whole project: what all flights share, the chosen flight and every other flight.
+inline void ExpectProjectsEqual(const ProjectData& want, const ProjectData& got) {
+  EXPECT_EQ(want.schema_version, got.schema_version);
+  EXPECT_EQ(want.site_dir, got.site_dir);
+  EXPECT_EQ(want.cad_model, got.cad_model);
+  EXPECT_EQ(want.cad_fingerprint, got.cad_fingerprint);
+  EXPECT_EQ(want.region, got.region);
+  ExpectFlightsEqual(want, got);
+  ASSERT_EQ(want.other_flights.size(), got.other_flights.size());
+  for (std::size_t i = 0; i < want.other_flights.size(); ++i)
+    ExpectFlightsEqual(want.other_flights[i], got.other_flights[i]);
 }
 
 // A fresh folder under the build tree for the running test, removed when the test ends.

@@ -22,6 +22,29 @@ add_test(NAME synth_generate_tiny_asdesigned
           --set window_asbuilt_width_m=1.8288 --set window_deviation_m=0)
 set_tests_properties(synth_generate_tiny_asdesigned PROPERTIES FIXTURES_SETUP tiny_site TIMEOUT ${PLUMBLINE_TIMEOUT_600})
 
+# Issue 17: the tiny building's construction sequence (three flights), and flights that must not
+# register through it: another building (other proportions and textures), and the tiny building's
+# north side alone and east side alone (no overlap with the sequence's south flights; each looks
+# like a part of the south side, the generator's facades being alike).
+set(SEQUENCE_SITE ${CMAKE_BINARY_DIR}/test-sites/tiny-sequence CACHE INTERNAL "")
+set(OTHER_BUILDING_SITE ${CMAKE_BINARY_DIR}/test-sites/tiny-other-building CACHE INTERNAL "")
+set(NORTH_ONLY_SITE ${CMAKE_BINARY_DIR}/test-sites/tiny-north-only CACHE INTERNAL "")
+set(EAST_ONLY_SITE ${CMAKE_BINARY_DIR}/test-sites/tiny-east-only CACHE INTERNAL "")
+add_test(NAME synth_generate_tiny_sequence
+  COMMAND plumbline synth --preset tiny-sequence --out ${SEQUENCE_SITE} --force --quiet)
+add_test(NAME synth_generate_tiny_other_building
+  COMMAND plumbline synth --preset tiny --out ${OTHER_BUILDING_SITE} --force --quiet
+          --set seed=99 --set bays=3 --set bay_width_m=3.6 --set storey_height_m=3.9
+          --set sill_height_m=0.6 --set texture_salt=1)
+add_test(NAME synth_generate_tiny_north_only
+  COMMAND plumbline synth --preset tiny --out ${NORTH_ONLY_SITE} --force --quiet
+          --set flight_facades=[\"north\"] --set flight_seed=5)
+add_test(NAME synth_generate_tiny_east_only
+  COMMAND plumbline synth --preset tiny --out ${EAST_ONLY_SITE} --force --quiet
+          --set flight_facades=[\"east\"] --set flight_seed=5)
+set_tests_properties(synth_generate_tiny_sequence synth_generate_tiny_other_building
+  synth_generate_tiny_north_only synth_generate_tiny_east_only PROPERTIES FIXTURES_SETUP sequence_site TIMEOUT ${PLUMBLINE_TIMEOUT_600})
+
 add_executable(synth_test site_test.cpp building_test.cpp options_check_test.cpp)
 target_link_libraries(synth_test PRIVATE plumbline_synth GTest::gtest_main opencv_core opencv_imgcodecs)
 target_compile_definitions(synth_test PRIVATE

@@ -21,6 +21,8 @@ struct SiteWindowTruth {
   std::string element;
   std::array<Eigen::Vector3d, 4> design_corners, asbuilt_corners;  // TL, TR, BR, BL from outside
   double design_width_m = 0, design_height_m = 0, asbuilt_width_m = 0, asbuilt_height_m = 0;
+  std::string label;             // within the building, "S1-03"; empty in older sites
+  std::string state = "glazed";  // as built: "glazed", "frame" (no glass) or "opening"
 };
 struct SiteClicks {
   std::string element;

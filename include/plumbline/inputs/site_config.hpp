@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -39,6 +40,15 @@ struct SiteConfig {
   // Facades (of "south", "east", "north", "west") that carry windows.
   std::vector<std::string> window_facades = {"south", "east", "north", "west"};
 
+  // How far construction has got (issue 17), per window of the as-built building: "glazed" (frame
+  // and glass, as designed), "frame" (the frame without glass) or "opening" (neither: the wall's
+  // opening shows the storey behind it). window_states overrides the default per window label
+  // ("S1-02": south facade, storey 1, bay 2). window_extra_width_m widens a window as built (a
+  // window replaced by a wider one), centred. The CAD model is the same whatever the state.
+  std::string window_state_default = "glazed";
+  std::map<std::string, std::string> window_states;
+  std::map<std::string, double> window_extra_width_m;
+
   // An existing CAD model used as the as-designed building instead of the procedural one.
   std::string model;
   // With `model`: as-built windows are widened by this ratio plus the per-window deviation.
@@ -60,6 +70,23 @@ struct SiteConfig {
   double flight_margin_m = 0.5;  // passes extend this far past the facade ends
   double yaw_sway_deg = 12.0;    // the camera swings left/right by up to this much
   double pitch_deg = -4.0;       // looking slightly down
+
+  // A flight of its own over the same building: the random draws after the building (flight,
+  // map noise, clicks) start from this seed; 0 = they go on from `seed`'s stream.
+  std::uint64_t flight_seed = 0;
+  // The light: the sun's direction (towards the sun, CAD frame; normalised) and an exposure
+  // factor on every colour.
+  std::vector<double> sun_direction = {0.45, 0.75, 0.5};
+  double exposure = 1.0;
+  // The procedural textures' noise streams: another salt, another building's bricks and concrete
+  // (0: every site before issue 17).
+  int texture_salt = 0;
+
+  // A construction sequence (issue 17): one flight per stage over the same building, each an
+  // object with its "date" (YYYY-MM-DD) and the keys above that change between flights (the
+  // window states and widths, flight_seed, the light and the flight path: kStageKeys). Empty: one
+  // flight. Kept as each stage's JSON text.
+  std::vector<std::string> stages;
 
   // Simulated SLAM map.
   int corners_per_keyframe = 1500;
@@ -85,6 +112,12 @@ Result<SiteConfig> LoadSiteConfig(const std::string& preset_or_path,
 std::string SiteConfigToJson(const SiteConfig& config);
 // Empty when usable; otherwise what is wrong.
 std::string ValidateSiteConfig(const SiteConfig& config);
+
+// The keys a stage may set: what may change from one flight of a building to the next.
+const std::vector<std::string>& StageKeys();
+// The config of stage `index` (0-based): this config with the stage's keys applied and no stages;
+// its date in *date. Errors name the stage and the key.
+Result<SiteConfig> StageConfig(const SiteConfig& config, std::size_t index, std::string* date);
 
 // Folder with the bundled presets: $PLUMBLINE_DATA/presets, else the source tree's data/presets.
 std::filesystem::path PresetDir();

@@ -48,6 +48,7 @@ struct WindowInspection {
   std::string element, guid;
   bool measured = false;
   std::string reason;          // why not measured ("failed: ..." when its inspection failed)
+  int views_whole = 0;         // views tried that show it whole (0: no keyframe sees it whole)
   std::int64_t keyframe = -1;  // the best view measured
   std::string image;
   std::vector<std::int64_t> keyframes;  // every view measured

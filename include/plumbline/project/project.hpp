@@ -24,11 +24,13 @@ namespace plumbline {
 // point-plane assignment; version 3 the engineer's measurements (the workstation's list, paper
 // section 5.5); version 4 the inspection region (paper Figure 2a); version 5 the keyframe checks
 // against the model (issue 12); version 6 the registration's uncertainty and keyframes as typed
-// columns (issue 13; older files: read once from their report_json). Older files load with what
-// they lack empty, and saving one writes version 6.
+// columns (issue 13; older files: read once from their report_json); version 7 several flights
+// (issue 17: the flights table and a flight column on every table of a flight's data; an older
+// file loads as one undated flight, id 1). Older files load with what they lack empty, and saving
+// one writes version 7.
 // Files outside [kOldestReadableProjectSchema, kProjectSchemaVersion] are refused with a message
 // saying which.
-inline constexpr int kProjectSchemaVersion = 6;
+inline constexpr int kProjectSchemaVersion = 7;
 inline constexpr int kOldestReadableProjectSchema = 1;
 
 // A plane fitted to the aligned map (paper section 5.3), CAD frame: normal . x + offset = 0, with
@@ -82,25 +84,20 @@ struct RegistrationRecord {
   std::string report_json;
 };
 
-struct ProjectData {
-  // The file's schema version after LoadProject; SaveProject always writes kProjectSchemaVersion.
-  int schema_version = kProjectSchemaVersion;
-  // What identifies the file's content as LoadProject read it: every save writes a new random
-  // revision (meta.revision), so a writer can tell whether someone else saved since it loaded
-  // (ProjectSaveOptions::expected_revision). Empty for a new project and for files written
-  // before issue 15. Not part of the content: two saves of the same data differ only in it.
-  std::string revision;
+// One flight over the building (issue 17): its images and map, its registration to the model and
+// what was derived from it. A project holds one or more; ProjectData is the chosen flight plus the
+// others, so that every query, measurement, inspection and texture is of one flight.
+struct ProjectFlight {
+  // Unique in the project, from 1 in the order the flights were added; the flights table's key.
+  std::int64_t flight_id = 1;
+  // The day it was flown, YYYY-MM-DD (IsFlightDate); empty for a flight of a file written before
+  // flights (schema version 6 and older), which has no date until one is given.
+  std::string date;
   // Inputs, as paths (absolute, or relative to the project file's folder: project_paths.hpp).
-  std::string site_dir;  // the synthetic site it came from; empty for a project made from files
-  std::string cad_model;
   std::string images_dir;
   // Where the map was read from (a COLMAP folder, a .msg, a .json), as the paths above; may be
   // empty (older files).
   std::string map_source;
-  // What identifies the CAD model (inputs/project_inputs.hpp, CadFingerprint): element count and a
-  // digest of the element names, so that relinking a moved model can check it is the same one.
-  // Empty in older files.
-  std::string cad_fingerprint;
   // The SLAM map as read (map frame).
   SlamMap map;
   // The aligned spatial database: the registration and, derived from it, every keyframe pose
@@ -116,18 +113,67 @@ struct ProjectData {
   // assigned to it. SaveProject and LoadProject refuse anything else.
   std::vector<ProjectPlane> planes;
   std::vector<int> point_plane;
-  // The engineer's measurements, in the order they were taken (empty before version 3).
+  // The engineer's measurements on this flight's keyframes, in the order they were taken (empty
+  // before version 3).
   std::vector<ProjectMeasurement> measurements;
+  // The registered keyframes checked against the model, one per keyframe in map order, or empty
+  // (not checked: older files, or a registration that ran no check). Only when registered.
+  std::vector<KeyframeCheck> keyframe_checks;
+};
+
+// The project: what belongs to all its flights, the chosen flight (the ProjectFlight base: every
+// algorithm reads project.map, project.registration, ... of it) and the other flights.
+struct ProjectData : ProjectFlight {
+  // The file's schema version after LoadProject; SaveProject always writes kProjectSchemaVersion.
+  int schema_version = kProjectSchemaVersion;
+  // What identifies the file's content as LoadProject read it: every save writes a new random
+  // revision (meta.revision), so a writer can tell whether someone else saved since it loaded
+  // (ProjectSaveOptions::expected_revision). Empty for a new project and for files written
+  // before issue 15. Not part of the content: two saves of the same data differ only in it.
+  std::string revision;
+  // Inputs, as paths (absolute, or relative to the project file's folder: project_paths.hpp).
+  std::string site_dir;  // the synthetic site it came from; empty for a project made from files
+  std::string cad_model;
+  // What identifies the CAD model (inputs/project_inputs.hpp, CadFingerprint): element count and a
+  // digest of the element names, so that relinking a moved model can check it is the same one.
+  // Empty in older files.
+  std::string cad_fingerprint;
   // The inspection region the engineer marked on the model (paper Figure 2a): CAD element names
   // (CadElement::name), each once, in the order they were added. It drives texturing (`plumbline
   // texture` without --region, the workstation's Texture region); empty = none marked, texturing
   // takes every facade plane. Empty before version 4. Names are not checked against the model here
   // (the project does not load it); an entry the model lacks is the texturing's error.
   std::vector<std::string> region;
-  // The registered keyframes checked against the model, one per keyframe in map order, or empty
-  // (not checked: older files, or a registration that ran no check). Only when registered.
-  std::vector<KeyframeCheck> keyframe_checks;
+  // The project's other flights, by flight_id; empty for a project of one flight.
+  std::vector<ProjectFlight> other_flights;
 };
+
+// True for a calendar date written YYYY-MM-DD (month 1-12, the day within the month).
+bool IsFlightDate(const std::string& date);
+
+// Every flight's id and date, by date (undated first), then by id: the order `info` lists them.
+struct FlightSummary {
+  std::int64_t flight_id = 0;
+  std::string date;
+  int keyframes = 0;
+  bool registered = false;
+};
+std::vector<FlightSummary> ListFlights(const ProjectData& project);
+
+// The id of the flight `selector` names in `flights` (ListFlights' order): "" or "latest" = the
+// last, a date YYYY-MM-DD, or a number N = flight_id N. The error names the selector and lists
+// the flights there are.
+Result<std::int64_t> FindFlight(const std::vector<FlightSummary>& flights,
+                                const std::string& selector);
+
+// Makes the flight `selector` names the chosen one (swapping it with the current): "" or "latest"
+// = the latest by date (ListFlights' last), a date YYYY-MM-DD, or a number N = flight_id N. The
+// error names the selector and lists the flights there are.
+Status SelectFlight(ProjectData& project, const std::string& selector);
+
+// Adds `flight` to the project as a new flight (the next flight_id) and makes it the chosen one.
+// Refuses (project unchanged) a date that is not YYYY-MM-DD or that another flight has.
+Status AddFlight(ProjectData& project, ProjectFlight flight);
 
 // A registered project from a map and its registration: the inputs' paths as given, the
 // registration record, and the aligned database (ApplyRegistration).
@@ -138,7 +184,7 @@ ProjectData MakeRegisteredProject(SlamMap map, RegistrationRecord registration,
 // Fills keyframe_cam_from_cad (TransformPose of each cam_from_map, metric translation) and
 // point_in_cad (cad_from_map * position, metres) from map and registration.cad_from_map, sets
 // registered, and clears keyframe_checks (they checked the previous poses).
-void ApplyRegistration(ProjectData& project);
+void ApplyRegistration(ProjectFlight& project);
 
 // True when both hold the same map with the same alignment (same keyframe ids, every point at the
 // same CAD position): what was derived from one (planes) is valid for the other.

@@ -48,7 +48,9 @@ struct RefineOptions {
 };
 
 struct RefineInput {
-  const Camera* camera = nullptr;    // keyframe 0's
+  // Keyframe 0's camera; null = no clicks (a flight registered through earlier flights, issue
+  // 17): the anchors below hold the estimate instead of the click reprojections.
+  const Camera* camera = nullptr;
   const Camera* camera1 = nullptr;   // keyframe 1's; null = the same as keyframe 0's
   const RayCaster* scene = nullptr;  // the CAD model
   std::vector<Eigen::Vector3d> points_in_map;
@@ -62,6 +64,11 @@ struct RefineInput {
   // The map point whose CAD position the initial estimate gets right (the clicked element's
   // centre); scale starts are taken about it.
   Eigen::Vector3d anchor_in_map = Eigen::Vector3d::Zero();
+  // Known correspondences (map frame -> CAD frame, metres), each a residual
+  // |cad_from_map * a - b| / anchors_sigma_m under the Cauchy loss: the camera centres of keyframes
+  // posed against earlier flights. Point-to-plane residuals alone slide along the facades.
+  std::vector<Eigen::Vector3d> anchors_in_map, anchors_in_cad;
+  double anchors_sigma_m = 0.03;
 };
 
 struct RefineReport {

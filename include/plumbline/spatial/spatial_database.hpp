@@ -19,9 +19,11 @@ namespace plumbline {
 
 class SpatialDatabase {
  public:
-  // Opens a registered project and the CAD model it names. Errors: the project's (missing, not a
-  // project, older schema, ...), an unregistered project, an empty map, an unreadable model.
-  static Result<std::unique_ptr<SpatialDatabase>> Open(const std::filesystem::path& project_file);
+  // Opens a registered project and the CAD model it names, for the flight `flight` names
+  // (SelectFlight: "" = the latest). Errors: the project's (missing, not a project, older schema,
+  // ...), no such flight, an unregistered flight, an empty map, an unreadable model.
+  static Result<std::unique_ptr<SpatialDatabase>> Open(const std::filesystem::path& project_file,
+                                                       const std::string& flight = "");
   // From data already in memory (tests, the app). The project must be registered.
   static Result<std::unique_ptr<SpatialDatabase>> FromData(ProjectData project, CadModel cad);
 

@@ -39,6 +39,10 @@ struct WindowTruth {
   double design_width_m = 0, design_height_m = 0;
   double asbuilt_width_m = 0, asbuilt_height_m = 0;
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();  // outward
+  // Label within the building ("S1-03") and how far it is built (SiteConfig::window_states):
+  // "glazed", "frame" (no glass) or "opening" (no frame, no glass; the as-built element is empty).
+  std::string label;
+  std::string state = "glazed";
 };
 
 struct SynthBuilding {

@@ -11,6 +11,7 @@
 #include "plumbline/geometry/camera.hpp"
 #include "plumbline/geometry/rigid3.hpp"
 #include "plumbline/synth/building.hpp"
+#include "plumbline/synth/shading.hpp"
 #include "plumbline/util/result.hpp"
 
 namespace plumbline {
@@ -18,6 +19,7 @@ namespace plumbline {
 struct RenderOptions {
   int supersample = 2;  // rays per pixel = supersample^2, on a regular sub-pixel grid
   int threads = 0;      // 0 = all hardware threads
+  SceneLight light;     // the flight's sun and exposure
 
   // Ok, or an Error naming the field that is out of range and its value.
   Status Check() const;

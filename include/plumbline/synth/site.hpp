@@ -36,10 +36,13 @@ struct SynthReport {
   int windows = 0;
   std::size_t cad_triangles = 0;
   double seconds = 0;
+  int flights = 1;  // a construction sequence's stages (SiteConfig::stages); totals above
 };
 
 // Generates the site into `out_dir`. Everything is written into a temporary folder beside it
 // and moved into place at the end, so that a failed run never leaves a half-written site.
+// With stages (a construction sequence), out_dir holds sequence.json and one site folder per
+// stage, flights/<date>/, each a site of the same building (docs/synthetic-site.md, "Sequences").
 Result<SynthReport> GenerateSite(const SiteConfig& config, const std::filesystem::path& out_dir,
                                  const SynthOptions& options = {});
 
