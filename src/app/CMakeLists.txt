@@ -10,7 +10,7 @@ add_library(plumbline_app_core STATIC
   region_fly_dump.cpp script_region_fly.cpp recent_projects.cpp file_browser.cpp project_opening.cpp
   new_project.cpp project_dialogs_dump.cpp script_project.cpp wizard_place.cpp script_session.cpp
   script_input.cpp script_view.cpp script_wizard.cpp inspection_view.cpp bcf_view.cpp
-  element_browser.cpp findings_dump.cpp script_inspect.cpp)
+  element_browser.cpp findings_dump.cpp script_inspect.cpp flight_view.cpp flights_dump.cpp)
 target_include_directories(plumbline_app_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(plumbline_app_core PUBLIC plumbline_spatial plumbline_metric plumbline_registration
   plumbline_planes plumbline_inputs plumbline_report glm::glm Threads::Threads
@@ -38,7 +38,8 @@ add_executable(plumbline-app
   script_player_project.cpp controller_place.cpp script_context.cpp script_player_session.cpp
   script_player_input.cpp script_player_view.cpp script_player_query.cpp
   script_player_keyframes.cpp script_player_wizard.cpp controller_inspect.cpp controller_bcf.cpp
-  element_colors.cpp panel_inspect.cpp panel_bcf.cpp panel_elements.cpp script_player_inspect.cpp)
+  element_colors.cpp panel_inspect.cpp panel_bcf.cpp panel_elements.cpp script_player_inspect.cpp
+  controller_flights.cpp panel_flights.cpp script_player_flights.cpp)
 target_link_libraries(plumbline-app PRIVATE plumbline_app_core plumbline_imgui_backends plumbline_texture
   opencv_core opencv_imgproc opencv_imgcodecs nlohmann_json::nlohmann_json Threads::Threads)
 # Shaders are read at run time: $PLUMBLINE_SHADER_DIR, then shaders/ next to the executable, then

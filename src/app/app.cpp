@@ -43,6 +43,7 @@ struct Gpu {
   bool textured_ok = false;
   std::unique_ptr<GlTexture> shown;
   std::vector<std::unique_ptr<GlTexture>> thumbnails;
+  std::vector<std::unique_ptr<GlTexture>> flight_thumbnails;  // then and now
 
   void Sync(AppState& s, Controller& c) {
     if (std::optional<ModelMesh> mesh = c.TakeModelMesh();
@@ -61,6 +62,13 @@ struct Gpu {
       if (slot >= static_cast<int>(thumbnails.size())) continue;
       if (!thumbnails[slot]) thumbnails[slot] = std::make_unique<GlTexture>();
       thumbnails[slot]->Upload(image.width, image.height, image.pixels);
+    }
+    if (flight_thumbnails.size() != s.flights.then_and_now.size())
+      flight_thumbnails.resize(s.flights.then_and_now.size());
+    for (auto& [slot, image] : c.TakeFlightThumbnails()) {
+      if (slot >= static_cast<int>(flight_thumbnails.size())) continue;
+      if (!flight_thumbnails[slot]) flight_thumbnails[slot] = std::make_unique<GlTexture>();
+      flight_thumbnails[slot]->Upload(image.width, image.height, image.pixels);
     }
   }
 };
@@ -84,7 +92,7 @@ void OpenDropped(Controller& c) {
 void DrawPanels(AppState& state, Controller& controller, const Layout& layout, const Gpu& gpu) {
   DrawLeftPanel(state, controller, layout);
   DrawImagePanel(state, controller, layout, gpu.shown.get());
-  DrawViewStrip(state, controller, layout, gpu.thumbnails);
+  DrawViewStrip(state, controller, layout, gpu.thumbnails, gpu.flight_thumbnails);
   DrawStatusBar(state, controller, layout);
   DrawWizardModelMarkers(state);
   DrawInspectionLegend(state, layout);

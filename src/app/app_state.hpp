@@ -15,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "element_browser.hpp"
+#include "flights_state.hpp"
 #include "fly_camera.hpp"
 #include "frame_timer.hpp"
 #include "inspection_state.hpp"
@@ -46,6 +47,7 @@ struct Layers {
   bool windows = false;      // detected windows on the image (metric/window_detector.hpp)
   bool corner_snap = false;  // snap image clicks to a corner (corner_snap_hook.hpp)
   bool deviation = true;     // windows coloured by deviation after Inspect all
+  bool states = false;  // windows coloured by their state in the chosen flight (over deviation)
   // Level of detail for the map: at most this many points are drawn, an even subsample (the
   // points are uploaded in a shuffled order and the first ones drawn); 0 draws every point. On
   // llvmpipe the 395k points of the large preset cost most of a frame (docs/scale.md).
@@ -169,6 +171,9 @@ struct AppState {
   InspectAllState inspect;
   BcfView bcf;
   ElementBrowser elements;
+
+  // Flights over time (issue 17): the timeline, window states, changes, then and now.
+  FlightsView flights;
 
   Layers layers;
   ViewCamera camera;

@@ -32,6 +32,9 @@ void Controller::ClearSelection() {
   s_.thumbnails.clear();
   thumbnail_job_.Cancel();  // the cleared selection's thumbnails
   thumbnails_to_upload_.clear();
+  s_.flights.then_and_now.clear();
+  flight_thumbnail_job_.Cancel();
+  flight_thumbnails_to_upload_.clear();
 }
 
 void Controller::FitView() {
@@ -117,6 +120,7 @@ void Controller::Select(QueryResult result) {
   } else {
     s_.status += "; no keyframe shows it";
   }
+  StartThenAndNow();  // the same window in every flight
 }
 
 void Controller::ShowKeyframe(int k) {

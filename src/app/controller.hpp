@@ -32,7 +32,8 @@ class Controller {
   // stays, and the error goes to the banner. A registered project opens for inspection, an
   // unregistered one in the registration wizard, one whose inputs moved in the Locate prompt
   // (project_opening.hpp).
-  void OpenProject(const std::string& path);
+  // `flight`: which of its flights (SelectFlight's selector; "" the latest).
+  void OpenProject(const std::string& path, const std::string& flight = "");
   void PollJobs();
   // No background work running and nothing waiting for the painters.
   bool Idle() const;
@@ -156,6 +157,16 @@ class Controller {
   void SetElementFilter(ElementFilter filter);
   void ChooseElement(int element);
 
+  // Flights over time (issue 17 item 5; controller_flights.cpp). ChooseFlight shows another flight
+  // of the open project (a number, a date or "latest"): its map, views and measurements; the view
+  // and the selected element stay. Refused over unsaved work. ComputeWindowStates: every flight's
+  // window states on a Job (StatesOfEveryFlight, as `plumbline history`), then the model is
+  // coloured by the chosen flight's and its changes are listed. ChooseChange selects a listed
+  // change's window and shows its best photo.
+  void ChooseFlight(const std::string& selector);
+  void ComputeWindowStates();
+  void ChooseChange(std::size_t index);
+
   // The new project window's fields, as typed before Create (controller_project.cpp).
   void SetNewProjectForm(NewProjectForm form);
   // The Region panel's texel size (metres) and method, used by the next StartTexturing.
@@ -182,6 +193,7 @@ class Controller {
   std::optional<RgbaImage> TakeShownImage();
   std::vector<std::pair<int, RgbaImage>> TakeThumbnails();  // (slot in state.thumbnails, image)
   std::shared_ptr<const TexturedModel> TakeTexturedModel();
+  std::vector<std::pair<int, RgbaImage>> TakeFlightThumbnails();  // (slot in then_and_now, image)
 
  private:
   void Select(QueryResult result);
@@ -210,6 +222,16 @@ class Controller {
   void PollBcf();
   void PollStoreys();
   void StartStoreys();
+  // Flights (controller_flights.cpp): a project adopted keeps what was computed for its file when
+  // it is another flight of the same revision, else starts again; the view of the chosen flight.
+  void AdoptFlights();
+  void ResetFlights();
+  void RefreshFlightView();
+  void StartThenAndNow();
+  void PollFlights();
+  bool FlightsIdle() const;
+  // The chosen flight as a selector, for the reopens after a save, a placement, a registration.
+  std::string ChosenFlight() const;
   void RefreshElementGroups();
   std::filesystem::path ImagePathOf(
       int keyframe_index) const;  // the open project's or the wizard's
@@ -267,6 +289,15 @@ class Controller {
     std::string note;
   };
   Job<Storeys> storeys_job_;
+  Job<std::vector<std::shared_ptr<const SpatialDatabase>>> flight_dbs_job_;
+  Job<std::vector<FlightWindowStates>> states_job_;
+  std::shared_ptr<JobProgress> states_progress_;
+  Job<OpenedProject> switch_job_;
+  Job<ThumbnailImages> flight_thumbnail_job_;
+  std::vector<std::pair<int, RgbaImage>> flight_thumbnails_to_upload_;
+  // A flight switch: the next Adopt keeps the view and selects this element again.
+  bool keep_view_on_open_ = false;
+  std::string reselect_;
   // The shown model's edges (CAD frame), kept from its mesh for the wizard's reprojection check.
   std::vector<float> model_edges_;
   // Bumps on every change to the measurements; a save that finishes with the revision it started

@@ -7,7 +7,7 @@
 
 namespace plumbline::app {
 
-void Controller::OpenProject(const std::string& path) {
+void Controller::OpenProject(const std::string& path, const std::string& flight) {
   if (path.empty()) return ReportError("open: no project path given");
   // Opening replaces the open project: its unsaved work would be lost.
   if (std::string why = UnsavedWork("open " + path); !why.empty()) return ReportError(why);
@@ -18,7 +18,7 @@ void Controller::OpenProject(const std::string& path) {
   }
   s_.opening = true;
   s_.status = "opening " + path + " ...";
-  open_job_.Start("opening " + path, [path] { return OpenAnyProjectFile(path); });
+  open_job_.Start("opening " + path, [path, flight] { return OpenAnyProjectFile(path, flight); });
 }
 
 std::string Controller::UnsavedWork(const std::string& what) const {
@@ -73,7 +73,17 @@ void Controller::Adopt(OpenedProject opened) {
   mesh_to_upload_ = std::move(opened.mesh);
   AdoptRegion();
   StartStoreys();
-  FitView();
+  AdoptFlights();
+  // Another flight of the same project: the engineer keeps looking where they were, at the window
+  // they had selected.
+  if (std::exchange(keep_view_on_open_, false)) {
+    if (!reselect_.empty()) {
+      if (QueryResult q = QueryElement(*s_.db, reselect_); q.ok) Select(std::move(q));
+    }
+  } else {
+    FitView();
+  }
+  reselect_.clear();
   char text[160];
   std::snprintf(text, sizeof(text), "opened in %.2f s: %zu elements, %zu keyframes, %zu points",
                 opened.seconds, s_.db->cad().elements.size(), keyframes.size(),
@@ -147,6 +157,7 @@ void Controller::PollJobs() {
   PollTexturing();
   PollProjectJobs();
   PollFindings();
+  PollFlights();
 }
 
 void Controller::AdoptSave(SaveOutcome saved) {
@@ -167,7 +178,7 @@ void Controller::AdoptSave(SaveOutcome saved) {
               "version";
   if (!UnsavedWork("reopen").empty()) return;
   merge_note_ = s_.status + ", opened again";
-  OpenProject(s_.project_path);
+  OpenProject(s_.project_path, ChosenFlight());
 }
 
 bool Controller::Idle() const {
@@ -175,7 +186,7 @@ bool Controller::Idle() const {
          !windows_job_.busy() && !save_job_.busy() && !site_job_.busy() && !wizard_job_.busy() &&
          !accept_job_.busy() && !create_job_.busy() && !relink_job_.busy() && !mesh_to_upload_ &&
          !image_to_upload_ && thumbnails_to_upload_.empty() && !texture_job_.busy() &&
-         !textured_to_upload_ && FindingsIdle();
+         !textured_to_upload_ && FindingsIdle() && FlightsIdle();
 }
 
 std::vector<std::string> Controller::BusyLabels() const {
@@ -197,6 +208,8 @@ std::vector<std::string> Controller::BusyLabels() const {
   add(relink_job_);  // the create job has its own progress bar (DrawProjectStatus)
   add(bcf_job_);     // Inspect all and the exports have theirs (DrawInspectStatus)
   add(storeys_job_);
+  add(flight_dbs_job_);
+  add(switch_job_);  // the window states have their progress bar (the Flights section)
   return out;
 }
 
@@ -210,6 +223,10 @@ std::optional<RgbaImage> Controller::TakeShownImage() {
   std::optional<RgbaImage> out = std::move(image_to_upload_);
   image_to_upload_.reset();
   return out;
+}
+
+std::string Controller::ChosenFlight() const {
+  return s_.db ? std::to_string(s_.db->project().flight_id) : "";
 }
 
 std::vector<std::pair<int, RgbaImage>> Controller::TakeThumbnails() {

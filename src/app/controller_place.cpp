@@ -99,8 +99,8 @@ void Controller::AcceptPlacement() {
   const std::vector<std::string> region = RegionNames(s_.db->cad(), s_.region);
   accept_job_.Start(
       "saving " + path,
-      [result, session, path, stored_images, measurements, region,
-       revision = file_revision_]() -> Result<OpenedProject> {
+      [result, session, path, stored_images, measurements, region, revision = file_revision_,
+       flight = ChosenFlight()]() -> Result<OpenedProject> {
         ProjectData project = result->project;
         project.measurements = measurements;
         // The planes may have been fitted again with the placed points: measured again on them (the
@@ -115,8 +115,8 @@ void Controller::AcceptPlacement() {
                 project, path, {.expected_revision = revision, .writer = "plumbline window"});
             !saved.ok())
           return saved.error();
-        // What was saved is what opens: queries then use the placed keyframes.
-        return OpenProjectFile(path);
+        // What was saved is what opens (the same flight): queries then use the placed keyframes.
+        return OpenProjectFile(path, flight);
       });
 }
 

@@ -62,6 +62,7 @@ void Controller::AdoptSession(std::shared_ptr<const WizardSession> session, Mode
   ++revision_;
   s_.db.reset();
   ++s_.db_generation;
+  ResetFlights();
   s_.project_path.clear();
   ClearSelection();
   s_.shown = ShownKeyframe{};

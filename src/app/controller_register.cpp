@@ -208,17 +208,27 @@ void Controller::WizardAccept(const std::string& path) {
   // path is the open project's own file, which is overwritten).
   std::optional<std::vector<ProjectMeasurement>> measurements;
   std::optional<std::vector<std::string>> region;
+  // The open project's other flights stay with it: the wizard registers the chosen flight's map.
+  ProjectData flights;
   if (s_.db) {
     measurements = s_.measurements;
     region = RegionNames(s_.db->cad(), s_.region);
+    flights.flight_id = s_.db->project().flight_id;
+    flights.date = s_.db->project().date;
+    flights.other_flights = s_.db->project().other_flights;
+    RebaseInputPaths(flights, s_.project_path, path);
   } else if (session->kind == WizardKind::kProject) {
     // An unregistered project registered into its own file keeps what that file held.
     measurements = session->kept_measurements;
     region = session->kept_region;
   }
   accept_job_.Start(
-      "saving " + path, [result, session, path, measurements, region]() -> Result<OpenedProject> {
+      "saving " + path,
+      [result, session, path, measurements, region, flights]() -> Result<OpenedProject> {
         ProjectData project = result->project;
+        project.flight_id = flights.flight_id;
+        project.date = flights.date;
+        project.other_flights = flights.other_flights;
         if (measurements) {
           // Measured under the old poses: measured again under the new ones before they are saved.
           project.measurements = *measurements;
@@ -234,8 +244,9 @@ void Controller::WizardAccept(const std::string& path) {
         project.cad_fingerprint = session->cad_fingerprint;
         if (Status saved = SaveProject(project, path, {.writer = "plumbline window"}); !saved.ok())
           return saved.error();
-        // What was saved is what opens: the file, read back, as File > Open reads it.
-        return OpenProjectFile(path);
+        // What was saved is what opens: the file, read back, as File > Open reads it (the same
+        // flight).
+        return OpenProjectFile(path, std::to_string(project.flight_id));
       });
   w.out_path = path;
 }

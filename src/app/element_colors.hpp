@@ -22,8 +22,9 @@ class ElementColors {
   ElementColors(const ElementColors&) = delete;
   ElementColors& operator=(const ElementColors&) = delete;
 
-  // Uploads the inspection's colours (none while the deviation layer is off) when they, the
-  // layer or the project changed since the last call.
+  // Uploads the inspection's colours (none while the deviation layer is off), or with the states
+  // layer the chosen flight's window states (flight_view.hpp), when they, the layers or the
+  // project changed since the last call.
   void Sync(const AppState& state);
   // Binds the texture to texture unit `unit` (then makes unit 0 active again, as ImGui expects).
   void Bind(int unit) const;
@@ -35,6 +36,7 @@ class ElementColors {
   int generation_ = -1;
   std::uint64_t revision_ = 0;
   bool shown_ = false;
+  bool states_ = false;  // the chosen flight's window states, not the deviations
 };
 
 }  // namespace plumbline::app

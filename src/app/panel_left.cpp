@@ -198,6 +198,9 @@ void DrawLeftPanel(AppState& s, Controller& c, const Layout& layout) {
   ImGui::Begin("plumbline", nullptr, FixedPanelFlags() | ImGuiWindowFlags_MenuBar);
   FileMenu(s, c);
   if (ImGui::CollapsingHeader("Project", ImGuiTreeNodeFlags_DefaultOpen)) ProjectSection(s, c);
+  // Open when the project has several flights.
+  if (s.flights.flights.size() > 1) ImGui::SetNextItemOpen(true, ImGuiCond_Once);
+  if (ImGui::CollapsingHeader("Flights")) DrawFlightsSection(s, c);
   if (ImGui::CollapsingHeader("Mode and layers", ImGuiTreeNodeFlags_DefaultOpen))
     ModeAndLayers(s, c);
   // Open while registering: the steps are the mode's instructions.

@@ -8,7 +8,8 @@
 namespace plumbline::app {
 
 void DrawViewStrip(AppState& s, Controller& c, const Layout& layout,
-                   const std::vector<std::unique_ptr<GlTexture>>& textures) {
+                   const std::vector<std::unique_ptr<GlTexture>>& textures,
+                   const std::vector<std::unique_ptr<GlTexture>>& flight_textures) {
   ImGui::SetNextWindowPos(ImVec2(layout.strip.x, layout.strip.y));
   ImGui::SetNextWindowSize(ImVec2(layout.strip.width, layout.strip.height));
   ImGui::Begin("Ranked views", nullptr, FixedPanelFlags() | ImGuiWindowFlags_HorizontalScrollbar);
@@ -23,6 +24,8 @@ void DrawViewStrip(AppState& s, Controller& c, const Layout& layout,
   }
   const float text_h = ImGui::GetTextLineHeightWithSpacing();
   const float thumb_h = std::max(ImGui::GetContentRegionAvail().y - 2 * text_h - 8, 24.0f);
+  // With several flights the window in each comes first ("then and now"), then this flight's.
+  DrawThenAndNow(s, c, flight_textures, thumb_h);
   for (std::size_t i = 0; i < s.selection.views.size(); ++i) {
     const RankedView& v = s.selection.views[i];
     const Thumbnail& t = s.thumbnails[i];
@@ -30,7 +33,7 @@ void DrawViewStrip(AppState& s, Controller& c, const Layout& layout,
     const float aspect =
         t.ready && t.height > 0 ? static_cast<float>(t.width) / t.height : 16.0f / 9.0f;
     const ImVec2 size(thumb_h * aspect, thumb_h);
-    if (i > 0) ImGui::SameLine();
+    if (i > 0 || !s.flights.then_and_now.empty()) ImGui::SameLine();
     ImGui::BeginGroup();
     ImGui::PushID(static_cast<int>(i));
     bool clicked = false;

@@ -22,9 +22,11 @@ void DrawLeftPanel(AppState& state, Controller& controller, const Layout& layout
 // the magnifier.
 void DrawImagePanel(AppState& state, Controller& controller, const Layout& layout,
                     const GlTexture* shown_image);
-// Under the 3D view: thumbnails of the ranked views; a click shows that view.
+// Under the 3D view: thumbnails of the ranked views; a click shows that view. After them, with
+// several flights, the window's best view in each flight (DrawThenAndNow).
 void DrawViewStrip(AppState& state, Controller& controller, const Layout& layout,
-                   const std::vector<std::unique_ptr<GlTexture>>& thumbnails);
+                   const std::vector<std::unique_ptr<GlTexture>>& thumbnails,
+                   const std::vector<std::unique_ptr<GlTexture>>& flight_thumbnails);
 // Bottom: what happened last, what runs in the background, frame time, unsaved changes.
 void DrawStatusBar(const AppState& state, const Controller& controller, const Layout& layout);
 // Over the 3D view while there are errors the engineer has not dismissed.
@@ -55,5 +57,11 @@ void DrawInspectStatus(const AppState& state);
 void DrawBcfSection(AppState& state, Controller& controller);
 void DrawOpenWindow(AppState& state, Controller& controller, const Layout& layout);
 void DrawElementBrowser(AppState& state, Controller& controller);
+// Flights over time (issue 17 item 5; panel_flights.cpp): the left panel's Flights section (the
+// timeline, Window states, the changes at the chosen flight) and "then and now" in the strip,
+// thumbnails `thumb_h` high; a click on another flight's thumbnail chooses that flight.
+void DrawFlightsSection(AppState& state, Controller& controller);
+void DrawThenAndNow(AppState& state, Controller& controller,
+                    const std::vector<std::unique_ptr<GlTexture>>& textures, float thumb_h);
 
 }  // namespace plumbline::app

@@ -4,9 +4,9 @@
 
 namespace plumbline::app {
 
-Result<OpenedProject> OpenProjectFile(const std::string& path) {
+Result<OpenedProject> OpenProjectFile(const std::string& path, const std::string& flight) {
   const auto start = std::chrono::steady_clock::now();
-  Result<std::unique_ptr<SpatialDatabase>> db = SpatialDatabase::Open(path);
+  Result<std::unique_ptr<SpatialDatabase>> db = SpatialDatabase::Open(path, flight);
   if (!db.ok()) return Error{db.error().message};
   OpenedProject opened;
   opened.mesh = BuildModelMesh((*db)->cad());
@@ -18,9 +18,11 @@ Result<OpenedProject> OpenProjectFile(const std::string& path) {
   return opened;
 }
 
-Result<ProjectOpening> OpenAnyProjectFile(const std::string& path) {
+Result<ProjectOpening> OpenAnyProjectFile(const std::string& path, const std::string& flight) {
   Result<ProjectData> project = LoadProject(path);
   if (!project.ok()) return project.error();
+  if (Status chosen = SelectFlight(*project, flight); !chosen)
+    return Error{path + ": " + chosen.error().message};
   ProjectOpening out;
   out.path = path;
   out.missing = MissingInputs(*project, path);
@@ -29,7 +31,7 @@ Result<ProjectOpening> OpenAnyProjectFile(const std::string& path) {
     return out;
   }
   if (project->registered) {
-    Result<OpenedProject> opened = OpenProjectFile(path);
+    Result<OpenedProject> opened = OpenProjectFile(path, flight);
     if (!opened.ok()) return opened.error();
     out.opened = std::move(*opened);
     return out;

@@ -24,7 +24,8 @@ struct OpenedProject {
 };
 
 // Reads a registered project file and builds its model mesh (File > Open, the wizard's Accept).
-Result<OpenedProject> OpenProjectFile(const std::string& path);
+// `flight`: which of its flights (SelectFlight's selector; "" the latest).
+Result<OpenedProject> OpenProjectFile(const std::string& path, const std::string& flight = "");
 
 // An input of a project that is not where the project says.
 struct ProjectOpening {
@@ -39,7 +40,7 @@ struct ProjectOpening {
 
 // Reads `path` and opens it as what it is (above). Errors: the project's own (missing, not a
 // project, ...), a model that does not load, a map that cannot be registered.
-Result<ProjectOpening> OpenAnyProjectFile(const std::string& path);
+Result<ProjectOpening> OpenAnyProjectFile(const std::string& path, const std::string& flight = "");
 
 // Locate...: points the project at a moved input after RelinkProject has checked it is the same
 // model (fingerprint) or the same images (names and sizes), saves it, and opens it again. The

@@ -102,7 +102,12 @@ using ScriptCheckFn = std::string (*)(const ScriptCommand& command);
   COMMAND("elements_search", kRestOfLine, nullptr, RunElementsSearch)                              \
   COMMAND("elements_clear", kNoArgs, nullptr, RunElementsClear)                                    \
   COMMAND("elements_filter", Args(0, 0, 1, 1), CheckElementsFilter, RunElementsFilter)             \
-  COMMAND("elements_choose", kRestOfLine, nullptr, RunElementsChoose)
+  COMMAND("elements_choose", kRestOfLine, nullptr, RunElementsChoose)                             \
+  /* Flights over time (script_player_flights.cpp): flight N|DATE|latest, window_states, */       \
+  /* flight_change N (the Nth change listed at the chosen flight, from 0). */                     \
+  COMMAND("flight", Args(0, 0, 1, 1), nullptr, RunFlight)                                          \
+  COMMAND("window_states", kNoArgs, nullptr, RunWindowStates)                                      \
+  COMMAND("flight_change", Args(1, 1, 0, 0), nullptr, RunFlightChange)
 
 // `wizard ACTION [ARG]`: ACTION(word, its argument as the error message lists it, check of the
 // argument count or nullptr, run). The order is the order of that list.

@@ -14,6 +14,7 @@ bool Layers::*LayerByName(const std::string& name) {
   if (name == "windows") return &Layers::windows;
   if (name == "snap") return &Layers::corner_snap;
   if (name == "deviation") return &Layers::deviation;
+  if (name == "states") return &Layers::states;
   return nullptr;
 }
 

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "findings_dump.hpp"
+#include "flights_dump.hpp"
 #include "project_dialogs_dump.hpp"
 #include "region_fly_dump.hpp"
 
@@ -209,6 +210,7 @@ std::string DumpStateJson(const AppState& s) {
         {"windows", s.layers.windows},
         {"corner_snap", s.layers.corner_snap},
         {"deviation", s.layers.deviation},
+        {"states", s.layers.states},
         {"point_budget", s.layers.point_budget},
         {"motion_divisor", s.layers.motion_divisor},
         {"view_moving", s.view_moving},
@@ -222,6 +224,7 @@ std::string DumpStateJson(const AppState& s) {
       {"inspection", InspectionJson(s)},
       {"bcf", BcfJson(s)},
       {"elements", ElementBrowserJson(s)},
+      {"flights", FlightsJson(s)},
       {"new_project", NewProjectJson(s)},
       {"browser", BrowserJson(s)},
       {"recent_projects", RecentProjectsJson(s)},

@@ -4,6 +4,7 @@
 plumbline_test(app_test
   SOURCES script_test.cpp view_camera_test.cpp model_mesh_test.cpp app_core_test.cpp region_select_test.cpp
           fly_camera_test.cpp script_region_fly_test.cpp project_dialogs_test.cpp findings_test.cpp
+          flight_view_test.cpp
   LIBS plumbline_app_core)
 
 # The registered project the GUI tests open: the tiny site (fixture tiny_site), registered and with
@@ -110,3 +111,18 @@ target_compile_definitions(app_writers_gui_test PRIVATE
 add_dependencies(app_writers_gui_test plumbline-app plumbline)
 gtest_discover_tests(app_writers_gui_test DISCOVERY_TIMEOUT 60
   PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_900} FIXTURES_REQUIRED tiny_project RESOURCE_LOCK xvfb)
+
+# Issue 17 item 5 in the window (app_flights_gui_test.cpp): the timeline, window states against
+# `plumbline history`, the changes, then and now, another flight; on the project of the tiny
+# sequence's three flights that tests/cli's fixture flights_project makes.
+add_executable(app_flights_gui_test app_flights_gui_test.cpp)
+target_link_libraries(app_flights_gui_test PRIVATE plumbline_spatial plumbline_project
+  nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs GTest::gtest_main)
+target_compile_definitions(app_flights_gui_test PRIVATE
+  PLUMBLINE_APP="$<TARGET_FILE:plumbline-app>"
+  PLUMBLINE_CLI="$<TARGET_FILE:plumbline>"
+  FLIGHTS_PROJECT_DIR="${CMAKE_BINARY_DIR}/test-scratch/flights"
+  SCRATCH_DIR="${CMAKE_BINARY_DIR}/test_tmp/app_flights")
+add_dependencies(app_flights_gui_test plumbline-app plumbline)
+gtest_discover_tests(app_flights_gui_test DISCOVERY_TIMEOUT 60
+  PROPERTIES TIMEOUT ${PLUMBLINE_TIMEOUT_900} FIXTURES_REQUIRED flights_project RESOURCE_LOCK xvfb)
