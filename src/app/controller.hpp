@@ -226,6 +226,9 @@ class Controller {
   // it is another flight of the same revision, else starts again; the view of the chosen flight.
   void AdoptFlights();
   void ResetFlights();
+  void StartFlightDbs();
+  // After this window saved the file (no merge): the flights are read again at `revision`.
+  void FlightsFileSaved(const std::string& revision);
   void RefreshFlightView();
   void StartThenAndNow();
   void PollFlights();

@@ -9,22 +9,19 @@
 namespace plumbline::app {
 namespace {
 
-// Every registered flight of the file, each its own database with that flight chosen; `chosen`
-// (the open one) is taken as it is.
+// Every registered flight of the file, each its own database with that flight chosen, read as the
+// file is now (an unregistered flight: none).
 Result<std::vector<std::shared_ptr<const SpatialDatabase>>> OpenEveryFlight(
-    const std::string& path, const std::vector<FlightSummary>& flights,
-    const std::shared_ptr<const SpatialDatabase>& chosen) {
+    const std::string& path, const std::vector<FlightSummary>& flights) {
   std::vector<std::shared_ptr<const SpatialDatabase>> out;
   for (const FlightSummary& f : flights) {
     if (!f.registered) {
       out.emplace_back();
-    } else if (f.flight_id == chosen->project().flight_id) {
-      out.push_back(chosen);
-    } else {
-      auto db = SpatialDatabase::Open(path, std::to_string(f.flight_id));
-      if (!db) return db.error();
-      out.push_back(std::shared_ptr<const SpatialDatabase>(std::move(*db)));
+      continue;
     }
+    auto db = SpatialDatabase::Open(path, std::to_string(f.flight_id));
+    if (!db) return db.error();
+    out.push_back(std::shared_ptr<const SpatialDatabase>(std::move(*db)));
   }
   return out;
 }
@@ -61,14 +58,28 @@ void Controller::AdoptFlights() {
   f.switching = false;
   f.then_and_now.clear();
   RefreshFlightView();
-  if (f.flights.size() > 1 && f.flight_dbs.empty() && !flight_dbs_job_.busy()) {
-    f.opening_flights = true;
-    auto db = s_.db;
-    const std::string path = s_.project_path;
-    const std::vector<FlightSummary> flights = f.flights;
-    flight_dbs_job_.Start("opening every flight",
-                          [path, flights, db] { return OpenEveryFlight(path, flights, db); });
-  }
+  if (f.flight_dbs.empty() && !flight_dbs_job_.busy()) StartFlightDbs();
+}
+
+void Controller::StartFlightDbs() {
+  FlightsView& f = s_.flights;
+  if (f.flights.size() < 2) return;
+  f.opening_flights = true;
+  const std::string path = s_.project_path;
+  const std::vector<FlightSummary> flights = f.flights;
+  flight_dbs_job_.Start("opening every flight",
+                        [path, flights] { return OpenEveryFlight(path, flights); });
+}
+
+void Controller::FlightsFileSaved(const std::string& revision) {
+  // This window's save changed the measurements or the region, not the flights' maps or images:
+  // the states stay; the flights are read again, so that a switch shows the file as saved.
+  FlightsView& f = s_.flights;
+  f.file_revision = revision;
+  flight_dbs_job_.Cancel();
+  f.flight_dbs.clear();
+  f.opening_flights = false;
+  StartFlightDbs();
 }
 
 void Controller::RefreshFlightView() {

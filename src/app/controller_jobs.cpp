@@ -164,6 +164,7 @@ void Controller::AdoptSave(SaveOutcome saved) {
   if (revision_ == saving_revision_) s_.measurements_unsaved = false;
   s_.region.MarkSaved(saving_region_revision_);
   if (saved.merges == 0) {
+    if (s_.flights.file_path == s_.project_path) FlightsFileSaved(saved.revision);
     file_revision_ = std::move(saved.revision);
     file_measurements_ = std::move(saved.measurements);
     file_region_ = std::move(saved.region);

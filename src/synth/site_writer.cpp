@@ -240,6 +240,16 @@ Status MoveIntoPlace(const fs::path& tmp, const fs::path& out_dir) {
   return Ok{};
 }
 
+// Removes a partial output folder when it goes out of scope, unless `keep` was set.
+struct PartialFolderCleanup {
+  fs::path dir;
+  bool keep = false;
+  ~PartialFolderCleanup() {
+    std::error_code e;
+    if (!keep) fs::remove_all(dir, e);
+  }
+};
+
 // A construction sequence: each stage's site generated into flights/<date>/ of one partial folder,
 // sequence.json beside them naming each flight's folder, date and window states.
 Result<SynthReport> GenerateSequence(const SiteConfig& config, const fs::path& out_dir,
@@ -247,14 +257,7 @@ Result<SynthReport> GenerateSequence(const SiteConfig& config, const fs::path& o
   auto partial = MakePartialFolder(out_dir, options.overwrite);
   if (!partial) return partial.error();
   const fs::path tmp = *partial;
-  struct Cleanup {
-    fs::path dir;
-    bool keep = false;
-    ~Cleanup() {
-      std::error_code e;
-      if (!keep) fs::remove_all(dir, e);
-    }
-  } cleanup{tmp};
+  PartialFolderCleanup cleanup{tmp};
   std::error_code ec;
   fs::remove(tmp / "images", ec);
   SynthReport total;
@@ -321,15 +324,7 @@ Result<SynthReport> GenerateSite(const SiteConfig& config, const fs::path& out_d
   auto partial = MakePartialFolder(out_dir, options.overwrite);
   if (!partial) return partial.error();
   const fs::path tmp = *partial;
-  // Removes the partial folder on any early return.
-  struct Cleanup {
-    fs::path dir;
-    bool keep = false;
-    ~Cleanup() {
-      std::error_code e;
-      if (!keep) fs::remove_all(dir, e);
-    }
-  } cleanup{tmp};
+  PartialFolderCleanup cleanup{tmp};  // removes the partial folder on any early return
 
   std::mt19937_64 rng(config.seed);
   progress("building", 0, 1);

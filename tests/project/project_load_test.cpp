@@ -112,7 +112,7 @@ const Damage kDamages[] = {
      "keyframe 777"},
     {"UnknownReferenceKeyframe",
      "UPDATE map_points SET reference_keyframe = 778 WHERE ordinal = 2;", "reference keyframe 778"},
-    {"UnknownPoint", "INSERT INTO observations VALUES (999999, 0, 7, 1.5, 2.5);",
+    {"UnknownPoint", "INSERT INTO observations VALUES (999999, 0, 7, 1.5, 2.5, 1);",
      "map point 999999"},
     {"NullTimestamp", UNCONSTRAINED("keyframes") "UPDATE keyframes SET timestamp = NULL;",
      "column timestamp is NULL"},
