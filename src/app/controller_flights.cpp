@@ -38,6 +38,8 @@ void Controller::ResetFlights() {
   switch_job_.Cancel();
   flight_thumbnail_job_.Cancel();
   flight_thumbnails_to_upload_.clear();
+  keep_view_on_open_ = false;
+  reselect_.clear();
   s_.flights = FlightsView{};
 }
 
@@ -97,6 +99,8 @@ void Controller::ChooseFlight(const std::string& selector) {
   const Result<std::int64_t> id = FindFlight(f.flights, selector);
   if (!id) return ReportError("flight: " + id.error().message);
   if (*id == f.chosen) return;
+  if (s_.mode == Mode::kRegister || s_.opening || s_.wizard.saving || f.switching)
+    return ReportError("flight: finish what is running first (registering, opening, saving)");
   for (const FlightSummary& summary : f.flights)
     if (summary.flight_id == *id && !summary.registered)
       return ReportError("flight: " + FlightName(summary) + " is not registered");

@@ -16,6 +16,11 @@ void Controller::OpenProject(const std::string& path, const std::string& flight)
     site_job_.Cancel();
     s_.wizard.opening = false;
   }
+  // An explicit open wins over a flight switch on its way.
+  switch_job_.Cancel();
+  s_.flights.switching = false;
+  keep_view_on_open_ = false;
+  reselect_.clear();
   s_.opening = true;
   s_.status = "opening " + path + " ...";
   open_job_.Start("opening " + path, [path, flight] { return OpenAnyProjectFile(path, flight); });

@@ -222,9 +222,14 @@ void Controller::WizardAccept(const std::string& path) {
     measurements = session->kept_measurements;
     region = session->kept_region;
   }
+  // Over the open project's own file: refused, not merged, when another program (add-flight,
+  // planes) saved it since this window read it, so that nothing it wrote is lost.
+  std::optional<std::string> expected_revision;
+  if (s_.db && path == s_.project_path) expected_revision = file_revision_;
   accept_job_.Start(
       "saving " + path,
-      [result, session, path, measurements, region, flights]() -> Result<OpenedProject> {
+      [result, session, path, measurements, region, flights,
+       expected_revision]() -> Result<OpenedProject> {
         ProjectData project = result->project;
         project.flight_id = flights.flight_id;
         project.date = flights.date;
@@ -242,7 +247,10 @@ void Controller::WizardAccept(const std::string& path) {
         project.images_dir = PortableInputPath(session->images_dir, path);
         project.map_source = PortableInputPath(session->map_source, path);
         project.cad_fingerprint = session->cad_fingerprint;
-        if (Status saved = SaveProject(project, path, {.writer = "plumbline window"}); !saved.ok())
+        if (Status saved =
+                SaveProject(project, path,
+                            {.expected_revision = expected_revision, .writer = "plumbline window"});
+            !saved.ok())
           return saved.error();
         // What was saved is what opens: the file, read back, as File > Open reads it (the same
         // flight).

@@ -31,13 +31,15 @@ void Usage() {
   std::cout
       << "usage: plumbline add-flight PROJECT --images DIR (--map PATH | --mapper colmap)\n"
          "                            --date YYYY-MM-DD [--clicks FILE] [--no-check]\n"
-         "                            [--truth SITE_DIR] [--matcher sequential|exhaustive] ...\n"
+         "                            [--truth SITE_DIR] [--min-share F]\n"
+         "                            [--matcher sequential|exhaustive] ...\n"
          "  adds a later flight over the same building: its images, their map (as plumbline\n"
          "  new takes them) and the day it was flown. It is registered to the model through the\n"
          "  flights already registered (features matched between their keyframes, no clicks),\n"
          "  or from four clicks with --clicks, as plumbline register does. Then every keyframe\n"
          "  is checked against the model (--no-check: skip). --truth: the errors against a\n"
-         "  synthetic flight's ground truth. Queries, inspections and textures take\n"
+         "  synthetic flight's ground truth. --min-share: the share of matched point pairs that\n"
+         "  must agree (default 0.2; docs/flights.md). Queries, inspections and textures take\n"
          "  --flight DATE|N; the latest flight by default.\n";
 }
 
@@ -120,6 +122,11 @@ Result<json> RegisterThroughFlights(const Args& args, const ProjectData& project
                                     const fs::path& file, const CadModel& cad,
                                     const RayCaster& scene, ProjectData& flight) {
   FlightRegistrationOptions options;
+  if (auto share = args.Get("--min-share")) {
+    if (!ParseDouble(*share, &options.min_inlier_share) || !(options.min_inlier_share > 0) ||
+        options.min_inlier_share >= 1)
+      return Error{"--min-share must be a fraction, > 0 and < 1 (got '" + *share + "')"};
+  }
   options.progress = [](const std::string& stage, int done, int total) {
     if (done == total || done % 10 == 0)
       std::fprintf(stderr, "plumbline: %s %d/%d\n", stage.c_str(), done, total);
@@ -225,7 +232,8 @@ Result<NewProjectReport> FlightInputs(const Args& args, const ProjectData& proje
 int RunAddFlight(int argc, char** argv) {
   Args args;
   std::vector<std::string> keys = MappingValueKeys();
-  keys.insert(keys.end(), {"--images", "--map", "--mapper", "--date", "--clicks", "--truth"});
+  keys.insert(keys.end(),
+              {"--images", "--map", "--mapper", "--date", "--clicks", "--truth", "--min-share"});
   std::vector<std::string> flags = MappingFlagKeys();
   flags.insert(flags.end(), {"--help", "--no-check"});
   if (auto e = ParseArgs(argc, argv, 2, keys, flags, &args); !e.empty())

@@ -51,16 +51,18 @@ Result<std::vector<FlightTruth>> LoadTruths(const json& history, const fs::path&
   auto text = ReadFileBytes(sequence_dir / "sequence.json");
   if (!text) return text.error();
   const json sequence = json::parse(*text, nullptr, false);
-  if (!sequence.is_object() || !sequence.contains("flights"))
+  if (!sequence.is_object() || !sequence.contains("flights") || !sequence["flights"].is_array())
     return Error{(sequence_dir / "sequence.json").string() + ": not a plumbline sequence"};
   std::vector<FlightTruth> truths;
   for (const json& f : history["flights"]) {
     const std::string date = f["date"];
     const json* match = nullptr;
     for (const json& s : sequence["flights"])
-      if (s.value("date", "") == date) match = &s;
+      if (s.is_object() && s.contains("date") && s["date"] == date && s.contains("folder") &&
+          s["folder"].is_string())
+        match = &s;
     if (!match) return Error{sequence_dir.string() + ": no flight on " + date + " in its truth"};
-    auto truth = LoadFlightTruth(sequence_dir / (*match)["folder"].get<std::string>());
+    auto truth = LoadFlightTruth(sequence_dir / match->at("folder").get<std::string>());
     if (!truth) return truth.error();
     truths.push_back(std::move(*truth));
   }
@@ -86,12 +88,13 @@ json HistoryAgainstTruth(const json& history, const fs::path& sequence_dir, doub
       if (it == (*truths)[f].end()) return {{"error", element + ": not in the truth"}};
       const TruthWindow& t = it->second;
       const std::string date = s["date"];
-      // A true change: the state, or the as-built size beyond the tolerance, since the flight
-      // before; counted where both flights show the window whole.
-      if (previous && previous->seen_whole && t.seen_whole &&
-          (previous->state != t.state || std::abs(previous->width_m - t.width_m) > tolerance_m))
+      // A true change: the state, or the as-built width or height beyond the tolerance, since the
+      // last flight that showed the window whole (as history compares with the last that saw it).
+      if (previous && t.seen_whole &&
+          (previous->state != t.state || std::abs(previous->width_m - t.width_m) > tolerance_m ||
+           std::abs(previous->height_m - t.height_m) > tolerance_m))
         true_changes.insert({element, date});
-      previous = &t;
+      if (t.seen_whole) previous = &t;
       if (!t.seen_whole) continue;
       ++pairs;
       const std::string found = s["state"];

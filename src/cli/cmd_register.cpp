@@ -132,6 +132,14 @@ int RunRegister(int argc, char** argv) {
   if (auto date = args.Get("--date"); date && !IsFlightDate(*date))
     return Fail("register", "--date '" + *date + "' is not YYYY-MM-DD");
   if (args.Get("--flight")) return Fail("register", "--flight is for a project: drop it");
+  // A new project from a site replaces --out; a project of several flights there would lose them.
+  if (fs::exists(*out, ec)) {
+    if (auto existing = LoadProject(*out); existing && !existing->other_flights.empty())
+      return Fail("register", *out + " holds " +
+                                  std::to_string(existing->other_flights.size() + 1) +
+                                  " flights, which registering a site into it would replace; " +
+                                  "give another --out, or plumbline add-flight to add this one");
+  }
   auto site = LoadSite(target);
   if (!site) return Fail("register", site.error().message);
   std::filesystem::path clicks_file = args.Get("--clicks").value_or("");

@@ -67,6 +67,11 @@ Result<std::vector<FlightWindowStates>> StatesOfEveryFlight(const std::filesyste
     if (!inspection.ok)
       return Error{"flight " + std::to_string(f.flight_id) + ": " + inspection.error};
     out.push_back({f, ClassifyWindowStates(**db, inspection)});
+    if (out.back().states.size() != out.front().states.size())
+      return Error{"flight " + std::to_string(f.flight_id) + " lists " +
+                   std::to_string(out.back().states.size()) + " windows, flight " +
+                   std::to_string(out.front().flight.flight_id) + " " +
+                   std::to_string(out.front().states.size()) + " (not the same model?)"};
   }
   return out;
 }

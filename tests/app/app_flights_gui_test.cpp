@@ -47,7 +47,9 @@ std::string Output(const std::string& cmd) {
 // How far the screenshot's pixel at `at` is from a shade of `rgb` (0-1), in 0-255 units (the
 // model is lit: colour times one factor).
 double ShadeDistance(const cv::Mat& bgr, const Eigen::Vector2d& at, const json& rgb) {
-  const cv::Vec3b p = bgr.at<cv::Vec3b>(static_cast<int>(at.y()), static_cast<int>(at.x()));
+  const int x = static_cast<int>(at.x()), y = static_cast<int>(at.y());
+  if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows) return 1e9;  // off the screen: a failure
+  const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
   const Eigen::Vector3d got(p[2], p[1], p[0]);
   const Eigen::Vector3d want(rgb[0].get<double>(), rgb[1].get<double>(), rgb[2].get<double>());
   const double k = got.dot(want) / want.squaredNorm();
@@ -175,8 +177,13 @@ TEST_F(AppFlightsGui, StatesChangesThenAndNowAndAnotherFlight) {
     EXPECT_EQ(t["date"], kDates[i]);
     EXPECT_NE(t["image"].get<std::string>().find(kDates[i]), std::string::npos) << t.dump();
     EXPECT_TRUE(t["ready"].get<bool>()) << t.dump();
+    int found = 0;
     for (const json& w : sf["states"][i]["windows"])
-      if (w["element"] == first["element"]) EXPECT_EQ(t["state"], w["state"]);
+      if (w["element"] == first["element"]) {
+        EXPECT_EQ(t["state"], w["state"]);
+        ++found;
+      }
+    EXPECT_EQ(found, 1) << kDates[i];
   }
   // On the screen, the other windows the flight saw show a shade of their state's colour at their
   // face centre (the selected one is drawn in the selection's orange).
@@ -206,6 +213,7 @@ TEST_F(AppFlightsGui, StatesChangesThenAndNowAndAnotherFlight) {
   EXPECT_NE(second["shown_keyframe"]["image"].get<std::string>().find(kDates[1]),
             std::string::npos);
   EXPECT_EQ(second["flights"]["states"].size(), 3u);  // kept, not computed again
+  ASSERT_FALSE(ChangesAt(kDates[1]).empty()) << "the tiny sequence glazes and frames at 2026-04-06";
   EXPECT_EQ(ChangesIn(second), ChangesAt(kDates[1]));
 }
 

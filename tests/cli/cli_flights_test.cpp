@@ -154,6 +154,18 @@ TEST_F(CliFlights, ADateGivenTwiceIsRefusedAndTheProjectIsUnchanged) {
   EXPECT_EQ(ReadFile(project), before);
 }
 
+// `register SITE --out` makes a new project; over a project of several flights it is refused.
+TEST_F(CliFlights, RegisteringASiteOverAProjectOfFlightsIsRefusedAndChangesNothing) {
+  ASSERT_EQ(adds_[1].exit_code, 0) << adds_[1].err;
+  const std::string project = CopyOfProject(), before = ReadFile(project);
+  const CliRun r = Plumbline("register " + Flight(0) + " --out " + project);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("holds 3 flights, which registering a site into it would replace"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(ReadFile(project), before);
+}
+
 TEST_F(CliFlights, AFlightOfAnotherBuildingIsRefusedWithTheCountsAndChangesNothing) {
   ASSERT_EQ(adds_[1].exit_code, 0) << adds_[1].err;
   const std::string project = CopyOfProject(), before = ReadFile(project);
@@ -165,15 +177,15 @@ TEST_F(CliFlights, AFlightOfAnotherBuildingIsRefusedWithTheCountsAndChangesNothi
             std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("point pairs agree"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("registered keyframes; needed 40 pairs, a share of 0.35"), std::string::npos)
+  EXPECT_NE(r.err.find("registered keyframes; needed 40 pairs, a share of 0.20"), std::string::npos)
       << r.err;
   EXPECT_NE(r.err.find("--clicks FILE"), std::string::npos) << r.err;
   EXPECT_EQ(ReadFile(project), before);
 }
 
-// The north side alone: no wall in common with the south flights, but its windows and bricks are
-// the south side's turned about the building (the generator's facades are alike), which matches
-// 27 % of the pairs; a true later flight matches 54 % (docs/flights.md).
+// The north side alone, its windows still openings: no wall in common with the south flights and
+// nothing that looks like them (9 % of the pairs agree; a true later flight 43-55 %;
+// docs/flights.md).
 TEST_F(CliFlights, AFlightThatDoesNotOverlapTheOthersIsRefusedAndChangesNothing) {
   ASSERT_EQ(adds_[1].exit_code, 0) << adds_[1].err;
   const std::string project = CopyOfProject(), before = ReadFile(project);

@@ -36,9 +36,13 @@ add_test(NAME synth_generate_tiny_other_building
   COMMAND plumbline synth --preset tiny --out ${OTHER_BUILDING_SITE} --force --quiet
           --set seed=99 --set bays=3 --set bay_width_m=3.6 --set storey_height_m=3.9
           --set sill_height_m=0.6 --set texture_salt=1)
+# The north side while its windows are still openings: a facade the south flights never saw,
+# looking like none of theirs. (The generator gives all facades the same structure and bricks: the
+# north side with glazed windows is a copy of the south side turned about the building, which no
+# image test can tell apart; docs/flights.md.)
 add_test(NAME synth_generate_tiny_north_only
   COMMAND plumbline synth --preset tiny --out ${NORTH_ONLY_SITE} --force --quiet
-          --set flight_facades=[\"north\"] --set flight_seed=5)
+          --set flight_facades=[\"north\"] --set flight_seed=5 --set window_state_default=opening)
 add_test(NAME synth_generate_tiny_east_only
   COMMAND plumbline synth --preset tiny --out ${EAST_ONLY_SITE} --force --quiet
           --set flight_facades=[\"east\"] --set flight_seed=5)
