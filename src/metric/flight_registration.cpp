@@ -339,6 +339,13 @@ FlightRegistrationReport RegisterFlightThroughFlights(const ProjectData& project
       r.message = d.error;
       return r;
     }
+  // A registered flight's image that cannot be read would pass for too little overlap.
+  for (std::size_t j = 0; j < refs.size(); ++j)
+    if (!described.refs[j].error.empty()) {
+      r.message = "registered flight " + std::to_string(refs[j].flight->flight_id) + ": " +
+                  described.refs[j].error + " (moved? plumbline relink)";
+      return r;
+    }
   const std::vector<Pair> pairs =
       PairsOfBestCandidates(refs, mine, flight, described, MatchAll(described, o, threads), o, r);
   r.matches = static_cast<int>(pairs.size());
