@@ -36,7 +36,7 @@ struct FlightRegistrationOptions {
   double inlier_m = 0.10;  // a pair agrees when the similarity puts it this close (CAD, metres)
   int min_inliers = 40;    // pairs that agree, for a registration
   double min_inlier_share = 0.2;  // ... and this share of all pairs (docs/flights.md)
-  int min_keyframes = 3;           // new keyframes with min_keyframe_inliers agreeing pairs each
+  int min_keyframes = 3;          // new keyframes with min_keyframe_inliers agreeing pairs each
   int min_keyframe_inliers = 8;
   int max_anchors = 3000;    // inlier pairs given to the refinement (evenly chosen beyond this)
   bool refine = true;        // the refinement against the model after the similarity
