@@ -28,6 +28,7 @@ void Controller::AdoptOpening(ProjectOpening opening) {
     d.locate = LocatePrompt{};
     d.locate.open = true;
     d.locate.project = opening.path;
+    d.locate.flight = opening.flight;
     d.locate.missing = std::move(opening.missing);
     RememberRecent(opening.path);
     s_.status = std::filesystem::path(opening.path).filename().string() + ": " +
@@ -231,11 +232,11 @@ void Controller::Relink(const std::string& input, const std::string& path) {
   l.error.clear();
   RelinkInputs in;
   (input == "model" ? in.model : in.images_dir) = path;
-  const std::string project = l.project;
+  const std::string project = l.project, flight = l.flight;
   s_.status = "checking " + path + " ...";
-  relink_job_.Start("checking " + path, [project, in]() -> Result<ProjectOpening> {
+  relink_job_.Start("checking " + path, [project, in, flight]() -> Result<ProjectOpening> {
     std::vector<std::string> done;
-    return RelinkAndOpen(project, in, &done);
+    return RelinkAndOpen(project, in, &done, flight);
   });
 }
 

@@ -29,6 +29,7 @@ struct NewProjectDialog {
 struct LocatePrompt {
   bool open = false;
   std::string project;  // the project file
+  std::string flight;   // the flight that was asked for, whose inputs are missing
   std::vector<MissingInput> missing;
   bool relinking = false;
   std::string error;  // why the last chosen input was refused (also in the red banner)

@@ -25,6 +25,7 @@ Result<ProjectOpening> OpenAnyProjectFile(const std::string& path, const std::st
     return Error{path + ": " + chosen.error().message};
   ProjectOpening out;
   out.path = path;
+  out.flight = flight;
   out.missing = MissingInputs(*project, path);
   if (!out.missing.empty()) {
     out.kind = ProjectOpening::Kind::kMissingInputs;
@@ -48,9 +49,12 @@ Result<ProjectOpening> OpenAnyProjectFile(const std::string& path, const std::st
 }
 
 Result<ProjectOpening> RelinkAndOpen(const std::string& path, const RelinkInputs& inputs,
-                                     std::vector<std::string>* relinked) {
+                                     std::vector<std::string>* relinked,
+                                     const std::string& flight) {
   Result<ProjectData> project = LoadProject(path);
   if (!project.ok()) return project.error();
+  if (Status chosen = SelectFlight(*project, flight); !chosen)
+    return Error{path + ": " + chosen.error().message};
   Result<std::vector<std::string>> done = RelinkProject(*project, path, inputs);
   if (!done.ok()) return done.error();
   if (Status saved = SaveProject(
@@ -58,7 +62,7 @@ Result<ProjectOpening> RelinkAndOpen(const std::string& path, const RelinkInputs
       !saved.ok())
     return saved.error();
   if (relinked) *relinked = std::move(*done);
-  return OpenAnyProjectFile(path);
+  return OpenAnyProjectFile(path, flight);
 }
 
 }  // namespace plumbline::app

@@ -36,6 +36,7 @@ struct ProjectOpening {
   std::shared_ptr<const WizardSession> session;  // kUnregistered
   ModelMesh mesh;                                // kUnregistered: the session's model
   std::vector<MissingInput> missing;             // kMissingInputs (MissingInputs, in its order)
+  std::string flight;                            // the flight asked for ("" the latest)
 };
 
 // Reads `path` and opens it as what it is (above). Errors: the project's own (missing, not a
@@ -45,7 +46,9 @@ Result<ProjectOpening> OpenAnyProjectFile(const std::string& path, const std::st
 // Locate...: points the project at a moved input after RelinkProject has checked it is the same
 // model (fingerprint) or the same images (names and sizes), saves it, and opens it again. The
 // project file is untouched when the check fails. `relinked`: what RelinkProject says it did.
+// `flight`: the flight whose images are relinked and which opens ("" the latest).
 Result<ProjectOpening> RelinkAndOpen(const std::string& path, const RelinkInputs& inputs,
-                                     std::vector<std::string>* relinked);
+                                     std::vector<std::string>* relinked,
+                                     const std::string& flight = "");
 
 }  // namespace plumbline::app

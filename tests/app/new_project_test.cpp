@@ -305,5 +305,42 @@ TEST_F(WizardNewProject, AMovedModelOrImagesFolderIsFoundAgainOnlyWhenItIsTheSam
   EXPECT_EQ(saved->images_dir, "moved-images");
 }
 
+// Locate... on a project of two flights: the chosen flight's moved images are relinked, the other
+// flight's are left as they were.
+TEST_F(WizardNewProject, LocateRelinksTheChosenFlightsImagesOnly) {
+  NewProjectForm form = SiteForm("flights.plumbline");
+  form.images = CopyImages("images").string();
+  JobProgress progress;
+  ASSERT_TRUE(CreateNewProject(form, {}, progress).ok());
+  Result<ProjectData> p = LoadProject(form.project);
+  ASSERT_TRUE(p.ok()) << p.error().message;
+  ProjectFlight later = *p;
+  later.date = "2026-04-06";
+  later.images_dir = CopyImages("images2").string();
+  ASSERT_TRUE(AddFlight(*p, later).ok());
+  ASSERT_TRUE(SaveProject(*p, form.project).ok());
+  fs::rename(dir_ / "images", dir_ / "moved-images");
+
+  // The latest flight's images are there; the first flight's are not.
+  Result<ProjectOpening> latest = OpenAnyProjectFile(form.project);
+  ASSERT_TRUE(latest.ok()) << latest.error().message;
+  EXPECT_EQ(latest->kind, ProjectOpening::Kind::kUnregistered);
+  Result<ProjectOpening> first = OpenAnyProjectFile(form.project, "1");
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  ASSERT_EQ(first->kind, ProjectOpening::Kind::kMissingInputs);
+  EXPECT_EQ(first->flight, "1");
+  std::vector<std::string> done;
+  Result<ProjectOpening> relinked =
+      RelinkAndOpen(form.project, {"", dir_ / "moved-images"}, &done, "1");
+  ASSERT_TRUE(relinked.ok()) << relinked.error().message;
+  EXPECT_EQ(relinked->kind, ProjectOpening::Kind::kUnregistered);
+  Result<ProjectData> saved = LoadProject(form.project);
+  ASSERT_TRUE(saved.ok());
+  ASSERT_TRUE(SelectFlight(*saved, "1").ok());
+  EXPECT_EQ(saved->images_dir, "moved-images");
+  ASSERT_EQ(saved->other_flights.size(), 1u);
+  EXPECT_EQ(saved->other_flights[0].images_dir, later.images_dir);
+}
+
 }  // namespace
 }  // namespace plumbline::app
