@@ -151,12 +151,9 @@ void Controller::ChooseChange(std::size_t index) {
     return ReportError("change: the chosen flight lists " + std::to_string(f.changes.size()) +
                        " changes");
   const WindowChange change = f.changes[index];
-  const int i = FlightIndex(f.states, f.chosen);
-  if (i < 0) return;
-  const WindowState& state = f.states[i].states[change.window];
-  std::optional<std::size_t> e = s_.db->cad().FindElement(state.element);
-  if (!e) e = s_.db->cad().FindElement(state.guid);
-  if (!e) return ReportError("change: the model has no element " + state.element);
+  std::optional<std::size_t> e = s_.db->cad().FindElement(change.element);
+  if (!e && !change.guid.empty()) e = s_.db->cad().FindElement(change.guid);
+  if (!e) return ReportError("change: the model has no element " + change.element);
   ChooseElement(static_cast<int>(*e));
   // Its best photo in this flight, which shows the change.
   if (const int k = s_.KeyframeIndex(change.keyframe); k >= 0) ShowKeyframe(k);

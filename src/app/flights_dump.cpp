@@ -37,19 +37,17 @@ json FlightsJson(const AppState& s) {
                        {"keyframes", f.flights[i].keyframes},
                        {"registered", f.flights[i].registered},
                        {"timeline", at[i]}});
+  // The colouring is of the chosen flight's states, in their order.
+  const int chosen = FlightIndex(f.states, f.chosen);
   json colours = json::array();
   for (const WindowColour& c : f.colouring)
-    colours.push_back(
-        {{"element", c.element},
-         {"name", s.db && c.element >= 0 ? s.db->cad().elements[c.element].name : ""},
-         {"state", FlightIndex(f.states, f.chosen) >= 0
-                       ? f.states[FlightIndex(f.states, f.chosen)].states[c.window].state
-                       : ""},
-         {"rgb", {c.rgb[0], c.rgb[1], c.rgb[2]}}});
+    colours.push_back({{"element", c.element},
+                       {"name", s.db && c.element >= 0 ? s.db->cad().elements[c.element].name : ""},
+                       {"state", chosen >= 0 ? f.states[chosen].states[c.window].state : ""},
+                       {"rgb", {c.rgb[0], c.rgb[1], c.rgb[2]}}});
   json changes = json::array();
-  const int chosen = FlightIndex(f.states, f.chosen);
   for (const WindowChange& c : f.changes)
-    changes.push_back({{"element", chosen >= 0 ? f.states[chosen].states[c.window].element : ""},
+    changes.push_back({{"element", c.element},
                        {"flight", c.flight_id},
                        {"date", c.date},
                        {"from", c.from},

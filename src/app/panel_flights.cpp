@@ -67,10 +67,9 @@ void ChangesList(AppState& s, Controller& c) {
   }
   ImGui::Text("%zu changes at %s:", f.changes.size(), f.chosen_date().c_str());
   std::optional<std::size_t> chosen;
-  const int fi = FlightIndex(f.states, f.chosen);
   for (std::size_t i = 0; i < f.changes.size(); ++i) {
     const WindowChange& change = f.changes[i];
-    const std::string& element = fi >= 0 ? f.states[fi].states[change.window].element : "";
+    const std::string& element = change.element;
     char text[256];
     if (change.sized)
       std::snprintf(text, sizeof(text), "%s %+.0f x %+.0f cm: %s##%zu", change.to.c_str(),

@@ -22,6 +22,8 @@ std::vector<WindowChange> WindowChanges(const std::vector<FlightWindowStates>& f
       if (s.state != last->state || sized) {
         WindowChange c;
         c.window = window;
+        c.element = s.element;
+        c.guid = s.guid;
         c.flight_id = f.flight.flight_id;
         c.date = f.flight.date;
         c.from = last->state;

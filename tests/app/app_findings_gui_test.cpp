@@ -139,16 +139,7 @@ class AppFindingsGui : public ::testing::Test {
 Truth* AppFindingsGui::truth_ = nullptr;
 
 using app_test::ScreenOf;
-
-// How far the screenshot's pixel at `at` is from a shade of `rgb` (0-1), in 0-255 units: the
-// model is lit (colour times one factor), so the pixel is compared with its best-fitting shade.
-double ShadeDistance(const cv::Mat& bgr, const Eigen::Vector2d& at, const json& rgb) {
-  const cv::Vec3b p = bgr.at<cv::Vec3b>(static_cast<int>(at.y()), static_cast<int>(at.x()));
-  const Eigen::Vector3d got(p[2], p[1], p[0]);
-  const Eigen::Vector3d want(rgb[0].get<double>(), rgb[1].get<double>(), rgb[2].get<double>());
-  const double k = got.dot(want) / want.squaredNorm();
-  return (got - k * want).norm();
-}
+using app_test::ShadeDistance;
 
 Eigen::Vector3d Vec(const json& v) {
   return {v[0].get<double>(), v[1].get<double>(), v[2].get<double>()};

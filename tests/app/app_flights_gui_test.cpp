@@ -27,6 +27,7 @@ namespace plumbline {
 namespace {
 
 namespace fs = std::filesystem;
+using app_test::ShadeDistance;
 using nlohmann::json;
 
 const fs::path kProject = fs::path(FLIGHTS_PROJECT_DIR) / "sequence.plumbline";
@@ -42,18 +43,6 @@ std::string Output(const std::string& cmd) {
   for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
   ::pclose(pipe);
   return out;
-}
-
-// How far the screenshot's pixel at `at` is from a shade of `rgb` (0-1), in 0-255 units (the
-// model is lit: colour times one factor).
-double ShadeDistance(const cv::Mat& bgr, const Eigen::Vector2d& at, const json& rgb) {
-  const int x = static_cast<int>(at.x()), y = static_cast<int>(at.y());
-  if (x < 0 || y < 0 || x >= bgr.cols || y >= bgr.rows) return 1e9;  // off the screen: a failure
-  const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);
-  const Eigen::Vector3d got(p[2], p[1], p[0]);
-  const Eigen::Vector3d want(rgb[0].get<double>(), rgb[1].get<double>(), rgb[2].get<double>());
-  const double k = got.dot(want) / want.squaredNorm();
-  return (got - k * want).norm();
 }
 
 class AppFlightsGui : public ::testing::Test {

@@ -10,6 +10,8 @@ namespace {
 
 WindowState State(const std::string& state, double width_m = 0, double height_m = 0) {
   WindowState s;
+  s.element = "IfcWindow_W";
+  s.guid = "0W";
   s.state = state;
   s.measured = width_m > 0;
   s.width_m = width_m, s.height_m = height_m;
@@ -40,6 +42,8 @@ TEST(WindowHistory, EachChangeIsNamedAtTheFirstFlightThatShowsIt) {
   EXPECT_EQ(changes[0].from, "opening");
   EXPECT_EQ(changes[0].to, "frame");
   EXPECT_EQ(changes[0].image, "frame.jpg");
+  EXPECT_EQ(changes[0].element, "IfcWindow_W");  // the window's element, for the list and a click
+  EXPECT_EQ(changes[0].guid, "0W");
   EXPECT_FALSE(changes[0].sized);
   EXPECT_EQ(changes[1].flight_id, 4);
   EXPECT_EQ(changes[1].to, "glazed");  // 1 cm at flight 5 is within the tolerance

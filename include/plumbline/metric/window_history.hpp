@@ -27,7 +27,8 @@ struct FlightWindowStates {
 // between two glazings is seen but not measured). `keyframe` and `image` are
 // its best photo in the flight of the change.
 struct WindowChange {
-  std::size_t window = 0;  // index into FlightWindowStates::states
+  std::size_t window = 0;     // index into FlightWindowStates::states
+  std::string element, guid;  // the window's CAD element
   std::int64_t flight_id = 0;
   std::string date, from, to;
   std::int64_t keyframe = -1;
